@@ -1,0 +1,64 @@
+//! Command-line interface. Each subcommand lives in its own file; this module only
+//! parses arguments, dispatches, and maps errors to exit codes:
+//!
+//! * `0`: success;
+//! * `1`: the command ran but what it checked does not hold (a failed identity, unequal
+//!   expressions);
+//! * `2`: bad input or usage (malformed files, unknown ids, invalid numbers), reported as
+//!   one line on standard error.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod book;
+mod homework;
+mod preprocessor;
+
+/// dynbook: the Lagrangian dynamic model of robots as a verified workbook.
+///
+/// Every formula dynbook prints has been checked against independent numeric
+/// algorithms first; a formula that fails its check is an error, never a page.
+#[derive(Debug, Parser)]
+#[command(name = "dynbook", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    Homework(homework::Args),
+    Book(book::Args),
+    #[command(name = "mdbook-preprocessor")]
+    MdbookPreprocessor(preprocessor::Args),
+}
+
+/// What a subcommand reports when it finishes without an error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[allow(dead_code)] // `Failure` is used by the checking commands.
+pub enum Outcome {
+    /// Everything asked for was done and holds (exit code 0).
+    Success,
+    /// The command ran, but what it checked does not hold (exit code 1).
+    Failure,
+}
+
+/// Entry point used by `main.rs`.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Homework(args) => homework::run(args),
+        Command::Book(args) => book::run(args),
+        Command::MdbookPreprocessor(args) => preprocessor::run(args),
+    };
+    match result {
+        Ok(Outcome::Success) => ExitCode::SUCCESS,
+        Ok(Outcome::Failure) => ExitCode::from(1),
+        Err(err) => {
+            // `{:#}` joins the context chain on one line: "file: item: rule".
+            eprintln!("dynbook: error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
+}
