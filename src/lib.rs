@@ -11,5 +11,6 @@ pub mod book;
 pub mod derivation;
 pub mod fsutil;
 pub mod homework;
+pub mod render;
 pub mod rigid_body;
 pub mod scalar;

@@ -1,11 +1,62 @@
-//! `dynbook homework`.
+//! `dynbook homework`: print one worked homework item.
+
+use std::path::PathBuf;
+
+use dynbook::homework::Catalog;
+use dynbook::render::Format;
 
 use super::Outcome;
 
-/// homework (not yet implemented).
+/// Print one worked homework item of the course notes as a verified derivation.
+///
+/// Every step that claims something computable was checked numerically (against exact
+/// quadrature of the defining integrals) before the page is written.
+///
+/// Examples:
+///   dynbook homework --list
+///   dynbook homework steiner
+///   dynbook homework steiner --format tex --out steiner.tex && pdflatex steiner.tex
 #[derive(Debug, clap::Args)]
-pub struct Args {}
-
-pub fn run(_args: Args) -> anyhow::Result<Outcome> {
-    Ok(Outcome::Success)
+#[command(verbatim_doc_comment)]
+pub struct Args {
+    /// The homework id (see --list), e.g. `steiner`.
+    #[arg(required_unless_present = "list")]
+    id: Option<String>,
+    /// List the homework ids with their titles.
+    #[arg(long, conflicts_with_all = ["format", "out"])]
+    list: bool,
+    /// Output format: Markdown with $-math, or a standalone LaTeX document.
+    #[arg(long, value_enum, default_value = "md")]
+    format: Format,
+    /// Write to FILE instead of standard output (atomically: no partial file on error).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Read the homework items from DIR/*.toml instead of the built-in ones.
+    #[arg(long, value_name = "DIR")]
+    homework_dir: Option<PathBuf>,
 }
+
+/// The catalogue to use: a folder given on the command line, or the built-in items.
+pub fn catalog(dir: Option<&std::path::Path>) -> anyhow::Result<Catalog> {
+    Ok(match dir {
+        Some(dir) => Catalog::from_dir(dir)?,
+        None => Catalog::embedded()?,
+    })
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let catalog = catalog(args.homework_dir.as_deref())?;
+    if args.list {
+        let width = catalog.items().map(|i| i.id.len()).max().unwrap_or(0);
+        let mut out = String::new();
+        for item in catalog.items() {
+            out.push_str(&format!("{:width$}  {}\n", item.id, item.title));
+        }
+        print!("{out}");
+        return Ok(Outcome::Success);
+    }
+    let id = args.id.as_deref().unwrap_or_default();
+    let text = catalog.render(id, args.format, true)?;
+    super::emit(args.out.as_deref(), &text)
+}
+

@@ -62,3 +62,19 @@ pub fn main() -> ExitCode {
         }
     }
 }
+
+/// Writes `text` to `out` atomically, or to standard output when `out` is `None`.
+pub fn emit(out: Option<&std::path::Path>, text: &str) -> anyhow::Result<Outcome> {
+    use anyhow::Context as _;
+    match out {
+        Some(path) => dynbook::fsutil::write_atomic(path, text.as_bytes())
+            .with_context(|| format!("{}: cannot write", path.display()))?,
+        None => {
+            use std::io::Write as _;
+            let mut stdout = std::io::stdout().lock();
+            // A closed pipe (e.g. `| head`) is not an error worth reporting.
+            let _ = stdout.write_all(text.as_bytes());
+        }
+    }
+    Ok(Outcome::Success)
+}

@@ -1,0 +1,112 @@
+//! LaTeX math to MathML, at build time, with pulldown-latex.
+
+use pulldown_cmark::{Event, Options, Parser};
+use pulldown_latex::config::DisplayMode;
+use pulldown_latex::{RenderConfig, Storage, push_mathml};
+
+/// A formula that pulldown-latex could not parse.
+#[derive(Debug, thiserror::Error)]
+#[error("math `{tex}` does not render: {message}")]
+pub struct MathError {
+    pub tex: String,
+    pub message: String,
+}
+
+/// Converts one LaTeX formula to a `<math>` element (block display when `display`).
+/// Errors in the formula are reported, never rendered in red.
+pub fn latex_to_mathml(tex: &str, display: bool) -> Result<String, MathError> {
+    let storage = Storage::new();
+    let events: Vec<_> = pulldown_latex::Parser::new(tex, &storage).collect();
+    if let Some(Err(e)) = events.iter().find(|e| e.is_err()) {
+        return Err(MathError {
+            tex: tex.trim().to_owned(),
+            message: e.to_string().lines().next().unwrap_or("").to_owned(),
+        });
+    }
+    let config = RenderConfig {
+        display_mode: if display {
+            DisplayMode::Block
+        } else {
+            DisplayMode::Inline
+        },
+        ..RenderConfig::default()
+    };
+    let mut out = String::new();
+    push_mathml(&mut out, events.into_iter(), config).map_err(|e| MathError {
+        tex: tex.trim().to_owned(),
+        message: e.to_string(),
+    })?;
+    Ok(protect_from_markdown(&out))
+}
+
+/// Replaces, outside tags, the characters Markdown would act on by character
+/// references, and folds newlines, so that the MathML survives the Markdown renderer
+/// that mdBook runs after the preprocessors.
+fn protect_from_markdown(html: &str) -> String {
+    let mut out = String::with_capacity(html.len() + 16);
+    let mut in_tag = false;
+    for c in html.chars() {
+        match c {
+            '<' => {
+                in_tag = true;
+                out.push(c);
+            }
+            '>' => {
+                in_tag = false;
+                out.push(c);
+            }
+            '\n' | '\r' => out.push(' '),
+            '*' | '_' | '\\' | '`' | '[' | ']' | '$' | '~' | '|' | '{' | '}' | '#' | '!'
+                if !in_tag =>
+            {
+                out.push_str(&format!("&#{};", c as u32));
+            }
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// Converts every `$...$` and `$$...$$` formula of a Markdown text to MathML, leaving
+/// everything else (code blocks and spans included) byte for byte as it was.
+pub fn markdown_math_to_mathml(markdown: &str) -> Result<String, MathError> {
+    let mut out = String::with_capacity(markdown.len() * 2);
+    let mut last = 0;
+    let parser = Parser::new_ext(markdown, Options::ENABLE_MATH | Options::ENABLE_TABLES);
+    for (event, range) in parser.into_offset_iter() {
+        let (tex, display) = match event {
+            Event::InlineMath(t) => (t, false),
+            Event::DisplayMath(t) => (t, true),
+            _ => continue,
+        };
+        if range.start < last {
+            continue;
+        }
+        out.push_str(&markdown[last..range.start]);
+        out.push_str(&latex_to_mathml(&tex, display)?);
+        last = range.end;
+    }
+    out.push_str(&markdown[last..]);
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inline_and_display_become_mathml() {
+        let md = "Mass $m_2$ and\n\n$$\nI = I_c + m S^T(r) S(r)\n$$\n\n`$not math$`\n";
+        let html = markdown_math_to_mathml(md).unwrap();
+        assert!(html.contains("<math"), "{html}");
+        assert!(html.contains("display=\"block\""), "{html}");
+        assert!(html.contains("`$not math$`"), "{html}");
+        assert!(!html.contains("$m_2$"));
+    }
+
+    #[test]
+    fn broken_latex_is_an_error() {
+        assert!(latex_to_mathml("\\frac{1}{", false).is_err());
+        assert!(latex_to_mathml("\\notacommand x", false).is_err());
+    }
+}

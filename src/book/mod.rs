@@ -1,0 +1,166 @@
+//! The workbook: an mdBook whose chapters pull generated, verified content in with
+//! directives, and whose math is turned into MathML at build time so the HTML needs
+//! no JavaScript and no network.
+//!
+//! Directives have the form `{{#dynbook KIND ARGS...}}`:
+//!
+//! * `{{#dynbook homework ID}}`: the worked homework item `ID` (see `dynbook homework --list`).
+//!
+//! The same [`DynbookPreprocessor`] runs in-process in `dynbook book` and as
+//! `dynbook mdbook-preprocessor` under the stock `mdbook` command.
+
+mod mathml;
+
+pub use mathml::{MathError, latex_to_mathml, markdown_math_to_mathml};
+
+use std::path::{Path, PathBuf};
+
+use mdbook_preprocessor::book::{Book, BookItem};
+use mdbook_preprocessor::{Preprocessor, PreprocessorContext};
+
+use crate::homework::Catalog;
+use crate::render::Format;
+
+/// Errors raised while expanding the book's directives or building it.
+#[derive(Debug, thiserror::Error)]
+pub enum BookError {
+    #[error("{chapter}: directive `{directive}`: {message}")]
+    Directive {
+        chapter: String,
+        directive: String,
+        message: String,
+    },
+    #[error("{chapter}: unterminated directive starting `{start}` (expected `}}}}`)")]
+    Unterminated { chapter: String, start: String },
+    #[error("{chapter}: {source}")]
+    Math {
+        chapter: String,
+        #[source]
+        source: MathError,
+    },
+}
+
+/// The dynbook mdBook preprocessor: expands `{{#dynbook ...}}` directives and, for
+/// the HTML renderer, converts `$...$` / `$$...$$` math to MathML.
+pub struct DynbookPreprocessor {
+    catalog: Catalog,
+}
+
+impl DynbookPreprocessor {
+    /// A preprocessor using the given homework catalogue.
+    pub fn new(catalog: Catalog) -> Self {
+        DynbookPreprocessor { catalog }
+    }
+
+    /// Expands every directive of one chapter's Markdown.
+    pub fn expand(&self, chapter: &str, content: &str) -> Result<String, BookError> {
+        const OPEN: &str = "{{#dynbook";
+        let mut out = String::with_capacity(content.len());
+        let mut rest = content;
+        while let Some(start) = rest.find(OPEN) {
+            out.push_str(&rest[..start]);
+            let after = &rest[start..];
+            let end = after.find("}}").ok_or_else(|| BookError::Unterminated {
+                chapter: chapter.to_owned(),
+                start: after.chars().take(40).collect(),
+            })?;
+            let directive = &after[..end + 2];
+            let body = &after[OPEN.len()..end];
+            out.push_str(&self.directive(chapter, directive, body)?);
+            rest = &after[end + 2..];
+        }
+        out.push_str(rest);
+        Ok(out)
+    }
+
+    fn directive(&self, chapter: &str, directive: &str, body: &str) -> Result<String, BookError> {
+        let err = |message: String| BookError::Directive {
+            chapter: chapter.to_owned(),
+            directive: directive.to_owned(),
+            message,
+        };
+        let words: Vec<&str> = body.split_whitespace().collect();
+        match words.as_slice() {
+            ["homework", id] => self
+                .catalog
+                .render(id, Format::Md, false)
+                .map_err(|e| err(e.to_string())),
+            ["homework", ..] => Err(err("expected exactly one homework id".to_owned())),
+            [kind, ..] => Err(err(format!(
+                "unknown directive kind '{kind}' (known: homework)"
+            ))),
+            [] => Err(err("missing directive kind (known: homework)".to_owned())),
+        }
+    }
+
+    /// Expands directives and (when `html`) converts math in every chapter of `book`.
+    pub fn process(&self, mut book: Book, html: bool) -> Result<Book, BookError> {
+        let mut result = Ok(());
+        book.for_each_mut(|item| {
+            if result.is_err() {
+                return;
+            }
+            if let BookItem::Chapter(ch) = item {
+                let name = ch
+                    .source_path
+                    .as_ref()
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_else(|| ch.name.clone());
+                let expanded = self.expand(&name, &ch.content).and_then(|text| {
+                    if html {
+                        markdown_math_to_mathml(&text).map_err(|source| BookError::Math {
+                            chapter: name.clone(),
+                            source,
+                        })
+                    } else {
+                        Ok(text)
+                    }
+                });
+                match expanded {
+                    Ok(text) => ch.content = text,
+                    Err(e) => result = Err(e),
+                }
+            }
+        });
+        result.map(|()| book)
+    }
+}
+
+impl Preprocessor for DynbookPreprocessor {
+    fn name(&self) -> &str {
+        "dynbook"
+    }
+
+    fn run(
+        &self,
+        ctx: &PreprocessorContext,
+        book: Book,
+    ) -> mdbook_preprocessor::errors::Result<Book> {
+        let html = ctx.renderer == "html";
+        Ok(self.process(book, html)?)
+    }
+
+    fn supports_renderer(&self, _renderer: &str) -> mdbook_preprocessor::errors::Result<bool> {
+        Ok(true)
+    }
+}
+
+/// Builds the workbook in `book_dir` with the in-process preprocessor and returns the
+/// path of the HTML entry page.
+pub fn build(book_dir: &Path, catalog: Catalog) -> anyhow::Result<PathBuf> {
+    use anyhow::Context as _;
+    let toml = book_dir.join("book.toml");
+    if !toml.is_file() {
+        anyhow::bail!(
+            "{}: no book.toml here (pass --book-dir pointing at the workbook folder)",
+            book_dir.display()
+        );
+    }
+    let mut book = mdbook_driver::MDBook::load(book_dir)
+        .with_context(|| format!("{}: cannot load the book", book_dir.display()))?;
+    book.with_preprocessor(DynbookPreprocessor::new(catalog));
+    book.build()
+        .with_context(|| format!("{}: building the book failed", book_dir.display()))?;
+    let out = book.build_dir_for("html");
+    Ok(out.join("index.html"))
+}
