@@ -105,6 +105,8 @@ pub fn sci(x: f64) -> String {
             let m = m.trim_end_matches(".0");
             if e == "0" {
                 m.to_owned()
+            } else if m == "1" {
+                format!("10^{{{e}}}")
             } else {
                 format!("{m} \\cdot 10^{{{e}}}")
             }

@@ -77,6 +77,10 @@ pub fn markdown_math_to_mathml(markdown: &str) -> Result<String, MathError> {
         let (tex, display) = match event {
             Event::InlineMath(t) => (t, false),
             Event::DisplayMath(t) => (t, true),
+            Event::Text(_) => {
+                check_no_stray_dollar(markdown, range.clone())?;
+                continue;
+            }
             _ => continue,
         };
         if range.start < last {
@@ -88,6 +92,27 @@ pub fn markdown_math_to_mathml(markdown: &str) -> Result<String, MathError> {
     }
     out.push_str(&markdown[last..]);
     Ok(out)
+}
+
+/// A `$` left in running text means a formula whose delimiters did not match (for
+/// instance unbalanced braces inside it); a literal dollar is written `\$`.
+fn check_no_stray_dollar(markdown: &str, range: std::ops::Range<usize>) -> Result<(), MathError> {
+    let bytes = markdown.as_bytes();
+    for i in range {
+        if bytes[i] == b'$' && (i == 0 || bytes[i - 1] != b'\\') {
+            let source = markdown;
+            let start = source[..i]
+                .char_indices()
+                .rev()
+                .nth(20)
+                .map_or(0, |(k, _)| k);
+            return Err(MathError {
+                tex: source[start..].chars().take(50).collect::<String>().trim().to_owned(),
+                message: "unmatched `$` (check the braces inside the formula; write `\\$` for a literal dollar)".to_owned(),
+            });
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -102,6 +127,12 @@ mod tests {
         assert!(html.contains("display=\"block\""), "{html}");
         assert!(html.contains("`$not math$`"), "{html}");
         assert!(!html.contains("$m_2$"));
+    }
+
+    #[test]
+    fn unmatched_dollar_is_an_error() {
+        assert!(markdown_math_to_mathml("a $\\frac{1}{$ b").is_err());
+        assert!(markdown_math_to_mathml("costs \\$5").is_ok());
     }
 
     #[test]

@@ -6,6 +6,8 @@
 //!
 //! * `{{#dynbook homework ID}}`: the worked homework item `ID` (see `dynbook homework --list`).
 //!
+//! A backslash before the directive (`\{{#dynbook ...}}`) prints it literally.
+//!
 //! The same [`DynbookPreprocessor`] runs in-process in `dynbook book` and as
 //! `dynbook mdbook-preprocessor` under the stock `mdbook` command.
 
@@ -58,6 +60,13 @@ impl DynbookPreprocessor {
         let mut out = String::with_capacity(content.len());
         let mut rest = content;
         while let Some(start) = rest.find(OPEN) {
+            // `\{{#dynbook ...}}` stands for the directive's text itself.
+            if start > 0 && rest.as_bytes()[start - 1] == b'\\' {
+                out.push_str(&rest[..start - 1]);
+                out.push_str(OPEN);
+                rest = &rest[start + OPEN.len()..];
+                continue;
+            }
             out.push_str(&rest[..start]);
             let after = &rest[start..];
             let end = after.find("}}").ok_or_else(|| BookError::Unterminated {

@@ -59,4 +59,3 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let text = catalog.render(id, args.format, true)?;
     super::emit(args.out.as_deref(), &text)
 }
-

@@ -228,12 +228,20 @@ mod tests {
     fn a_failing_check_adds_no_step() {
         let mut d = Derivation::new("t", "T", "s");
         let err = d
-            .checked_step("1 = 2", "wrong", Comparison::new("one", &[1.0], &[2.0], 1.0, 1e-9))
+            .checked_step(
+                "1 = 2",
+                "wrong",
+                Comparison::new("one", &[1.0], &[2.0], 1.0, 1e-9),
+            )
             .unwrap_err();
         assert!(matches!(err, DerivationError::CheckFailed { .. }));
         assert_eq!(d.checks().count(), 0);
-        d.checked_step("1 = 1", "right", Comparison::new("one", &[1.0], &[1.0], 1.0, 1e-9))
-            .unwrap();
+        d.checked_step(
+            "1 = 1",
+            "right",
+            Comparison::new("one", &[1.0], &[1.0], 1.0, 1e-9),
+        )
+        .unwrap();
         assert_eq!(d.checks().count(), 1);
     }
 
@@ -246,6 +254,9 @@ mod tests {
     #[test]
     fn size_mismatch_is_an_error() {
         let c = Comparison::new("x", &[1.0, 2.0], &[1.0], 1.0, 1.0);
-        assert!(matches!(c.run("t"), Err(DerivationError::SizeMismatch { .. })));
+        assert!(matches!(
+            c.run("t"),
+            Err(DerivationError::SizeMismatch { .. })
+        ));
     }
 }

@@ -55,7 +55,10 @@ pub fn tex_matrix(m: &Matrix3<f64>) -> String {
                 .join(" & ")
         })
         .collect();
-    format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", rows.join(" \\\\ "))
+    format!(
+        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
+        rows.join(" \\\\ ")
+    )
 }
 
 /// A 3-vector as a LaTeX column `pmatrix`.

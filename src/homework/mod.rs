@@ -164,13 +164,12 @@ impl Item {
 
     /// Runs the item's generator: the verified derivation.
     pub fn derive(&self) -> Result<Derivation, HomeworkError> {
-        let generator = generators::find(&self.generator).ok_or_else(|| {
-            HomeworkError::UnknownGenerator {
+        let generator =
+            generators::find(&self.generator).ok_or_else(|| HomeworkError::UnknownGenerator {
                 path: self.path.clone(),
                 generator: self.generator.clone(),
                 known: String::new(),
-            }
-        })?;
+            })?;
         generator(self)
     }
 }
@@ -240,7 +239,12 @@ impl Catalog {
     }
 
     /// Derives and lays out item `id`.
-    pub fn render(&self, id: &str, format: Format, standalone: bool) -> Result<String, HomeworkError> {
+    pub fn render(
+        &self,
+        id: &str,
+        format: Format,
+        standalone: bool,
+    ) -> Result<String, HomeworkError> {
         let item = self.get(id)?;
         let d = item.derive()?;
         render(&d, format, standalone).map_err(|source| HomeworkError::Render {

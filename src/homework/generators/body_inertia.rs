@@ -34,7 +34,12 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         "\\int_B xy\\,dm = \\rho\\, c \\int_{-a/2}^{a/2} x\\,dx \\int_{-b/2}^{b/2} y\\,dy = 0",
         "Each product of inertia contains a factor integrated over an interval symmetric about zero with an odd integrand, so all of them vanish: the frame axes are axes of symmetry.",
     );
-    let (m, a, b, c) = (p.parallelepiped.mass, p.parallelepiped.a, p.parallelepiped.b, p.parallelepiped.c);
+    let (m, a, b, c) = (
+        p.parallelepiped.mass,
+        p.parallelepiped.a,
+        p.parallelepiped.b,
+        p.parallelepiped.c,
+    );
     let table = Matrix3::from_diagonal(&Vector3::new(
         m * (b * b + c * c) / 12.0,
         m * (a * a + c * c) / 12.0,
@@ -42,28 +47,40 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     ));
     let quad = inertia_by_quadrature(&cuboid, &Vector3::zeros());
     let scale = inertia_scale(&cuboid);
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "I_c = \\begin{{pmatrix}} \\frac{{1}}{{12}} m(b^2+c^2) & 0 & 0 \\\\ 0 & \\frac{{1}}{{12}} m(a^2+c^2) & 0 \\\\ 0 & 0 & \\frac{{1}}{{12}} m(a^2+b^2) \\end{{pmatrix}} \\overset{{m={},\\,a={},\\,b={},\\,c={}}}{{=}} {}",
-            fmt_num(m), fmt_num(a), fmt_num(b), fmt_num(c), tex_matrix(&table)
-        ),
-        why: "Each moment of inertia is the integral of the squared distance from its axis, e.g. $I_{xx} = \\int (y^2+z^2)\\,dm$.",
-        what: "the closed form against quadrature of $\\int_B (r^Tr E - r r^T)\\,dm$",
-        left: table.as_slice(),
-        right: quad.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "I_c = \\begin{{pmatrix}} \\frac{{1}}{{12}} m(b^2+c^2) & 0 & 0 \\\\ 0 & \\frac{{1}}{{12}} m(a^2+c^2) & 0 \\\\ 0 & 0 & \\frac{{1}}{{12}} m(a^2+b^2) \\end{{pmatrix}} \\overset{{m={},\\,a={},\\,b={},\\,c={}}}{{=}} {}",
+                fmt_num(m),
+                fmt_num(a),
+                fmt_num(b),
+                fmt_num(c),
+                tex_matrix(&table)
+            ),
+            why: "Each moment of inertia is the integral of the squared distance from its axis, e.g. $I_{xx} = \\int (y^2+z^2)\\,dm$.",
+            what: "the closed form against quadrature of $\\int_B (r^Tr E - r r^T)\\,dm$",
+            left: table.as_slice(),
+            right: quad.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
     let lib = cuboid.inertia_matrix();
-    checked(item, &mut d, Checked {
-        equation: "I_c = \\mathrm{tr}(J_c)\\,E - J_c".to_owned(),
-        why: "The rigid-body library computes the same matrix from the Euler matrix.",
-        what: "the library's $I_c$ against the closed form",
-        left: lib.as_slice(),
-        right: table.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: "I_c = \\mathrm{tr}(J_c)\\,E - J_c".to_owned(),
+            why: "The rigid-body library computes the same matrix from the Euler matrix.",
+            what: "the library's $I_c$ against the closed form",
+            left: lib.as_slice(),
+            right: table.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
 
     d.section("Hollow cylinder", Some(
         "A homogeneous tube of mass $m$, length $h$ along its axis $x$, outer radius $a$ and inner radius $b$. Use cylindrical coordinates $y = s\\cos\\varphi$, $z = s\\sin\\varphi$, with $b \\le s \\le a$; the volume element is $s\\,ds\\,d\\varphi\\,dx$ and the density $\\rho = m / (\\pi (a^2 - b^2) h)$.",
@@ -82,27 +99,39 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     let table = Matrix3::from_diagonal(&Vector3::new(ixx, iyy, iyy));
     let quad = inertia_by_quadrature(&tube, &Vector3::zeros());
     let scale = inertia_scale(&tube);
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "I_c = \\begin{{pmatrix}} \\frac12 m(a^2+b^2) & 0 & 0 \\\\ 0 & \\frac{{1}}{{12}} m\\big(3(a^2+b^2)+h^2\\big) & 0 \\\\ 0 & 0 & I_{{zz}} \\end{{pmatrix}}, \\quad I_{{zz}} = I_{{yy}} \\overset{{m={},\\,h={},\\,a={},\\,b={}}}{{=}} {}",
-            fmt_num(m), fmt_num(h), fmt_num(a), fmt_num(b), tex_matrix(&table)
-        ),
-        why: "Then $I_{yy} = \\int (x^2 + z^2)\\,dm = \\frac{m h^2}{12} + \\frac{m(a^2+b^2)}{4}$; the products of inertia vanish by the symmetry of the tube.",
-        what: "the closed form against quadrature of $\\int_B (r^Tr E - r r^T)\\,dm$",
-        left: table.as_slice(),
-        right: quad.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "I_c = \\begin{{pmatrix}} \\frac12 m(a^2+b^2) & 0 & 0 \\\\ 0 & \\frac{{1}}{{12}} m\\big(3(a^2+b^2)+h^2\\big) & 0 \\\\ 0 & 0 & I_{{zz}} \\end{{pmatrix}}, \\quad I_{{zz}} = I_{{yy}} \\overset{{m={},\\,h={},\\,a={},\\,b={}}}{{=}} {}",
+                fmt_num(m),
+                fmt_num(h),
+                fmt_num(a),
+                fmt_num(b),
+                tex_matrix(&table)
+            ),
+            why: "Then $I_{yy} = \\int (x^2 + z^2)\\,dm = \\frac{m h^2}{12} + \\frac{m(a^2+b^2)}{4}$; the products of inertia vanish by the symmetry of the tube.",
+            what: "the closed form against quadrature of $\\int_B (r^Tr E - r r^T)\\,dm$",
+            left: table.as_slice(),
+            right: quad.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
     let lib = tube.inertia_matrix();
-    checked(item, &mut d, Checked {
-        equation: "I_c = \\mathrm{tr}(J_c)\\,E - J_c".to_owned(),
-        why: "The rigid-body library agrees.",
-        what: "the library's $I_c$ against the closed form",
-        left: lib.as_slice(),
-        right: table.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: "I_c = \\mathrm{tr}(J_c)\\,E - J_c".to_owned(),
+            why: "The rigid-body library agrees.",
+            what: "the library's $I_c$ against the closed form",
+            left: lib.as_slice(),
+            right: table.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
     Ok(d)
 }

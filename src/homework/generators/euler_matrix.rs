@@ -3,7 +3,9 @@
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
 
-use super::{BoxInstance, Checked, QUAD_TOL, box_body, checked, euler_by_quadrature, inertia_scale};
+use super::{
+    BoxInstance, Checked, QUAD_TOL, box_body, checked, euler_by_quadrature, inertia_scale,
+};
 use crate::derivation::{Derivation, fmt_num, tex_matrix};
 use crate::homework::{HomeworkError, Item, quadrature};
 use crate::rigid_body::{euler_from_inertia, inertia_from_euler};
@@ -24,7 +26,15 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     if !p.turn_deg.is_finite() {
         return Err(item.instance_error("turn_deg: must be a finite number of degrees"));
     }
-    let body = box_body(item, BoxInstance { mass: p.mass, a: p.a, b: p.b, c: p.c })?;
+    let body = box_body(
+        item,
+        BoxInstance {
+            mass: p.mass,
+            a: p.a,
+            b: p.b,
+            c: p.c,
+        },
+    )?;
     let mut d = Derivation::new(&item.id, &item.title, &item.statement);
 
     d.section("The Euler matrix", Some(
@@ -62,33 +72,41 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     let j = body.euler_matrix();
     let j_quad = euler_by_quadrature(&body);
     let scale = inertia_scale(&body);
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "J_c = \\frac{{m}}{{12}}\\begin{{pmatrix}} a^2 & 0 & 0 \\\\ 0 & b^2 & 0 \\\\ 0 & 0 & c^2 \\end{{pmatrix}} = {}",
-            tex_matrix(&j)
-        ),
-        why: "For the centred box, $\\int x^2\\,dm = \\frac{m}{a}\\int_{-a/2}^{a/2} x^2\\,dx = \\frac{m a^2}{12}$, and the mixed moments vanish because their integrands are odd in at least one coordinate.",
-        what: "the closed form of $J_c$ against Gauss quadrature of $\\int_B r\\,r^T\\,dm$",
-        left: j.as_slice(),
-        right: j_quad.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "J_c = \\frac{{m}}{{12}}\\begin{{pmatrix}} a^2 & 0 & 0 \\\\ 0 & b^2 & 0 \\\\ 0 & 0 & c^2 \\end{{pmatrix}} = {}",
+                tex_matrix(&j)
+            ),
+            why: "For the centred box, $\\int x^2\\,dm = \\frac{m}{a}\\int_{-a/2}^{a/2} x^2\\,dx = \\frac{m a^2}{12}$, and the mixed moments vanish because their integrands are odd in at least one coordinate.",
+            what: "the closed form of $J_c$ against Gauss quadrature of $\\int_B r\\,r^T\\,dm$",
+            left: j.as_slice(),
+            right: j_quad.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
     let i_c = inertia_from_euler(&j);
     let table = Matrix3::from_diagonal(&Vector3::new(
         m * (b * b + c * c) / 12.0,
         m * (a * a + c * c) / 12.0,
         m * (a * a + b * b) / 12.0,
     ));
-    checked(item, &mut d, Checked {
-        equation: format!("I_c = \\mathrm{{tr}}(J_c)\\,E - J_c = {}", tex_matrix(&i_c)),
-        why: "Applying the map of the previous section gives the inertia matrix of the course notes' table, $I_{xx} = \\frac{1}{12}m(b^2+c^2)$ and its two companions.",
-        what: "$\\mathrm{tr}(J_c)E - J_c$ against the table of body inertia matrices",
-        left: i_c.as_slice(),
-        right: table.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!("I_c = \\mathrm{{tr}}(J_c)\\,E - J_c = {}", tex_matrix(&i_c)),
+            why: "Applying the map of the previous section gives the inertia matrix of the course notes' table, $I_{xx} = \\frac{1}{12}m(b^2+c^2)$ and its two companions.",
+            what: "$\\mathrm{tr}(J_c)E - J_c$ against the table of body inertia matrices",
+            left: i_c.as_slice(),
+            right: table.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
 
     let rot = Rotation3::from_axis_angle(&Vector3::z_axis(), p.turn_deg.to_radians());
     let r = rot.matrix();
@@ -97,35 +115,43 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         let t = r * q;
         t * t.transpose()
     });
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "J_c' = R_z\\,J_c\\,R_z^T = {}, \\qquad \\int x'y'\\,dm = {}",
-            tex_matrix(&j_turned),
-            fmt_num(j_turned[(0, 1)])
-        ),
-        why: &format!(
-            "Turning the body by ${}^\\circ$ about $z$ moves every point to $r' = R_z r$, so $J_c' = \\int r' r'^T dm = R_z J_c R_z^T$: the product $\\int x'y'\\,dm$ no longer vanishes once the frame is not aligned with the axes of symmetry.",
-            fmt_num(p.turn_deg)
-        ),
-        what: "$R_z J_c R_z^T$ against quadrature of $\\int r' r'^T dm$ over the turned body",
-        left: j_turned.as_slice(),
-        right: j_turned_quad.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "J_c' = R_z\\,J_c\\,R_z^T = {}, \\qquad \\int x'y'\\,dm = {}",
+                tex_matrix(&j_turned),
+                fmt_num(j_turned[(0, 1)])
+            ),
+            why: &format!(
+                "Turning the body by ${}^\\circ$ about $z$ moves every point to $r' = R_z r$, so $J_c' = \\int r' r'^T dm = R_z J_c R_z^T$: the product $\\int x'y'\\,dm$ no longer vanishes once the frame is not aligned with the axes of symmetry.",
+                fmt_num(p.turn_deg)
+            ),
+            what: "$R_z J_c R_z^T$ against quadrature of $\\int r' r'^T dm$ over the turned body",
+            left: j_turned.as_slice(),
+            right: j_turned_quad.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
     let i_turned = inertia_from_euler(&j_turned);
     let back = euler_from_inertia(&i_turned);
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "I_c' = {}, \\qquad \\tfrac12\\mathrm{{tr}}(I_c')\\,E - I_c' = J_c'",
-            tex_matrix(&i_turned)
-        ),
-        why: "The turned inertia matrix carries the products of inertia with a minus sign, and the inverse map recovers $J_c'$ from it.",
-        what: "$J_c'$ recovered from $I_c'$ against $J_c'$",
-        left: back.as_slice(),
-        right: j_turned.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "I_c' = {}, \\qquad \\tfrac12\\mathrm{{tr}}(I_c')\\,E - I_c' = J_c'",
+                tex_matrix(&i_turned)
+            ),
+            why: "The turned inertia matrix carries the products of inertia with a minus sign, and the inverse map recovers $J_c'$ from it.",
+            what: "$J_c'$ recovered from $I_c'$ against $J_c'$",
+            left: back.as_slice(),
+            right: j_turned.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
     Ok(d)
 }

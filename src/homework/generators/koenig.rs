@@ -20,7 +20,15 @@ struct Instance {
 
 pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     let p: Instance = item.instance()?;
-    let body = box_body(item, BoxInstance { mass: p.mass, a: p.a, b: p.b, c: p.c })?;
+    let body = box_body(
+        item,
+        BoxInstance {
+            mass: p.mass,
+            a: p.a,
+            b: p.b,
+            c: p.c,
+        },
+    )?;
     let v_c = vector(item, "v_c", p.v_c)?;
     let omega = vector(item, "omega", p.omega)?;
     let m = p.mass;
@@ -55,34 +63,44 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     );
     let first_moment = quadrature::integrate(&body, |r| *r);
     let length_scale = inertia_scale(&body).sqrt() * m.sqrt();
-    checked(item, &mut d, Checked {
-        equation: "\\int_B r\\,dm = 0".to_owned(),
-        why: "The mixed term vanishes for this body: its first moment about the centre of mass is zero.",
-        what: "quadrature of $\\int_B r\\,dm$ against zero",
-        left: first_moment.as_slice(),
-        right: &[0.0; 3],
-        scale: length_scale.max(f64::MIN_POSITIVE),
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: "\\int_B r\\,dm = 0".to_owned(),
+            why: "The mixed term vanishes for this body: its first moment about the centre of mass is zero.",
+            what: "quadrature of $\\int_B r\\,dm$ against zero",
+            left: first_moment.as_slice(),
+            right: &[0.0; 3],
+            scale: length_scale.max(f64::MIN_POSITIVE),
+            tolerance: QUAD_TOL,
+        },
+    )?;
     let i_c = body.inertia_matrix();
     let t_koenig = koenig_kinetic_energy(m, &v_c, &omega, &i_c);
-    let t_trace = 0.5 * m * v_c.norm_squared() + rotational_energy_trace(&omega, &body.euler_matrix());
-    let t_points: f64 = quadrature::integrate(&body, |r| 0.5 * (v_c + omega.cross(r)).norm_squared());
+    let t_trace =
+        0.5 * m * v_c.norm_squared() + rotational_energy_trace(&omega, &body.euler_matrix());
+    let t_points: f64 =
+        quadrature::integrate(&body, |r| 0.5 * (v_c + omega.cross(r)).norm_squared());
     let e_scale = 0.5 * m * v_c.norm_squared() + 0.5 * inertia_scale(&body) * omega.norm_squared();
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "T = \\tfrac12 \\cdot {} \\cdot {} + \\tfrac12\\,\\omega^T {} \\,\\omega = {}",
-            fmt_num(m),
-            fmt_num(v_c.norm_squared()),
-            tex_matrix(&i_c),
-            fmt_num(t_koenig)
-        ),
-        why: "König's formula with the body inertia matrix, against the trace form and against the defining integral of the kinetic energy over the body.",
-        what: "$\\frac12 m v_c^Tv_c + \\frac12\\omega^TI_c\\omega$ against the trace form and quadrature of $\\frac12\\int_B v^Tv\\,dm$",
-        left: &[t_koenig, t_koenig],
-        right: &[t_trace, t_points],
-        scale: e_scale.max(f64::MIN_POSITIVE),
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "T = \\tfrac12 \\cdot {} \\cdot {} + \\tfrac12\\,\\omega^T {} \\,\\omega = {}",
+                fmt_num(m),
+                fmt_num(v_c.norm_squared()),
+                tex_matrix(&i_c),
+                fmt_num(t_koenig)
+            ),
+            why: "König's formula with the body inertia matrix, against the trace form and against the defining integral of the kinetic energy over the body.",
+            what: "$\\frac12 m v_c^Tv_c + \\frac12\\omega^TI_c\\omega$ against the trace form and quadrature of $\\frac12\\int_B v^Tv\\,dm$",
+            left: &[t_koenig, t_koenig],
+            right: &[t_trace, t_points],
+            scale: e_scale.max(f64::MIN_POSITIVE),
+            tolerance: QUAD_TOL,
+        },
+    )?;
     Ok(d)
 }

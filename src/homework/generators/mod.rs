@@ -83,14 +83,13 @@ struct TubeInstance {
     b: f64,
 }
 
-fn make_body(item: &Item, what: &str, mass: f64, shape: Primitive) -> Result<Body, HomeworkError> {
-    Body::new(mass, shape).map_err(|e| item.instance_error(format!("{what}: {e}")))
+fn make_body(item: &Item, mass: f64, shape: Primitive) -> Result<Body, HomeworkError> {
+    Body::new(mass, shape).map_err(|e| item.instance_error(e.to_string()))
 }
 
 fn box_body(item: &Item, p: BoxInstance) -> Result<Body, HomeworkError> {
     make_body(
         item,
-        "parallelepiped",
         p.mass,
         Primitive::Parallelepiped {
             a: p.a,
@@ -103,7 +102,6 @@ fn box_body(item: &Item, p: BoxInstance) -> Result<Body, HomeworkError> {
 fn tube_body(item: &Item, p: TubeInstance) -> Result<Body, HomeworkError> {
     make_body(
         item,
-        "hollow cylinder",
         p.mass,
         Primitive::HollowCylinder {
             h: p.h,

@@ -25,7 +25,15 @@ struct Instance {
 
 pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     let p: Instance = item.instance()?;
-    let body = tube_body(item, TubeInstance { mass: p.mass, h: p.h, a: p.a, b: p.b })?;
+    let body = tube_body(
+        item,
+        TubeInstance {
+            mass: p.mass,
+            h: p.h,
+            a: p.a,
+            b: p.b,
+        },
+    )?;
     let shift = vector(item, "shift", p.shift)?;
     let m = p.mass;
     let mut d = Derivation::new(&item.id, &item.title, &item.statement);
@@ -71,47 +79,62 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     let scale = inertia_scale(&body) + m * shift.norm_squared();
     let first = steiner(&i_c, m, &shift);
     let second = steiner_skew(&i_c, m, &shift);
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "I_c = {}, \\qquad I_c + m(r^Tr\\,E - r\\,r^T) = {}",
-            tex_matrix(&i_c),
-            tex_matrix(&first)
-        ),
-        why: "Both forms of the theorem give the same matrix.",
-        what: "$I_c + m(r^Tr E - r r^T)$ against $I_c + m S^T(r)S(r)$",
-        left: first.as_slice(),
-        right: second.as_slice(),
-        scale,
-        tolerance: ALGEBRA_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "I_c = {}, \\qquad I_c + m(r^Tr\\,E - r\\,r^T) = {}",
+                tex_matrix(&i_c),
+                tex_matrix(&first)
+            ),
+            why: "Both forms of the theorem give the same matrix.",
+            what: "$I_c + m(r^Tr E - r r^T)$ against $I_c + m S^T(r)S(r)$",
+            left: first.as_slice(),
+            right: second.as_slice(),
+            scale,
+            tolerance: ALGEBRA_TOL,
+        },
+    )?;
     let quad = inertia_by_quadrature(&body, &shift);
-    checked(item, &mut d, Checked {
-        equation: format!("I = \\int_B \\big((r+p)^T(r+p)\\,E - (r+p)(r+p)^T\\big)\\,dm = {}", tex_matrix(&quad)),
-        why: "Integrating the definition of the inertia matrix directly over the displaced body confirms the theorem.",
-        what: "the Steiner formula against quadrature over the shifted body",
-        left: first.as_slice(),
-        right: quad.as_slice(),
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "I = \\int_B \\big((r+p)^T(r+p)\\,E - (r+p)(r+p)^T\\big)\\,dm = {}",
+                tex_matrix(&quad)
+            ),
+            why: "Integrating the definition of the inertia matrix directly over the displaced body confirms the theorem.",
+            what: "the Steiner formula against quadrature over the shifted body",
+            left: first.as_slice(),
+            right: quad.as_slice(),
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
     let end = Vector3::new(p.h / 2.0, 0.0, 0.0);
     let at_end = steiner(&i_c, m, &end);
     let by_formula = i_c[(2, 2)] + m * (p.h / 2.0).powi(2);
     let end_quad = inertia_by_quadrature(&body, &end);
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "I'_{{zz}} = I_{{zz}} + m\\Big(\\frac{{h}}{{2}}\\Big)^2 = {} + {} \\cdot {}^2 = {}",
-            fmt_num(i_c[(2, 2)]),
-            fmt_num(m),
-            fmt_num(p.h / 2.0),
-            fmt_num(by_formula)
-        ),
-        why: "The axis translation to the centre of an end face, against the full Steiner matrix and against direct integration.",
-        what: "$I_{zz} + m(h/2)^2$ against the Steiner matrix and quadrature about the end face",
-        left: &[by_formula, by_formula],
-        right: &[at_end[(2, 2)], end_quad[(2, 2)]],
-        scale,
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "I'_{{zz}} = I_{{zz}} + m\\Big(\\frac{{h}}{{2}}\\Big)^2 = {} + {} \\cdot {}^2 = {}",
+                fmt_num(i_c[(2, 2)]),
+                fmt_num(m),
+                fmt_num(p.h / 2.0),
+                fmt_num(by_formula)
+            ),
+            why: "The axis translation to the centre of an end face, against the full Steiner matrix and against direct integration.",
+            what: "$I_{zz} + m(h/2)^2$ against the Steiner matrix and quadrature about the end face",
+            left: &[by_formula, by_formula],
+            right: &[at_end[(2, 2)], end_quad[(2, 2)]],
+            scale,
+            tolerance: QUAD_TOL,
+        },
+    )?;
     Ok(d)
 }

@@ -22,7 +22,15 @@ struct Instance {
 
 pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     let p: Instance = item.instance()?;
-    let body = tube_body(item, TubeInstance { mass: p.mass, h: p.h, a: p.a, b: p.b })?;
+    let body = tube_body(
+        item,
+        TubeInstance {
+            mass: p.mass,
+            h: p.h,
+            a: p.a,
+            b: p.b,
+        },
+    )?;
     let omega = vector(item, "omega", p.omega)?;
     let point = vector(item, "point", p.point)?;
     let mut d = Derivation::new(&item.id, &item.title, &item.statement);
@@ -59,50 +67,62 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     let s_r = skew(&point);
     let sts = s_r.transpose() * s_r;
     let direct = Matrix3::identity() * point.dot(&point) - point * point.transpose();
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "r = {}: \\quad S^T(r)S(r) = {} = r^T r\\,E - r\\,r^T",
-            tex_vector(&point),
-            tex_matrix(&sts)
-        ),
-        why: "The identity of the third step at a sample point.",
-        what: "$S^T(r)S(r)$ against $r^Tr\\,E - r\\,r^T$",
-        left: sts.as_slice(),
-        right: direct.as_slice(),
-        scale: point.dot(&point).max(f64::MIN_POSITIVE),
-        tolerance: 1e-14,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "r = {}: \\quad S^T(r)S(r) = {} = r^T r\\,E - r\\,r^T",
+                tex_vector(&point),
+                tex_matrix(&sts)
+            ),
+            why: "The identity of the third step at a sample point.",
+            what: "$S^T(r)S(r)$ against $r^Tr\\,E - r\\,r^T$",
+            left: sts.as_slice(),
+            right: direct.as_slice(),
+            scale: point.dot(&point).max(f64::MIN_POSITIVE),
+            tolerance: 1e-14,
+        },
+    )?;
     let j = body.euler_matrix();
     let i_c = body.inertia_matrix();
     let trace_form = rotational_energy_trace(&omega, &j);
     let quad_form = 0.5 * (omega.transpose() * i_c * omega)[(0, 0)];
     let energy_scale = 0.5 * inertia_scale(&body) * omega.norm_squared();
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "J_c = {}, \\qquad \\tfrac12\\,\\mathrm{{tr}}\\{{S(\\omega) J_c S^T(\\omega)\\}} = {}",
-            tex_matrix(&j),
-            fmt_num(trace_form)
-        ),
-        why: "The trace form of the energy evaluated with the tube's Euler matrix.",
-        what: "the trace form against $\\frac12\\omega^T I_c \\omega$",
-        left: &[trace_form],
-        right: &[quad_form],
-        scale: energy_scale.max(f64::MIN_POSITIVE),
-        tolerance: 1e-13,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "J_c = {}, \\qquad \\tfrac12\\,\\mathrm{{tr}}\\{{S(\\omega) J_c S^T(\\omega)\\}} = {}",
+                tex_matrix(&j),
+                fmt_num(trace_form)
+            ),
+            why: "The trace form of the energy evaluated with the tube's Euler matrix.",
+            what: "the trace form against $\\frac12\\omega^T I_c \\omega$",
+            left: &[trace_form],
+            right: &[quad_form],
+            scale: energy_scale.max(f64::MIN_POSITIVE),
+            tolerance: 1e-13,
+        },
+    )?;
     let by_points: f64 = quadrature::integrate(&body, |r| 0.5 * omega.cross(r).norm_squared());
-    checked(item, &mut d, Checked {
-        equation: format!(
-            "I_c = {}, \\qquad \\tfrac12\\,\\omega^T I_c\\,\\omega = {}",
-            tex_matrix(&i_c),
-            fmt_num(quad_form)
-        ),
-        why: "The quadratic form with the body inertia matrix gives the same number, and so does the defining integral of the rotational energy.",
-        what: "$\\frac12\\omega^T I_c\\omega$ against quadrature of $\\frac12\\int_B \\|\\omega\\times r\\|^2 dm$",
-        left: &[quad_form],
-        right: &[by_points],
-        scale: energy_scale.max(f64::MIN_POSITIVE),
-        tolerance: QUAD_TOL,
-    })?;
+    checked(
+        item,
+        &mut d,
+        Checked {
+            equation: format!(
+                "I_c = {}, \\qquad \\tfrac12\\,\\omega^T I_c\\,\\omega = {}",
+                tex_matrix(&i_c),
+                fmt_num(quad_form)
+            ),
+            why: "The quadratic form with the body inertia matrix gives the same number, and so does the defining integral of the rotational energy.",
+            what: "$\\frac12\\omega^T I_c\\omega$ against quadrature of $\\frac12\\int_B \\|\\omega\\times r\\|^2 dm$",
+            left: &[quad_form],
+            right: &[by_points],
+            scale: energy_scale.max(f64::MIN_POSITIVE),
+            tolerance: QUAD_TOL,
+        },
+    )?;
     Ok(d)
 }
