@@ -12,6 +12,7 @@ use super::Outcome;
 ///
 /// Example:
 ///   dynbook book                # writes book/build/index.html
+///   dynbook book --open         # ... and opens it in the browser
 ///   dynbook book --book-dir my-course
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
@@ -22,11 +23,33 @@ pub struct Args {
     /// Read the homework items from DIR/*.toml instead of the built-in ones.
     #[arg(long, value_name = "DIR")]
     homework_dir: Option<PathBuf>,
+    /// Open the built workbook in the desktop's browser (xdg-open or open) when one is
+    /// available; otherwise just say where it is.
+    #[arg(long)]
+    open: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let catalog = super::homework::catalog(args.homework_dir.as_deref())?;
     let index = dynbook::book::build(&args.book_dir, catalog)?;
     println!("Workbook built: open {} in a browser.", index.display());
+    if args.open {
+        open_in_browser(&index);
+    }
     Ok(Outcome::Success)
+}
+
+/// Best effort: a machine without a desktop has no opener, which is not an error.
+fn open_in_browser(page: &std::path::Path) {
+    for opener in ["xdg-open", "open"] {
+        let launched = std::process::Command::new(opener)
+            .arg(page)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .status();
+        if launched.is_ok_and(|s| s.success()) {
+            return;
+        }
+    }
+    println!("(no browser opener found on this machine; open the file above by hand)");
 }

@@ -104,7 +104,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         &mut d,
         Checked {
             equation: format!(
-                "I_c = \\begin{{pmatrix}} \\frac12 m(a^2+b^2) & 0 & 0 \\\\ 0 & \\frac{{1}}{{12}} m\\big(3(a^2+b^2)+h^2\\big) & 0 \\\\ 0 & 0 & I_{{zz}} \\end{{pmatrix}}, \\quad I_{{zz}} = I_{{yy}} \\overset{{m={},\\,h={},\\,a={},\\,b={}}}{{=}} {}",
+                "I_c = \\begin{{pmatrix}} \\frac12 m(a^2+b^2) & 0 & 0 \\\\ 0 & \\frac{{1}}{{12}} m\\left(3(a^2+b^2)+h^2\\right) & 0 \\\\ 0 & 0 & I_{{zz}} \\end{{pmatrix}}, \\quad I_{{zz}} = I_{{yy}} \\overset{{m={},\\,h={},\\,a={},\\,b={}}}{{=}} {}",
                 fmt_num(m),
                 fmt_num(h),
                 fmt_num(a),

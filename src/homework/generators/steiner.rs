@@ -56,7 +56,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         "Let the centre of mass sit at $r$ in a new frame with the same orientation, and let $p$ be the position of a mass element relative to the centre of mass, so its position in the new frame is $r + p$ and $\\int_B p\\,dm = 0$.",
     ));
     d.step(
-        "J = \\int_B (r + p)(r + p)^T dm = m\\,r\\,r^T + r \\Big(\\int_B p\\,dm\\Big)^T + \\Big(\\int_B p\\,dm\\Big) r^T + J_c = J_c + m\\,r\\,r^T",
+        "J = \\int_B (r + p)(r + p)^T dm = m\\,r\\,r^T + r \\left(\\int_B p\\,dm\\right)^T + \\left(\\int_B p\\,dm\\right) r^T + J_c = J_c + m\\,r\\,r^T",
         "The Euler matrix about the new origin splits into four terms; the two mixed ones vanish because the first moment about the centre of mass is zero.",
     );
     d.step(
@@ -64,7 +64,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         "Apply $I = \\mathrm{tr}(J)E - J$ on both sides, with $\\mathrm{tr}(r\\,r^T) = r^T r$, then use the identity of the first section.",
     );
     d.step(
-        "r = \\begin{pmatrix} h/2 \\\\ 0 \\\\ 0 \\end{pmatrix}: \\qquad I'_{xx} = I_{xx}, \\qquad I'_{yy} = I_{yy} + m\\Big(\\frac{h}{2}\\Big)^2, \\qquad I'_{zz} = I_{zz} + m\\Big(\\frac{h}{2}\\Big)^2",
+        "r = \\begin{pmatrix} h/2 \\\\ 0 \\\\ 0 \\end{pmatrix}: \\qquad I'_{xx} = I_{xx}, \\qquad I'_{yy} = I_{yy} + m\\left(\\frac{h}{2}\\right)^2, \\qquad I'_{zz} = I_{zz} + m\\left(\\frac{h}{2}\\right)^2",
         "For a cylinder with its axis along $x$, moving the frame to the centre of one end face shifts by half the length along the axis: the moment about the axis itself does not change, while the two transverse ones grow by $m(h/2)^2$.",
     );
 
@@ -102,7 +102,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         &mut d,
         Checked {
             equation: format!(
-                "I = \\int_B \\big((r+p)^T(r+p)\\,E - (r+p)(r+p)^T\\big)\\,dm = {}",
+                "I = \\int_B \\left((r+p)^T(r+p)\\,E - (r+p)(r+p)^T\\right)\\,dm = {}",
                 tex_matrix(&quad)
             ),
             why: "Integrating the definition of the inertia matrix directly over the displaced body confirms the theorem.",
@@ -122,7 +122,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         &mut d,
         Checked {
             equation: format!(
-                "I'_{{zz}} = I_{{zz}} + m\\Big(\\frac{{h}}{{2}}\\Big)^2 = {} + {} \\cdot {}^2 = {}",
+                "I'_{{zz}} = I_{{zz}} + m\\left(\\frac{{h}}{{2}}\\right)^2 = {} + {} \\cdot {}^2 = {}",
                 fmt_num(i_c[(2, 2)]),
                 fmt_num(m),
                 fmt_num(p.h / 2.0),
