@@ -1,0 +1,643 @@
+//! Rigid-body identities of the course notes ("Kinetic energy of a rigid body",
+//! "Examples of body inertia matrices", Steiner and König theorems), each
+//! checked against an independent second computation over random physically
+//! valid inputs, and each with a deliberately wrong formula that the same
+//! comparison must reject.
+
+#[path = "common/rigid_strategies.rs"]
+mod rigid_strategies;
+
+use dynbook::rigid_body::{
+    Body, InertiaError, Primitive, RigidBodyError, euler_from_inertia, inertia_from_euler,
+    koenig_kinetic_energy, principal_moments, rotate_inertia, rotational_energy_trace, skew,
+    steiner, steiner_skew, validate_inertia,
+};
+use nalgebra::{Matrix3, Vector3};
+use proptest::prelude::*;
+use rigid_strategies::*;
+
+/// Relative rounding tolerance of a handful of f64 operations on quantities of
+/// one scale (a few ulp ≈ 1e-15, with margin).
+const EXACT_REL_TOL: f64 = 1e-12;
+
+/// Mass times the square of the largest dimension: the scale of J_c and I_c.
+fn m_l2(body: &Body) -> f64 {
+    let l = body.shape.characteristic_length();
+    body.mass * l * l
+}
+
+/// I_c of a body compared with the extrapolated quadrature of its definition.
+/// Each diagonal entry I_kk = J_jj + J_ll inherits the relative error of the J
+/// entries, so the tolerance is relative per entry; off-diagonal entries are 0
+/// by symmetry up to rounding, bounded by the absolute floor.
+fn inertia_vs_quadrature(candidate: &Matrix3<f64>, body: &Body) -> Result<(), String> {
+    let numeric = cloud_inertia(&richardson_cloud(body, QUADRATURE_N));
+    close(
+        candidate,
+        &numeric,
+        QUADRATURE_REL_TOL,
+        ROUNDING_REL_TOL * m_l2(body),
+    )
+}
+
+/// The course notes' table, typed in from the slides (independent of the
+/// Euler-matrix route of the library).
+fn table_inertia(body: &Body) -> Matrix3<f64> {
+    let m = body.mass;
+    let d = match body.shape {
+        Primitive::Parallelepiped { a, b, c } => Vector3::new(
+            m * (b * b + c * c) / 12.0,
+            m * (a * a + c * c) / 12.0,
+            m * (a * a + b * b) / 12.0,
+        ),
+        Primitive::HollowCylinder { h, a, b } => {
+            let side = m * (3.0 * (a * a + b * b) + h * h) / 12.0;
+            Vector3::new(m * (a * a + b * b) / 2.0, side, side)
+        }
+        Primitive::SolidCylinder { h, r } => {
+            let side = m * (3.0 * r * r + h * h) / 12.0;
+            Vector3::new(m * r * r / 2.0, side, side)
+        }
+        Primitive::SolidSphere { r } => Vector3::repeat(0.4 * m * r * r),
+        Primitive::ThinRod { l } => Vector3::new(0.0, m * l * l / 12.0, m * l * l / 12.0),
+    };
+    Matrix3::from_diagonal(&d)
+}
+
+/// Deliberately wrong closed forms, each a classic slip.
+fn wrong_inertia(body: &Body) -> Matrix3<f64> {
+    let m = body.mass;
+    let d = match body.shape {
+        // 1/6 instead of 1/12.
+        Primitive::Parallelepiped { a, b, c } => Vector3::new(
+            m * (b * b + c * c) / 6.0,
+            m * (a * a + c * c) / 6.0,
+            m * (a * a + b * b) / 6.0,
+        ),
+        // Missing factor 3 in front of (a² + b²).
+        Primitive::HollowCylinder { h, a, b } => {
+            let side = m * ((a * a + b * b) + h * h) / 12.0;
+            Vector3::new(m * (a * a + b * b) / 2.0, side, side)
+        }
+        // Missing ½ on the axial moment.
+        Primitive::SolidCylinder { h, r } => {
+            let side = m * (3.0 * r * r + h * h) / 12.0;
+            Vector3::new(m * r * r, side, side)
+        }
+        // The thin spherical shell's 2/3 instead of 2/5.
+        Primitive::SolidSphere { r } => Vector3::repeat(2.0 / 3.0 * m * r * r),
+        // The rod about its end, m l²/3, instead of about its CoM.
+        Primitive::ThinRod { l } => Vector3::new(0.0, m * l * l / 3.0, m * l * l / 3.0),
+    };
+    Matrix3::from_diagonal(&d)
+}
+
+// ------------------------------------------------------------------ skew
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// S(v) w = v × w (nalgebra's cross product) and Sᵀ(v) = −S(v).
+    #[test]
+    fn skew_is_the_cross_product(v in vector(-2.0, 2.0), w in vector(-2.0, 2.0)) {
+        // Products of two O(2) numbers: rounding ≤ a few ulp of |v||w|.
+        let tol = EXACT_REL_TOL * (1.0 + v.norm() * w.norm());
+        let cross = v.cross(&w);
+        let check = |s: &Matrix3<f64>| -> Result<(), String> {
+            (0..3).try_for_each(|k| close_scalar((s * w)[k], cross[k], tol))
+        };
+        prop_assert!(check(&skew(&v)).is_ok(), "{:?}", check(&skew(&v)));
+        prop_assert_eq!(skew(&v).transpose(), -skew(&v));
+        // Wrong: the transpose computes w × v = −v × w.
+        prop_assume!(cross.norm() > 1e-3);
+        prop_assert!(check(&skew(&v).transpose()).is_err());
+    }
+}
+
+// ------------------------------------------------------ body primitives
+
+proptest! {
+    #![proptest_config(config(24))]
+
+    /// I_c and J_c of every primitive equal the numerical integration of their
+    /// definitions, ∫(rᵀr E − r rᵀ) dm and ∫ r rᵀ dm, over the body; the
+    /// quadrature mass equals m (checks `volume`); and the closed form matches
+    /// the course notes' table.
+    #[test]
+    fn primitive_inertia_matches_integration(body in body()) {
+        let cloud = richardson_cloud(&body, QUADRATURE_N);
+        // The mass integrand (1, ρ, ρ²) has no n⁻⁴ midpoint term, so the
+        // extrapolated mass is exact up to rounding.
+        let r = close_scalar(cloud_mass(&cloud), body.mass, ROUNDING_REL_TOL * body.mass);
+        prop_assert!(r.is_ok(), "mass/volume of {}: {:?}", body.describe(), r);
+
+        let r = inertia_vs_quadrature(&body.inertia_matrix(), &body);
+        prop_assert!(r.is_ok(), "I_c of {}: {:?}", body.describe(), r);
+
+        let r = close(
+            &body.euler_matrix(),
+            &cloud_euler(&cloud),
+            QUADRATURE_REL_TOL,
+            ROUNDING_REL_TOL * m_l2(&body),
+        );
+        prop_assert!(r.is_ok(), "J_c of {}: {:?}", body.describe(), r);
+
+        let r = close(&body.inertia_matrix(), &table_inertia(&body), EXACT_REL_TOL, 0.0);
+        prop_assert!(r.is_ok(), "table of {}: {:?}", body.describe(), r);
+    }
+
+    /// The same comparison rejects each deliberately wrong closed form.
+    #[test]
+    fn wrong_primitive_formula_is_caught(body in body()) {
+        prop_assert!(inertia_vs_quadrature(&wrong_inertia(&body), &body).is_err());
+    }
+
+    /// I_c of a body with volume is symmetric, positive definite and satisfies
+    /// the triangle inequalities; the thin rod is positive semi-definite with a
+    /// zero axial moment, and the triangle inequality holds with equality.
+    #[test]
+    fn primitive_inertia_is_physical(body in body()) {
+        let i = body.inertia_matrix();
+        prop_assert_eq!(i, i.transpose());
+        let [small, middle, large] = principal_moments(&i);
+        // Eigenvalues of a diagonal matrix: exact up to rounding of tr I.
+        let tol = EXACT_REL_TOL * i.trace();
+        prop_assert!(large <= small + middle + tol);
+        match body.shape {
+            Primitive::ThinRod { .. } => {
+                prop_assert!(small.abs() <= tol);
+                let rejected = matches!(
+                    validate_inertia(&i),
+                    Err(InertiaError::NotPositiveDefinite { .. })
+                );
+                prop_assert!(rejected);
+            }
+            _ => {
+                prop_assert!(small > 0.0);
+                prop_assert_eq!(validate_inertia(&i), Ok(()));
+            }
+        }
+    }
+
+    /// `sample_point` maps the unit cube onto the body preserving mass: every
+    /// image is inside the body, and an equal-weight midpoint grid in u
+    /// reproduces J_c. In u the integrands are quadratic (x from u₀), linear
+    /// (ρ² of cylinders), trigonometric (φ, exact) or, for the sphere,
+    /// u^(2/3) and 4u(1−u), with midpoint errors 1/n², 0, 0, 0.26/n² and
+    /// 0.5/n² relative (computed): tolerance 3/n².
+    #[test]
+    fn sample_point_is_mass_preserving(body in body()) {
+        const N: usize = 24;
+        let tol = 3.0 / (N * N) as f64;
+        let slack = 1e-12 * body.shape.characteristic_length();
+        let mid = |i: usize| (i as f64 + 0.5) / N as f64;
+        let mut cloud = Cloud::new();
+        for i in 0..N {
+            for j in 0..N {
+                for k in 0..N {
+                    let p = body.sample_point([mid(i), mid(j), mid(k)]);
+                    prop_assert!(inside(&body.shape, &p, slack), "{p} outside {}", body.describe());
+                    cloud.push((body.mass / (N * N * N) as f64, p));
+                }
+            }
+        }
+        let r = close(&cloud_euler(&cloud), &body.euler_matrix(), tol, ROUNDING_REL_TOL * m_l2(&body));
+        prop_assert!(r.is_ok(), "{}: {:?}", body.describe(), r);
+    }
+}
+
+/// Whether `p` lies in the shape (with `slack` for rounding), from the
+/// shape's defining inequalities.
+fn inside(shape: &Primitive, p: &Vector3<f64>, slack: f64) -> bool {
+    let radial = (p.y * p.y + p.z * p.z).sqrt();
+    match *shape {
+        Primitive::Parallelepiped { a, b, c } => {
+            p.x.abs() <= a / 2.0 + slack
+                && p.y.abs() <= b / 2.0 + slack
+                && p.z.abs() <= c / 2.0 + slack
+        }
+        Primitive::HollowCylinder { h, a, b } => {
+            p.x.abs() <= h / 2.0 + slack && radial <= a + slack && radial >= b - slack
+        }
+        Primitive::SolidCylinder { h, r } => p.x.abs() <= h / 2.0 + slack && radial <= r + slack,
+        Primitive::SolidSphere { r } => p.norm() <= r + slack,
+        Primitive::ThinRod { l } => p.x.abs() <= l / 2.0 + slack && radial <= slack,
+    }
+}
+
+/// The homework's axis translation of the cylinder, I'_zz = I_zz + m(h/2)²:
+/// Steiner with r = (h/2, 0, 0) from the centre of an end face to the CoM.
+#[test]
+fn cylinder_axis_translation() {
+    let body = Body::new(
+        3.0,
+        Primitive::HollowCylinder {
+            h: 0.8,
+            a: 0.2,
+            b: 0.1,
+        },
+    )
+    .unwrap();
+    let i_c = body.inertia_matrix();
+    let moved = steiner(&i_c, body.mass, &Vector3::new(0.4, 0.0, 0.0));
+    let expected = i_c[(2, 2)] + body.mass * 0.4 * 0.4;
+    assert!(close_scalar(moved[(2, 2)], expected, EXACT_REL_TOL * expected).is_ok());
+    // And against integrating the cylinder shifted so its end face is at the origin.
+    let cloud = shifted(
+        &richardson_cloud(&body, QUADRATURE_N),
+        &Vector3::new(0.4, 0.0, 0.0),
+    );
+    let numeric = cloud_inertia(&cloud)[(2, 2)];
+    assert!(close_scalar(numeric, expected, QUADRATURE_REL_TOL * expected).is_ok());
+}
+
+// ------------------------------------------------------------ J_c <-> I_c
+
+/// J_c recovered from I_c compared with the true J_c; absolute tolerance
+/// EXACT_REL_TOL × tr J (a few operations on entries of that size).
+fn euler_close(candidate: &Matrix3<f64>, j: &Matrix3<f64>) -> Result<(), String> {
+    close(candidate, j, 0.0, EXACT_REL_TOL * j.trace())
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// I_c = tr(J_c)E − J_c and J_c = ½tr(I_c)E − I_c on random rotated Euler
+    /// matrices (the inertia built independently from the principal moments)
+    /// and on every primitive.
+    #[test]
+    fn euler_and_inertia_are_inverse((j, i) in euler_and_inertia(), body in body()) {
+        let tol = EXACT_REL_TOL * j.trace();
+        prop_assert!(close(&inertia_from_euler(&j), &i, 0.0, tol).is_ok());
+        prop_assert!(euler_close(&euler_from_inertia(&i), &j).is_ok());
+        prop_assert!(euler_close(&euler_from_inertia(&inertia_from_euler(&j)), &j).is_ok());
+        let jb = body.euler_matrix();
+        prop_assert!(euler_close(&euler_from_inertia(&body.inertia_matrix()), &jb).is_ok());
+        // Wrong inverse: tr(I_c)E − I_c (forgetting that tr I_c = 2 tr J_c).
+        let wrong = Matrix3::identity() * i.trace() - i;
+        prop_assert!(euler_close(&wrong, &j).is_err());
+    }
+}
+
+// -------------------------------------------------------- trace identity
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// ½ tr{S(ω) J_c Sᵀ(ω)} = ½ ωᵀ I_c ω, for random bodies and random rotated
+    /// general Euler matrices; the wrong ½ tr{S(ω) I_c Sᵀ(ω)} differs by
+    /// ωᵀ J_c ω > 0 and is rejected.
+    #[test]
+    fn trace_identity(
+        body in solid_body(),
+        (j, i) in euler_and_inertia(),
+        omega in nonzero_vector(3.0, 0.1),
+    ) {
+        for (j, i) in [(body.euler_matrix(), body.inertia_matrix()), (j, i)] {
+            let quadratic = 0.5 * omega.dot(&(i * omega));
+            // A sum of a few dozen products of size |ω|² tr J.
+            let tol = EXACT_REL_TOL * omega.norm_squared() * j.trace();
+            let r = close_scalar(rotational_energy_trace(&omega, &j), quadratic, tol);
+            prop_assert!(r.is_ok(), "{:?}", r);
+            prop_assert!(close_scalar(rotational_energy_trace(&omega, &i), quadratic, tol).is_err());
+        }
+    }
+}
+
+// ---------------------------------------------------------------- Steiner
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// The two forms I_c + m(rᵀr E − r rᵀ) and I_c + m Sᵀ(r)S(r) agree; a sign
+    /// flip of the shift term is rejected by the same comparison.
+    #[test]
+    fn steiner_forms_agree(i_c in physical_inertia(), m in mass(), r in nonzero_vector(2.0, 0.1)) {
+        let tol = EXACT_REL_TOL * (scale(&i_c) + m * r.norm_squared());
+        let second = steiner_skew(&i_c, m, &r);
+        prop_assert!(close(&steiner(&i_c, m, &r), &second, 0.0, tol).is_ok());
+        let flipped = i_c - (Matrix3::identity() * r.dot(&r) - r * r.transpose()) * m;
+        prop_assert!(close(&flipped, &second, 0.0, tol).is_err());
+    }
+
+    /// Steiner equals the inertia of the point cloud shifted by r, exactly (up
+    /// to rounding of sums of m|r|²-sized terms).
+    #[test]
+    fn steiner_matches_shifted_point_cloud(cloud in point_cloud(), d in nonzero_vector(2.0, 0.1)) {
+        let m = cloud_mass(&cloud);
+        let i_c = cloud_inertia(&cloud);
+        let numeric = cloud_inertia(&shifted(&cloud, &d));
+        let tol = EXACT_REL_TOL * m * (3.0 + d.norm()).powi(2);
+        prop_assert!(close(&steiner(&i_c, m, &d), &numeric, 0.0, tol).is_ok());
+        prop_assert!(close(&steiner_skew(&i_c, m, &d), &numeric, 0.0, tol).is_ok());
+    }
+}
+
+proptest! {
+    #![proptest_config(config(24))]
+
+    /// Steiner applied to a primitive's closed-form I_c equals integrating the
+    /// body shifted by r. The diagonal shift m(|r|² − r_k²) ≥ 0 is integrated
+    /// exactly (mass integrand), so the per-entry quadrature tolerance of I_c
+    /// still applies; the off-diagonal −m r_i r_j are exact up to rounding.
+    #[test]
+    fn steiner_matches_shifted_body(body in body(), d in nonzero_vector(2.0, 0.1)) {
+        let numeric = cloud_inertia(&shifted(&richardson_cloud(&body, QUADRATURE_N), &d));
+        let l = body.shape.characteristic_length();
+        let abs = ROUNDING_REL_TOL * body.mass * (l * l + d.norm_squared());
+        let check = |candidate: &Matrix3<f64>| close(candidate, &numeric, QUADRATURE_REL_TOL, abs);
+        let i_c = body.inertia_matrix();
+        let r = check(&steiner(&i_c, body.mass, &d));
+        prop_assert!(r.is_ok(), "{}: {:?}", body.describe(), r);
+        let r = check(&steiner_skew(&i_c, body.mass, &d));
+        prop_assert!(r.is_ok(), "{}: {:?}", body.describe(), r);
+        // Wrong: r rᵀ − rᵀr E (sign flip of the shift).
+        let flipped = i_c + (d * d.transpose() - Matrix3::identity() * d.dot(&d)) * body.mass;
+        prop_assert!(check(&flipped).is_err());
+    }
+}
+
+// ------------------------------------------------------------------ König
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// König's ½ m v_cᵀv_c + ½ ωᵀI_cω equals ½ Σ vᵀv Δm over a random point
+    /// cloud centred at its CoM, with v = v_c + ω × r. Tolerance: rounding of
+    /// a sum of terms of size m(|v_c| + |ω| R)², R ≤ 2√3 the cloud radius.
+    /// Wrong: forgetting the ½ on the rotational term.
+    #[test]
+    fn koenig_matches_point_cloud(
+        cloud in point_cloud(),
+        v_c in vector(-3.0, 3.0),
+        omega in nonzero_vector(3.0, 0.1),
+    ) {
+        let m = cloud_mass(&cloud);
+        let i_c = cloud_inertia(&cloud);
+        let numeric = cloud_kinetic_energy(&cloud, &v_c, &omega);
+        let tol = EXACT_REL_TOL * m * (v_c.norm() + 3.5 * omega.norm()).powi(2);
+        let r = close_scalar(koenig_kinetic_energy(m, &v_c, &omega, &i_c), numeric, tol);
+        prop_assert!(r.is_ok(), "{:?}", r);
+        let wrong = 0.5 * m * v_c.norm_squared() + omega.dot(&(i_c * omega));
+        prop_assert!(close_scalar(wrong, numeric, tol).is_err());
+    }
+}
+
+proptest! {
+    #![proptest_config(config(24))]
+
+    /// König with a primitive's closed-form I_c equals ½∫vᵀv dm integrated over
+    /// the body. The translational part and the vanishing cross term are exact
+    /// (mass integrand, symmetry); the rotational part ½ Σ ω_k² I_kk carries the
+    /// per-entry quadrature tolerance.
+    #[test]
+    fn koenig_matches_body_integration(
+        body in body(),
+        v_c in vector(-3.0, 3.0),
+        omega in nonzero_vector(3.0, 0.1),
+    ) {
+        let cloud = richardson_cloud(&body, QUADRATURE_N);
+        let numeric = cloud_kinetic_energy(&cloud, &v_c, &omega);
+        let i_c = body.inertia_matrix();
+        let rot_diag: f64 = (0..3).map(|k| 0.5 * omega[k] * omega[k] * i_c[(k, k)]).sum();
+        let tol = QUADRATURE_REL_TOL * rot_diag
+            + ROUNDING_REL_TOL * (body.mass * v_c.norm_squared() + omega.norm_squared() * m_l2(&body));
+        let r = close_scalar(koenig_kinetic_energy(body.mass, &v_c, &omega, &i_c), numeric, tol);
+        prop_assert!(r.is_ok(), "{}: {:?}", body.describe(), r);
+    }
+}
+
+// ------------------------------------------------------- change of frame
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// ωᵀIω = (Rω)ᵀ(R I Rᵀ)(Rω), and R I Rᵀ equals the inertia of the rotated
+    /// point cloud {R r}; the wrong Rᵀ I R is rejected by the cloud comparison.
+    #[test]
+    fn energy_is_frame_invariant(
+        cloud in point_cloud(),
+        i in physical_inertia(),
+        rot in rotation(),
+        omega in nonzero_vector(3.0, 0.1),
+    ) {
+        let tol = EXACT_REL_TOL * omega.norm_squared() * i.trace();
+        let w2 = rot * omega;
+        let r = close_scalar(w2.dot(&(rotate_inertia(&rot, &i) * w2)), omega.dot(&(i * omega)), tol);
+        prop_assert!(r.is_ok(), "{:?}", r);
+
+        let i_c = cloud_inertia(&cloud);
+        let numeric = cloud_inertia(&rotated(&cloud, &rot));
+        let tol = EXACT_REL_TOL * i_c.trace();
+        prop_assert!(close(&rotate_inertia(&rot, &i_c), &numeric, 0.0, tol).is_ok());
+        let wrong = rot.transpose() * i_c * rot;
+        prop_assert!(close(&wrong, &numeric, 0.0, tol).is_err());
+    }
+}
+
+// ------------------------------------------------------------- validation
+
+/// R diag(moments) Rᵀ.
+fn with_moments(moments: [f64; 3], rot: &Matrix3<f64>) -> Matrix3<f64> {
+    rot * Matrix3::from_diagonal(&Vector3::from(moments)) * rot.transpose()
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// Inertias of random point clouds (4 to 11 masses, not collinear almost
+    /// surely) and rotated inertias of solid primitives are accepted.
+    #[test]
+    fn validate_accepts_physical_inertia(cloud in point_cloud(), body in solid_body(), rot in rotation()) {
+        prop_assert_eq!(validate_inertia(&cloud_inertia(&cloud)), Ok(()));
+        prop_assert_eq!(validate_inertia(&rotate_inertia(&rot, &body.inertia_matrix())), Ok(()));
+    }
+
+    /// Perturbing one off-diagonal entry by 0.1% to 100% of the matrix scale
+    /// (far above SYMMETRY_REL_TOL = 1e-9) gives NotSymmetric at that pair.
+    #[test]
+    fn validate_rejects_asymmetric(
+        i in physical_inertia(),
+        (row, col) in prop_oneof![Just((0usize, 1usize)), Just((0, 2)), Just((1, 2))],
+        lower in any::<bool>(),
+        delta in 1e-3f64..1.0,
+    ) {
+        let mut bad = i;
+        let (r, c) = if lower { (col, row) } else { (row, col) };
+        bad[(r, c)] += delta * scale(&i);
+        let err = validate_inertia(&bad).unwrap_err();
+        prop_assert!(
+            matches!(err, InertiaError::NotSymmetric { row: er, col: ec, .. } if er == row && ec == col),
+            "{err:?}"
+        );
+    }
+
+    /// A negative principal moment gives NotPositiveDefinite reporting it
+    /// (eigenvalues exact up to rounding of the matrix scale).
+    #[test]
+    fn validate_rejects_indefinite(
+        neg in -2.0f64..-0.01,
+        a in 0.1f64..2.0,
+        b in 0.1f64..2.0,
+        rot in rotation(),
+    ) {
+        let err = validate_inertia(&with_moments([a, neg, b], &rot)).unwrap_err();
+        match err {
+            InertiaError::NotPositiveDefinite { min_eigenvalue } => {
+                prop_assert!(close_scalar(min_eigenvalue, neg, EXACT_REL_TOL * 4.0).is_ok());
+            }
+            other => prop_assert!(false, "{other:?}"),
+        }
+    }
+
+    /// Principal moments with I_3 = (I_1 + I_2)(1 + δ), δ ≥ 1% (far above
+    /// TRIANGLE_REL_TOL = 1e-6 of the trace), in a random frame, give
+    /// TriangleInequality with the sorted moments.
+    #[test]
+    fn validate_rejects_triangle_violation(
+        a in 0.1f64..2.0,
+        b in 0.1f64..2.0,
+        delta in 0.01f64..1.0,
+        rot in rotation(),
+    ) {
+        let c = (a + b) * (1.0 + delta);
+        let err = validate_inertia(&with_moments([c, a, b], &rot)).unwrap_err();
+        let mut expected = [a, b, c];
+        expected.sort_by(f64::total_cmp);
+        match err {
+            InertiaError::TriangleInequality { moments } => {
+                for k in 0..3 {
+                    prop_assert!(close_scalar(moments[k], expected[k], EXACT_REL_TOL * 2.0 * c).is_ok());
+                }
+            }
+            other => prop_assert!(false, "{other:?}"),
+        }
+    }
+
+    /// A NaN or infinite entry gives NotFinite at that entry.
+    #[test]
+    fn validate_rejects_non_finite(
+        i in physical_inertia(),
+        row in 0usize..3,
+        col in 0usize..3,
+        value in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
+    ) {
+        let mut bad = i;
+        bad[(row, col)] = value;
+        let err = validate_inertia(&bad).unwrap_err();
+        prop_assert!(
+            matches!(err, InertiaError::NotFinite { row: r, col: c, .. } if r == row && c == col),
+            "{err:?}"
+        );
+    }
+}
+
+/// The triangle inequality is a property of the principal moments, not of the
+/// diagonal: E + 2nnᵀ with n = (1,1,1)/√3 has diagonal (5/3, 5/3, 5/3), which
+/// passes a (wrong) diagonal check, but principal moments (1, 1, 3).
+#[test]
+fn triangle_check_uses_principal_moments() {
+    let i = Matrix3::identity() + Matrix3::repeat(2.0 / 3.0);
+    let d = i.diagonal();
+    assert!(d[0] <= d[1] + d[2], "the wrong diagonal check accepts it");
+    assert!(matches!(
+        validate_inertia(&i),
+        Err(InertiaError::TriangleInequality { .. })
+    ));
+}
+
+/// Every validation message is one line and names the broken rule.
+#[test]
+fn validation_messages_are_one_line_and_teach() {
+    let cases = [
+        (
+            InertiaError::NotFinite {
+                row: 0,
+                col: 1,
+                value: f64::NAN,
+            },
+            "finite",
+        ),
+        (
+            InertiaError::NotSymmetric {
+                row: 0,
+                col: 2,
+                upper: 1.0,
+                lower: 2.0,
+            },
+            "symmetric",
+        ),
+        (
+            InertiaError::NotPositiveDefinite {
+                min_eigenvalue: -1.0,
+            },
+            "positive definite",
+        ),
+        (
+            InertiaError::TriangleInequality {
+                moments: [1.0, 1.0, 3.0],
+            },
+            "triangle inequality",
+        ),
+    ];
+    for (err, rule) in cases {
+        let msg = err.to_string();
+        assert!(!msg.contains('\n') && msg.contains(rule), "{msg}");
+    }
+    let msg = InertiaError::NotSymmetric {
+        row: 0,
+        col: 2,
+        upper: 1.0,
+        lower: 2.0,
+    }
+    .to_string();
+    assert!(
+        msg.contains("I_xz = 1") && msg.contains("I_zx = 2"),
+        "{msg}"
+    );
+}
+
+// ------------------------------------------------------------- bad bodies
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// Body::new rejects a non-positive or non-finite mass, a non-positive or
+    /// non-finite dimension and an inner radius not below the outer one, each
+    /// with its error variant and a one-line message.
+    #[test]
+    fn body_new_rejects_bad_input(
+        body in body(),
+        bad in prop_oneof![Just(0.0), -10.0f64..-1e-9, Just(f64::NAN), Just(f64::INFINITY)],
+        which in 0usize..3,
+        t in 1.0f64..3.0,
+    ) {
+        prop_assert_eq!(Body::new(body.mass, body.shape), Ok(body));
+        let err = Body::new(bad, body.shape).unwrap_err();
+        prop_assert!(matches!(err, RigidBodyError::InvalidMass { .. }), "{err:?}");
+        prop_assert!(!err.to_string().contains('\n'));
+
+        let dims = body.shape.dimensions();
+        let k = which % dims.len();
+        let mut v: Vec<f64> = dims.iter().map(|d| d.1).collect();
+        v[k] = bad;
+        let shape = match body.shape {
+            Primitive::Parallelepiped { .. } => Primitive::Parallelepiped { a: v[0], b: v[1], c: v[2] },
+            Primitive::HollowCylinder { .. } => Primitive::HollowCylinder { h: v[0], a: v[1], b: v[2] },
+            Primitive::SolidCylinder { .. } => Primitive::SolidCylinder { h: v[0], r: v[1] },
+            Primitive::SolidSphere { .. } => Primitive::SolidSphere { r: v[0] },
+            Primitive::ThinRod { .. } => Primitive::ThinRod { l: v[0] },
+        };
+        let err = Body::new(body.mass, shape).unwrap_err();
+        prop_assert!(
+            matches!(err, RigidBodyError::InvalidDimension { dimension, .. } if dimension == dims[k].0),
+            "{err:?}"
+        );
+        prop_assert!(err.to_string().contains(dims[k].0));
+
+        if let Primitive::HollowCylinder { h, a, .. } = body.shape {
+            let err = Body::new(body.mass, Primitive::HollowCylinder { h, a, b: a * t }).unwrap_err();
+            prop_assert!(matches!(err, RigidBodyError::InnerRadiusNotSmaller { .. }), "{err:?}");
+        }
+    }
+}
