@@ -641,3 +641,145 @@ proptest! {
         }
     }
 }
+
+// ------------------------------------------------------- exact arithmetic
+
+/// A test-only exact scalar (arbitrary-precision rationals) implementing
+/// `dynbook::scalar::Scalar`, so the generic identities are checked as exact
+/// equalities (`==`), and the f64 results agree with them at the same points.
+mod exact {
+    use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+    use num_bigint::BigInt;
+    use num_rational::BigRational;
+    use num_traits::{One, ToPrimitive, Zero};
+
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct Q(pub BigRational);
+
+    impl Q {
+        pub fn int(p: i64) -> Q {
+            Q(BigRational::from_integer(BigInt::from(p)))
+        }
+        /// ½ x.
+        pub fn half(x: Q) -> Q {
+            Q(x.0 / BigInt::from(2))
+        }
+        pub fn to_f64(&self) -> f64 {
+            self.0.to_f64().expect("finite")
+        }
+    }
+
+    macro_rules! binop {
+        ($tr:ident, $f:ident, $tra:ident, $fa:ident) => {
+            impl $tr for Q {
+                type Output = Q;
+                fn $f(self, o: Q) -> Q {
+                    Q(self.0.$f(o.0))
+                }
+            }
+            impl $tra for Q {
+                fn $fa(&mut self, o: Q) {
+                    self.0.$fa(o.0)
+                }
+            }
+        };
+    }
+    binop!(Add, add, AddAssign, add_assign);
+    binop!(Sub, sub, SubAssign, sub_assign);
+    binop!(Mul, mul, MulAssign, mul_assign);
+
+    impl Neg for Q {
+        type Output = Q;
+        fn neg(self) -> Q {
+            Q(-self.0)
+        }
+    }
+    impl Zero for Q {
+        fn zero() -> Q {
+            Q(BigRational::zero())
+        }
+        fn is_zero(&self) -> bool {
+            self.0.is_zero()
+        }
+    }
+    impl One for Q {
+        fn one() -> Q {
+            Q(BigRational::one())
+        }
+    }
+    impl dynbook::scalar::Scalar for Q {
+        fn from_ratio(p: i64, q: i64) -> Q {
+            Q(BigRational::new(BigInt::from(p), BigInt::from(q)))
+        }
+    }
+}
+
+use exact::Q;
+
+/// A small-integer 3-vector, as f64 and as exact rationals.
+fn int_vector() -> impl Strategy<Value = (Vector3<f64>, Vector3<Q>)> {
+    [-9i64..10, -9i64..10, -9i64..10].prop_map(|v| {
+        (
+            Vector3::from(v.map(|x| x as f64)),
+            Vector3::from(v.map(Q::int)),
+        )
+    })
+}
+
+/// A small-integer symmetric 3×3 matrix, as f64 and as exact rationals.
+fn int_symmetric() -> impl Strategy<Value = (Matrix3<f64>, Matrix3<Q>)> {
+    [
+        -9i64..10,
+        -9i64..10,
+        -9i64..10,
+        -9i64..10,
+        -9i64..10,
+        -9i64..10,
+    ]
+    .prop_map(|e| {
+        let m = [[e[0], e[1], e[2]], [e[1], e[3], e[4]], [e[2], e[4], e[5]]];
+        (
+            Matrix3::from_fn(|i, j| m[i][j] as f64),
+            Matrix3::from_fn(|i, j| Q::int(m[i][j])),
+        )
+    })
+}
+
+/// f64 result against the exact one: integer inputs ≤ 9, so every
+/// intermediate is an integer or half-integer below 2⁵³ and f64 is exact too.
+fn agrees(x: &Matrix3<f64>, q: &Matrix3<Q>) -> bool {
+    (0..9).all(|k| x[k] == q[k].to_f64())
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// Over exact rationals: Sᵀ(r)S(r) = rᵀr E − r rᵀ (both Steiner forms),
+    /// J ↔ I inverse maps and ½tr{S(ω)JSᵀ(ω)} = ½ωᵀ(tr(J)E − J)ω hold with
+    /// `==`, and the f64 instantiation agrees exactly on integer inputs.
+    #[test]
+    fn generic_identities_are_exact(
+        (jf, jq) in int_symmetric(),
+        (rf, rq) in int_vector(),
+        (wf, wq) in int_vector(),
+        m in 1i64..10,
+    ) {
+        let iq = inertia_from_euler(&jq);
+        prop_assert_eq!(steiner(&iq, Q::int(m), &rq), steiner_skew(&iq, Q::int(m), &rq));
+        prop_assert!(agrees(&steiner(&inertia_from_euler(&jf), m as f64, &rf), &steiner(&iq, Q::int(m), &rq)));
+        prop_assert_eq!(euler_from_inertia(&iq), jq.clone());
+        prop_assert!(agrees(&inertia_from_euler(&jf), &iq));
+        let quadratic = Q::half(wq.dot(&(&iq * &wq)));
+        prop_assert_eq!(rotational_energy_trace(&wq, &jq), quadratic.clone());
+        prop_assert_eq!(rotational_energy_trace(&wf, &jf), quadratic.to_f64());
+        // König is then exact too: ½ m v_cᵀv_c + ½ ωᵀIω with v_c = r.
+        let t = koenig_kinetic_energy(Q::int(m), &rq, &wq, &iq);
+        prop_assert_eq!(t.clone(), Q::half(Q::int(m) * rq.dot(&rq)) + quadratic);
+        prop_assert_eq!(koenig_kinetic_energy(m as f64, &rf, &wf, &inertia_from_euler(&jf)), t.to_f64());
+        // Wrong (sign flip) is caught by the same exact comparison.
+        let flipped = &iq - (Matrix3::identity() * rq.dot(&rq) - &rq * rq.transpose()) * Q::int(m);
+        prop_assume!(rq != Vector3::zeros());
+        prop_assert_ne!(flipped, steiner_skew(&iq, Q::int(m), &rq));
+    }
+}

@@ -52,9 +52,9 @@ pub enum InertiaError {
         row: usize,
         /// Column of the upper-triangle entry.
         col: usize,
-        /// The entry I[row][col].
+        /// The entry `I[row][col]`.
         upper: f64,
-        /// The entry I[col][row].
+        /// The entry `I[col][row]`.
         lower: f64,
     },
     /// A principal moment is zero or negative (see [`PD_REL_TOL`]).

@@ -8,13 +8,17 @@ use std::f64::consts::PI;
 use dynbook::rigid_body::{Body, Primitive};
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngSeed};
+use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
 
 /// Fixed seed and a small case count: the whole suite runs in seconds on 2 cores.
+/// Failures are persisted under `tests/proptest-regressions/` (committed).
 pub fn config(cases: u32) -> Config {
     Config {
         cases,
         rng_seed: RngSeed::Fixed(0x0D1B_0042),
+        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource(
+            "proptest-regressions",
+        ))),
         ..Config::default()
     }
 }
@@ -236,7 +240,10 @@ fn cylinder(cloud: &mut Cloud, density: f64, h: f64, inner: f64, outer: f64, n: 
 /// terms, the largest being the sphere's radial ∫ρ⁴dρ: (7/5760)h⁴[f‴]₀ʳ =
 /// 0.029 r⁵/n⁴, i.e. 0.15 relative, plus products of the n⁻² terms of two
 /// coordinates (each |e| ≤ 1, so ≤ 3): |F| ≤ 3.2 and the residual is
-/// ≤ 0.8/n⁴ ≈ 1.2e-5 of each diagonal entry of J_c at n = 16. Because
+/// ≤ 0.8/n⁴ ≈ 1.2e-5 of each diagonal entry of J_c at n = 16. (For the box,
+/// the cylinders and the rod every integrand has degree ≤ 3 in each
+/// coordinate, so F = 0 and the extrapolation is exact up to rounding; only
+/// the sphere's ρ⁴ leaves a residual, 3.7e-6 when measured at n = 16.) Because
 /// Q is linear in the weights, every quadratic integrand (J_c, I_c, Steiner
 /// shifts, kinetic energy) gets the same bound.
 pub fn richardson_cloud(body: &Body, n: usize) -> Cloud {
@@ -275,7 +282,8 @@ pub fn close(
         for j in 0..3 {
             let (a, e) = (actual[(i, j)], expected[(i, j)]);
             let tol = rel * e.abs() + abs;
-            if !((a - e).abs() <= tol) {
+            // A NaN difference fails too.
+            if (a - e).abs() > tol || (a - e).is_nan() {
                 return Err(format!(
                     "entry ({i},{j}): got {a}, expected {e}, |diff| = {} > tol {tol}",
                     (a - e).abs()
