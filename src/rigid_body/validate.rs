@@ -69,8 +69,11 @@ pub enum InertiaError {
     /// The largest principal moment exceeds the sum of the other two (see
     /// [`TRIANGLE_REL_TOL`]).
     #[error(
-        "principal moments {moments:?} break the triangle inequality: the largest \
-         exceeds the sum of the other two (I_1 = ∫(y²+z²)dm ≤ ∫(x²+z²)dm + ∫(x²+y²)dm = I_2 + I_3)"
+        "principal moments {moments:?} break the triangle inequality: the largest, {}, \
+         exceeds the sum of the other two, {} (for any body I_xx = ∫(y²+z²)dm \
+         ≤ ∫(2x²+y²+z²)dm = I_yy + I_zz)",
+        moments[2],
+        moments[0] + moments[1]
     )]
     TriangleInequality {
         /// The principal moments, sorted ascending.
