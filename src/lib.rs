@@ -13,3 +13,4 @@ pub mod fsutil;
 pub mod homework;
 pub mod rigid_body;
 pub mod scalar;
+pub mod symbolic;

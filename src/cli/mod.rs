@@ -12,6 +12,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod book;
+mod expr;
 mod homework;
 mod preprocessor;
 
@@ -30,6 +31,7 @@ struct Cli {
 enum Command {
     Homework(homework::Args),
     Book(book::Args),
+    Expr(expr::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
@@ -50,6 +52,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Homework(args) => homework::run(args),
         Command::Book(args) => book::run(args),
+        Command::Expr(args) => expr::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {

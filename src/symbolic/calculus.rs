@@ -1,0 +1,321 @@
+//! Derivatives, substitution, evaluation and dependency queries.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt;
+
+use super::atom::{self, Atom, Kind, Mono, atom, f_atom, f_exp, kind};
+use super::coeff::Coeff;
+use super::{Expr, SymbolicError};
+
+/// A symbol an expression can depend on. `cos q_i` and `sin q_i` count as `Q(i)`.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Symbol {
+    /// A named parameter.
+    Param(String),
+    /// The joint coordinate `q_i`.
+    Q(u32),
+    /// The joint velocity `q̇_i`.
+    Qd(u32),
+    /// The joint acceleration `q̈_i`.
+    Qdd(u32),
+}
+
+impl fmt::Display for Symbol {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Symbol::Param(n) => f.write_str(n),
+            Symbol::Q(i) => write!(f, "q{i}"),
+            Symbol::Qd(i) => write!(f, "qd{i}"),
+            Symbol::Qdd(i) => write!(f, "qdd{i}"),
+        }
+    }
+}
+
+impl std::str::FromStr for Symbol {
+    type Err = SymbolicError;
+    /// `q2`, `qd2`, `qdd2` or a parameter name.
+    fn from_str(s: &str) -> Result<Symbol, SymbolicError> {
+        if let Some((k, i)) = super::parse::joint_name(s) {
+            let i = i?;
+            return Ok(match k {
+                Kind::Q => Symbol::Q(i),
+                Kind::Qd => Symbol::Qd(i),
+                _ => Symbol::Qdd(i),
+            });
+        }
+        super::parse::check_param_name(s)?;
+        Ok(Symbol::Param(s.to_string()))
+    }
+}
+
+/// A point at which to evaluate: `q[i-1]` is `q_i` (likewise `qd`, `qdd`), and
+/// parameter values by name.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Point {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    pub qdd: Vec<f64>,
+    pub params: BTreeMap<String, f64>,
+}
+
+impl Point {
+    /// A point with the given joint values and no parameters.
+    pub fn new(q: &[f64], qd: &[f64], qdd: &[f64]) -> Point {
+        Point {
+            q: q.to_vec(),
+            qd: qd.to_vec(),
+            qdd: qdd.to_vec(),
+            params: BTreeMap::new(),
+        }
+    }
+
+    /// Adds (or replaces) the value of a parameter.
+    pub fn with_param(mut self, name: &str, value: f64) -> Point {
+        self.params.insert(name.to_string(), value);
+        self
+    }
+
+    fn value(&self, a: Atom) -> Result<f64, SymbolicError> {
+        let i = atom::index(a) as usize;
+        let get = |v: &[f64], s: Symbol| {
+            v.get(i.wrapping_sub(1))
+                .copied()
+                .ok_or(SymbolicError::MissingValue {
+                    symbol: s.to_string(),
+                })
+        };
+        let (v, sym) = match kind(a) {
+            Kind::Param => {
+                let name = atom::param_name(a);
+                let s = Symbol::Param(name.to_string());
+                (
+                    self.params
+                        .get(&*name)
+                        .copied()
+                        .ok_or(SymbolicError::MissingValue {
+                            symbol: s.to_string(),
+                        })?,
+                    s,
+                )
+            }
+            Kind::Q => (get(&self.q, Symbol::Q(i as u32))?, Symbol::Q(i as u32)),
+            Kind::Cos => (
+                get(&self.q, Symbol::Q(i as u32))?.cos(),
+                Symbol::Q(i as u32),
+            ),
+            Kind::Sin => (
+                get(&self.q, Symbol::Q(i as u32))?.sin(),
+                Symbol::Q(i as u32),
+            ),
+            Kind::Qd => (get(&self.qd, Symbol::Qd(i as u32))?, Symbol::Qd(i as u32)),
+            Kind::Qdd => (
+                get(&self.qdd, Symbol::Qdd(i as u32))?,
+                Symbol::Qdd(i as u32),
+            ),
+        };
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(SymbolicError::NonFinite {
+                symbol: sym.to_string(),
+            })
+        }
+    }
+}
+
+fn symbol_of(a: Atom) -> Symbol {
+    let i = atom::index(a);
+    match kind(a) {
+        Kind::Param => Symbol::Param(atom::param_name(a).to_string()),
+        Kind::Q | Kind::Cos | Kind::Sin => Symbol::Q(i),
+        Kind::Qd => Symbol::Qd(i),
+        Kind::Qdd => Symbol::Qdd(i),
+    }
+}
+
+impl Expr {
+    /// `∂/∂a` for an atom without relations to others (parameter, q̇, q̈): power rule.
+    fn diff_power(&self, a: Atom) -> Expr {
+        let mut terms = Vec::new();
+        for (m, c) in &self.terms {
+            let e = m.exp_of(a);
+            if e > 0 {
+                terms.push((m.with_exp(a, e - 1), c.mul(&Coeff::int(e as i64))));
+            }
+        }
+        // Removing one atom from sorted distinct monomials keeps them distinct, but
+        // not necessarily sorted.
+        Expr::normalize(terms)
+    }
+
+    /// `∂/∂q_i`, acting on `q_i`, `cos q_i` (→ `−sin q_i`) and `sin q_i` (→ `cos q_i`).
+    pub fn diff_q(&self, i: u32) -> Expr {
+        let (aq, ac, as_) = (atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i));
+        let mut raw = Vec::new();
+        for (m, c) in &self.terms {
+            let (eq, ec, es) = (m.exp_of(aq), m.exp_of(ac), m.exp_of(as_));
+            if eq > 0 {
+                raw.push((m.with_exp(aq, eq - 1), c.mul(&Coeff::int(eq as i64))));
+            }
+            if ec > 0 {
+                // d(c^ec) = −ec c^(ec−1) s
+                let mm = m.with_exp(ac, ec - 1).with_exp(as_, es + 1);
+                raw.push((mm, c.mul(&Coeff::int(-(ec as i64)))));
+            }
+            if es > 0 {
+                // d(s^es) = es s^(es−1) c
+                let mm = m.with_exp(as_, es - 1).with_exp(ac, ec + 1);
+                raw.push((mm, c.mul(&Coeff::int(es as i64))));
+            }
+        }
+        Expr::normalize(raw)
+    }
+
+    /// `∂/∂q̇_i`.
+    pub fn diff_qd(&self, i: u32) -> Expr {
+        self.diff_power(atom(Kind::Qd, i))
+    }
+
+    /// `∂/∂q̈_i`.
+    pub fn diff_qdd(&self, i: u32) -> Expr {
+        self.diff_power(atom(Kind::Qdd, i))
+    }
+
+    /// `∂/∂p` for the parameter `name` (zero if the expression does not contain it).
+    pub fn diff_param(&self, name: &str) -> Expr {
+        match atom::find_param(name) {
+            Some(a) => self.diff_power(a),
+            None => Expr::zero(),
+        }
+    }
+
+    /// The partial derivative with respect to any symbol.
+    pub fn diff(&self, s: &Symbol) -> Expr {
+        match s {
+            Symbol::Param(n) => self.diff_param(n),
+            Symbol::Q(i) => self.diff_q(*i),
+            Symbol::Qd(i) => self.diff_qd(*i),
+            Symbol::Qdd(i) => self.diff_qdd(*i),
+        }
+    }
+
+    /// Total time derivative along a motion, with parameters constant:
+    /// `d/dt f = Σ_i ∂f/∂q_i q̇_i + ∂f/∂q̇_i q̈_i`.
+    ///
+    /// An expression containing an acceleration `q̈_i` gives
+    /// [`SymbolicError::AccelerationInTimeDerivative`] (jerks are not atoms).
+    pub fn time_derivative(&self) -> Result<Expr, SymbolicError> {
+        let mut joints = BTreeSet::new();
+        let mut qds = BTreeSet::new();
+        for (m, _) in &self.terms {
+            for a in m.atoms() {
+                match kind(a) {
+                    Kind::Qdd => {
+                        return Err(SymbolicError::AccelerationInTimeDerivative {
+                            joint: atom::index(a),
+                        });
+                    }
+                    Kind::Q | Kind::Cos | Kind::Sin => {
+                        joints.insert(atom::index(a));
+                    }
+                    Kind::Qd => {
+                        qds.insert(atom::index(a));
+                    }
+                    Kind::Param => {}
+                }
+            }
+        }
+        let mut out = Expr::zero();
+        for i in joints {
+            out += self.diff_q(i) * Expr::qd(i);
+        }
+        for i in qds {
+            out += self.diff_qd(i) * Expr::qdd(i);
+        }
+        Ok(out)
+    }
+
+    /// Replaces the parameter `name` by `value` everywhere.
+    pub fn subs(&self, name: &str, value: &Expr) -> Expr {
+        let Some(a) = atom::find_param(name) else {
+            return self.clone();
+        };
+        // Group the terms by the exponent of `a`: Σ_e rest_e · value^e.
+        let mut by_exp: BTreeMap<u32, Vec<(Mono, Coeff)>> = BTreeMap::new();
+        for (m, c) in &self.terms {
+            let e = m.exp_of(a);
+            by_exp
+                .entry(e)
+                .or_default()
+                .push((if e > 0 { m.with_exp(a, 0) } else { m.clone() }, c.clone()));
+        }
+        let mut out = Expr::zero();
+        let mut pow = Expr::one();
+        let mut pow_e = 0;
+        for (e, terms) in by_exp {
+            while pow_e < e {
+                pow = &pow * value;
+                pow_e += 1;
+            }
+            out += Expr::normalize(terms) * &pow;
+        }
+        out
+    }
+
+    /// The values of all atoms of the expression at `point`, sorted by atom.
+    fn atom_values(&self, point: &Point) -> Result<Vec<(Atom, f64)>, SymbolicError> {
+        let mut atoms: Vec<Atom> = self.terms.iter().flat_map(|(m, _)| m.atoms()).collect();
+        atoms.sort_unstable();
+        atoms.dedup();
+        atoms
+            .into_iter()
+            .map(|a| Ok((a, point.value(a)?)))
+            .collect()
+    }
+
+    /// The value at `point`. Missing or non-finite values are errors.
+    pub fn eval(&self, point: &Point) -> Result<f64, SymbolicError> {
+        self.eval_with(point, |c, v| c * v)
+    }
+
+    /// `Σ |c_k| |monomial_k(point)|`: the scale of the floating-point evaluation
+    /// (its rounding error is about `ε` times this), for relative tolerances.
+    pub fn eval_magnitude(&self, point: &Point) -> Result<f64, SymbolicError> {
+        self.eval_with(point, |c, v| (c * v).abs())
+    }
+
+    fn eval_with(&self, point: &Point, f: impl Fn(f64, f64) -> f64) -> Result<f64, SymbolicError> {
+        let vals = self.atom_values(point)?;
+        let look = |a: Atom| vals[vals.binary_search_by_key(&a, |&(b, _)| b).unwrap_or(0)].1;
+        let mut sum = 0.0;
+        for (m, c) in &self.terms {
+            let mut v = 1.0;
+            for &fa in &m.0 {
+                v *= look(f_atom(fa)).powi(f_exp(fa) as i32);
+            }
+            sum += f(c.to_f64(), v);
+        }
+        Ok(sum)
+    }
+
+    /// The symbols the value depends on (`cos q_i`, `sin q_i` count as `q_i`).
+    pub fn symbols(&self) -> BTreeSet<Symbol> {
+        let mut atoms: Vec<Atom> = self.terms.iter().flat_map(|(m, _)| m.atoms()).collect();
+        atoms.sort_unstable();
+        atoms.dedup();
+        atoms.into_iter().map(symbol_of).collect()
+    }
+
+    /// True when the value depends on `q_i` (through `q_i`, `cos q_i` or `sin q_i`).
+    pub fn depends_on_q(&self, i: u32) -> bool {
+        let set = [atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i)];
+        self.terms
+            .iter()
+            .any(|(m, _)| m.atoms().any(|a| set.contains(&a)))
+    }
+
+    /// True when the value depends on the symbol `s`.
+    pub fn depends_on(&self, s: &Symbol) -> bool {
+        self.symbols().contains(s)
+    }
+}

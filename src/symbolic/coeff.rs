@@ -1,0 +1,184 @@
+//! Exact rational coefficients with a fast path for small values.
+//!
+//! A coefficient is `Small(n, d)` whenever the reduced fraction `n / d` has
+//! `d > 0` and both parts fit in `i64` with `n != i64::MIN`; otherwise it is
+//! `Big`. The representation is canonical, so derived equality and hashing are
+//! equality and hashing of the rational number.
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Signed, ToPrimitive, Zero};
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub(crate) enum Coeff {
+    Small(i64, i64),
+    Big(Box<BigRational>),
+}
+
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    while b != 0 {
+        let t = a % b;
+        a = b;
+        b = t;
+    }
+    a
+}
+
+fn fits(v: i128) -> bool {
+    v > i64::MIN as i128 && v <= i64::MAX as i128
+}
+
+impl Coeff {
+    pub(crate) const ONE: Coeff = Coeff::Small(1, 1);
+
+    pub(crate) fn int(n: i64) -> Coeff {
+        Coeff::from_i128(n as i128, 1)
+    }
+
+    /// `n / d`, `d != 0`.
+    pub(crate) fn from_i128(mut n: i128, mut d: i128) -> Coeff {
+        debug_assert!(d != 0);
+        if d < 0 {
+            // |n|, |d| < 2^127 here for every caller, so negation is safe.
+            n = -n;
+            d = -d;
+        }
+        if d != 1 {
+            let g = gcd_u128(n.unsigned_abs(), d as u128) as i128;
+            if g > 1 {
+                n /= g;
+                d /= g;
+            }
+        }
+        if fits(n) && fits(d) {
+            Coeff::Small(n as i64, d as i64)
+        } else {
+            Coeff::Big(Box::new(BigRational::new_raw(
+                BigInt::from(n),
+                BigInt::from(d),
+            )))
+        }
+    }
+
+    /// From a reduced rational with positive denominator (as `BigRational` keeps them).
+    pub(crate) fn from_big(r: BigRational) -> Coeff {
+        if let (Some(n), Some(d)) = (r.numer().to_i64(), r.denom().to_i64())
+            && n != i64::MIN
+        {
+            return Coeff::Small(n, d);
+        }
+        Coeff::Big(Box::new(r))
+    }
+
+    pub(crate) fn to_big(&self) -> BigRational {
+        match self {
+            Coeff::Small(n, d) => BigRational::new_raw(BigInt::from(*n), BigInt::from(*d)),
+            Coeff::Big(r) => (**r).clone(),
+        }
+    }
+
+    pub(crate) fn is_zero(&self) -> bool {
+        matches!(self, Coeff::Small(0, _))
+    }
+
+    pub(crate) fn is_one(&self) -> bool {
+        matches!(self, Coeff::Small(1, 1))
+    }
+
+    pub(crate) fn is_negative(&self) -> bool {
+        match self {
+            Coeff::Small(n, _) => *n < 0,
+            Coeff::Big(r) => r.is_negative(),
+        }
+    }
+
+    /// The integer value if this is an integer that fits in `i64`.
+    pub(crate) fn as_i64(&self) -> Option<i64> {
+        match self {
+            Coeff::Small(n, 1) => Some(*n),
+            _ => None,
+        }
+    }
+
+    pub(crate) fn add(&self, other: &Coeff) -> Coeff {
+        match (self, other) {
+            (Coeff::Small(a, 1), Coeff::Small(c, 1)) => {
+                Coeff::from_i128(*a as i128 + *c as i128, 1)
+            }
+            (Coeff::Small(a, b), Coeff::Small(c, d)) => {
+                let (a, b, c, d) = (*a as i128, *b as i128, *c as i128, *d as i128);
+                Coeff::from_i128(a * d + c * b, b * d)
+            }
+            _ => Coeff::from_big(self.to_big() + other.to_big()),
+        }
+    }
+
+    pub(crate) fn mul(&self, other: &Coeff) -> Coeff {
+        match (self, other) {
+            (Coeff::Small(1, 1), x) | (x, Coeff::Small(1, 1)) => x.clone(),
+            (Coeff::Small(a, b), Coeff::Small(c, d)) => {
+                Coeff::from_i128(*a as i128 * *c as i128, *b as i128 * *d as i128)
+            }
+            _ => Coeff::from_big(self.to_big() * other.to_big()),
+        }
+    }
+
+    pub(crate) fn neg(&self) -> Coeff {
+        match self {
+            // n != i64::MIN by the invariant, so -n fits.
+            Coeff::Small(n, d) => Coeff::Small(-n, *d),
+            Coeff::Big(r) => Coeff::from_big(-(**r).clone()),
+        }
+    }
+
+    /// `1 / self`, `None` for zero.
+    pub(crate) fn recip(&self) -> Option<Coeff> {
+        if self.is_zero() {
+            return None;
+        }
+        Some(match self {
+            Coeff::Small(n, d) => Coeff::from_i128(*d as i128, *n as i128),
+            Coeff::Big(r) => Coeff::from_big(r.recip()),
+        })
+    }
+
+    pub(crate) fn to_f64(&self) -> f64 {
+        match self {
+            Coeff::Small(n, 1) => *n as f64,
+            Coeff::Small(n, d) => *n as f64 / *d as f64,
+            Coeff::Big(r) => r.to_f64().unwrap_or(f64::NAN),
+        }
+    }
+
+    pub(crate) fn abs(&self) -> Coeff {
+        if self.is_negative() {
+            self.neg()
+        } else {
+            self.clone()
+        }
+    }
+
+    /// Numerator and denominator as decimal strings (denominator > 0).
+    pub(crate) fn parts(&self) -> (String, String) {
+        match self {
+            Coeff::Small(n, d) => (n.to_string(), d.to_string()),
+            Coeff::Big(r) => (r.numer().to_string(), r.denom().to_string()),
+        }
+    }
+
+    /// Checks the canonical-form invariant (used by tests).
+    pub(crate) fn is_canonical(&self) -> bool {
+        match self {
+            Coeff::Small(n, d) => {
+                *d > 0 && *n != i64::MIN && num_integer::gcd(*n, *d) == 1 && (*n != 0 || *d == 1)
+            }
+            Coeff::Big(r) => {
+                r.denom().is_positive()
+                    && num_integer::Integer::gcd(r.numer(), r.denom()).is_one()
+                    && !(r.numer().to_i64().is_some_and(|n| n != i64::MIN)
+                        && r.denom().to_i64().is_some())
+                    && !r.numer().is_zero()
+            }
+        }
+    }
+}

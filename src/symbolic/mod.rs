@@ -1,0 +1,554 @@
+//! Exact symbolic algebra for robot dynamics: canonical trigonometric polynomials.
+//!
+//! An [`Expr`] is a polynomial with exact rational coefficients (arbitrary size,
+//! no overflow) in the *atoms*
+//!
+//! * named parameters: `m1`, `l1`, `d_c2`, `I_c2zz`, `g0`, `n_r`, ...;
+//! * joint coordinates `q_i` (used as such by prismatic joints);
+//! * `cos q_i` and `sin q_i` of the joint coordinates;
+//! * joint velocities `q̇_i` and accelerations `q̈_i`.
+//!
+//! Joint indices are 1-based, as in the course notes.
+//!
+//! # Normal form
+//!
+//! Every value is kept in a unique normal form, so the derived `==` and `Hash`
+//! are mathematical equality (as functions of independent `q_i, q̇_i, q̈_i` and
+//! parameters):
+//!
+//! 1. a value is a list of terms `c · Π a^e`, sorted by monomial, with each
+//!    monomial occurring once;
+//! 2. a monomial lists its atoms sorted, each once, with exponent `e ≥ 1`;
+//! 3. a zero coefficient is never stored (zero is the empty list);
+//! 4. `sin q_i` occurs with exponent at most 1: `sin² q_i` is rewritten as
+//!    `1 − cos² q_i` whenever it appears;
+//! 5. coefficients are reduced fractions with positive denominator, stored inline
+//!    when they fit in `i64` and as big rationals otherwise.
+//!
+//! Rule 4 is the only relation between the atoms (`q_i`, `cos q_i` and `sin q_i`
+//! are otherwise algebraically independent), so the monomials of the normal form
+//! are linearly independent functions and two values are equal exactly when their
+//! normal forms are. Angle sums such as `cos(q1+q2)` and constant offsets that are
+//! multiples of π/2 are expanded on construction; they reappear only in printing
+//! ([`Expr::to_latex`], [`Expr::to_display_text`]), which never changes the value.
+//!
+//! The storage order of terms depends on process-local parameter ids and is not
+//! observable: printed output is sorted by names.
+
+mod atom;
+mod calculus;
+mod coeff;
+mod matrix;
+mod parse;
+mod print;
+mod trig;
+
+use std::fmt;
+use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::{One, Zero};
+
+use atom::{Kind, Mono, atom, f_atom, f_exp, factor, kind};
+use coeff::Coeff;
+
+pub use calculus::{Point, Symbol};
+pub use matrix::{ExprMatrix, eval_matrix, is_skew_symmetric, is_symmetric};
+pub use parse::{ParseError, parse};
+pub use trig::PiMultiple;
+
+/// Errors of the symbolic algebra (other than parsing, see [`ParseError`]).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SymbolicError {
+    /// Evaluation needs a value the point does not provide.
+    #[error("no value for {symbol} in the evaluation point")]
+    MissingValue { symbol: String },
+    /// A value at the evaluation point is NaN or infinite.
+    #[error("the value of {symbol} is not finite")]
+    NonFinite { symbol: String },
+    /// A trigonometric function of a constant angle that is not rational.
+    #[error("{function}({angle}) is not a rational number; offsets must be multiples of pi/2")]
+    IrrationalTrig {
+        function: &'static str,
+        angle: String,
+    },
+    /// The time derivative of an acceleration (jerk) is not representable.
+    #[error("time derivative of an expression containing the acceleration qdd{joint}")]
+    AccelerationInTimeDerivative { joint: u32 },
+    /// A parameter name that is not an identifier or is reserved.
+    #[error("invalid parameter name {name:?}: {rule}")]
+    InvalidName { name: String, rule: &'static str },
+    /// A joint index outside `1..=2^20`.
+    #[error("joint index {index} out of range (joints are numbered from 1)")]
+    JointIndex { index: u64 },
+    /// A malformed decimal literal.
+    #[error("invalid decimal number {literal:?}")]
+    InvalidDecimal { literal: String },
+}
+
+/// A polynomial in parameters, `q_i`, `cos q_i`, `sin q_i`, `q̇_i`, `q̈_i` with
+/// exact rational coefficients, in the normal form described in the module doc.
+#[derive(Clone, PartialEq, Eq, Hash, Default)]
+pub struct Expr {
+    terms: Vec<(Mono, Coeff)>,
+}
+
+fn joint(i: u32) -> u32 {
+    assert!(
+        (1..=atom::MAX_JOINT).contains(&i),
+        "joint index {i} out of range (joints are numbered from 1)"
+    );
+    i
+}
+
+impl Expr {
+    /// The value 0.
+    pub fn zero() -> Expr {
+        Expr { terms: Vec::new() }
+    }
+
+    /// The value 1.
+    pub fn one() -> Expr {
+        Expr::constant(Coeff::ONE)
+    }
+
+    fn constant(c: Coeff) -> Expr {
+        if c.is_zero() {
+            Expr::zero()
+        } else {
+            Expr {
+                terms: vec![(Mono::one(), c)],
+            }
+        }
+    }
+
+    fn atom_expr(a: atom::Atom) -> Expr {
+        Expr {
+            terms: vec![(Mono::single(a, 1), Coeff::ONE)],
+        }
+    }
+
+    /// The integer `n`.
+    pub fn int(n: i64) -> Expr {
+        Expr::constant(Coeff::int(n))
+    }
+
+    /// The exact rational `r`.
+    pub fn rational(r: BigRational) -> Expr {
+        Expr::constant(Coeff::from_big(r))
+    }
+
+    /// The rational `p / q`. Panics if `q == 0`.
+    pub fn ratio(p: i64, q: i64) -> Expr {
+        assert!(q != 0, "Expr::ratio: zero denominator");
+        Expr::constant(Coeff::from_i128(p as i128, q as i128))
+    }
+
+    /// The exact value of a decimal literal such as `0.375`, `-12`, `1.5e-3`.
+    pub fn from_decimal_str(s: &str) -> Result<Expr, SymbolicError> {
+        parse::decimal(s.trim())
+            .map(Expr::rational)
+            .ok_or_else(|| SymbolicError::InvalidDecimal {
+                literal: s.to_string(),
+            })
+    }
+
+    /// The parameter `name`. Panics if the name is invalid (see [`Expr::try_param`]).
+    pub fn param(name: &str) -> Expr {
+        match Expr::try_param(name) {
+            Ok(e) => e,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// The parameter `name`: an ASCII identifier (`[A-Za-z_][A-Za-z0-9_]*`) that
+    /// is not `sin`, `cos`, `pi` or a joint variable `q<i>`, `qd<i>`, `qdd<i>`.
+    pub fn try_param(name: &str) -> Result<Expr, SymbolicError> {
+        parse::check_param_name(name)?;
+        Ok(Expr::atom_expr(atom::param_atom(name)))
+    }
+
+    /// The joint coordinate `q_i` (1-based). Panics for `i == 0` or `i > 2^20`.
+    pub fn q(i: u32) -> Expr {
+        Expr::atom_expr(atom(Kind::Q, joint(i)))
+    }
+
+    /// `cos q_i`.
+    pub fn cos_q(i: u32) -> Expr {
+        Expr::atom_expr(atom(Kind::Cos, joint(i)))
+    }
+
+    /// `sin q_i`.
+    pub fn sin_q(i: u32) -> Expr {
+        Expr::atom_expr(atom(Kind::Sin, joint(i)))
+    }
+
+    /// The joint velocity `q̇_i`.
+    pub fn qd(i: u32) -> Expr {
+        Expr::atom_expr(atom(Kind::Qd, joint(i)))
+    }
+
+    /// The joint acceleration `q̈_i`.
+    pub fn qdd(i: u32) -> Expr {
+        Expr::atom_expr(atom(Kind::Qdd, joint(i)))
+    }
+
+    /// Number of terms of the normal form.
+    pub fn n_terms(&self) -> usize {
+        self.terms.len()
+    }
+
+    /// True for the value 0.
+    pub fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+
+    /// True when the value is a rational constant (including 0).
+    pub fn is_constant(&self) -> bool {
+        self.terms.is_empty() || (self.terms.len() == 1 && self.terms[0].0.0.is_empty())
+    }
+
+    /// The value as a rational number, if constant.
+    pub fn as_rational(&self) -> Option<BigRational> {
+        match self.terms.as_slice() {
+            [] => Some(BigRational::zero()),
+            [(m, c)] if m.0.is_empty() => Some(c.to_big()),
+            _ => None,
+        }
+    }
+
+    /// `self^n` (with `x^0 = 1`).
+    pub fn pow(&self, mut n: u32) -> Expr {
+        let mut base = self.clone();
+        let mut acc = Expr::one();
+        while n > 0 {
+            if n & 1 == 1 {
+                acc = &acc * &base;
+            }
+            n >>= 1;
+            if n > 0 {
+                base = &base * &base;
+            }
+        }
+        acc
+    }
+
+    /// Multiplies every coefficient by `c`.
+    fn scale(&self, c: &Coeff) -> Expr {
+        if c.is_zero() {
+            return Expr::zero();
+        }
+        Expr {
+            terms: self
+                .terms
+                .iter()
+                .map(|(m, k)| (m.clone(), k.mul(c)))
+                .collect(),
+        }
+    }
+
+    /// Builds the normal form of an arbitrary list of terms.
+    fn normalize(mut raw: Vec<(Mono, Coeff)>) -> Expr {
+        if raw.iter().any(|(m, _)| m.has_high_sin()) {
+            raw = reduce_sines(raw);
+        }
+        raw.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        let mut out: Vec<(Mono, Coeff)> = Vec::with_capacity(raw.len());
+        for (m, c) in raw {
+            match out.last_mut() {
+                Some((lm, lc)) if *lm == m => *lc = lc.add(&c),
+                _ => {
+                    if let Some((_, lc)) = out.last()
+                        && lc.is_zero()
+                    {
+                        out.pop();
+                    }
+                    out.push((m, c));
+                }
+            }
+        }
+        if let Some((_, lc)) = out.last()
+            && lc.is_zero()
+        {
+            out.pop();
+        }
+        Expr { terms: out }
+    }
+
+    fn add_ref(&self, other: &Expr, negate: bool) -> Expr {
+        let (a, b) = (&self.terms, &other.terms);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        let nb = |c: &Coeff| if negate { c.neg() } else { c.clone() };
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                std::cmp::Ordering::Less => {
+                    out.push(a[i].clone());
+                    i += 1;
+                }
+                std::cmp::Ordering::Greater => {
+                    out.push((b[j].0.clone(), nb(&b[j].1)));
+                    j += 1;
+                }
+                std::cmp::Ordering::Equal => {
+                    let c = a[i].1.add(&nb(&b[j].1));
+                    if !c.is_zero() {
+                        out.push((a[i].0.clone(), c));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend(b[j..].iter().map(|(m, c)| (m.clone(), nb(c))));
+        Expr { terms: out }
+    }
+
+    fn mul_ref(&self, other: &Expr) -> Expr {
+        if self.is_zero() || other.is_zero() {
+            return Expr::zero();
+        }
+        if self.is_constant() {
+            return other.scale(&self.terms[0].1);
+        }
+        if other.is_constant() {
+            return self.scale(&other.terms[0].1);
+        }
+        let mut raw = Vec::with_capacity(self.terms.len() * other.terms.len());
+        for (ma, ca) in &self.terms {
+            for (mb, cb) in &other.terms {
+                raw.push((ma.mul(mb), ca.mul(cb)));
+            }
+        }
+        Expr::normalize(raw)
+    }
+
+    /// Test hook: the product computed *without* the `sin² → 1 − cos²` rule,
+    /// i.e. a deliberately wrong normal form, so that suites can show that they
+    /// catch it. Not for use outside tests.
+    #[doc(hidden)]
+    pub fn mul_without_sine_reduction(&self, other: &Expr) -> Expr {
+        let mut raw = Vec::new();
+        for (ma, ca) in &self.terms {
+            for (mb, cb) in &other.terms {
+                raw.push((ma.mul(mb), ca.mul(cb)));
+            }
+        }
+        raw.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        let mut out: Vec<(Mono, Coeff)> = Vec::new();
+        for (m, c) in raw {
+            match out.last_mut() {
+                Some((lm, lc)) if *lm == m => *lc = lc.add(&c),
+                _ => out.push((m, c)),
+            }
+        }
+        out.retain(|(_, c)| !c.is_zero());
+        Expr { terms: out }
+    }
+
+    /// Checks every rule of the normal form; `Err` names the first violation.
+    /// Used by the test suites on every computed value.
+    #[doc(hidden)]
+    pub fn check_normal_form(&self) -> Result<(), String> {
+        for w in self.terms.windows(2) {
+            if w[0].0 >= w[1].0 {
+                return Err("terms not strictly sorted".into());
+            }
+        }
+        for (m, c) in &self.terms {
+            if c.is_zero() {
+                return Err("zero coefficient stored".into());
+            }
+            if !c.is_canonical() {
+                return Err("coefficient not canonical".into());
+            }
+            for w in m.0.windows(2) {
+                if f_atom(w[0]) >= f_atom(w[1]) {
+                    return Err("monomial atoms not strictly sorted".into());
+                }
+            }
+            for &f in &m.0 {
+                if f_exp(f) == 0 {
+                    return Err("zero exponent stored".into());
+                }
+                if kind(f_atom(f)) == Kind::Sin && f_exp(f) >= 2 {
+                    return Err("sin^2 not reduced".into());
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Rewrites `sin^e q_i` (e ≥ 2) as `sin^(e mod 2) q_i · (1 − cos² q_i)^(e div 2)`.
+fn reduce_sines(raw: Vec<(Mono, Coeff)>) -> Vec<(Mono, Coeff)> {
+    let mut out = Vec::with_capacity(raw.len() * 2);
+    for (m, c) in raw {
+        if !m.has_high_sin() {
+            out.push((m, c));
+            continue;
+        }
+        let mut base = Mono(Vec::with_capacity(m.0.len()));
+        let mut highs = Vec::new();
+        for &f in &m.0 {
+            let a = f_atom(f);
+            if kind(a) == Kind::Sin && f_exp(f) >= 2 {
+                highs.push((atom::index(a), f_exp(f) / 2));
+                if f_exp(f) % 2 == 1 {
+                    base.0.push(factor(a, 1));
+                }
+            } else {
+                base.0.push(f);
+            }
+        }
+        let mut list = vec![(base, c)];
+        for (j, h) in highs {
+            let cos = atom(Kind::Cos, j);
+            let mut next = Vec::with_capacity(list.len() * (h as usize + 1));
+            let mut binom = BigInt::one();
+            for k in 0..=h {
+                let mut bc = Coeff::from_big(BigRational::from_integer(binom.clone()));
+                if k % 2 == 1 {
+                    bc = bc.neg();
+                }
+                for (lm, lc) in &list {
+                    let e = lm.exp_of(cos) + 2 * k;
+                    next.push((lm.with_exp(cos, e), lc.mul(&bc)));
+                }
+                binom = binom * BigInt::from(h - k) / BigInt::from(k + 1);
+            }
+            list = next;
+        }
+        out.extend(list);
+    }
+    out
+}
+
+impl fmt::Debug for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Expr({})", self.to_text())
+    }
+}
+
+impl fmt::Display for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.to_text())
+    }
+}
+
+macro_rules! binop {
+    ($tr:ident, $m:ident, $body:expr) => {
+        impl $tr<&Expr> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                let f: fn(&Expr, &Expr) -> Expr = $body;
+                f(self, rhs)
+            }
+        }
+        impl $tr<Expr> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                (&self).$m(&rhs)
+            }
+        }
+        impl $tr<&Expr> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                (&self).$m(rhs)
+            }
+        }
+        impl $tr<Expr> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                self.$m(&rhs)
+            }
+        }
+    };
+}
+
+binop!(Add, add, |a, b| a.add_ref(b, false));
+binop!(Sub, sub, |a, b| a.add_ref(b, true));
+binop!(Mul, mul, |a, b| a.mul_ref(b));
+
+macro_rules! assignop {
+    ($tr:ident, $m:ident, $op:tt) => {
+        impl $tr<Expr> for Expr {
+            fn $m(&mut self, rhs: Expr) {
+                *self = &*self $op &rhs;
+            }
+        }
+        impl $tr<&Expr> for Expr {
+            fn $m(&mut self, rhs: &Expr) {
+                *self = &*self $op rhs;
+            }
+        }
+    };
+}
+
+assignop!(AddAssign, add_assign, +);
+assignop!(SubAssign, sub_assign, -);
+assignop!(MulAssign, mul_assign, *);
+
+impl Neg for &Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        Expr {
+            terms: self
+                .terms
+                .iter()
+                .map(|(m, c)| (m.clone(), c.neg()))
+                .collect(),
+        }
+    }
+}
+
+impl Neg for Expr {
+    type Output = Expr;
+    fn neg(mut self) -> Expr {
+        for (_, c) in &mut self.terms {
+            *c = c.neg();
+        }
+        self
+    }
+}
+
+impl Zero for Expr {
+    fn zero() -> Expr {
+        Expr::zero()
+    }
+    fn is_zero(&self) -> bool {
+        self.terms.is_empty()
+    }
+}
+
+impl One for Expr {
+    fn one() -> Expr {
+        Expr::one()
+    }
+}
+
+impl std::iter::Sum for Expr {
+    fn sum<I: Iterator<Item = Expr>>(iter: I) -> Expr {
+        iter.fold(Expr::zero(), |a, b| a + b)
+    }
+}
+
+impl std::iter::Product for Expr {
+    fn product<I: Iterator<Item = Expr>>(iter: I) -> Expr {
+        iter.fold(Expr::one(), |a, b| a * b)
+    }
+}
+
+impl From<i64> for Expr {
+    fn from(n: i64) -> Expr {
+        Expr::int(n)
+    }
+}
+
+impl crate::scalar::Scalar for Expr {
+    fn from_ratio(p: i64, q: i64) -> Self {
+        Expr::ratio(p, q)
+    }
+}

@@ -1,0 +1,580 @@
+//! Printing: plain text (read back by [`parse`](super::parse)) and LaTeX in the
+//! course notes' notation.
+//!
+//! Printing goes through a *display form*: the terms of the normal form with
+//! names resolved, optionally with angle sums recombined (`c_1 c_2 − s_1 s_2` →
+//! `c_{12}`) and terms collected by masses and inertias. The display form only
+//! changes looks: [`Expr::to_display_text`] prints it in the plain syntax, and
+//! the test suite checks that it parses back to the same value.
+
+use std::cmp::Ordering;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+
+use super::Expr;
+use super::atom::{self, Kind, f_atom, f_exp, kind};
+use super::coeff::Coeff;
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum DAtom {
+    Param(Arc<str>),
+    Q(u32),
+    /// cos of the sum of the listed joint angles (sorted).
+    Cos(Vec<u32>),
+    Sin(Vec<u32>),
+    Qd(u32),
+    Qdd(u32),
+}
+
+fn is_mass(name: &str) -> bool {
+    name == "m"
+        || name.starts_with("m_")
+        || (name.len() > 1
+            && name.starts_with('m')
+            && name[1..].bytes().all(|b| b.is_ascii_digit()))
+}
+
+fn is_inertia(name: &str) -> bool {
+    name.starts_with('I')
+}
+
+/// The first run of digits in a name (the link it belongs to), for ordering.
+fn link_of(name: &str) -> u64 {
+    let digits: String = name
+        .chars()
+        .skip_while(|c| !c.is_ascii_digit())
+        .take_while(|c| c.is_ascii_digit())
+        .collect();
+    digits.parse().unwrap_or(u64::MAX)
+}
+
+impl DAtom {
+    /// Display order: masses and inertias (by link, inertia first), other
+    /// parameters (by link, then name), q, cos/sin, q̇, q̈ (by joint).
+    fn key(&self) -> (u8, u64, u8, &str, &[u32]) {
+        match self {
+            DAtom::Param(n) => {
+                let (rank, sub) = if is_inertia(n) {
+                    (0, 0)
+                } else if is_mass(n) {
+                    (0, 1)
+                } else {
+                    (1, 0)
+                };
+                (rank, link_of(n), sub, n, &[])
+            }
+            DAtom::Q(i) => (2, *i as u64, 0, "", &[]),
+            DAtom::Cos(v) => (3, 0, 0, "", v),
+            DAtom::Sin(v) => (3, 0, 1, "", v),
+            DAtom::Qd(i) => (4, *i as u64, 0, "", &[]),
+            DAtom::Qdd(i) => (5, *i as u64, 0, "", &[]),
+        }
+    }
+
+    fn is_collected(&self) -> bool {
+        matches!(self, DAtom::Param(n) if is_mass(n) || is_inertia(n))
+    }
+}
+
+impl Ord for DAtom {
+    fn cmp(&self, other: &Self) -> Ordering {
+        let (a, b) = (self.key(), other.key());
+        (a.0, a.1, a.2, a.4, a.3).cmp(&(b.0, b.1, b.2, b.4, b.3))
+    }
+}
+
+impl PartialOrd for DAtom {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct DFactor {
+    atom: DAtom,
+    exp: u32,
+}
+
+/// By atom, then higher powers first.
+impl Ord for DFactor {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.atom.cmp(&other.atom).then(other.exp.cmp(&self.exp))
+    }
+}
+
+impl PartialOrd for DFactor {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+#[derive(Clone, Debug)]
+struct DTerm {
+    coeff: Coeff,
+    factors: Vec<DFactor>,
+}
+
+/// Order of factor lists: lexicographic, with the empty list (a constant) last.
+fn cmp_factors(a: &[DFactor], b: &[DFactor]) -> Ordering {
+    match (a.is_empty(), b.is_empty()) {
+        (true, true) => Ordering::Equal,
+        (true, false) => Ordering::Greater,
+        (false, true) => Ordering::Less,
+        _ => a.cmp(b),
+    }
+}
+
+struct DGroup {
+    /// Collected mass/inertia factors (empty: not collected).
+    key: Vec<DFactor>,
+    terms: Vec<DTerm>,
+}
+
+fn display_terms(e: &Expr) -> Vec<DTerm> {
+    e.terms
+        .iter()
+        .map(|(m, c)| {
+            let mut factors: Vec<DFactor> =
+                m.0.iter()
+                    .map(|&f| {
+                        let a = f_atom(f);
+                        let i = atom::index(a);
+                        let atom = match kind(a) {
+                            Kind::Param => DAtom::Param(atom::param_name(a)),
+                            Kind::Q => DAtom::Q(i),
+                            Kind::Cos => DAtom::Cos(vec![i]),
+                            Kind::Sin => DAtom::Sin(vec![i]),
+                            Kind::Qd => DAtom::Qd(i),
+                            Kind::Qdd => DAtom::Qdd(i),
+                        };
+                        DFactor {
+                            atom,
+                            exp: f_exp(f),
+                        }
+                    })
+                    .collect();
+            factors.sort();
+            DTerm {
+                coeff: c.clone(),
+                factors,
+            }
+        })
+        .collect()
+}
+
+fn sort_terms(terms: &mut [DTerm]) {
+    terms.sort_by(|a, b| cmp_factors(&a.factors, &b.factors));
+}
+
+/// For a term and a joint set `s`: the mask of sines and the remaining factors,
+/// if the term has exactly one of `cos q_j`, `sin q_j` (exponent 1) for each `j ∈ s`.
+fn split_pattern(t: &DTerm, s: &[u32]) -> Option<(usize, Vec<DFactor>)> {
+    let mut mask = 0usize;
+    let mut seen = 0usize;
+    let mut rest = Vec::with_capacity(t.factors.len());
+    for f in &t.factors {
+        let (j, is_sin) = match &f.atom {
+            DAtom::Cos(v) if v.len() == 1 => (v[0], false),
+            DAtom::Sin(v) if v.len() == 1 => (v[0], true),
+            _ => {
+                rest.push(f.clone());
+                continue;
+            }
+        };
+        match s.iter().position(|&x| x == j) {
+            Some(k) => {
+                if f.exp != 1 || seen & (1 << k) != 0 {
+                    return None;
+                }
+                seen |= 1 << k;
+                if is_sin {
+                    mask |= 1 << k;
+                }
+            }
+            None => rest.push(f.clone()),
+        }
+    }
+    (seen == (1 << s.len()) - 1).then_some((mask, rest))
+}
+
+/// Replaces the expansions of `cos(Σ_{j∈S} q_j)` and `sin(Σ_{j∈S} q_j)` (times a
+/// common factor) by single factors, for ranges `S` of consecutive joints,
+/// longest first. Each replacement removes `2^(|S|−1) − 1` terms.
+fn recombine(mut terms: Vec<DTerm>) -> Vec<DTerm> {
+    let mut joints: Vec<u32> = terms
+        .iter()
+        .flat_map(|t| t.factors.iter())
+        .filter_map(|f| match &f.atom {
+            DAtom::Cos(v) | DAtom::Sin(v) if v.len() == 1 => Some(v[0]),
+            _ => None,
+        })
+        .collect();
+    joints.sort_unstable();
+    joints.dedup();
+    // Maximal runs of consecutive joint indices.
+    let mut runs: Vec<Vec<u32>> = Vec::new();
+    for &j in &joints {
+        match runs.last_mut() {
+            Some(r) if *r.last().unwrap_or(&0) + 1 == j => r.push(j),
+            _ => runs.push(vec![j]),
+        }
+    }
+    let longest = runs.iter().map(|r| r.len()).max().unwrap_or(0).min(8);
+    for len in (2..=longest).rev() {
+        for run in &runs {
+            for s in run.windows(len) {
+                terms = recombine_set(terms, s);
+            }
+        }
+    }
+    terms
+}
+
+fn recombine_set(terms: Vec<DTerm>, s: &[u32]) -> Vec<DTerm> {
+    let k = s.len();
+    let mut groups: BTreeMap<Vec<DFactor>, BTreeMap<usize, usize>> = BTreeMap::new();
+    for (idx, t) in terms.iter().enumerate() {
+        if let Some((mask, rest)) = split_pattern(t, s) {
+            groups.entry(rest).or_default().insert(mask, idx);
+        }
+    }
+    let mut removed = vec![false; terms.len()];
+    let mut added = Vec::new();
+    for (rest, masks) in groups {
+        for want_sin in [false, true] {
+            // cos(Σ) = Σ_{|T| even} (−1)^{|T|/2} Π_T s Π_rest c; sin(Σ): |T| odd, (−1)^{(|T|−1)/2}.
+            let parity = usize::from(want_sin);
+            let pattern: Vec<(usize, bool)> = (0..1usize << k)
+                .filter(|m| m.count_ones() as usize % 2 == parity)
+                .map(|m| (m, (m.count_ones() as usize / 2) % 2 == 1))
+                .collect();
+            let Some(&first) = masks.get(&pattern[0].0) else {
+                continue;
+            };
+            let alpha = if pattern[0].1 {
+                terms[first].coeff.neg()
+            } else {
+                terms[first].coeff.clone()
+            };
+            let ok = pattern.iter().all(|&(m, neg)| {
+                masks.get(&m).is_some_and(|&i| {
+                    let want = if neg { alpha.neg() } else { alpha.clone() };
+                    !removed[i] && terms[i].coeff == want
+                })
+            });
+            if !ok {
+                continue;
+            }
+            for &(m, _) in &pattern {
+                removed[masks[&m]] = true;
+            }
+            let mut factors = rest.clone();
+            let a = if want_sin {
+                DAtom::Sin(s.to_vec())
+            } else {
+                DAtom::Cos(s.to_vec())
+            };
+            factors.push(DFactor { atom: a, exp: 1 });
+            factors.sort();
+            added.push(DTerm {
+                coeff: alpha,
+                factors,
+            });
+        }
+    }
+    let mut out: Vec<DTerm> = terms
+        .into_iter()
+        .zip(removed)
+        .filter(|(_, r)| !r)
+        .map(|(t, _)| t)
+        .collect();
+    out.extend(added);
+    out
+}
+
+/// Groups terms by their mass/inertia factors, in display order.
+fn collect(terms: Vec<DTerm>) -> Vec<DGroup> {
+    let mut groups: Vec<DGroup> = Vec::new();
+    let mut map: BTreeMap<Vec<DFactor>, Vec<DTerm>> = BTreeMap::new();
+    for t in terms {
+        let (key, rest): (Vec<DFactor>, Vec<DFactor>) =
+            t.factors.into_iter().partition(|f| f.atom.is_collected());
+        map.entry(key).or_default().push(DTerm {
+            coeff: t.coeff,
+            factors: rest,
+        });
+    }
+    for (key, mut terms) in map {
+        sort_terms(&mut terms);
+        if key.is_empty() || terms.len() == 1 {
+            // Nothing to collect: print the terms flat.
+            for mut t in terms {
+                t.factors.extend(key.iter().cloned());
+                t.factors.sort();
+                groups.push(DGroup {
+                    key: Vec::new(),
+                    terms: vec![t],
+                });
+            }
+        } else {
+            groups.push(DGroup { key, terms });
+        }
+    }
+    let sort_key = |g: &DGroup| {
+        if g.key.is_empty() {
+            g.terms[0].factors.clone()
+        } else {
+            g.key.clone()
+        }
+    };
+    groups.sort_by(|a, b| cmp_factors(&sort_key(a), &sort_key(b)));
+    groups
+}
+
+/// The two output syntaxes.
+trait Syntax {
+    fn atom(&self, a: &DAtom) -> String;
+    fn power(&self, base: String, exp: u32) -> String;
+    fn times(&self) -> &'static str;
+    fn fraction(&self, n: &str, d: &str) -> String;
+    fn group(&self, key: String, inner: String) -> String;
+}
+
+struct Text;
+struct Latex;
+
+fn joint_list(v: &[u32], sep: &str) -> String {
+    v.iter()
+        .map(|j| j.to_string())
+        .collect::<Vec<_>>()
+        .join(sep)
+}
+
+impl Syntax for Text {
+    fn atom(&self, a: &DAtom) -> String {
+        match a {
+            DAtom::Param(n) => n.to_string(),
+            DAtom::Q(i) => format!("q{i}"),
+            DAtom::Cos(v) => format!("cos(q{})", joint_list(v, "+q")),
+            DAtom::Sin(v) => format!("sin(q{})", joint_list(v, "+q")),
+            DAtom::Qd(i) => format!("qd{i}"),
+            DAtom::Qdd(i) => format!("qdd{i}"),
+        }
+    }
+    fn power(&self, base: String, exp: u32) -> String {
+        format!("{base}^{exp}")
+    }
+    fn times(&self) -> &'static str {
+        "*"
+    }
+    fn fraction(&self, n: &str, d: &str) -> String {
+        format!("{n}/{d}")
+    }
+    fn group(&self, key: String, inner: String) -> String {
+        format!("{key}*({inner})")
+    }
+}
+
+fn sub(s: &str) -> String {
+    if s.chars().count() == 1 {
+        format!("_{s}")
+    } else {
+        format!("_{{{s}}}")
+    }
+}
+
+const GREEK: &[&str] = &[
+    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+    "lambda", "mu", "nu", "xi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega",
+    "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Phi", "Psi", "Omega",
+];
+
+/// `I_c2zz` → `I_{c2,zz}`, `d_c2` → `d_{c2}`, `m2` → `m_2`, `n_r` → `n_r`, `theta` → `\theta`.
+pub(crate) fn latex_param(name: &str) -> String {
+    let (base, subscript) = match name.find('_') {
+        Some(k) if k > 0 => (&name[..k], &name[k + 1..]),
+        _ => {
+            let k = name
+                .find(|c: char| !c.is_ascii_alphabetic())
+                .unwrap_or(name.len());
+            (&name[..k], &name[k..])
+        }
+    };
+    let base = if base.is_empty() {
+        return format!("\\mathit{{{}}}", name.replace('_', "\\_"));
+    } else if GREEK.contains(&base) {
+        format!("\\{base}")
+    } else if base.len() == 1 {
+        base.to_string()
+    } else {
+        format!("\\mathrm{{{base}}}")
+    };
+    let parts: Vec<String> = subscript
+        .split('_')
+        .filter(|p| !p.is_empty())
+        .map(|p| {
+            // letters, digits, letters: "c2zz" → "c2,zz"
+            let a = p.find(|c: char| c.is_ascii_digit());
+            match a {
+                Some(a) => {
+                    let b = p[a..].find(|c: char| !c.is_ascii_digit()).map(|b| a + b);
+                    match b {
+                        Some(b) => format!("{},{}", &p[..b], &p[b..]),
+                        None => p.to_string(),
+                    }
+                }
+                None => p.to_string(),
+            }
+        })
+        .collect();
+    if parts.is_empty() {
+        base
+    } else {
+        format!("{base}{}", sub(&parts.join(",")))
+    }
+}
+
+fn joint_sub(v: &[u32]) -> String {
+    if v.iter().all(|&j| j < 10) {
+        sub(&joint_list(v, ""))
+    } else {
+        sub(&joint_list(v, ","))
+    }
+}
+
+impl Syntax for Latex {
+    fn atom(&self, a: &DAtom) -> String {
+        match a {
+            DAtom::Param(n) => latex_param(n),
+            DAtom::Q(i) => format!("q{}", joint_sub(&[*i])),
+            DAtom::Cos(v) => format!("c{}", joint_sub(v)),
+            DAtom::Sin(v) => format!("s{}", joint_sub(v)),
+            DAtom::Qd(i) => format!("\\dot q{}", joint_sub(&[*i])),
+            DAtom::Qdd(i) => format!("\\ddot q{}", joint_sub(&[*i])),
+        }
+    }
+    fn power(&self, base: String, exp: u32) -> String {
+        let e = exp.to_string();
+        if e.len() == 1 {
+            format!("{base}^{e}")
+        } else {
+            format!("{base}^{{{e}}}")
+        }
+    }
+    fn times(&self) -> &'static str {
+        " "
+    }
+    fn fraction(&self, n: &str, d: &str) -> String {
+        format!("\\frac{{{n}}}{{{d}}}")
+    }
+    fn group(&self, key: String, inner: String) -> String {
+        format!("{key} \\left({inner}\\right)")
+    }
+}
+
+fn factors_str<S: Syntax>(syn: &S, fs: &[DFactor]) -> String {
+    fs.iter()
+        .map(|f| {
+            let a = syn.atom(&f.atom);
+            if f.exp == 1 { a } else { syn.power(a, f.exp) }
+        })
+        .collect::<Vec<_>>()
+        .join(syn.times())
+}
+
+/// A term without its sign.
+fn term_str<S: Syntax>(syn: &S, t: &DTerm) -> String {
+    let c = t.coeff.abs();
+    let (n, d) = c.parts();
+    let coeff = if d == "1" { n } else { syn.fraction(&n, &d) };
+    if t.factors.is_empty() {
+        coeff
+    } else if c.is_one() {
+        factors_str(syn, &t.factors)
+    } else {
+        format!("{coeff}{}{}", syn.times(), factors_str(syn, &t.factors))
+    }
+}
+
+/// Joins signed pieces: `a - b + c`, with a leading `-` when the first is negative.
+fn join_signed(pieces: impl IntoIterator<Item = (bool, String)>) -> String {
+    let mut out = String::new();
+    for (k, (neg, s)) in pieces.into_iter().enumerate() {
+        match (k, neg) {
+            (0, true) => out.push('-'),
+            (0, false) => {}
+            (_, true) => out.push_str(" - "),
+            (_, false) => out.push_str(" + "),
+        }
+        out.push_str(&s);
+    }
+    if out.is_empty() { "0".to_string() } else { out }
+}
+
+fn sum_str<S: Syntax>(syn: &S, terms: &[DTerm], flip: bool) -> String {
+    join_signed(
+        terms
+            .iter()
+            .map(|t| (t.coeff.is_negative() != flip, term_str(syn, t))),
+    )
+}
+
+fn render<S: Syntax>(syn: &S, groups: &[DGroup]) -> String {
+    join_signed(groups.iter().map(|g| {
+        if g.key.is_empty() {
+            let t = &g.terms[0];
+            (t.coeff.is_negative(), term_str(syn, t))
+        } else {
+            let neg = g.terms.iter().all(|t| t.coeff.is_negative());
+            (
+                neg,
+                syn.group(factors_str(syn, &g.key), sum_str(syn, &g.terms, neg)),
+            )
+        }
+    }))
+}
+
+fn display_groups(e: &Expr) -> Vec<DGroup> {
+    collect(recombine(display_terms(e)))
+}
+
+impl Expr {
+    /// The normal form in the plain-text syntax read by [`parse`](super::parse),
+    /// e.g. `-m2*d_c2*sin(q2)`, `1/2*I_c2zz*qd2^2`; terms in a deterministic order.
+    pub fn to_text(&self) -> String {
+        let mut terms = display_terms(self);
+        sort_terms(&mut terms);
+        sum_str(&Text, &terms, false)
+    }
+
+    /// The display form (angle sums recombined, terms collected by masses and
+    /// inertias) in the plain-text syntax, e.g. `l1*cos(q1) + l2*cos(q1+q2)`.
+    /// It parses back to the same value.
+    pub fn to_display_text(&self) -> String {
+        render(&Text, &display_groups(self))
+    }
+
+    /// LaTeX in the course notes' notation: `c_2`, `s_{12}`, `m_2`, `d_{c2}`,
+    /// `I_{c2,zz}`, `\dot q_2`, with angle sums recombined where that shortens the
+    /// expression and terms collected by masses and inertias.
+    pub fn to_latex(&self) -> String {
+        render(&Latex, &display_groups(self))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::latex_param;
+
+    #[test]
+    fn parameter_names() {
+        assert_eq!(latex_param("I_c2zz"), "I_{c2,zz}");
+        assert_eq!(latex_param("d_c2"), "d_{c2}");
+        assert_eq!(latex_param("m2"), "m_2");
+        assert_eq!(latex_param("g0"), "g_0");
+        assert_eq!(latex_param("n_r"), "n_r");
+        assert_eq!(latex_param("theta"), "\\theta");
+        assert_eq!(latex_param("theta12"), "\\theta_{12}");
+        assert_eq!(latex_param("mass"), "\\mathrm{mass}");
+    }
+}
