@@ -1,0 +1,570 @@
+//! Tests of the exact symbolic algebra (`dynbook::symbolic`).
+
+#[path = "common/symbolic_strategies.rs"]
+mod symbolic_strategies;
+
+use dynbook::symbolic::{
+    Expr, ExprMatrix, PiMultiple, Point, Symbol, eval_matrix, is_skew_symmetric, is_symmetric,
+    parse,
+};
+use nalgebra::Matrix3;
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use proptest::prelude::*;
+use symbolic_strategies::{JOINTS, expr, expr_with, point};
+
+fn nf(e: &Expr) {
+    if let Err(msg) = e.check_normal_form() {
+        panic!("not in normal form ({msg}): {e:?}");
+    }
+}
+
+/// `|a − b| <= rel · scale`, where `scale` bounds the magnitude of the computation.
+fn close(a: f64, b: f64, rel: f64, scale: f64) -> bool {
+    (a - b).abs() <= rel * (1.0 + scale)
+}
+
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        cases: 48,
+        ..ProptestConfig::default()
+    }
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    #[test]
+    fn ring_laws(a in expr(), b in expr(), c in expr()) {
+        for e in [&a, &b, &c] { nf(e); }
+        prop_assert_eq!(&a + &b, &b + &a);
+        prop_assert_eq!(&a * &b, &b * &a);
+        prop_assert_eq!((&a + &b) + &c, &a + (&b + &c));
+        prop_assert_eq!((&a * &b) * &c, &a * (&b * &c));
+        let dist = &a * (&b + &c);
+        nf(&dist);
+        prop_assert_eq!(&dist, &(&a * &b + &a * &c));
+        prop_assert!((&a - &a).is_zero());
+        prop_assert_eq!(&a + Expr::zero(), a.clone());
+        prop_assert_eq!(&a * Expr::one(), a.clone());
+        prop_assert!((&a * Expr::zero()).is_zero());
+        prop_assert_eq!(-(-a.clone()), a.clone());
+        prop_assert_eq!(a.pow(3), &a * &a * &a);
+        let mut m = a.clone();
+        m *= &b;
+        m += &c;
+        m -= &a;
+        prop_assert_eq!(m, &a * &b + &c - &a);
+    }
+
+    /// Exact arithmetic agrees with floating point at random points (a second computation).
+    #[test]
+    fn products_agree_with_f64(a in expr(), b in expr(), p in point()) {
+        let (x, y) = (a.eval(&p).unwrap(), b.eval(&p).unwrap());
+        let prod = &a * &b;
+        // Each side is a sum of rounded terms: error ~ 1e-15 × the magnitudes; 1e-9 is generous.
+        let scale = a.eval_magnitude(&p).unwrap() * b.eval_magnitude(&p).unwrap();
+        prop_assert!(close(prod.eval(&p).unwrap(), x * y, 1e-9, scale));
+        let sum = &a + &b;
+        let scale = a.eval_magnitude(&p).unwrap() + b.eval_magnitude(&p).unwrap();
+        prop_assert!(close(sum.eval(&p).unwrap(), x + y, 1e-9, scale));
+    }
+
+    #[test]
+    fn product_rule(a in expr(), b in expr(), i in 1..=JOINTS) {
+        let ab = &a * &b;
+        let d = ab.diff_q(i);
+        nf(&d);
+        prop_assert_eq!(d, a.diff_q(i) * &b + &a * b.diff_q(i));
+        prop_assert_eq!(ab.diff_qd(i), a.diff_qd(i) * &b + &a * b.diff_qd(i));
+        prop_assert_eq!(ab.diff_param("m2"), a.diff_param("m2") * &b + &a * b.diff_param("m2"));
+    }
+
+    /// Chain rule: ∂_q (f ∘ (p ↦ g)) = (∂_q f)∘g + (∂_p f)∘g · ∂_q g.
+    #[test]
+    fn chain_rule_substitution(f in expr(), g in expr(), i in 1..=JOINTS) {
+        let lhs = f.subs("m1", &g).diff_q(i);
+        let rhs = f.diff_q(i).subs("m1", &g) + f.diff_param("m1").subs("m1", &g) * g.diff_q(i);
+        prop_assert_eq!(lhs, rhs);
+    }
+
+    /// d/dt = Σ ∂/∂q_i q̇_i + ∂/∂q̇_i q̈_i, checked exactly and against a central
+    /// difference along the motion q(t) = q + q̇ t + q̈ t²/2, q̇(t) = q̇ + q̈ t.
+    #[test]
+    fn time_derivative_chain_rule(f in expr_with(false), g in expr_with(false), p in point()) {
+        let df = f.time_derivative().unwrap();
+        let sum: Expr = (1..=JOINTS)
+            .map(|i| f.diff_q(i) * Expr::qd(i) + f.diff_qd(i) * Expr::qdd(i))
+            .sum();
+        prop_assert_eq!(&df, &sum);
+        let fg = &f * &g;
+        prop_assert_eq!(fg.time_derivative().unwrap(), &df * &g + &f * g.time_derivative().unwrap());
+        let at = |t: f64| {
+            let mut x = p.clone();
+            for k in 0..JOINTS as usize {
+                x.q[k] = p.q[k] + p.qd[k] * t + 0.5 * p.qdd[k] * t * t;
+                x.qd[k] = p.qd[k] + p.qdd[k] * t;
+            }
+            f.eval(&x).unwrap()
+        };
+        let h = 1e-5;
+        let fd = (at(h) - at(-h)) / (2.0 * h);
+        // Truncation h²/6·|f'''| and rounding ε·M/h (M = magnitude): both below 1e-6·M for
+        // the degrees these strategies produce (see `derivative_matches_finite_difference`).
+        let scale = f.eval_magnitude(&p).unwrap() + df.eval_magnitude(&p).unwrap();
+        prop_assert!(close(df.eval(&p).unwrap(), fd, 1e-6, scale), "{} vs {}", df.eval(&p).unwrap(), fd);
+    }
+
+    /// ∂/∂q_i and ∂/∂q̇_i agree with central differences (h = 1e-5).
+    #[test]
+    fn derivative_matches_finite_difference(f in expr(), p in point(), i in 1..=JOINTS) {
+        let h = 1e-5;
+        let k = i as usize - 1;
+        let shifted = |dq: f64, dqd: f64| {
+            let mut x = p.clone();
+            x.q[k] += dq;
+            x.qd[k] += dqd;
+            f.eval(&x).unwrap()
+        };
+        // Error of the central difference: h²/6·|f'''| (truncation) + ε·M/h (rounding), where
+        // M = Σ|terms| at the point. The strategies give degree ≤ 16 in each variable with
+        // |q| ≤ 2, so |f'''| ≲ 16³·M and truncation ≲ 7e-8·M; rounding ≈ 2e-11·M.
+        // A wrong derivative is off by O(M), far above the 1e-6·(1 + M) tolerance.
+        let m = f.eval_magnitude(&p).unwrap();
+        for (d, fd) in [
+            (f.diff_q(i), (shifted(h, 0.0) - shifted(-h, 0.0)) / (2.0 * h)),
+            (f.diff_qd(i), (shifted(0.0, h) - shifted(0.0, -h)) / (2.0 * h)),
+        ] {
+            let scale = m + d.eval_magnitude(&p).unwrap();
+            prop_assert!(close(d.eval(&p).unwrap(), fd, 1e-6, scale), "{} vs {}", d.eval(&p).unwrap(), fd);
+        }
+    }
+
+    /// sin²+cos² = 1 and angle sums: exact identities, and numeric agreement with f64 cos/sin.
+    #[test]
+    fn trigonometric_identities(ks in prop::collection::vec(-3i64..=3, JOINTS as usize), off in -4i64..=4, p in point()) {
+        let angles: Vec<(u32, i64)> = ks.iter().enumerate().map(|(j, &k)| (j as u32 + 1, k)).collect();
+        let offset = PiMultiple::new(off, 2);
+        let (c, s) = Expr::trig_sum(&angles, &offset).unwrap();
+        nf(&c);
+        nf(&s);
+        prop_assert_eq!(&c * &c + &s * &s, Expr::one());
+        let theta: f64 = angles.iter().map(|&(j, k)| k as f64 * p.q[j as usize - 1]).sum::<f64>()
+            + off as f64 * std::f64::consts::FRAC_PI_2;
+        // Terms are products of ≤ 9 sines/cosines: magnitude ≤ number of terms.
+        prop_assert!(close(c.eval(&p).unwrap(), theta.cos(), 1e-12, c.eval_magnitude(&p).unwrap()));
+        prop_assert!(close(s.eval(&p).unwrap(), theta.sin(), 1e-12, s.eval_magnitude(&p).unwrap()));
+        // Addition theorem on the symbolic angle vs on the parsed text.
+        let text: Vec<String> = angles.iter().map(|&(j, k)| format!("{k}*q{j}")).collect();
+        let src = format!("cos({} + {}*pi/2)", text.join(" + "), off);
+        prop_assert_eq!(parse(&src).unwrap(), c);
+    }
+
+    #[test]
+    fn print_parse_round_trip(e in expr()) {
+        prop_assert_eq!(parse(&e.to_text()).unwrap(), e.clone());
+        // The display pass (recombined angle sums, collected masses) never changes the value.
+        prop_assert_eq!(parse(&e.to_display_text()).unwrap(), e.clone());
+        prop_assert_eq!(e.to_latex(), e.clone().to_latex());
+    }
+
+    /// An independent f64 evaluator of the printed text agrees with `eval`.
+    #[test]
+    fn printed_text_evaluates_like_the_value(e in expr(), p in point()) {
+        let direct = e.eval(&p).unwrap();
+        // Both evaluate the same terms in floating point; the rounding differs by ~ε·M.
+        let scale = e.eval_magnitude(&p).unwrap();
+        for text in [e.to_text(), e.to_display_text()] {
+            let v = f64_eval::eval(&text, &p);
+            prop_assert!(close(v, direct, 1e-9, scale), "{text}: {v} vs {direct}");
+        }
+    }
+
+    #[test]
+    fn random_strings_never_panic(s in ".{0,40}") {
+        if let Ok(e) = parse(&s) {
+            prop_assert_eq!(parse(&e.to_text()).unwrap(), e);
+        }
+    }
+
+    #[test]
+    fn near_miss_strings_never_panic(s in "[-+*/^() .0-9qdsincopm_a-z]{0,30}") {
+        match parse(&s) {
+            Ok(e) => prop_assert_eq!(parse(&e.to_text()).unwrap(), e),
+            Err(err) => prop_assert!(err.column >= 1 && err.column <= s.chars().count() + 1),
+        }
+    }
+}
+
+/// A deliberately wrong normal form (products without the sin² rule) is caught:
+/// by the invariant check and by the sin² + cos² = 1 identity test, although it
+/// evaluates correctly.
+#[test]
+fn wrong_normal_form_is_caught() {
+    let (s, c) = (Expr::sin_q(2), Expr::cos_q(2));
+    let bad = s.mul_without_sine_reduction(&s) + &c * &c;
+    assert!(bad.check_normal_form().is_err());
+    assert_ne!(bad, Expr::one());
+    let p = Point::new(&[0.3, 1.1], &[], &[]);
+    assert!((bad.eval(&p).unwrap() - 1.0).abs() < 1e-15);
+    // The correct product passes both.
+    let good = &s * &s + &c * &c;
+    assert!(good.check_normal_form().is_ok());
+    assert_eq!(good, Expr::one());
+}
+
+fn pr_robot() -> (ExprMatrix, Expr) {
+    // Kinetic energy of the PR robot, written from the course notes:
+    // T = ½ m1 q̇1² + ½ m2 (q̇1² + d_c2² q̇2² − 2 d_c2 s2 q̇1 q̇2) + ½ I_c2zz q̇2².
+    let t = parse(
+        "1/2*m1*qd1^2 + 1/2*m2*(qd1^2 + d_c2^2*qd2^2 - 2*d_c2*sin(q2)*qd1*qd2) + 1/2*I_c2zz*qd2^2",
+    )
+    .unwrap();
+    // M_ij = ∂²T/∂q̇_i∂q̇_j.
+    let m = ExprMatrix::from_fn(2, 2, |i, j| t.diff_qd(i as u32 + 1).diff_qd(j as u32 + 1));
+    (m, t)
+}
+
+/// LaTeX of the PR robot's inertia matrix, strings written by hand from the notes.
+#[test]
+fn latex_snapshot_pr_robot() {
+    let (m, t) = pr_robot();
+    assert_eq!(m[(0, 0)].to_latex(), "m_1 + m_2");
+    assert_eq!(m[(0, 1)].to_latex(), "-m_2 d_{c2} s_2");
+    assert_eq!(m[(1, 0)].to_latex(), "-m_2 d_{c2} s_2");
+    assert_eq!(m[(1, 1)].to_latex(), "I_{c2,zz} + m_2 d_{c2}^2");
+    assert_eq!(m[(0, 1)].to_text(), "-m2*d_c2*sin(q2)");
+    // T = ½ q̇ᵀ M q̇.
+    let qd = ExprMatrix::from_fn(2, 1, |i, _| Expr::qd(i as u32 + 1));
+    let quad = (qd.transpose() * &m * &qd)[(0, 0)].clone();
+    assert_eq!(quad * Expr::ratio(1, 2), t);
+    // c_k = q̇ᵀ C_k q̇, C_k = ½(∂M_k/∂q + (∂M_k/∂q)ᵀ − ∂M/∂q_k), M_k the k-th column.
+    let ck = |k: usize| {
+        let dmk = ExprMatrix::from_fn(2, 2, |i, j| m[(i, k)].diff_q(j as u32 + 1));
+        let dm = m.map(|e| e.diff_q(k as u32 + 1));
+        (&dmk + dmk.transpose() - dm).map(|e| e * Expr::ratio(1, 2))
+    };
+    let c1 = (qd.transpose() * ck(0) * &qd)[(0, 0)].clone();
+    assert_eq!(c1.to_latex(), "-m_2 d_{c2} c_2 \\dot q_2^2");
+    assert!((qd.transpose() * ck(1) * &qd)[(0, 0)].is_zero());
+}
+
+/// Structural properties of the PR robot: M symmetric, m_22 constant, no q1, Ṁ − 2S skew.
+#[test]
+fn pr_robot_structure() {
+    let (m, _) = pr_robot();
+    assert!(is_symmetric(&m));
+    assert!(!m[(1, 1)].depends_on_q(2) && !m[(1, 1)].depends_on_q(1));
+    assert!(m.iter().all(|e| !e.depends_on_q(1)));
+    // S with S_kj = Σ_i c_kij q̇_i (Christoffel symbols).
+    let n = 2;
+    let chr = |k: usize, j: usize, i: usize| {
+        let d = |a: usize, b: usize, v: usize| m[(a, b)].diff_q(v as u32 + 1);
+        (d(k, j, i) + d(k, i, j) - d(i, j, k)) * Expr::ratio(1, 2)
+    };
+    let s = ExprMatrix::from_fn(n, n, |k, j| {
+        (0..n).map(|i| chr(k, j, i) * Expr::qd(i as u32 + 1)).sum()
+    });
+    let mdot = m.map(|e| e.time_derivative().unwrap());
+    let w = &mdot - s.map(|e| e * Expr::int(2));
+    assert!(is_skew_symmetric(&w));
+    assert!(!is_skew_symmetric(&mdot));
+    assert!(!is_symmetric(&w) || w.iter().all(Expr::is_zero));
+    let p = Point::new(&[0.1, 0.7], &[0.3, -0.4], &[0.0, 0.0])
+        .with_param("m1", 2.0)
+        .with_param("m2", 1.5)
+        .with_param("d_c2", 0.4)
+        .with_param("I_c2zz", 0.2);
+    let mv = eval_matrix(&m, &p).unwrap();
+    // m_12 = −m2 d_c2 sin q2, computed directly.
+    assert!((mv[(0, 1)] - (-1.5 * 0.4 * 0.7f64.sin())).abs() < 1e-12);
+    assert!((mv[(0, 0)] - 3.5).abs() < 1e-12);
+}
+
+#[test]
+fn angle_sums_are_recombined_in_latex() {
+    let e = parse("l1*cos(q1) + l2*cos(q1+q2)").unwrap();
+    assert_eq!(e.to_latex(), "l_1 c_1 + l_2 c_{12}");
+    assert_eq!(e.to_display_text(), "l1*cos(q1) + l2*cos(q1+q2)");
+    assert_eq!(parse("sin(q1+q2+q3)").unwrap().to_latex(), "s_{123}");
+    assert_eq!(parse("cos(q1)*cos(q2)").unwrap().to_latex(), "c_1 c_2");
+    // Display order: parameters, q, cos/sin, velocities, then accelerations.
+    assert_eq!(
+        parse("qd2^2 + 2*qdd1").unwrap().to_latex(),
+        "\\dot q_2^2 + 2 \\ddot q_1"
+    );
+    assert_eq!(
+        parse("1/2*m2*qd1^2").unwrap().to_latex(),
+        "\\frac{1}{2} m_2 \\dot q_1^2"
+    );
+    assert_eq!(
+        parse("theta*n_r^2*g0").unwrap().to_latex(),
+        "g_0 n_r^2 \\theta"
+    );
+}
+
+#[test]
+fn constant_angles_reduce_exactly() {
+    let half = PiMultiple::new(1, 2);
+    assert_eq!(Expr::cos_angle(1, &half).unwrap(), -Expr::sin_q(1));
+    assert_eq!(Expr::sin_angle(1, &half).unwrap(), Expr::cos_q(1));
+    assert_eq!(
+        Expr::cos_angle(3, &PiMultiple::new(1, 1)).unwrap(),
+        -Expr::cos_q(3)
+    );
+    assert_eq!(
+        Expr::sin_angle(2, &PiMultiple::new(-1, 2)).unwrap(),
+        -Expr::cos_q(2)
+    );
+    assert_eq!(Expr::cos_const(&half).unwrap(), Expr::zero());
+    assert_eq!(Expr::sin_const(&half).unwrap(), Expr::one());
+    assert!(Expr::cos_const(&PiMultiple::new(1, 4)).is_err());
+    assert!(Expr::sin_const(&PiMultiple::new(1, 3)).is_err());
+    assert!(Expr::cos_angle(1, &PiMultiple::new(1, 3)).is_err());
+    assert_eq!(parse("sin(q2 + pi/2) - cos(q2)").unwrap(), Expr::zero());
+    assert_eq!(parse("cos(pi/3)").unwrap(), Expr::ratio(1, 2));
+}
+
+#[test]
+fn constructors_and_queries() {
+    assert_eq!(Expr::from_decimal_str("0.375").unwrap(), Expr::ratio(3, 8));
+    assert_eq!(
+        Expr::from_decimal_str("-1.5e-3").unwrap(),
+        Expr::ratio(-3, 2000)
+    );
+    assert!(Expr::from_decimal_str("1.2.3").is_err());
+    let big = Expr::int(i64::MAX) * Expr::int(i64::MAX);
+    let want = BigInt::from(i64::MAX) * BigInt::from(i64::MAX);
+    assert_eq!(big.as_rational(), Some(BigRational::from_integer(want)));
+    assert_eq!((&big - &big), Expr::zero());
+    let e = parse("m2*d_c2*sin(q2)*qd1 + q3 + 2").unwrap();
+    assert_eq!(e.n_terms(), 3);
+    assert!(!e.is_constant() && Expr::ratio(1, 3).is_constant());
+    let syms: Vec<String> = e.symbols().iter().map(|s| s.to_string()).collect();
+    assert_eq!(syms, ["d_c2", "m2", "q2", "q3", "qd1"]);
+    assert!(e.depends_on_q(2) && e.depends_on_q(3) && !e.depends_on_q(1));
+    assert!(e.depends_on(&Symbol::Qd(1)));
+    assert_eq!(e.subs("m2", &Expr::int(0)), parse("q3 + 2").unwrap());
+    assert!(matches!(parse("qdd1").unwrap().time_derivative(), Err(_)));
+    assert!(
+        Expr::try_param("q1").is_err()
+            && Expr::try_param("2x").is_err()
+            && Expr::try_param("sin").is_err()
+    );
+    assert_eq!("qd2".parse::<Symbol>().unwrap(), Symbol::Qd(2));
+    // Missing values are errors, not panics.
+    let p = Point::new(&[0.1], &[], &[]);
+    assert!(e.eval(&p).is_err());
+    let nan = Point::new(&[f64::NAN], &[], &[]);
+    assert!(Expr::cos_q(1).eval(&nan).is_err());
+}
+
+#[test]
+fn parse_errors_name_the_column() {
+    let cases = [
+        ("m2*", 4, "a number, symbol or '('"),
+        ("1/q1", 3, "a nonzero constant divisor"),
+        ("1/(2-2)", 3, "a nonzero constant divisor"),
+        ("(m1 + m2", 9, "')'"),
+        ("m1 m2", 4, "an operator or the end of the expression"),
+        ("qd1^-1", 5, "an integer exponent from 0 to 64"),
+        (
+            "cos(q1 + 1)",
+            5,
+            "an angle: integer multiples of joint angles q_i (at most 64) plus a rational multiple of pi",
+        ),
+        (
+            "sin(q1 + pi/3)",
+            5,
+            "an angle whose constant part has a rational sine and cosine (a multiple of pi/2)",
+        ),
+        (
+            "2*pi",
+            3,
+            "a number, symbol or '(' (pi is allowed only inside sin and cos)",
+        ),
+        ("q0", 1, "a joint index from 1 to 1048576"),
+        ("m1 # 2", 4, "a number, symbol, operator or parenthesis"),
+    ];
+    for (src, col, expected) in cases {
+        let err = parse(src).unwrap_err();
+        assert_eq!(
+            (err.column, err.expected.as_str()),
+            (col, expected),
+            "{src}"
+        );
+    }
+    assert_eq!(
+        parse("m2*").unwrap_err().to_string(),
+        "expression \"m2*\" at column 4: expected a number, symbol or '('"
+    );
+    let deep = "(".repeat(10_000);
+    assert!(parse(&deep).is_err());
+}
+
+/// nalgebra products of rotation matrices: R_z(q1) R_z(q2) = R_z(q1 + q2) exactly.
+#[test]
+fn nalgebra_products() {
+    let rz = |c: Expr, s: Expr| {
+        Matrix3::new(
+            c.clone(),
+            -s.clone(),
+            Expr::zero(),
+            s,
+            c,
+            Expr::zero(),
+            Expr::zero(),
+            Expr::zero(),
+            Expr::one(),
+        )
+    };
+    let r = rz(Expr::cos_q(1), Expr::sin_q(1)) * rz(Expr::cos_q(2), Expr::sin_q(2));
+    let (c12, s12) = Expr::trig_sum(&[(1, 1), (2, 1)], &PiMultiple::zero()).unwrap();
+    assert_eq!(&r, &rz(c12, s12));
+    let rrt = &r * r.transpose();
+    assert_eq!(rrt, Matrix3::identity());
+}
+
+#[test]
+fn command_line() {
+    use std::process::Command;
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_dynbook"))
+            .arg("expr")
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (code, out, _) = run(&["--equal", "sin(q1+q2)", "sin(q1)*cos(q2) + cos(q1)*sin(q2)"]);
+    assert_eq!((code, out.as_str()), (Some(0), "equal\n"));
+    let (code, out, _) = run(&["--equal", "sin(q1)^2", "1"]);
+    assert_eq!(
+        (code, out.as_str()),
+        (Some(1), "not equal: A - B = -cos(q1)^2\n")
+    );
+    let (code, _, err) = run(&["m2*"]);
+    assert_eq!(code, Some(2));
+    assert_eq!(
+        err,
+        "dynbook: error: expression \"m2*\" at column 4: expected a number, symbol or '('\n"
+    );
+    let (code, out, _) = run(&["--diff", "q2", "--latex", "--", "-m2*d_c2*sin(q2)"]);
+    assert_eq!((code, out.as_str()), (Some(0), "-m_2 d_{c2} c_2\n"));
+    let (code, _, _) = run(&["--diff", "q0", "q1"]);
+    assert_eq!(code, Some(2));
+}
+
+/// An independent floating-point evaluator of the plain-text syntax (no exactness,
+/// real sin/cos of the printed angle), used to check printing.
+mod f64_eval {
+    use dynbook::symbolic::Point;
+
+    pub fn eval(src: &str, p: &Point) -> f64 {
+        let toks: Vec<char> = src.chars().filter(|c| !c.is_whitespace()).collect();
+        let mut e = E { t: toks, i: 0, p };
+        let v = e.sum();
+        assert_eq!(e.i, e.t.len(), "trailing input in {src}");
+        v
+    }
+
+    struct E<'a> {
+        t: Vec<char>,
+        i: usize,
+        p: &'a Point,
+    }
+
+    impl E<'_> {
+        fn peek(&self) -> Option<char> {
+            self.t.get(self.i).copied()
+        }
+        fn sum(&mut self) -> f64 {
+            let mut v = self.prod();
+            while let Some(c @ ('+' | '-')) = self.peek() {
+                self.i += 1;
+                let r = self.prod();
+                v = if c == '+' { v + r } else { v - r };
+            }
+            v
+        }
+        fn prod(&mut self) -> f64 {
+            let mut v = self.unary();
+            while let Some(c @ ('*' | '/')) = self.peek() {
+                self.i += 1;
+                let r = self.unary();
+                v = if c == '*' { v * r } else { v / r };
+            }
+            v
+        }
+        fn unary(&mut self) -> f64 {
+            if self.peek() == Some('-') {
+                self.i += 1;
+                return -self.unary();
+            }
+            let b = self.atom();
+            if self.peek() == Some('^') {
+                self.i += 1;
+                let n = self.number();
+                return b.powf(n);
+            }
+            b
+        }
+        fn number(&mut self) -> f64 {
+            let s = self.i;
+            while self.peek().is_some_and(|c| c.is_ascii_digit() || c == '.') {
+                self.i += 1;
+            }
+            self.t[s..self.i]
+                .iter()
+                .collect::<String>()
+                .parse()
+                .unwrap()
+        }
+        fn atom(&mut self) -> f64 {
+            match self.peek() {
+                Some('(') => {
+                    self.i += 1;
+                    let v = self.sum();
+                    assert_eq!(self.peek(), Some(')'));
+                    self.i += 1;
+                    v
+                }
+                Some(c) if c.is_ascii_digit() => self.number(),
+                _ => {
+                    let s = self.i;
+                    while self
+                        .peek()
+                        .is_some_and(|c| c.is_ascii_alphanumeric() || c == '_')
+                    {
+                        self.i += 1;
+                    }
+                    let name: String = self.t[s..self.i].iter().collect();
+                    let idx =
+                        |pre: &str| name.strip_prefix(pre).and_then(|d| d.parse::<usize>().ok());
+                    match name.as_str() {
+                        "sin" | "cos" => {
+                            let a = self.atom();
+                            if name == "sin" { a.sin() } else { a.cos() }
+                        }
+                        "pi" => std::f64::consts::PI,
+                        _ => {
+                            if let Some(k) = idx("qdd") {
+                                self.p.qdd[k - 1]
+                            } else if let Some(k) = idx("qd") {
+                                self.p.qd[k - 1]
+                            } else if let Some(k) = idx("q") {
+                                self.p.q[k - 1]
+                            } else {
+                                self.p.params[&name]
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
