@@ -21,7 +21,10 @@ fn poly(k: u32, tag: &str) -> Expr {
 /// Denavit–Hartenberg transform with symbolic a_i, d_i and α_i = ±π/2 alternating.
 fn dh(i: u32) -> Matrix4<Expr> {
     let (c, s) = (Expr::cos_q(i), Expr::sin_q(i));
-    let (ca, sa) = (Expr::zero(), Expr::int(if i % 2 == 0 { 1 } else { -1 }));
+    let (ca, sa) = (
+        Expr::zero(),
+        Expr::int(if i.is_multiple_of(2) { 1 } else { -1 }),
+    );
     let a = Expr::param(&format!("a{i}"));
     let d = Expr::param(&format!("d{i}"));
     let z = Expr::zero();
@@ -80,7 +83,11 @@ fn bench(c: &mut Criterion) {
         bch.iter(|| black_box(&a).eval(&p).unwrap())
     });
     c.bench_function("6-DoF DH chain T_0^6", |bch| {
-        bch.iter(|| (1..=6).map(dh).fold(Matrix4::identity(), |acc, t| acc * t))
+        bch.iter(|| {
+            (1..=6)
+                .map(dh)
+                .fold(Matrix4::<Expr>::identity(), |acc, t| acc * t)
+        })
     });
 }
 

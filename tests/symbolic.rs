@@ -26,7 +26,7 @@ fn close(a: f64, b: f64, rel: f64, scale: f64) -> bool {
 
 fn config() -> ProptestConfig {
     ProptestConfig {
-        cases: 48,
+        cases: 256,
         ..ProptestConfig::default()
     }
 }
@@ -345,7 +345,7 @@ fn constructors_and_queries() {
     assert!(e.depends_on_q(2) && e.depends_on_q(3) && !e.depends_on_q(1));
     assert!(e.depends_on(&Symbol::Qd(1)));
     assert_eq!(e.subs("m2", &Expr::int(0)), parse("q3 + 2").unwrap());
-    assert!(matches!(parse("qdd1").unwrap().time_derivative(), Err(_)));
+    assert!(parse("qdd1").unwrap().time_derivative().is_err());
     assert!(
         Expr::try_param("q1").is_err()
             && Expr::try_param("2x").is_err()
