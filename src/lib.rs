@@ -13,3 +13,5 @@ pub mod fsutil;
 pub mod homework;
 pub mod rigid_body;
 pub mod scalar;
+pub mod dynamics;
+pub mod robot;

@@ -12,6 +12,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod book;
+mod check;
+mod eval;
 mod homework;
 mod preprocessor;
 
@@ -30,13 +32,16 @@ struct Cli {
 enum Command {
     Homework(homework::Args),
     Book(book::Args),
+    /// Evaluate M, c, g, S, C_k, Mdot and u of a robot at one state.
+    Eval(eval::Args),
+    /// Check the structural properties of a robot's dynamic model.
+    Check(check::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
 
 /// What a subcommand reports when it finishes without an error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[allow(dead_code)] // `Failure` is used by the checking commands.
 pub enum Outcome {
     /// Everything asked for was done and holds (exit code 0).
     Success,
@@ -50,6 +55,8 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Homework(args) => homework::run(args),
         Command::Book(args) => book::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Check(args) => check::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {

@@ -1,0 +1,92 @@
+//! Fast `f64` forward kinematics into [`Data`].
+
+use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+
+use super::spatial::{Motion, SpatialInertia};
+use super::{Data, JointGeometry, NumericJoint, NumericModel};
+use crate::robot::{DhConvention, JointKind};
+
+/// The transform `^{i-1}T_i(q_i)` of one joint as (rotation, translation).
+///
+/// Standard DH: `Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α)`; modified DH:
+/// `Rot_x(α) Trans_x(a) Rot_z(θ) Trans_z(d)` (Siciliano et al. §2.8; Craig §3.4), with
+/// θ = θ₀ + q (revolute) or d = d₀ + q (prismatic).
+#[inline]
+pub fn joint_transform(joint: &NumericJoint, q: f64) -> (Matrix3<f64>, Vector3<f64>) {
+    match &joint.geometry {
+        JointGeometry::Dh { convention, a, d, theta, cos_alpha: ca, sin_alpha: sa, .. } => {
+            let (theta, d) = match joint.kind {
+                JointKind::Revolute => (theta + q, *d),
+                JointKind::Prismatic => (*theta, d + q),
+            };
+            let (st, ct) = if theta == 0.0 { (0.0, 1.0) } else { theta.sin_cos() };
+            match convention {
+                DhConvention::Standard => (
+                    Matrix3::new(ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, *sa, *ca),
+                    Vector3::new(a * ct, a * st, d),
+                ),
+                DhConvention::Modified => (
+                    Matrix3::new(ct, -st, 0.0, st * ca, ct * ca, -sa, st * sa, ct * sa, *ca),
+                    Vector3::new(*a, -sa * d, ca * d),
+                ),
+            }
+        }
+        JointGeometry::Placement { rotation, translation, axis } => match joint.kind {
+            JointKind::Revolute => {
+                let r = Rotation3::from_axis_angle(&Unit::new_unchecked(*axis), q);
+                (rotation * r.matrix(), *translation)
+            }
+            JointKind::Prismatic => (*rotation, translation + rotation * axis * q),
+        },
+    }
+}
+
+/// Forward kinematics: fills `data.rotation`, `data.origin` (link frames in the base
+/// frame), `data.com` (CoM positions) and `data.motion` (joint motion subspaces
+/// `S_i` in base coordinates). `q` has N entries.
+pub fn kinematics(model: &NumericModel, data: &mut Data, q: &[f64]) {
+    let n = model.dof();
+    assert_eq!(q.len(), n, "q must have {n} entries");
+    let mut r_prev = Matrix3::identity();
+    let mut p_prev = Vector3::zeros();
+    for i in 0..n {
+        let joint = &model.joints[i];
+        let (r_loc, p_loc) = joint_transform(joint, q[i]);
+        let r = r_prev * r_loc;
+        let p = p_prev + r_prev * p_loc;
+        let z = r * joint.axis;
+        data.motion[i] = match joint.kind {
+            JointKind::Revolute => {
+                let point = p + r * joint.axis_point;
+                Motion { w: z, v: point.cross(&z) }
+            }
+            JointKind::Prismatic => Motion { w: Vector3::zeros(), v: z },
+        };
+        data.com[i] = p + r * model.links[i].com;
+        data.rotation[i] = r;
+        data.origin[i] = p;
+        r_prev = r;
+        p_prev = p;
+    }
+}
+
+/// Spatial inertias of the links about the base origin (needs [`kinematics`] first):
+/// `I_O,i` from `R_i I_ci R_iᵀ`, `m_i` and the CoM (Steiner).
+pub(crate) fn body_inertias(model: &NumericModel, data: &mut Data) {
+    for i in 0..model.dof() {
+        let l = &model.links[i];
+        let r = &data.rotation[i];
+        let i_c = r * l.inertia * r.transpose();
+        data.body[i] = SpatialInertia::from_body(l.mass, &data.com[i], &i_c);
+    }
+}
+
+/// Composite inertias `I^c_i = Σ_{k≥i} I_k` (needs [`body_inertias`]).
+pub(crate) fn composite_inertias(model: &NumericModel, data: &mut Data) {
+    let n = model.dof();
+    let mut acc = SpatialInertia::default();
+    for i in (0..n).rev() {
+        acc.add_assign(&data.body[i]);
+        data.composite[i] = acc;
+    }
+}

@@ -1,0 +1,33 @@
+//! Numeric dynamics of serial robots: the Lagrangian model `M(q) q̈ + c(q, q̇) + g(q) = u`
+//! (course notes) computed by independent algorithms.
+//!
+//! * [`NumericModel`] is a robot with every parameter resolved to `f64`; [`Data`] is the
+//!   preallocated per-configuration workspace (model/data split as in Pinocchio).
+//! * Fast `f64` algorithms in base-frame spatial algebra: [`crba`], [`rnea`], [`gravity`],
+//!   [`coriolis_vector`], [`inertia_matrix_partials`], [`christoffel`],
+//!   [`factorization_matrix`], [`inertia_matrix_derivative`], [`forward_dynamics`].
+//! * The definitions, generic over [`Scalar`](crate::scalar::Scalar) so the symbolic type
+//!   reuses them: [`forward_kinematics`], [`com_jacobians`], [`inertia_matrix_definition`],
+//!   [`potential_energy`], on [`ChainValues`].
+//! * [`properties`]: the structural properties checked by `dynbook check`.
+
+mod algorithms;
+mod chain;
+mod data;
+mod kinematics;
+mod model;
+pub mod properties;
+pub mod spatial;
+
+pub use algorithms::{
+    christoffel, coriolis_vector, crba, factorization_matrix, forward_dynamics, friction_force,
+    gravitational_energy, gravity, inertia_matrix_derivative, inertia_matrix_partials,
+    kinetic_energy, rnea, tip_force, NotPositiveDefinite,
+};
+pub use chain::{
+    chain_values, com_jacobians, dh_transform, forward_kinematics, inertia_matrix_definition,
+    potential_energy, ChainValues, ComJacobians, JointValues, Kinematics, LinkValues,
+};
+pub use data::Data;
+pub use kinematics::{joint_transform, kinematics};
+pub use model::{JointGeometry, NumericJoint, NumericLink, NumericModel, NumericTip};

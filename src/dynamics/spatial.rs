@@ -1,0 +1,103 @@
+//! Fixed-size spatial (6D) algebra in base-frame (world) coordinates, Featherstone (2008)
+//! ch. 2: motion vectors `(ω, v_O)` and force vectors `(n_O, f)` about the base origin O.
+
+use nalgebra::{Matrix3, Vector3};
+
+/// A spatial motion vector `(ω, v_O)`: angular velocity and the velocity of the body point
+/// that coincides with the base origin.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Motion {
+    pub w: Vector3<f64>,
+    pub v: Vector3<f64>,
+}
+
+/// A spatial force vector `(n_O, f)`: moment about the base origin and force.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Force {
+    pub n: Vector3<f64>,
+    pub f: Vector3<f64>,
+}
+
+impl Motion {
+    pub const ZERO: Motion = Motion { w: Vector3::new(0.0, 0.0, 0.0), v: Vector3::new(0.0, 0.0, 0.0) };
+
+    /// Motion cross product `self × m` = `(ω×ω', ω×v' + v×ω')`.
+    #[inline]
+    pub fn cross(&self, m: &Motion) -> Motion {
+        Motion { w: self.w.cross(&m.w), v: self.w.cross(&m.v) + self.v.cross(&m.w) }
+    }
+
+    /// Force cross product `self ×* f` = `(ω×n + v×f, ω×f)`.
+    #[inline]
+    pub fn cross_force(&self, f: &Force) -> Force {
+        Force { n: self.w.cross(&f.n) + self.v.cross(&f.f), f: self.w.cross(&f.f) }
+    }
+
+    /// The power pairing `m · f = ω·n + v·f`.
+    #[inline]
+    pub fn dot(&self, f: &Force) -> f64 {
+        self.w.dot(&f.n) + self.v.dot(&f.f)
+    }
+
+    #[inline]
+    pub fn scale(&self, s: f64) -> Motion {
+        Motion { w: self.w * s, v: self.v * s }
+    }
+
+    #[inline]
+    pub fn add(&self, m: &Motion) -> Motion {
+        Motion { w: self.w + m.w, v: self.v + m.v }
+    }
+}
+
+impl Force {
+    pub const ZERO: Force = Force { n: Vector3::new(0.0, 0.0, 0.0), f: Vector3::new(0.0, 0.0, 0.0) };
+
+    #[inline]
+    pub fn add(&self, o: &Force) -> Force {
+        Force { n: self.n + o.n, f: self.f + o.f }
+    }
+}
+
+/// A rigid-body spatial inertia about the base origin: mass m, first moment `h = m c`
+/// and the rotational inertia about O, `I_O = I_c + m S(c)ᵀ S(c)` (Steiner), all in
+/// base coordinates. Sums of bodies are sums of the three parts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpatialInertia {
+    pub m: f64,
+    pub h: Vector3<f64>,
+    pub i_o: Matrix3<f64>,
+}
+
+impl Default for SpatialInertia {
+    fn default() -> Self {
+        SpatialInertia { m: 0.0, h: Vector3::zeros(), i_o: Matrix3::zeros() }
+    }
+}
+
+impl SpatialInertia {
+    /// The inertia of a body with mass `m`, CoM `c` and inertia `i_c` about its CoM
+    /// (all in base coordinates).
+    #[inline]
+    pub fn from_body(m: f64, c: &Vector3<f64>, i_c: &Matrix3<f64>) -> SpatialInertia {
+        let cc = c.dot(c);
+        let mut i_o = *i_c - (c * c.transpose()) * m;
+        i_o[(0, 0)] += m * cc;
+        i_o[(1, 1)] += m * cc;
+        i_o[(2, 2)] += m * cc;
+        SpatialInertia { m, h: c * m, i_o }
+    }
+
+    /// Momentum `I m`: `(I_O ω + h × v, m v − h × ω)`.
+    #[inline]
+    pub fn apply(&self, m: &Motion) -> Force {
+        Force { n: self.i_o * m.w + self.h.cross(&m.v), f: m.v * self.m - self.h.cross(&m.w) }
+    }
+
+    #[inline]
+    pub fn add_assign(&mut self, o: &SpatialInertia) {
+        self.m += o.m;
+        self.h += o.h;
+        self.i_o += o.i_o;
+    }
+}

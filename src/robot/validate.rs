@@ -1,0 +1,119 @@
+//! Physical validation of robot models.
+
+use std::collections::BTreeMap;
+
+use nalgebra::SymmetricEigen;
+
+use super::{InertiaSpec, Model, ModelError};
+use crate::dynamics::NumericModel;
+
+/// Structure checks, then (when every symbol has a value) the numeric checks, so a bad
+/// number in a file is reported when the file is loaded.
+pub(crate) fn validate_model(model: &Model) -> Result<(), ModelError> {
+    let file = &model.source;
+    if model.joints.is_empty() {
+        return Err(ModelError::invalid(file, "joints", "a robot needs at least one joint"));
+    }
+    if model.links.len() != model.joints.len() {
+        return Err(ModelError::invalid(
+            file,
+            "links",
+            format!(
+                "need one link per joint ({} joints, {} links)",
+                model.joints.len(),
+                model.links.len()
+            ),
+        ));
+    }
+    if model.symbols().iter().all(|s| model.values.contains_key(s)) {
+        model.numeric(&BTreeMap::new())?;
+    }
+    Ok(())
+}
+
+/// Relative tolerance for the inertia checks: a few ulps of the largest moment.
+const INERTIA_RTOL: f64 = 1e-12;
+
+/// Checks masses, inertias, motors and friction of a resolved model.
+pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), ModelError> {
+    let file = &model.source;
+    for (i, (link, l)) in model.links.iter().zip(&num.links).enumerate() {
+        let item = format!("link {}", i + 1);
+        if !(l.mass > 0.0) {
+            return Err(ModelError::invalid(file, item, format!("mass must be > 0 (got {})", l.mass)));
+        }
+        if l.com.iter().any(|v| !v.is_finite()) || l.inertia.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::invalid(file, item, "CoM and inertia must be finite numbers"));
+        }
+        match &link.inertia {
+            InertiaSpec::Components(_) => {
+                let eig = SymmetricEigen::new(l.inertia).eigenvalues;
+                let scale = eig.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+                let tol = INERTIA_RTOL * scale;
+                if eig.iter().any(|&e| e <= tol) {
+                    return Err(ModelError::invalid(
+                        file,
+                        item,
+                        format!(
+                            "inertia must be positive definite (principal moments {:.6e}, {:.6e}, {:.6e})",
+                            eig[0], eig[1], eig[2]
+                        ),
+                    ));
+                }
+                for k in 0..3 {
+                    let (a, b, c) = (eig[k], eig[(k + 1) % 3], eig[(k + 2) % 3]);
+                    if a + b < c - tol {
+                        return Err(ModelError::invalid(
+                            file,
+                            item,
+                            format!(
+                                "inertia violates the triangle inequality: principal moments {a:.6e} + {b:.6e} < {c:.6e}"
+                            ),
+                        ));
+                    }
+                }
+            }
+            spec => {
+                for (name, p) in super::shapes::params(spec) {
+                    let v = p
+                        .resolve(&num.values)
+                        .expect("resolved when the numeric model was built");
+                    if !(v > 0.0) {
+                        return Err(ModelError::invalid(
+                            file,
+                            format!("{item}: inertia {name}"),
+                            format!("must be > 0 (got {v})"),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    for (i, j) in num.joints.iter().enumerate() {
+        let item = format!("joint {}", i + 1);
+        if let Some((i_m, n_r)) = j.motor {
+            if !(i_m >= 0.0) {
+                return Err(ModelError::invalid(file, format!("{item}: motor I_m"), format!("must be >= 0 (got {i_m})")));
+            }
+            if !(n_r != 0.0 && n_r.is_finite()) {
+                return Err(ModelError::invalid(file, format!("{item}: motor n_r"), format!("must be non-zero (got {n_r})")));
+            }
+        }
+        if let Some((b_l, b_m)) = j.friction_coefficients {
+            if !(b_l >= 0.0) || !(b_m >= 0.0) {
+                return Err(ModelError::invalid(
+                    file,
+                    format!("{item}: friction"),
+                    format!("b_l and b_m must be >= 0 (got {b_l}, {b_m})"),
+                ));
+            }
+        }
+        if !j.is_finite() {
+            return Err(ModelError::invalid(file, item, "joint parameters must be finite numbers"));
+        }
+    }
+    if num.gravity.iter().any(|v| !v.is_finite()) {
+        return Err(ModelError::invalid(file, "gravity", "must be finite numbers"));
+    }
+    Ok(())
+}
