@@ -32,9 +32,7 @@ struct Cli {
 enum Command {
     Homework(homework::Args),
     Book(book::Args),
-    /// Evaluate M, c, g, S, C_k, Mdot and u of a robot at one state.
     Eval(eval::Args),
-    /// Check the structural properties of a robot's dynamic model.
     Check(check::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
