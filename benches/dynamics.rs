@@ -4,23 +4,38 @@
 use std::collections::BTreeMap;
 use std::hint::black_box;
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{Criterion, criterion_group, criterion_main};
 use dynbook::dynamics::*;
 use dynbook::robot::Model;
 
 fn bench(c: &mut Criterion) {
-    let model = Model::load("robots/panda.toml").unwrap().numeric(&BTreeMap::new()).unwrap();
+    let model = Model::load("robots/panda.toml")
+        .unwrap()
+        .numeric(&BTreeMap::new())
+        .unwrap();
     let mut data = Data::new(&model);
     let q = [0.1, -0.4, 0.3, -1.9, 0.2, 1.6, 0.7];
     let qd = [0.5, -0.3, 0.2, 0.4, -0.6, 0.1, 0.9];
     let qdd = [1.0, -0.5, 0.3, 0.2, -0.1, 0.4, 0.6];
     let u = [1.0, 2.0, -1.0, 0.5, 0.2, -0.3, 0.1];
-    c.bench_function("panda/crba", |b| b.iter(|| crba(&model, &mut data, black_box(&q))[(0, 0)]));
-    c.bench_function("panda/gravity", |b| b.iter(|| gravity(&model, &mut data, black_box(&q))[0]));
-    c.bench_function("panda/rnea", |b| b.iter(|| rnea(&model, &mut data, black_box(&q), &qd, &qdd)[0]));
-    c.bench_function("panda/coriolis_vector", |b| b.iter(|| coriolis_vector(&model, &mut data, black_box(&q), &qd)[0]));
-    c.bench_function("panda/christoffel", |b| b.iter(|| christoffel(&model, &mut data, black_box(&q))[0][(0, 0)]));
-    c.bench_function("panda/factorization_matrix", |b| b.iter(|| factorization_matrix(&model, &mut data, black_box(&q), &qd)[(0, 0)]));
+    c.bench_function("panda/crba", |b| {
+        b.iter(|| crba(&model, &mut data, black_box(&q))[(0, 0)])
+    });
+    c.bench_function("panda/gravity", |b| {
+        b.iter(|| gravity(&model, &mut data, black_box(&q))[0])
+    });
+    c.bench_function("panda/rnea", |b| {
+        b.iter(|| rnea(&model, &mut data, black_box(&q), &qd, &qdd)[0])
+    });
+    c.bench_function("panda/coriolis_vector", |b| {
+        b.iter(|| coriolis_vector(&model, &mut data, black_box(&q), &qd)[0])
+    });
+    c.bench_function("panda/christoffel", |b| {
+        b.iter(|| christoffel(&model, &mut data, black_box(&q))[0][(0, 0)])
+    });
+    c.bench_function("panda/factorization_matrix", |b| {
+        b.iter(|| factorization_matrix(&model, &mut data, black_box(&q), &qd)[(0, 0)])
+    });
     c.bench_function("panda/forward_dynamics", |b| {
         b.iter(|| forward_dynamics(&model, &mut data, black_box(&q), &qd, &u).unwrap()[0])
     });

@@ -9,9 +9,9 @@
 
 pub mod book;
 pub mod derivation;
+pub mod dynamics;
 pub mod fsutil;
 pub mod homework;
 pub mod rigid_body;
-pub mod scalar;
-pub mod dynamics;
 pub mod robot;
+pub mod scalar;

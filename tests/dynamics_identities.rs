@@ -6,7 +6,6 @@ mod robot_strategies;
 
 use std::collections::BTreeMap;
 
-use robot_strategies::{robot, robot_and_state, robot_with};
 use dynbook::dynamics::properties::{self, PROPERTY_NAMES, TOLERANCE};
 use dynbook::dynamics::*;
 use dynbook::robot::Model;
@@ -14,9 +13,13 @@ use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use robot_strategies::{robot, robot_and_state, robot_with};
 
 fn config() -> ProptestConfig {
-    ProptestConfig { cases: 48, ..ProptestConfig::default() }
+    ProptestConfig {
+        cases: 48,
+        ..ProptestConfig::default()
+    }
 }
 
 fn dv(v: &[f64]) -> DVector<f64> {
@@ -164,7 +167,10 @@ fn rk4_energy_drift(model: &NumericModel, q0: &[f64], qd0: &[f64], coriolis_fact
         let c = coriolis_vector(model, &mut data, q, qd).clone();
         let u: Vec<f64> = (0..n).map(|i| (1.0 - coriolis_factor) * c[i]).collect();
         let _ = &zero;
-        forward_dynamics(model, &mut data, q, qd, &u).unwrap().as_slice().to_vec()
+        forward_dynamics(model, &mut data, q, qd, &u)
+            .unwrap()
+            .as_slice()
+            .to_vec()
     };
     let energy = |q: &[f64], qd: &[f64]| {
         let mut d = Data::new(model);
@@ -173,11 +179,15 @@ fn rk4_energy_drift(model: &NumericModel, q0: &[f64], qd0: &[f64], coriolis_fact
     let (mut q, mut qd) = (q0.to_vec(), qd0.to_vec());
     let e0 = energy(&q, &qd);
     let mut d0 = Data::new(model);
-    let scale = kinetic_energy(model, &mut d0, &q, &qd) + gravitational_energy(model, &mut d0, &q).abs() + 1.0;
+    let scale = kinetic_energy(model, &mut d0, &q, &qd)
+        + gravitational_energy(model, &mut d0, &q).abs()
+        + 1.0;
     let h = 1e-3;
     let mut worst: f64 = 0.0;
     for _ in 0..300 {
-        let add = |a: &[f64], b: &[f64], s: f64| a.iter().zip(b).map(|(x, y)| x + s * y).collect::<Vec<_>>();
+        let add = |a: &[f64], b: &[f64], s: f64| {
+            a.iter().zip(b).map(|(x, y)| x + s * y).collect::<Vec<_>>()
+        };
         let k1q = qd.clone();
         let k1v = accel(&q, &qd);
         let k2q = add(&qd, &k1v, h / 2.0);
@@ -197,10 +207,17 @@ fn rk4_energy_drift(model: &NumericModel, q0: &[f64], qd0: &[f64], coriolis_fact
 
 #[test]
 fn energy_is_conserved_by_rk4() {
-    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig { cases: 12, ..ProptestConfig::default() });
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        cases: 12,
+        ..ProptestConfig::default()
+    });
     let strategy = robot_with(1..=7).prop_flat_map(|m| {
         let n = m.dof();
-        (Just(m), prop::collection::vec(-3.0..3.0f64, n), prop::collection::vec(-1.0..1.0f64, n))
+        (
+            Just(m),
+            prop::collection::vec(-3.0..3.0f64, n),
+            prop::collection::vec(-1.0..1.0f64, n),
+        )
     });
     runner
         .run(&strategy, |(model, q, qd)| {
@@ -214,16 +231,25 @@ fn energy_is_conserved_by_rk4() {
 /// Wrong term caught: doubling c makes the energy drift far beyond the bound.
 #[test]
 fn energy_drift_catches_wrong_coriolis() {
-    let model = Model::load("robots/rrr_planar.toml").unwrap().numeric(&BTreeMap::new()).unwrap();
+    let model = Model::load("robots/rrr_planar.toml")
+        .unwrap()
+        .numeric(&BTreeMap::new())
+        .unwrap();
     let drift = rk4_energy_drift(&model, &[0.3, -0.5, 0.8], &[1.5, -1.0, 2.0], 2.0);
-    assert!(drift > 1e-3, "drift {drift:e} should reveal the wrong model");
+    assert!(
+        drift > 1e-3,
+        "drift {drift:e} should reveal the wrong model"
+    );
 }
 
 /// Wrong terms caught by the CRBA = definition suite: dropping the rotor term or using
 /// Rᵀ I R instead of R I Rᵀ is detected.
 #[test]
 fn definition_suite_catches_wrong_terms() {
-    let model = Model::load("robots/anthropomorphic.toml").unwrap().numeric(&BTreeMap::new()).unwrap();
+    let model = Model::load("robots/anthropomorphic.toml")
+        .unwrap()
+        .numeric(&BTreeMap::new())
+        .unwrap();
     let q = [0.3, -0.7, 1.1];
     let mut data = Data::new(&model);
     let m = crba(&model, &mut data, &q).clone();
@@ -231,7 +257,17 @@ fn definition_suite_catches_wrong_terms() {
     // Wrong: the inertia tensors with their axes permuted (a wrong frame for I_ci).
     let mut wrong = chain.clone();
     for l in &mut wrong.links {
-        l.inertia = nalgebra::Matrix3::new(l.inertia[(2, 2)], 0.0, 0.0, 0.0, l.inertia[(0, 0)], 0.0, 0.0, 0.0, l.inertia[(1, 1)]);
+        l.inertia = nalgebra::Matrix3::new(
+            l.inertia[(2, 2)],
+            0.0,
+            0.0,
+            0.0,
+            l.inertia[(0, 0)],
+            0.0,
+            0.0,
+            0.0,
+            l.inertia[(1, 1)],
+        );
     }
     assert!(properties::relative_difference(&m, &inertia_matrix_definition(&wrong)) > 1e-3);
     // Wrong: rotor term missing (the file has motors on every joint).
@@ -247,7 +283,10 @@ fn definition_suite_catches_wrong_terms() {
 /// non-positive M is caught.
 #[test]
 fn property_suite_catches_wrong_terms() {
-    let model = Model::load("robots/puma560.toml").unwrap().numeric(&BTreeMap::new()).unwrap();
+    let model = Model::load("robots/puma560.toml")
+        .unwrap()
+        .numeric(&BTreeMap::new())
+        .unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let sample = properties::random_sample(&model, &mut rng);
     let (q, qd) = (&sample.q[..], &sample.qd[..]);
@@ -263,7 +302,11 @@ fn property_suite_catches_wrong_terms() {
     let half_mdot = &mdot * 0.5;
     assert!(properties::factorization_error(&c, &half_mdot, &qdv, &m0) > 1e-3);
     let dm = inertia_matrix_partials(&model, &mut data, q).to_vec();
-    let s_wrong = DMatrix::from_fn(n, n, |k, j| (0..n).map(|i| 0.5 * (dm[i][(k, j)] + dm[j][(k, i)]) * qd[i]).sum());
+    let s_wrong = DMatrix::from_fn(n, n, |k, j| {
+        (0..n)
+            .map(|i| 0.5 * (dm[i][(k, j)] + dm[j][(k, i)]) * qd[i])
+            .sum()
+    });
     assert!(properties::skew_error(&mdot, &s_wrong) > 1e-3);
     assert!(properties::factorization_error(&c, &s_wrong, &qdv, &m0) > 1e-3);
     assert!(properties::quadratic_form_error(&mdot, &s_wrong, &qdv) > 1e-3);
@@ -271,7 +314,9 @@ fn property_suite_catches_wrong_terms() {
     let u = DVector::from_fn(n, |_, _| rng.random_range(-10.0..10.0));
     let m = crba(&model, &mut data, q).clone();
     let g = gravity(&model, &mut data, q).clone();
-    let qdd = forward_dynamics(&model, &mut data, q, qd, u.as_slice()).unwrap().clone();
+    let qdd = forward_dynamics(&model, &mut data, q, qd, u.as_slice())
+        .unwrap()
+        .clone();
     assert!(properties::energy_balance_error(&m, &mdot, &g, &qdv, &qdd, &u) < TOLERANCE);
     assert!(properties::energy_balance_error(&m, &mdot, &(-&g), &qdv, &qdd, &u) > 1e-3);
     // Christoffel matrices made non-symmetric, and an indefinite "M".
@@ -289,7 +334,10 @@ fn property_suite_catches_wrong_terms() {
 /// link's contribution scaled differ from the finite differences.
 #[test]
 fn christoffel_suite_catches_wrong_term() {
-    let model = Model::load("robots/rrr_planar.toml").unwrap().numeric(&BTreeMap::new()).unwrap();
+    let model = Model::load("robots/rrr_planar.toml")
+        .unwrap()
+        .numeric(&BTreeMap::new())
+        .unwrap();
     let q = [0.2, 0.9, -0.4];
     let mut data = Data::new(&model);
     let mut ck = christoffel(&model, &mut data, &q).to_vec();

@@ -91,7 +91,11 @@ fn closed_form_suite_catches_wrong_terms() {
     let mut data = Data::new(&model);
     let v = &model.values;
     let without_rotor = v["I_l"] + v["m"] * v["d"] * v["d"];
-    assert!(!close(crba(&model, &mut data, &[0.3])[(0, 0)], without_rotor, without_rotor));
+    assert!(!close(
+        crba(&model, &mut data, &[0.3])[(0, 0)],
+        without_rotor,
+        without_rotor
+    ));
     let pr = load("robots/pr.toml", &[("d_c1", 0.1), ("d_c2", 0.4)]);
     let mut data = Data::new(&pr);
     let m12 = crba(&pr, &mut data, &[0.0, 0.7])[(0, 1)];
@@ -102,8 +106,16 @@ fn closed_form_suite_catches_wrong_terms() {
 #[test]
 fn shipped_robots_pass_check() {
     let names = [
-        "pendulum", "pr", "rr_planar", "rrr_planar", "rp_planar", "anthropomorphic", "scara",
-        "cylindrical", "puma560", "panda",
+        "pendulum",
+        "pr",
+        "rr_planar",
+        "rrr_planar",
+        "rp_planar",
+        "anthropomorphic",
+        "scara",
+        "cylindrical",
+        "puma560",
+        "panda",
     ];
     for name in names {
         let model = load(&format!("robots/{name}.toml"), &[]);
@@ -115,7 +127,10 @@ fn shipped_robots_pass_check() {
         let mut data = Data::new(&model);
         let m = crba(&model, &mut data, &q).clone();
         let m_def = inertia_matrix_definition(&chain_values(&model, &q).unwrap());
-        assert!(properties::relative_difference(&m, &m_def) < TOLERANCE, "{name}");
+        assert!(
+            properties::relative_difference(&m, &m_def) < TOLERANCE,
+            "{name}"
+        );
     }
     assert_eq!(load("robots/panda.toml", &[]).dof(), 7);
     assert_eq!(load("robots/puma560.toml", &[]).dof(), 6);
@@ -127,14 +142,30 @@ fn parameters_keep_their_form() {
     let model = Model::load("robots/pr.toml").unwrap();
     let symbols: Vec<String> = model.symbols().into_iter().collect();
     assert_eq!(symbols, ["I_c2zz", "d_c1", "d_c2", "m1", "m2"]);
-    let dynbook::robot::JointFrame::Dh(row) = &model.joints[0].frame else { panic!("DH") };
+    let dynbook::robot::JointFrame::Dh(row) = &model.joints[0].frame else {
+        panic!("DH")
+    };
     assert_eq!(row.alpha, Param::Pi { num: 1, den: 2 });
-    assert_eq!(model.links[0].com[1], Param::Symbol { name: "d_c1".into(), negated: true });
-    assert_eq!(model.values["d_c2"], Param::Number { value: 0.4, text: "0.4".into() });
+    assert_eq!(
+        model.links[0].com[1],
+        Param::Symbol {
+            name: "d_c1".into(),
+            negated: true
+        }
+    );
+    assert_eq!(
+        model.values["d_c2"],
+        Param::Number {
+            value: 0.4,
+            text: "0.4".into()
+        }
+    );
 }
 
 fn err_of(text: &str) -> String {
-    Model::from_toml_str(text, "robots/x.toml").unwrap_err().to_string()
+    Model::from_toml_str(text, "robots/x.toml")
+        .unwrap_err()
+        .to_string()
 }
 
 const ONE_LINK: &str = r#"
@@ -155,32 +186,62 @@ fn one_link(mass: &str, inertia: &str) -> String {
 fn validation_errors_name_file_item_and_rule() {
     let ok = "{ xx = 1, yy = 1, zz = 1 }";
     assert!(Model::from_toml_str(&one_link("1", ok), "robots/x.toml").is_ok());
-    assert_eq!(err_of(&one_link("-1", ok)), "robots/x.toml: link 1: mass must be > 0 (got -1)");
+    assert_eq!(
+        err_of(&one_link("-1", ok)),
+        "robots/x.toml: link 1: mass must be > 0 (got -1)"
+    );
     assert!(err_of(&one_link("0", ok)).contains("link 1: mass must be > 0"));
     assert!(err_of(&one_link("\"nan\"", ok)).contains("link 1: mass"));
     assert!(err_of(&one_link("1", "{ xx = 1, yy = 1, zz = 3 }")).contains("triangle inequality"));
     assert!(err_of(&one_link("1", "{ xx = 1, yy = -1, zz = 1 }")).contains("positive definite"));
-    assert!(err_of(&one_link("1", "{ xx = 1, yy = 1, zz = 1, xy = 2 }")).contains("positive definite"));
-    assert!(err_of(&one_link("1", "{ shape = \"rod\", length = -1 }")).contains("link 1: inertia length: must be > 0"));
+    assert!(
+        err_of(&one_link("1", "{ xx = 1, yy = 1, zz = 1, xy = 2 }")).contains("positive definite")
+    );
+    assert!(
+        err_of(&one_link("1", "{ shape = \"rod\", length = -1 }"))
+            .contains("link 1: inertia length: must be > 0")
+    );
     assert!(err_of(&one_link("1", "{ shape = \"blob\" }")).contains("unknown shape"));
     assert!(err_of(&one_link("1", "{ xx = 1, yy = 1 }")).contains("missing `zz`"));
-    assert!(err_of(&one_link("1", "{ xx = 1, yy = 1, zz = 1, q = 1 }")).contains("unknown key `q`"));
+    assert!(
+        err_of(&one_link("1", "{ xx = 1, yy = 1, zz = 1, q = 1 }")).contains("unknown key `q`")
+    );
     assert!(err_of(&one_link("\"2x\"", ok)).contains("link 1: mass: `2x` is not a number"));
     // Structure.
-    let e = err_of("name = \"x\"\n[[joints]]\nkind = \"spherical\"\n[[links]]\nmass = 1\ninertia = { shape = \"point\" }\n");
-    assert!(e.contains("joint 1: kind: must be \"revolute\" or \"prismatic\""), "{e}");
+    let e = err_of(
+        "name = \"x\"\n[[joints]]\nkind = \"spherical\"\n[[links]]\nmass = 1\ninertia = { shape = \"point\" }\n",
+    );
+    assert!(
+        e.contains("joint 1: kind: must be \"revolute\" or \"prismatic\""),
+        "{e}"
+    );
     let e = err_of("name = \"x\"\n[[joints]]\nkind = \"revolute\"\n");
     assert!(e.contains("need one link per joint"), "{e}");
     let e = err_of("name = \"x\"\nmas = 3\n");
-    assert!(e.starts_with("robots/x.toml: malformed TOML: line 2: unknown field `mas`"), "{e}");
+    assert!(
+        e.starts_with("robots/x.toml: malformed TOML: line 2: unknown field `mas`"),
+        "{e}"
+    );
     // Symbols without values are fine for symbolic use, an error for numeric use.
     let model = Model::from_toml_str(&one_link("\"m\"", ok), "robots/x.toml").unwrap();
     let e = model.numeric(&BTreeMap::new()).unwrap_err();
-    assert_eq!(e.to_string(), "robots/x.toml: link 1: mass: symbol `m` has no value (add it to [values] or pass --set m=VALUE)");
+    assert_eq!(
+        e.to_string(),
+        "robots/x.toml: link 1: mass: symbol `m` has no value (add it to [values] or pass --set m=VALUE)"
+    );
     let set: BTreeMap<String, f64> = [("m".to_string(), -2.0)].into();
-    assert!(model.numeric(&set).unwrap_err().to_string().contains("mass must be > 0 (got -2)"));
+    assert!(
+        model
+            .numeric(&set)
+            .unwrap_err()
+            .to_string()
+            .contains("mass must be > 0 (got -2)")
+    );
     let set: BTreeMap<String, f64> = [("mm".to_string(), 2.0)].into();
-    assert!(matches!(model.numeric(&set), Err(ModelError::UnknownSymbol { .. })));
+    assert!(matches!(
+        model.numeric(&set),
+        Err(ModelError::UnknownSymbol { .. })
+    ));
 }
 
 // ---------------------------------------------------------------- URDF vs Pinocchio
@@ -206,7 +267,10 @@ fn compare_with_pinocchio(case: &str) {
         gravity: Some([grav[0], grav[1], grav[2]]),
     };
     let urdf = format!("tests/fixtures/{}", fx["urdf"].as_str().unwrap());
-    let model = Model::load_with(&urdf, &options).unwrap().numeric(&BTreeMap::new()).unwrap();
+    let model = Model::load_with(&urdf, &options)
+        .unwrap()
+        .numeric(&BTreeMap::new())
+        .unwrap();
     let mut data = Data::new(&model);
     for s in fx["samples"].as_array().unwrap() {
         let q: Vec<f64> = serde_json::from_value(s["q"].clone()).unwrap();
@@ -219,18 +283,30 @@ fn compare_with_pinocchio(case: &str) {
         assert!(err < 1e-12, "{case}: M differs by {err:e}");
         let g = gravity(&model, &mut data, &q).clone();
         let g_ref = json_vector(&s["g"]);
-        assert!((&g - &g_ref).amax() < 1e-12 * g_ref.amax().max(1.0), "{case}: g");
+        assert!(
+            (&g - &g_ref).amax() < 1e-12 * g_ref.amax().max(1.0),
+            "{case}: g"
+        );
         let c = coriolis_vector(&model, &mut data, &q, &qd).clone();
         let c_ref = json_vector(&s["c"]);
-        assert!((&c - &c_ref).amax() < 1e-12 * (m.amax() * 4.0 * qd.len() as f64), "{case}: c");
+        assert!(
+            (&c - &c_ref).amax() < 1e-12 * (m.amax() * 4.0 * qd.len() as f64),
+            "{case}: c"
+        );
         let u = rnea(&model, &mut data, &q, &qd, &qdd).clone();
         let u_ref = json_vector(&s["u"]);
-        assert!((&u - &u_ref).amax() < 1e-12 * u_ref.amax().max(1.0), "{case}: u {u} vs {u_ref}");
+        assert!(
+            (&u - &u_ref).amax() < 1e-12 * u_ref.amax().max(1.0),
+            "{case}: u {u} vs {u_ref}"
+        );
         // Pinocchio's Coriolis matrix satisfies c = C q̇ and Ṁ = C + Cᵀ, as our S does.
         let s_ours = factorization_matrix(&model, &mut data, &q, &qd).clone();
         let c_mat = json_matrix(&s["C"]);
         let qdv = DVector::from_vec(qd.clone());
-        assert!((&s_ours * &qdv - &c_mat * &qdv).amax() < 1e-11 * m.amax().max(1.0), "{case}: C qd");
+        assert!(
+            (&s_ours * &qdv - &c_mat * &qdv).amax() < 1e-11 * m.amax().max(1.0),
+            "{case}: C qd"
+        );
     }
 }
 
@@ -255,7 +331,9 @@ fn pinocchio_suite_catches_wrong_model() {
         .unwrap()
         .numeric(&BTreeMap::new())
         .unwrap();
-    let fx: serde_json::Value = serde_json::from_str(&std::fs::read_to_string("tests/fixtures/arm_chain.json").unwrap()).unwrap();
+    let fx: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("tests/fixtures/arm_chain.json").unwrap())
+            .unwrap();
     let s = &fx["samples"][0];
     let q: Vec<f64> = serde_json::from_value(s["q"].clone()).unwrap();
     let mut data = Data::new(&model);
@@ -265,22 +343,48 @@ fn pinocchio_suite_catches_wrong_model() {
 
 #[test]
 fn urdf_tree_needs_tip_and_inertia() {
-    let e = Model::load("tests/fixtures/gripper_tree.urdf").unwrap_err().to_string();
-    assert!(e.contains("link hand") && e.contains("--tip"), "{e}");
-    let e = Model::load_with("tests/fixtures/gripper_tree.urdf", &LoadOptions { tip: Some("nope".into()), gravity: None })
+    let e = Model::load("tests/fixtures/gripper_tree.urdf")
         .unwrap_err()
         .to_string();
+    assert!(e.contains("link hand") && e.contains("--tip"), "{e}");
+    let e = Model::load_with(
+        "tests/fixtures/gripper_tree.urdf",
+        &LoadOptions {
+            tip: Some("nope".into()),
+            gravity: None,
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("unknown link `nope`"), "{e}");
     let text = std::fs::read_to_string("tests/fixtures/gripper_tree.urdf").unwrap();
     let no_inertia = text.replace("<mass value=\"1.5\"/>", "<mass value=\"0\"/>");
-    let e = Model::from_urdf_str(&no_inertia, "g.urdf", &LoadOptions { tip: Some("hand".into()), gravity: None })
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("link l2") && e.contains("without inertial data"), "{e}");
-    let e = Model::from_urdf_str("<robot name='x'><link name='a'/>", "bad.urdf", &LoadOptions::default()).unwrap_err();
+    let e = Model::from_urdf_str(
+        &no_inertia,
+        "g.urdf",
+        &LoadOptions {
+            tip: Some("hand".into()),
+            gravity: None,
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("link l2") && e.contains("without inertial data"),
+        "{e}"
+    );
+    let e = Model::from_urdf_str(
+        "<robot name='x'><link name='a'/>",
+        "bad.urdf",
+        &LoadOptions::default(),
+    )
+    .unwrap_err();
     assert!(e.to_string().starts_with("bad.urdf: malformed URDF"), "{e}");
     // The default gravity is 9.81 along -z.
-    let m = Model::load("tests/fixtures/arm_chain.urdf").unwrap().numeric(&BTreeMap::new()).unwrap();
+    let m = Model::load("tests/fixtures/arm_chain.urdf")
+        .unwrap()
+        .numeric(&BTreeMap::new())
+        .unwrap();
     assert_eq!(m.gravity, nalgebra::Vector3::new(0.0, 0.0, -9.81));
     assert_eq!(m.dof(), 4);
 }
@@ -288,7 +392,10 @@ fn urdf_tree_needs_tip_and_inertia() {
 /// URDF models pass the structural checks too.
 #[test]
 fn urdf_models_pass_check() {
-    let m = Model::load("tests/fixtures/arm_chain.urdf").unwrap().numeric(&BTreeMap::new()).unwrap();
+    let m = Model::load("tests/fixtures/arm_chain.urdf")
+        .unwrap()
+        .numeric(&BTreeMap::new())
+        .unwrap();
     for r in properties::check_properties(&m, 20, 5) {
         assert!(r.passed(), "{}: {:e}", r.name, r.worst);
     }

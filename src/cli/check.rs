@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use dynbook::dynamics::properties::{self, Criterion, TOLERANCE};
 
-use super::eval::{load_robot, RobotOptions};
 use super::Outcome;
+use super::eval::{RobotOptions, load_robot};
 
 /// Verify the structural properties of the dynamic model at random configurations.
 ///
@@ -53,17 +53,30 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         args.samples,
         args.seed
     ));
-    out.push_str(&format!("{:<40} {:>12} {:>12}  {}\n", "property", "worst", "bound", "result"));
+    out.push_str(&format!(
+        "{:<40} {:>12} {:>12}  {}\n",
+        "property", "worst", "bound", "result"
+    ));
     let mut failures = Vec::new();
     for r in &results {
         let (worst, bound) = match r.criterion {
-            Criterion::ErrorBelowTolerance => (format!("{:.3e}", r.worst), format!("<= {TOLERANCE:.0e}")),
+            Criterion::ErrorBelowTolerance => {
+                (format!("{:.3e}", r.worst), format!("<= {TOLERANCE:.0e}"))
+            }
             Criterion::Positive => (format!("{:.3e}", r.worst), "> 0".to_string()),
         };
         let result = if r.passed() { "pass" } else { "FAIL" };
-        out.push_str(&format!("{:<40} {:>12} {:>12}  {}\n", r.name, worst, bound, result));
+        out.push_str(&format!(
+            "{:<40} {:>12} {:>12}  {}\n",
+            r.name, worst, bound, result
+        ));
         if let Some(s) = &r.failure {
-            failures.push(format!("{} fails at q = {}, qd = {}", r.name, fmt_list(&s.q), fmt_list(&s.qd)));
+            failures.push(format!(
+                "{} fails at q = {}, qd = {}",
+                r.name,
+                fmt_list(&s.q),
+                fmt_list(&s.qd)
+            ));
         }
     }
     print!("{out}");

@@ -101,7 +101,10 @@ fn parse_set(text: &str) -> anyhow::Result<BTreeMap<String, f64>> {
 }
 
 /// Loads and resolves the robot with the shared options.
-pub(super) fn load_robot(path: &std::path::Path, opts: &RobotOptions) -> anyhow::Result<NumericModel> {
+pub(super) fn load_robot(
+    path: &std::path::Path,
+    opts: &RobotOptions,
+) -> anyhow::Result<NumericModel> {
     let gravity = match &opts.gravity {
         Some(g) => {
             let v = parse_numbers("gravity", g)?;
@@ -112,7 +115,10 @@ pub(super) fn load_robot(path: &std::path::Path, opts: &RobotOptions) -> anyhow:
         }
         None => None,
     };
-    let options = LoadOptions { tip: opts.tip.clone(), gravity };
+    let options = LoadOptions {
+        tip: opts.tip.clone(),
+        gravity,
+    };
     let model = Model::load_with(path, &options)?;
     let overrides = match &opts.set {
         Some(s) => parse_set(s)?,
@@ -122,7 +128,11 @@ pub(super) fn load_robot(path: &std::path::Path, opts: &RobotOptions) -> anyhow:
 }
 
 fn rows(m: &DMatrix<f64>) -> serde_json::Value {
-    json!((0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>()).collect::<Vec<_>>())
+    json!(
+        (0..m.nrows())
+            .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    )
 }
 
 fn vector(v: &DVector<f64>) -> serde_json::Value {

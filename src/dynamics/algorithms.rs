@@ -39,11 +39,20 @@ pub fn crba<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64]) -> &'a DMat
 /// spatial force transmitted by joint i (links i..N).
 /// `v_i = v_{i-1} + S_i q̇_i`, `a_i = a_{i-1} + S_i q̈_i + v_i × S_i q̇_i`, `a_0 = (0, −g)`,
 /// `f_i = I_i a_i + v_i ×* I_i v_i`, `F_i = f_i + F_{i+1}`. Featherstone (2008) §5.3.
-fn newton_euler(model: &NumericModel, data: &mut Data, qd: &[f64], qdd: Option<&[f64]>, with_gravity: bool) {
+fn newton_euler(
+    model: &NumericModel,
+    data: &mut Data,
+    qd: &[f64],
+    qdd: Option<&[f64]>,
+    with_gravity: bool,
+) {
     let n = model.dof();
     let mut v = Motion::ZERO;
     let mut a = if with_gravity {
-        Motion { w: nalgebra::Vector3::zeros(), v: -model.gravity }
+        Motion {
+            w: nalgebra::Vector3::zeros(),
+            v: -model.gravity,
+        }
     } else {
         Motion::ZERO
     };
@@ -68,7 +77,13 @@ fn newton_euler(model: &NumericModel, data: &mut Data, qd: &[f64], qdd: Option<&
 /// Inverse dynamics `u = M(q) q̈ + c(q, q̇) + g(q)` by the recursive Newton–Euler algorithm
 /// (`u_i = S_iᵀ F_i + I_m n_r² q̈_i`); Featherstone (2008) §5.3, Siciliano et al. §7.5.
 /// `q`, `qd`, `qdd`: N entries. Result in `data.u`.
-pub fn rnea<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -> &'a DVector<f64> {
+pub fn rnea<'a>(
+    model: &NumericModel,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> &'a DVector<f64> {
     let n = model.dof();
     check_len("qd", qd, n);
     check_len("qdd", qdd, n);
@@ -84,7 +99,12 @@ pub fn rnea<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64], qd: &[f64],
 /// Coriolis and centrifugal vector `c(q, q̇)` with `c_k = q̇ᵀ C_k(q) q̇` (course notes), computed
 /// independently of the Christoffel symbols as the Newton–Euler pass with q̈ = 0 and
 /// without gravity. `q`, `qd`: N entries. Result in `data.c`.
-pub fn coriolis_vector<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64], qd: &[f64]) -> &'a DVector<f64> {
+pub fn coriolis_vector<'a>(
+    model: &NumericModel,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> &'a DVector<f64> {
     let n = model.dof();
     check_len("qd", qd, n);
     kinematics(model, data, q);
@@ -109,7 +129,10 @@ pub fn gravity<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64]) -> &'a D
         let m = model.links[i].mass;
         mass += m;
         h += data.com[i] * m;
-        let f = Force { n: -h.cross(&g), f: -g * mass };
+        let f = Force {
+            n: -h.cross(&g),
+            f: -g * mass,
+        };
         data.g[i] = data.motion[i].dot(&f);
     }
     &data.g
@@ -126,7 +149,11 @@ pub fn gravity<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64]) -> &'a D
 /// Derived by differentiating `m_ij = S_iᵀ I^c_j S_j` with `∂I/∂q_k = S_k×* I − I S_k×`
 /// (cf. Featherstone 2008 §6.2 and Carpentier & Mansard 2018). `q`: N entries.
 /// Result in `data.dm`.
-pub fn inertia_matrix_partials<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64]) -> &'a [DMatrix<f64>] {
+pub fn inertia_matrix_partials<'a>(
+    model: &NumericModel,
+    data: &'a mut Data,
+    q: &[f64],
+) -> &'a [DMatrix<f64>] {
     let n = model.dof();
     kinematics(model, data, q);
     body_inertias(model, data);
@@ -180,7 +207,12 @@ pub fn christoffel<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64]) -> &
 
 /// Factorization matrix `S(q, q̇)` with `s_kj = Σ_i c_kij q̇_i`, so that `c = S q̇` and
 /// `Ṁ − 2S` is skew-symmetric (course notes). `q`, `qd`: N entries. Result in `data.s`.
-pub fn factorization_matrix<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64], qd: &[f64]) -> &'a DMatrix<f64> {
+pub fn factorization_matrix<'a>(
+    model: &NumericModel,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> &'a DMatrix<f64> {
     let n = model.dof();
     check_len("qd", qd, n);
     christoffel(model, data, q);
@@ -198,7 +230,12 @@ pub fn factorization_matrix<'a>(model: &NumericModel, data: &'a mut Data, q: &[f
 
 /// Time derivative of the inertia matrix, `Ṁ(q, q̇) = Σ_k (∂M/∂q_k) q̇_k`.
 /// `q`, `qd`: N entries. Result in `data.mdot`.
-pub fn inertia_matrix_derivative<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64], qd: &[f64]) -> &'a DMatrix<f64> {
+pub fn inertia_matrix_derivative<'a>(
+    model: &NumericModel,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+) -> &'a DMatrix<f64> {
     let n = model.dof();
     check_len("qd", qd, n);
     inertia_matrix_partials(model, data, q);
@@ -214,7 +251,9 @@ pub fn inertia_matrix_derivative<'a>(model: &NumericModel, data: &'a mut Data, q
 
 /// Error of [`forward_dynamics`]: M(q) is not numerically positive definite.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the inertia matrix is not positive definite (pivot {pivot} of the Cholesky factorization is {value:e})")]
+#[error(
+    "the inertia matrix is not positive definite (pivot {pivot} of the Cholesky factorization is {value:e})"
+)]
 pub struct NotPositiveDefinite {
     pub pivot: usize,
     pub value: f64,
@@ -245,7 +284,10 @@ pub fn forward_dynamics<'a>(
             d -= l[(j, k)] * l[(j, k)];
         }
         if !(d > 0.0) {
-            return Err(NotPositiveDefinite { pivot: j + 1, value: d });
+            return Err(NotPositiveDefinite {
+                pivot: j + 1,
+                value: d,
+            });
         }
         let d = d.sqrt();
         l[(j, j)] = d;
@@ -315,7 +357,9 @@ pub fn friction_force(model: &NumericModel, qd: &[f64], out: &mut DVector<f64>) 
 pub fn tip_force<'a>(model: &NumericModel, data: &'a mut Data, q: &[f64]) -> &'a DVector<f64> {
     let n = model.dof();
     data.tip.fill(0.0);
-    let Some(tip) = &model.tip else { return &data.tip };
+    let Some(tip) = &model.tip else {
+        return &data.tip;
+    };
     kinematics(model, data, q);
     let p = data.origin[n - 1] + data.rotation[n - 1] * tip.point;
     for i in 0..n {

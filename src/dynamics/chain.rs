@@ -48,7 +48,16 @@ pub fn chain_values(model: &NumericModel, q: &[f64]) -> Option<ChainValues<f64>>
     let mut convention = DhConvention::Standard;
     let mut joints = Vec::with_capacity(q.len());
     for (j, &qi) in model.joints.iter().zip(q) {
-        let JointGeometry::Dh { convention: c, a, d, theta, cos_alpha, sin_alpha, .. } = &j.geometry else {
+        let JointGeometry::Dh {
+            convention: c,
+            a,
+            d,
+            theta,
+            cos_alpha,
+            sin_alpha,
+            ..
+        } = &j.geometry
+        else {
             return None;
         };
         convention = *c;
@@ -73,7 +82,11 @@ pub fn chain_values(model: &NumericModel, q: &[f64]) -> Option<ChainValues<f64>>
         links: model
             .links
             .iter()
-            .map(|l| LinkValues { mass: l.mass, com: l.com, inertia: l.inertia })
+            .map(|l| LinkValues {
+                mass: l.mass,
+                com: l.com,
+                inertia: l.inertia,
+            })
             .collect(),
         gravity: model.gravity,
         motors: model.joints.iter().map(|j| j.motor).collect(),
@@ -93,8 +106,16 @@ pub struct Kinematics<S> {
 
 /// `^{i-1}A_i` as (rotation, translation): standard DH `Rot_z(θ) Trans_z(d) Trans_x(a) Rot_x(α)`,
 /// modified DH `Rot_x(α) Trans_x(a) Rot_z(θ) Trans_z(d)`.
-pub fn dh_transform<S: Scalar>(convention: DhConvention, j: &JointValues<S>) -> (Matrix3<S>, Vector3<S>) {
-    let (ct, st, ca, sa) = (j.cos_theta.clone(), j.sin_theta.clone(), j.cos_alpha.clone(), j.sin_alpha.clone());
+pub fn dh_transform<S: Scalar>(
+    convention: DhConvention,
+    j: &JointValues<S>,
+) -> (Matrix3<S>, Vector3<S>) {
+    let (ct, st, ca, sa) = (
+        j.cos_theta.clone(),
+        j.sin_theta.clone(),
+        j.cos_alpha.clone(),
+        j.sin_alpha.clone(),
+    );
     let z = S::zero();
     match convention {
         DhConvention::Standard => (
@@ -144,7 +165,11 @@ pub fn forward_kinematics<S: Scalar>(chain: &ChainValues<S>) -> Kinematics<S> {
         rotations.push(r);
         origins.push(p);
     }
-    Kinematics { rotations, origins, coms }
+    Kinematics {
+        rotations,
+        origins,
+        coms,
+    }
 }
 
 /// The partial Jacobians of the links (course notes): `v_ci = J_Li q̇`, `ω_i = J_Ai q̇`, each
@@ -186,7 +211,11 @@ pub fn com_jacobians<S: Scalar>(chain: &ChainValues<S>) -> ComJacobians<S> {
         linear.push(jl);
         angular.push(ja);
     }
-    ComJacobians { kinematics: kin, linear, angular }
+    ComJacobians {
+        kinematics: kin,
+        linear,
+        angular,
+    }
 }
 
 /// The inertia matrix by its definition (course notes):

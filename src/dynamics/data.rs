@@ -2,8 +2,8 @@
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
-use super::spatial::{Force, Motion, SpatialInertia};
 use super::NumericModel;
+use super::spatial::{Force, Motion, SpatialInertia};
 
 /// Preallocated storage for the algorithms of [`crate::dynamics`] (à la Pinocchio's `Data`).
 /// Each algorithm overwrites the fields it computes and returns a reference to its result.

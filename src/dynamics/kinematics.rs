@@ -14,12 +14,24 @@ use crate::robot::{DhConvention, JointKind};
 #[inline]
 pub fn joint_transform(joint: &NumericJoint, q: f64) -> (Matrix3<f64>, Vector3<f64>) {
     match &joint.geometry {
-        JointGeometry::Dh { convention, a, d, theta, cos_alpha: ca, sin_alpha: sa, .. } => {
+        JointGeometry::Dh {
+            convention,
+            a,
+            d,
+            theta,
+            cos_alpha: ca,
+            sin_alpha: sa,
+            ..
+        } => {
             let (theta, d) = match joint.kind {
                 JointKind::Revolute => (theta + q, *d),
                 JointKind::Prismatic => (*theta, d + q),
             };
-            let (st, ct) = if theta == 0.0 { (0.0, 1.0) } else { theta.sin_cos() };
+            let (st, ct) = if theta == 0.0 {
+                (0.0, 1.0)
+            } else {
+                theta.sin_cos()
+            };
             match convention {
                 DhConvention::Standard => (
                     Matrix3::new(ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, *sa, *ca),
@@ -31,7 +43,11 @@ pub fn joint_transform(joint: &NumericJoint, q: f64) -> (Matrix3<f64>, Vector3<f
                 ),
             }
         }
-        JointGeometry::Placement { rotation, translation, axis } => match joint.kind {
+        JointGeometry::Placement {
+            rotation,
+            translation,
+            axis,
+        } => match joint.kind {
             JointKind::Revolute => {
                 let r = Rotation3::from_axis_angle(&Unit::new_unchecked(*axis), q);
                 (rotation * r.matrix(), *translation)
@@ -58,9 +74,15 @@ pub fn kinematics(model: &NumericModel, data: &mut Data, q: &[f64]) {
         data.motion[i] = match joint.kind {
             JointKind::Revolute => {
                 let point = p + r * joint.axis_point;
-                Motion { w: z, v: point.cross(&z) }
+                Motion {
+                    w: z,
+                    v: point.cross(&z),
+                }
             }
-            JointKind::Prismatic => Motion { w: Vector3::zeros(), v: z },
+            JointKind::Prismatic => Motion {
+                w: Vector3::zeros(),
+                v: z,
+            },
         };
         data.com[i] = p + r * model.links[i].com;
         data.rotation[i] = r;

@@ -11,6 +11,10 @@
 //!   [`potential_energy`], on [`ChainValues`].
 //! * [`properties`]: the structural properties checked by `dynbook check`.
 
+// Numeric kernels index several arrays by joint number, and `!(x > 0.0)` is the NaN-safe
+// form of a positivity check (NaN must fail it).
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 mod algorithms;
 mod chain;
 mod data;
@@ -20,13 +24,13 @@ pub mod properties;
 pub mod spatial;
 
 pub use algorithms::{
-    christoffel, coriolis_vector, crba, factorization_matrix, forward_dynamics, friction_force,
-    gravitational_energy, gravity, inertia_matrix_derivative, inertia_matrix_partials,
-    kinetic_energy, rnea, tip_force, NotPositiveDefinite,
+    NotPositiveDefinite, christoffel, coriolis_vector, crba, factorization_matrix,
+    forward_dynamics, friction_force, gravitational_energy, gravity, inertia_matrix_derivative,
+    inertia_matrix_partials, kinetic_energy, rnea, tip_force,
 };
 pub use chain::{
-    chain_values, com_jacobians, dh_transform, forward_kinematics, inertia_matrix_definition,
-    potential_energy, ChainValues, ComJacobians, JointValues, Kinematics, LinkValues,
+    ChainValues, ComJacobians, JointValues, Kinematics, LinkValues, chain_values, com_jacobians,
+    dh_transform, forward_kinematics, inertia_matrix_definition, potential_energy,
 };
 pub use data::Data;
 pub use kinematics::{joint_transform, kinematics};

@@ -4,9 +4,7 @@ use std::collections::BTreeMap;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::robot::{
-    inertia_tensor, DhConvention, JointFrame, JointKind, Model, ModelError, Param,
-};
+use crate::robot::{DhConvention, JointFrame, JointKind, Model, ModelError, Param, inertia_tensor};
 
 /// The fixed geometry of a joint.
 #[derive(Debug, Clone, PartialEq)]
@@ -23,7 +21,11 @@ pub enum JointGeometry {
         sin_alpha: f64,
     },
     /// `child = parent · (rotation, translation) · motion(axis, q)` (URDF).
-    Placement { rotation: Matrix3<f64>, translation: Vector3<f64>, axis: Vector3<f64> },
+    Placement {
+        rotation: Matrix3<f64>,
+        translation: Vector3<f64>,
+        axis: Vector3<f64>,
+    },
 }
 
 /// One joint with resolved parameters.
@@ -49,10 +51,18 @@ pub struct NumericJoint {
 impl NumericJoint {
     pub(crate) fn is_finite(&self) -> bool {
         let g = match &self.geometry {
-            JointGeometry::Dh { a, alpha, d, theta, .. } => [*a, *alpha, *d, *theta].iter().all(|v| v.is_finite()),
-            JointGeometry::Placement { rotation, translation, axis } => {
-                rotation.iter().chain(translation.iter()).chain(axis.iter()).all(|v| v.is_finite())
-            }
+            JointGeometry::Dh {
+                a, alpha, d, theta, ..
+            } => [*a, *alpha, *d, *theta].iter().all(|v| v.is_finite()),
+            JointGeometry::Placement {
+                rotation,
+                translation,
+                axis,
+            } => rotation
+                .iter()
+                .chain(translation.iter())
+                .chain(axis.iter())
+                .all(|v| v.is_finite()),
         };
         g && self.rotor_inertia.is_finite() && self.damping.is_finite()
     }
@@ -97,11 +107,16 @@ impl NumericModel {
 
     /// True when every joint is a DH row (so [`chain_values`](super::chain_values) applies).
     pub fn is_dh(&self) -> bool {
-        self.joints.iter().all(|j| matches!(j.geometry, JointGeometry::Dh { .. }))
+        self.joints
+            .iter()
+            .all(|j| matches!(j.geometry, JointGeometry::Dh { .. }))
     }
 
     /// Resolves `model` with the symbol table `values`.
-    pub fn from_model(model: &Model, values: &BTreeMap<String, f64>) -> Result<NumericModel, ModelError> {
+    pub fn from_model(
+        model: &Model,
+        values: &BTreeMap<String, f64>,
+    ) -> Result<NumericModel, ModelError> {
         // Report the first symbol without a value, naming where it is used.
         let mut missing: Option<(String, String)> = None;
         model.for_each_param(|item, p| {
@@ -110,7 +125,11 @@ impl NumericModel {
             }
         });
         if let Some((item, symbol)) = missing {
-            return Err(ModelError::UnboundSymbol { file: model.source.clone(), item, symbol });
+            return Err(ModelError::UnboundSymbol {
+                file: model.source.clone(),
+                item,
+                symbol,
+            });
         }
         let r = |p: &Param| p.resolve(values).expect("checked above");
         let v3 = |p: &[Param; 3]| Vector3::new(r(&p[0]), r(&p[1]), r(&p[2]));
@@ -122,7 +141,10 @@ impl NumericModel {
                     let (sin_alpha, cos_alpha) = exact_sin_cos(&row.alpha, alpha);
                     let a = r(&row.a);
                     let (axis, point) = match model.convention {
-                        DhConvention::Standard => (Vector3::new(0.0, sin_alpha, cos_alpha), Vector3::new(-a, 0.0, 0.0)),
+                        DhConvention::Standard => (
+                            Vector3::new(0.0, sin_alpha, cos_alpha),
+                            Vector3::new(-a, 0.0, 0.0),
+                        ),
                         DhConvention::Modified => (Vector3::z(), Vector3::zeros()),
                     };
                     (
@@ -140,7 +162,11 @@ impl NumericModel {
                     )
                 }
                 JointFrame::Placement(p) => (
-                    JointGeometry::Placement { rotation: p.rotation, translation: p.translation, axis: p.axis },
+                    JointGeometry::Placement {
+                        rotation: p.rotation,
+                        translation: p.translation,
+                        axis: p.axis,
+                    },
                     p.axis,
                     Vector3::zeros(),
                 ),
@@ -157,7 +183,9 @@ impl NumericModel {
                 motor,
                 friction_coefficients,
                 rotor_inertia: motor.map(|(i_m, n_r)| i_m * n_r * n_r).unwrap_or(0.0),
-                damping: friction_coefficients.map(|(b_l, b_m)| b_l + b_m * n_r * n_r).unwrap_or(0.0),
+                damping: friction_coefficients
+                    .map(|(b_l, b_m)| b_l + b_m * n_r * n_r)
+                    .unwrap_or(0.0),
             });
         }
         let links = model
@@ -178,7 +206,10 @@ impl NumericModel {
             joints,
             links,
             gravity: v3(&model.gravity),
-            tip: model.tip.as_ref().map(|t| NumericTip { point: v3(&t.point), force: v3(&t.force) }),
+            tip: model.tip.as_ref().map(|t| NumericTip {
+                point: v3(&t.point),
+                force: v3(&t.force),
+            }),
             values: values.clone(),
         })
     }
@@ -188,7 +219,11 @@ impl NumericModel {
 /// is exactly 0, as on the symbolic side).
 pub(crate) fn exact_sin_cos(p: &Param, value: f64) -> (f64, f64) {
     if let Param::Pi { num, den } = p {
-        let quarter_turns = if 2 % den == 0 { Some(num * (2 / den)) } else { None };
+        let quarter_turns = if 2 % den == 0 {
+            Some(num * (2 / den))
+        } else {
+            None
+        };
         if let Some(k) = quarter_turns {
             return match k.rem_euclid(4) {
                 0 => (0.0, 1.0),

@@ -44,7 +44,10 @@ pub fn relative_difference(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
 /// `max_k |C_k − C_kᵀ| / max_k |C_k|`.
 pub fn christoffel_symmetry_error(c: &[DMatrix<f64>]) -> f64 {
     let scale = c.iter().map(max_abs).fold(0.0, f64::max);
-    c.iter().map(|ck| max_abs(&(ck - ck.transpose()))).fold(0.0, f64::max) / tiny(scale)
+    c.iter()
+        .map(|ck| max_abs(&(ck - ck.transpose())))
+        .fold(0.0, f64::max)
+        / tiny(scale)
 }
 
 /// `max |N + Nᵀ|` for `N = Ṁ − 2S`, relative to `max |Ṁ| + 2 max |S|`.
@@ -64,7 +67,12 @@ pub fn quadratic_form_error(mdot: &DMatrix<f64>, s: &DMatrix<f64>, qd: &DVector<
 /// `max |c − S q̇|` relative to `max |S| ‖q̇‖₁ + max |c| + max |M| ‖q̇‖₁²` (the last term is
 /// the size of the inertial forces the Newton–Euler pass sums, so rounding noise in a c
 /// that is exactly zero is not mistaken for an error).
-pub fn factorization_error(c: &DVector<f64>, s: &DMatrix<f64>, qd: &DVector<f64>, m: &DMatrix<f64>) -> f64 {
+pub fn factorization_error(
+    c: &DVector<f64>,
+    s: &DMatrix<f64>,
+    qd: &DVector<f64>,
+    m: &DMatrix<f64>,
+) -> f64 {
     let r = c - s * qd;
     let l1 = qd.iter().map(|x| x.abs()).sum::<f64>();
     r.amax() / tiny(max_abs(s) * l1 + c.amax() + max_abs(m) * l1 * l1)
@@ -143,7 +151,9 @@ pub fn random_sample(model: &NumericModel, rng: &mut impl Rng) -> Sample {
             JointKind::Prismatic => rng.random_range(-1.0..1.0),
         })
         .collect();
-    let qd = (0..model.dof()).map(|_| rng.random_range(-2.0..2.0)).collect();
+    let qd = (0..model.dof())
+        .map(|_| rng.random_range(-2.0..2.0))
+        .collect();
     Sample { q, qd }
 }
 
@@ -158,7 +168,11 @@ pub fn check_properties(model: &NumericModel, samples: usize, seed: u64) -> Vec<
         .enumerate()
         .map(|(k, name)| PropertyResult {
             name,
-            criterion: if k == 1 { Criterion::Positive } else { Criterion::ErrorBelowTolerance },
+            criterion: if k == 1 {
+                Criterion::Positive
+            } else {
+                Criterion::ErrorBelowTolerance
+            },
             worst: if k == 1 { f64::INFINITY } else { 0.0 },
             failure: None,
         })
@@ -180,7 +194,7 @@ pub fn check_properties(model: &NumericModel, samples: usize, seed: u64) -> Vec<
         let mdot = inertia_matrix_derivative(model, &mut data, q, qd).clone();
         let c = coriolis_vector(model, &mut data, q, qd).clone();
         let g = gravity(model, &mut data, q).clone();
-        let qdd = forward_dynamics(model, &mut data, q, qd, u.as_slice()).map(|x| x.clone());
+        let qdd = forward_dynamics(model, &mut data, q, qd, u.as_slice()).cloned();
 
         let mnn = (m[(n - 1, n - 1)] - m_other[(n - 1, n - 1)]).abs()
             / tiny(m[(n - 1, n - 1)].abs().max(m_other[(n - 1, n - 1)].abs()));

@@ -19,18 +19,27 @@ pub struct Force {
 }
 
 impl Motion {
-    pub const ZERO: Motion = Motion { w: Vector3::new(0.0, 0.0, 0.0), v: Vector3::new(0.0, 0.0, 0.0) };
+    pub const ZERO: Motion = Motion {
+        w: Vector3::new(0.0, 0.0, 0.0),
+        v: Vector3::new(0.0, 0.0, 0.0),
+    };
 
     /// Motion cross product `self × m` = `(ω×ω', ω×v' + v×ω')`.
     #[inline]
     pub fn cross(&self, m: &Motion) -> Motion {
-        Motion { w: self.w.cross(&m.w), v: self.w.cross(&m.v) + self.v.cross(&m.w) }
+        Motion {
+            w: self.w.cross(&m.w),
+            v: self.w.cross(&m.v) + self.v.cross(&m.w),
+        }
     }
 
     /// Force cross product `self ×* f` = `(ω×n + v×f, ω×f)`.
     #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
-        Force { n: self.w.cross(&f.n) + self.v.cross(&f.f), f: self.w.cross(&f.f) }
+        Force {
+            n: self.w.cross(&f.n) + self.v.cross(&f.f),
+            f: self.w.cross(&f.f),
+        }
     }
 
     /// The power pairing `m · f = ω·n + v·f`.
@@ -41,21 +50,33 @@ impl Motion {
 
     #[inline]
     pub fn scale(&self, s: f64) -> Motion {
-        Motion { w: self.w * s, v: self.v * s }
+        Motion {
+            w: self.w * s,
+            v: self.v * s,
+        }
     }
 
     #[inline]
     pub fn add(&self, m: &Motion) -> Motion {
-        Motion { w: self.w + m.w, v: self.v + m.v }
+        Motion {
+            w: self.w + m.w,
+            v: self.v + m.v,
+        }
     }
 }
 
 impl Force {
-    pub const ZERO: Force = Force { n: Vector3::new(0.0, 0.0, 0.0), f: Vector3::new(0.0, 0.0, 0.0) };
+    pub const ZERO: Force = Force {
+        n: Vector3::new(0.0, 0.0, 0.0),
+        f: Vector3::new(0.0, 0.0, 0.0),
+    };
 
     #[inline]
     pub fn add(&self, o: &Force) -> Force {
-        Force { n: self.n + o.n, f: self.f + o.f }
+        Force {
+            n: self.n + o.n,
+            f: self.f + o.f,
+        }
     }
 }
 
@@ -71,7 +92,11 @@ pub struct SpatialInertia {
 
 impl Default for SpatialInertia {
     fn default() -> Self {
-        SpatialInertia { m: 0.0, h: Vector3::zeros(), i_o: Matrix3::zeros() }
+        SpatialInertia {
+            m: 0.0,
+            h: Vector3::zeros(),
+            i_o: Matrix3::zeros(),
+        }
     }
 }
 
@@ -91,7 +116,10 @@ impl SpatialInertia {
     /// Momentum `I m`: `(I_O ω + h × v, m v − h × ω)`.
     #[inline]
     pub fn apply(&self, m: &Motion) -> Force {
-        Force { n: self.i_o * m.w + self.h.cross(&m.v), f: m.v * self.m - self.h.cross(&m.w) }
+        Force {
+            n: self.i_o * m.w + self.h.cross(&m.v),
+            f: m.v * self.m - self.h.cross(&m.w),
+        }
     }
 
     #[inline]

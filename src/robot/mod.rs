@@ -6,6 +6,9 @@
 //! can use it exactly; [`Model::numeric`] resolves it to a
 //! [`NumericModel`](crate::dynamics::NumericModel) for the numeric algorithms.
 
+// `!(x > 0.0)` is the NaN-safe form of a positivity check (NaN must fail it).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod error;
 mod param;
 mod shapes;
@@ -20,7 +23,7 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use error::ModelError;
 pub use param::Param;
-pub use shapes::{inertia_tensor, Axis};
+pub use shapes::{Axis, inertia_tensor};
 
 use crate::dynamics::NumericModel;
 
@@ -115,7 +118,11 @@ pub enum InertiaSpec {
     /// A homogeneous box with sides `x`, `y`, `z`: `I_xx = m (y² + z²)/12`, ...
     Cuboid { x: Param, y: Param, z: Param },
     /// A homogeneous solid cylinder: `m r²/2` about `axis`, `m (3 r² + h²)/12` about the others.
-    Cylinder { radius: Param, length: Param, axis: Axis },
+    Cylinder {
+        radius: Param,
+        length: Param,
+        axis: Axis,
+    },
     /// A homogeneous solid sphere: `2 m r²/5` about every axis.
     Sphere { radius: Param },
 }
@@ -202,7 +209,11 @@ impl Model {
     }
 
     /// Imports a URDF document (numeric parameters only).
-    pub fn from_urdf_str(text: &str, file: &str, options: &LoadOptions) -> Result<Model, ModelError> {
+    pub fn from_urdf_str(
+        text: &str,
+        file: &str,
+        options: &LoadOptions,
+    ) -> Result<Model, ModelError> {
         let model = urdf::import(text, file, options)?;
         validate::validate_model(&model)?;
         Ok(model)

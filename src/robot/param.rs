@@ -21,17 +21,26 @@ pub enum Param {
 impl Param {
     /// The number `value`, with its shortest round-trip decimal text.
     pub fn number(value: f64) -> Param {
-        Param::Number { value, text: format!("{value}") }
+        Param::Number {
+            value,
+            text: format!("{value}"),
+        }
     }
 
     /// Zero.
     pub fn zero() -> Param {
-        Param::Number { value: 0.0, text: "0".into() }
+        Param::Number {
+            value: 0.0,
+            text: "0".into(),
+        }
     }
 
     /// The symbol `name` (not negated).
     pub fn symbol(name: &str) -> Param {
-        Param::Symbol { name: name.into(), negated: false }
+        Param::Symbol {
+            name: name.into(),
+            negated: false,
+        }
     }
 
     /// Parses the text form used in robot files: a decimal number, `pi`, `-pi/2`, `3*pi/4`,
@@ -46,7 +55,10 @@ impl Param {
         }
         if looks_numeric(t) {
             return match t.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(Param::Number { value: v, text: t.to_string() }),
+                Ok(v) if v.is_finite() => Ok(Param::Number {
+                    value: v,
+                    text: t.to_string(),
+                }),
                 Ok(_) => Err(format!("`{t}` is not a finite number")),
                 Err(_) => Err(format!("`{t}` is not a number")),
             };
@@ -56,7 +68,10 @@ impl Param {
             None => (false, t),
         };
         if is_identifier(name) && name != "pi" {
-            return Ok(Param::Symbol { name: name.to_string(), negated });
+            return Ok(Param::Symbol {
+                name: name.to_string(),
+                negated,
+            });
         }
         Err(format!(
             "`{t}` is not a number, a symbol name or a constant like `pi/2`"
@@ -145,7 +160,10 @@ fn parse_pi(t: &str) -> Option<Param> {
     };
     let num = if neg { -k } else { k };
     let g = gcd(num, den).max(1);
-    Some(Param::Pi { num: num / g, den: den / g })
+    Some(Param::Pi {
+        num: num / g,
+        den: den / g,
+    })
 }
 
 #[cfg(test)]
@@ -159,11 +177,17 @@ mod tests {
         assert_eq!(Param::parse("pi"), Ok(Param::Pi { num: 1, den: 1 }));
         assert_eq!(
             Param::parse("-d_c1"),
-            Ok(Param::Symbol { name: "d_c1".into(), negated: true })
+            Ok(Param::Symbol {
+                name: "d_c1".into(),
+                negated: true
+            })
         );
         assert_eq!(
             Param::parse("0.40"),
-            Ok(Param::Number { value: 0.4, text: "0.40".into() })
+            Ok(Param::Number {
+                value: 0.4,
+                text: "0.40".into()
+            })
         );
         assert!(Param::parse("nan").is_err());
         assert!(Param::parse("m 2").is_err());

@@ -94,7 +94,11 @@ pub fn inertia_tensor<S: Scalar>(
             out[(1, 1)] = k.clone() * (sq[0].clone() + sq[2].clone());
             out[(2, 2)] = k * (sq[0].clone() + sq[1].clone());
         }
-        InertiaSpec::Cylinder { radius, length, axis } => {
+        InertiaSpec::Cylinder {
+            radius,
+            length,
+            axis,
+        } => {
             let r = value(radius);
             let h = value(length);
             let r2 = r.clone() * r;
@@ -103,7 +107,11 @@ pub fn inertia_tensor<S: Scalar>(
                 * (S::from_ratio(3, 1) * r2.clone() + h.clone() * h);
             let along = S::from_ratio(1, 2) * mass * r2;
             for k in 0..3 {
-                out[(k, k)] = if k == axis.index() { along.clone() } else { across.clone() };
+                out[(k, k)] = if k == axis.index() {
+                    along.clone()
+                } else {
+                    across.clone()
+                };
             }
         }
         InertiaSpec::Sphere { radius } => {

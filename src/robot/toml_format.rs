@@ -93,14 +93,24 @@ fn line_of(text: &str, offset: usize) -> usize {
 
 fn param(file: &str, item: &str, v: &Value) -> Result<Param, ModelError> {
     match v {
-        Value::Integer(i) => Ok(Param::Number { value: *i as f64, text: i.to_string() }),
+        Value::Integer(i) => Ok(Param::Number {
+            value: *i as f64,
+            text: i.to_string(),
+        }),
         Value::Float(f) if f.is_finite() => Ok(Param::number(*f)),
-        Value::Float(f) => Err(ModelError::invalid(file, item, format!("must be finite (got {f})"))),
+        Value::Float(f) => Err(ModelError::invalid(
+            file,
+            item,
+            format!("must be finite (got {f})"),
+        )),
         Value::String(s) => Param::parse(s).map_err(|e| ModelError::invalid(file, item, e)),
         other => Err(ModelError::invalid(
             file,
             item,
-            format!("must be a number, a symbol or a pi constant (got {})", other.type_str()),
+            format!(
+                "must be a number, a symbol or a pi constant (got {})",
+                other.type_str()
+            ),
         )),
     }
 }
@@ -114,7 +124,11 @@ fn opt_param(file: &str, item: &str, v: &Option<Value>) -> Result<Param, ModelEr
 
 fn vec3(file: &str, item: &str, v: &[Value]) -> Result<[Param; 3], ModelError> {
     if v.len() != 3 {
-        return Err(ModelError::invalid(file, item, format!("must have 3 entries (got {})", v.len())));
+        return Err(ModelError::invalid(
+            file,
+            item,
+            format!("must have 3 entries (got {})", v.len()),
+        ));
     }
     Ok([
         param(file, &format!("{item}[0]"), &v[0])?,
@@ -127,16 +141,28 @@ fn inertia(file: &str, item: &str, t: &toml::Table) -> Result<InertiaSpec, Model
     let get = |key: &str| -> Result<Param, ModelError> {
         match t.get(key) {
             Some(v) => param(file, &format!("{item}: inertia {key}"), v),
-            None => Err(ModelError::invalid(file, format!("{item}: inertia"), format!("missing `{key}`"))),
+            None => Err(ModelError::invalid(
+                file,
+                format!("{item}: inertia"),
+                format!("missing `{key}`"),
+            )),
         }
     };
     let axis = |default: Axis| -> Result<Axis, ModelError> {
         match t.get("axis") {
             None => Ok(default),
             Some(Value::String(s)) => Axis::parse(s).ok_or_else(|| {
-                ModelError::invalid(file, format!("{item}: inertia axis"), format!("must be \"x\", \"y\" or \"z\" (got \"{s}\")"))
+                ModelError::invalid(
+                    file,
+                    format!("{item}: inertia axis"),
+                    format!("must be \"x\", \"y\" or \"z\" (got \"{s}\")"),
+                )
             }),
-            Some(_) => Err(ModelError::invalid(file, format!("{item}: inertia axis"), "must be \"x\", \"y\" or \"z\"")),
+            Some(_) => Err(ModelError::invalid(
+                file,
+                format!("{item}: inertia axis"),
+                "must be \"x\", \"y\" or \"z\"",
+            )),
         }
     };
     let allowed: &[&str] = match t.get("shape") {
@@ -155,7 +181,13 @@ fn inertia(file: &str, item: &str, t: &toml::Table) -> Result<InertiaSpec, Model
                 ));
             }
         },
-        Some(_) => return Err(ModelError::invalid(file, format!("{item}: inertia shape"), "must be a string")),
+        Some(_) => {
+            return Err(ModelError::invalid(
+                file,
+                format!("{item}: inertia shape"),
+                "must be a string",
+            ));
+        }
     };
     if let Some(k) = t.keys().find(|k| !allowed.contains(&k.as_str())) {
         return Err(ModelError::invalid(
@@ -172,17 +204,33 @@ fn inertia(file: &str, item: &str, t: &toml::Table) -> Result<InertiaSpec, Model
                     None => Ok(Param::zero()),
                 }
             };
-            InertiaSpec::Components([get("xx")?, get("yy")?, get("zz")?, off("xy")?, off("xz")?, off("yz")?])
+            InertiaSpec::Components([
+                get("xx")?,
+                get("yy")?,
+                get("zz")?,
+                off("xy")?,
+                off("xz")?,
+                off("yz")?,
+            ])
         }
         Some("point") => InertiaSpec::Point,
-        Some("rod") => InertiaSpec::Rod { length: get("length")?, axis: axis(Axis::X)? },
-        Some("box") => InertiaSpec::Cuboid { x: get("x")?, y: get("y")?, z: get("z")? },
+        Some("rod") => InertiaSpec::Rod {
+            length: get("length")?,
+            axis: axis(Axis::X)?,
+        },
+        Some("box") => InertiaSpec::Cuboid {
+            x: get("x")?,
+            y: get("y")?,
+            z: get("z")?,
+        },
         Some("cylinder") => InertiaSpec::Cylinder {
             radius: get("radius")?,
             length: get("length")?,
             axis: axis(Axis::Z)?,
         },
-        Some(_) => InertiaSpec::Sphere { radius: get("radius")? },
+        Some(_) => InertiaSpec::Sphere {
+            radius: get("radius")?,
+        },
     };
     Ok(spec)
 }
@@ -190,9 +238,15 @@ fn inertia(file: &str, item: &str, t: &toml::Table) -> Result<InertiaSpec, Model
 /// Parses the TOML text into a [`Model`] (structure only; [`super::validate`] checks physics).
 pub(crate) fn parse(text: &str, file: &str) -> Result<Model, ModelError> {
     let raw: RawRobot = toml::from_str(text).map_err(|e| {
-        let line = e.span().map(|s| format!("line {}: ", line_of(text, s.start))).unwrap_or_default();
+        let line = e
+            .span()
+            .map(|s| format!("line {}: ", line_of(text, s.start)))
+            .unwrap_or_default();
         let msg = e.message().lines().next().unwrap_or("").trim().to_string();
-        ModelError::Toml { file: file.to_string(), message: format!("{line}{msg}") }
+        ModelError::Toml {
+            file: file.to_string(),
+            message: format!("{line}{msg}"),
+        }
     })?;
     let convention = match raw.dh.as_deref() {
         None | Some("standard") => DhConvention::Standard,
@@ -214,10 +268,23 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Model, ModelError> {
         let item = format!("values: {k}");
         let p = param(file, &item, v)?;
         if p.symbol_name().is_some() {
-            return Err(ModelError::invalid(file, item, "must be a number or a pi constant, not a symbol"));
+            return Err(ModelError::invalid(
+                file,
+                item,
+                "must be a number or a pi constant, not a symbol",
+            ));
         }
-        if Param::parse(k).ok().and_then(|p| p.symbol_name().map(str::to_string)).as_deref() != Some(k.as_str()) {
-            return Err(ModelError::invalid(file, item, "is not a valid symbol name (letters, digits, _; starting with a letter)"));
+        if Param::parse(k)
+            .ok()
+            .and_then(|p| p.symbol_name().map(str::to_string))
+            .as_deref()
+            != Some(k.as_str())
+        {
+            return Err(ModelError::invalid(
+                file,
+                item,
+                "is not a valid symbol name (letters, digits, _; starting with a letter)",
+            ));
         }
         values.insert(k.clone(), p);
     }
@@ -287,7 +354,10 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Model, ModelError> {
         });
     }
     let tip = match &raw.tip {
-        Some(t) => Some(TipForce { point: vec3(file, "tip: point", &t.point)?, force: vec3(file, "tip: force", &t.force)? }),
+        Some(t) => Some(TipForce {
+            point: vec3(file, "tip: point", &t.point)?,
+            force: vec3(file, "tip: force", &t.force)?,
+        }),
         None => None,
     };
     Ok(Model {

@@ -9,8 +9,8 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use urdf_rs::JointType;
 
 use super::{
-    DhConvention, InertiaSpec, Joint, JointFrame, JointKind, Link, LoadOptions, Model,
-    ModelError, Param, Placement,
+    DhConvention, InertiaSpec, Joint, JointFrame, JointKind, Link, LoadOptions, Model, ModelError,
+    Param, Placement,
 };
 
 #[derive(Clone, Copy)]
@@ -21,21 +21,33 @@ struct Pose {
 
 impl Pose {
     fn identity() -> Pose {
-        Pose { r: Matrix3::identity(), p: Vector3::zeros() }
+        Pose {
+            r: Matrix3::identity(),
+            p: Vector3::zeros(),
+        }
     }
     fn from_urdf(o: &urdf_rs::Pose) -> Pose {
         let [x, y, z] = o.xyz.0;
         let [roll, pitch, yaw] = o.rpy.0;
         // URDF: R = Rz(yaw) Ry(pitch) Rx(roll).
-        Pose { r: Rotation3::from_euler_angles(roll, pitch, yaw).into_inner(), p: Vector3::new(x, y, z) }
+        Pose {
+            r: Rotation3::from_euler_angles(roll, pitch, yaw).into_inner(),
+            p: Vector3::new(x, y, z),
+        }
     }
     fn then(&self, o: &Pose) -> Pose {
-        Pose { r: self.r * o.r, p: self.p + self.r * o.p }
+        Pose {
+            r: self.r * o.r,
+            p: self.p + self.r * o.p,
+        }
     }
 }
 
 fn is_moving(t: &JointType) -> bool {
-    matches!(t, JointType::Revolute | JointType::Continuous | JointType::Prismatic)
+    matches!(
+        t,
+        JointType::Revolute | JointType::Continuous | JointType::Prismatic
+    )
 }
 
 /// Mass, CoM and inertia about the CoM of a body, accumulated from its links (body frame).
@@ -50,7 +62,11 @@ impl Body {
         if m <= 0.0 {
             return (0.0, Vector3::zeros(), Matrix3::zeros());
         }
-        let c = self.parts.iter().fold(Vector3::zeros(), |a, p| a + p.1 * p.0) / m;
+        let c = self
+            .parts
+            .iter()
+            .fold(Vector3::zeros(), |a, p| a + p.1 * p.0)
+            / m;
         let mut i = Matrix3::zeros();
         for (mi, ci, ii) in &self.parts {
             let r = ci - c;
@@ -62,16 +78,24 @@ impl Body {
 }
 
 pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Model, ModelError> {
-    let err = |message: String| ModelError::Urdf { file: file.to_string(), message };
+    let err = |message: String| ModelError::Urdf {
+        file: file.to_string(),
+        message,
+    };
     let robot = urdf_rs::read_from_string(text)
         .map_err(|e| err(e.to_string().lines().next().unwrap_or("").to_string()))?;
-    let links: BTreeMap<&str, &urdf_rs::Link> = robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let links: BTreeMap<&str, &urdf_rs::Link> =
+        robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     let mut parent_joint: BTreeMap<&str, usize> = BTreeMap::new();
     let mut children: BTreeMap<&str, Vec<usize>> = BTreeMap::new();
     for (k, j) in robot.joints.iter().enumerate() {
         for l in [&j.parent.link, &j.child.link] {
             if !links.contains_key(l.as_str()) {
-                return Err(ModelError::invalid(file, format!("joint {}", j.name), format!("unknown link `{l}`")));
+                return Err(ModelError::invalid(
+                    file,
+                    format!("joint {}", j.name),
+                    format!("unknown link `{l}`"),
+                ));
             }
         }
         if parent_joint.insert(j.child.link.as_str(), k).is_some() {
@@ -83,7 +107,12 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
         }
         children.entry(j.parent.link.as_str()).or_default().push(k);
     }
-    let roots: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).filter(|l| !parent_joint.contains_key(l)).collect();
+    let roots: Vec<&str> = robot
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .filter(|l| !parent_joint.contains_key(l))
+        .collect();
     let root = match roots.as_slice() {
         [r] => *r,
         [] => return Err(err("no root link (every link has a parent joint)".into())),
@@ -103,7 +132,11 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
     let chain: Vec<usize> = match &options.tip {
         Some(tip) => {
             if !links.contains_key(tip.as_str()) {
-                return Err(ModelError::invalid(file, "--tip", format!("unknown link `{tip}`")));
+                return Err(ModelError::invalid(
+                    file,
+                    "--tip",
+                    format!("unknown link `{tip}`"),
+                ));
             }
             let mut out = Vec::new();
             let mut cur = tip.as_str();
@@ -120,7 +153,12 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
             loop {
                 let moving: Vec<usize> = children
                     .get(cur)
-                    .map(|c| c.iter().copied().filter(|&k| has_moving(k, &robot, &children)).collect())
+                    .map(|c| {
+                        c.iter()
+                            .copied()
+                            .filter(|&k| has_moving(k, &robot, &children))
+                            .collect()
+                    })
                     .unwrap_or_default();
                 match moving.as_slice() {
                     [] => break,
@@ -129,7 +167,10 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
                         cur = robot.joints[*k].child.link.as_str();
                     }
                     _ => {
-                        let names: Vec<&str> = moving.iter().map(|&k| robot.joints[k].child.link.as_str()).collect();
+                        let names: Vec<&str> = moving
+                            .iter()
+                            .map(|&k| robot.joints[k].child.link.as_str())
+                            .collect();
                         return Err(ModelError::invalid(
                             file,
                             format!("link {cur}"),
@@ -165,13 +206,17 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
                 return Err(ModelError::invalid(
                     file,
                     format!("joint {}", j.name),
-                    format!("unsupported joint type {other:?} (revolute, continuous, prismatic and fixed are)"),
+                    format!(
+                        "unsupported joint type {other:?} (revolute, continuous, prismatic and fixed are)"
+                    ),
                 ));
             }
         }
     }
     if dof_of_joint.is_empty() {
-        return Err(err("no moving joint (revolute, continuous or prismatic) on the chain".into()));
+        return Err(err(
+            "no moving joint (revolute, continuous or prismatic) on the chain".into(),
+        ));
     }
     let n = dof_of_joint.len();
 
@@ -187,8 +232,14 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
             let ip = Pose::from_urdf(&inertial.origin);
             let full = pose.then(&ip);
             let t = &inertial.inertia;
-            let i_local = Matrix3::new(t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz);
-            bodies[body].parts.push((inertial.mass.value, full.p, full.r * i_local * full.r.transpose()));
+            let i_local = Matrix3::new(
+                t.ixx, t.ixy, t.ixz, t.ixy, t.iyy, t.iyz, t.ixz, t.iyz, t.izz,
+            );
+            bodies[body].parts.push((
+                inertial.mass.value,
+                full.p,
+                full.r * i_local * full.r.transpose(),
+            ));
         }
         for &k in children.get(name).map(|c| c.as_slice()).unwrap_or(&[]) {
             let j = &robot.joints[k];
@@ -200,12 +251,24 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
                     let axis = Vector3::from(j.axis.xyz.0);
                     let norm = axis.norm();
                     if !(norm > 0.0) || !norm.is_finite() {
-                        return Err(ModelError::invalid(file, format!("joint {}", j.name), "axis must be a non-zero vector"));
+                        return Err(ModelError::invalid(
+                            file,
+                            format!("joint {}", j.name),
+                            "axis must be a non-zero vector",
+                        ));
                     }
                     joints[dof - 1] = Some(Joint {
                         name: j.name.clone(),
-                        kind: if j.joint_type == JointType::Prismatic { JointKind::Prismatic } else { JointKind::Revolute },
-                        frame: JointFrame::Placement(Placement { rotation: placement.r, translation: placement.p, axis: axis / norm }),
+                        kind: if j.joint_type == JointType::Prismatic {
+                            JointKind::Prismatic
+                        } else {
+                            JointKind::Revolute
+                        },
+                        frame: JointFrame::Placement(Placement {
+                            rotation: placement.r,
+                            translation: placement.p,
+                            axis: axis / norm,
+                        }),
                         motor: None,
                         friction: None,
                     });
@@ -244,11 +307,18 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
     }
     let gravity = options.gravity.unwrap_or([0.0, 0.0, -9.81]);
     Ok(Model {
-        name: if robot.name.is_empty() { file.to_string() } else { robot.name.clone() },
+        name: if robot.name.is_empty() {
+            file.to_string()
+        } else {
+            robot.name.clone()
+        },
         source: file.to_string(),
         convention: DhConvention::Standard,
         gravity: gravity.map(Param::number),
-        joints: joints.into_iter().map(|j| j.expect("every kept joint visited")).collect(),
+        joints: joints
+            .into_iter()
+            .map(|j| j.expect("every kept joint visited"))
+            .collect(),
         links: out_links,
         tip: None,
         values: BTreeMap::new(),

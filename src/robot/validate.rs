@@ -12,7 +12,11 @@ use crate::dynamics::NumericModel;
 pub(crate) fn validate_model(model: &Model) -> Result<(), ModelError> {
     let file = &model.source;
     if model.joints.is_empty() {
-        return Err(ModelError::invalid(file, "joints", "a robot needs at least one joint"));
+        return Err(ModelError::invalid(
+            file,
+            "joints",
+            "a robot needs at least one joint",
+        ));
     }
     if model.links.len() != model.joints.len() {
         return Err(ModelError::invalid(
@@ -40,10 +44,18 @@ pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), 
     for (i, (link, l)) in model.links.iter().zip(&num.links).enumerate() {
         let item = format!("link {}", i + 1);
         if !(l.mass > 0.0) {
-            return Err(ModelError::invalid(file, item, format!("mass must be > 0 (got {})", l.mass)));
+            return Err(ModelError::invalid(
+                file,
+                item,
+                format!("mass must be > 0 (got {})", l.mass),
+            ));
         }
         if l.com.iter().any(|v| !v.is_finite()) || l.inertia.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::invalid(file, item, "CoM and inertia must be finite numbers"));
+            return Err(ModelError::invalid(
+                file,
+                item,
+                "CoM and inertia must be finite numbers",
+            ));
         }
         match &link.inertia {
             InertiaSpec::Components(_) => {
@@ -93,27 +105,43 @@ pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), 
         let item = format!("joint {}", i + 1);
         if let Some((i_m, n_r)) = j.motor {
             if !(i_m >= 0.0) {
-                return Err(ModelError::invalid(file, format!("{item}: motor I_m"), format!("must be >= 0 (got {i_m})")));
-            }
-            if !(n_r != 0.0 && n_r.is_finite()) {
-                return Err(ModelError::invalid(file, format!("{item}: motor n_r"), format!("must be non-zero (got {n_r})")));
-            }
-        }
-        if let Some((b_l, b_m)) = j.friction_coefficients {
-            if !(b_l >= 0.0) || !(b_m >= 0.0) {
                 return Err(ModelError::invalid(
                     file,
-                    format!("{item}: friction"),
-                    format!("b_l and b_m must be >= 0 (got {b_l}, {b_m})"),
+                    format!("{item}: motor I_m"),
+                    format!("must be >= 0 (got {i_m})"),
+                ));
+            }
+            if !(n_r != 0.0 && n_r.is_finite()) {
+                return Err(ModelError::invalid(
+                    file,
+                    format!("{item}: motor n_r"),
+                    format!("must be non-zero (got {n_r})"),
                 ));
             }
         }
+        if let Some((b_l, b_m)) = j.friction_coefficients
+            && (!(b_l >= 0.0) || !(b_m >= 0.0))
+        {
+            return Err(ModelError::invalid(
+                file,
+                format!("{item}: friction"),
+                format!("b_l and b_m must be >= 0 (got {b_l}, {b_m})"),
+            ));
+        }
         if !j.is_finite() {
-            return Err(ModelError::invalid(file, item, "joint parameters must be finite numbers"));
+            return Err(ModelError::invalid(
+                file,
+                item,
+                "joint parameters must be finite numbers",
+            ));
         }
     }
     if num.gravity.iter().any(|v| !v.is_finite()) {
-        return Err(ModelError::invalid(file, "gravity", "must be finite numbers"));
+        return Err(ModelError::invalid(
+            file,
+            "gravity",
+            "must be finite numbers",
+        ));
     }
     Ok(())
 }

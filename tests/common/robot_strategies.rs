@@ -16,7 +16,15 @@ use dynbook::robot::{
 use nalgebra::{Matrix3, Rotation3};
 use proptest::prelude::*;
 
-type JointTuple = (bool, [f64; 4], f64, [f64; 3], [f64; 3], [f64; 3], Option<(f64, f64)>);
+type JointTuple = (
+    bool,
+    [f64; 4],
+    f64,
+    [f64; 3],
+    [f64; 3],
+    [f64; 3],
+    Option<(f64, f64)>,
+);
 
 fn joint_strategy() -> impl Strategy<Value = JointTuple> {
     (
@@ -47,13 +55,28 @@ pub fn build_model(joints: &[JointTuple], modified: bool, gravity: [f64; 3]) -> 
     let mut js = Vec::new();
     let mut ls = Vec::new();
     for (i, (prismatic, dh, mass, com, sides, euler, motor)) in joints.iter().enumerate() {
-        let kind = if *prismatic { JointKind::Prismatic } else { JointKind::Revolute };
+        let kind = if *prismatic {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        };
         js.push(Joint {
             name: format!("q{}", i + 1),
             kind,
-            frame: JointFrame::Dh(DhRow { a: num(dh[0]), alpha: num(dh[1]), d: num(dh[2]), theta: num(dh[3]) }),
-            motor: motor.map(|(i_m, n_r)| Motor { i_m: num(i_m), n_r: num(n_r) }),
-            friction: Some(Friction { b_l: num(0.1), b_m: num(if motor.is_some() { 0.001 } else { 0.0 }) }),
+            frame: JointFrame::Dh(DhRow {
+                a: num(dh[0]),
+                alpha: num(dh[1]),
+                d: num(dh[2]),
+                theta: num(dh[3]),
+            }),
+            motor: motor.map(|(i_m, n_r)| Motor {
+                i_m: num(i_m),
+                n_r: num(n_r),
+            }),
+            friction: Some(Friction {
+                b_l: num(0.1),
+                b_m: num(if motor.is_some() { 0.001 } else { 0.0 }),
+            }),
         });
         let inertia = random_inertia(*mass, *sides, *euler);
         ls.push(Link {
@@ -73,7 +96,11 @@ pub fn build_model(joints: &[JointTuple], modified: bool, gravity: [f64; 3]) -> 
     Model {
         name: "random".into(),
         source: "<random>".into(),
-        convention: if modified { DhConvention::Modified } else { DhConvention::Standard },
+        convention: if modified {
+            DhConvention::Modified
+        } else {
+            DhConvention::Standard
+        },
         gravity: gravity.map(num),
         joints: js,
         links: ls,
