@@ -17,7 +17,7 @@ use robot_strategies::{robot, robot_and_state, robot_with};
 
 fn config() -> ProptestConfig {
     ProptestConfig {
-        cases: 48,
+        cases: 256,
         ..ProptestConfig::default()
     }
 }
@@ -208,7 +208,7 @@ fn rk4_energy_drift(model: &NumericModel, q0: &[f64], qd0: &[f64], coriolis_fact
 #[test]
 fn energy_is_conserved_by_rk4() {
     let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
-        cases: 12,
+        cases: 32,
         ..ProptestConfig::default()
     });
     let strategy = robot_with(1..=7).prop_flat_map(|m| {

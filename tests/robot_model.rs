@@ -23,7 +23,7 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     /// Pendulum (course notes): I = I_l + m d² + I_m n_r², g = m g0 d sin θ, c = 0,
     /// friction −(b_l + b_m n_r²) θ̇, tip force l cos θ F_x.
