@@ -12,6 +12,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod book;
+mod check;
+mod eval;
 mod expr;
 mod homework;
 mod preprocessor;
@@ -32,13 +34,14 @@ enum Command {
     Homework(homework::Args),
     Book(book::Args),
     Expr(expr::Args),
+    Eval(eval::Args),
+    Check(check::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
 
 /// What a subcommand reports when it finishes without an error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[allow(dead_code)] // `Failure` is used by the checking commands.
 pub enum Outcome {
     /// Everything asked for was done and holds (exit code 0).
     Success,
@@ -53,6 +56,8 @@ pub fn main() -> ExitCode {
         Command::Homework(args) => homework::run(args),
         Command::Book(args) => book::run(args),
         Command::Expr(args) => expr::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Check(args) => check::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {
