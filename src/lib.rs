@@ -9,6 +9,7 @@
 
 pub mod book;
 pub mod derivation;
+pub mod derive;
 pub mod dynamics;
 pub mod fsutil;
 pub mod homework;

@@ -11,6 +11,10 @@
 //!   [`potential_energy`], on [`ChainValues`].
 //! * [`properties`]: the structural properties checked by `dynbook check`.
 
+// Numeric kernels index several arrays by joint number, and `!(x > 0.0)` is the NaN-safe
+// form of a positivity check (NaN must fail it).
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
 mod algorithms;
 mod chain;
 mod data;

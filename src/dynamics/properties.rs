@@ -194,7 +194,7 @@ pub fn check_properties(model: &NumericModel, samples: usize, seed: u64) -> Vec<
         let mdot = inertia_matrix_derivative(model, &mut data, q, qd).clone();
         let c = coriolis_vector(model, &mut data, q, qd).clone();
         let g = gravity(model, &mut data, q).clone();
-        let qdd = forward_dynamics(model, &mut data, q, qd, u.as_slice()).map(|x| x.clone());
+        let qdd = forward_dynamics(model, &mut data, q, qd, u.as_slice()).cloned();
 
         let mnn = (m[(n - 1, n - 1)] - m_other[(n - 1, n - 1)]).abs()
             / tiny(m[(n - 1, n - 1)].abs().max(m_other[(n - 1, n - 1)].abs()));

@@ -6,6 +6,9 @@
 //! can use it exactly; [`Model::numeric`] resolves it to a
 //! [`NumericModel`](crate::dynamics::NumericModel) for the numeric algorithms.
 
+// `!(x > 0.0)` is the NaN-safe form of a positivity check (NaN must fail it).
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod error;
 mod param;
 mod shapes;

@@ -119,14 +119,14 @@ pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), 
                 ));
             }
         }
-        if let Some((b_l, b_m)) = j.friction_coefficients {
-            if !(b_l >= 0.0) || !(b_m >= 0.0) {
-                return Err(ModelError::invalid(
-                    file,
-                    format!("{item}: friction"),
-                    format!("b_l and b_m must be >= 0 (got {b_l}, {b_m})"),
-                ));
-            }
+        if let Some((b_l, b_m)) = j.friction_coefficients
+            && (!(b_l >= 0.0) || !(b_m >= 0.0))
+        {
+            return Err(ModelError::invalid(
+                file,
+                format!("{item}: friction"),
+                format!("b_l and b_m must be >= 0 (got {b_l}, {b_m})"),
+            ));
         }
         if !j.is_finite() {
             return Err(ModelError::invalid(

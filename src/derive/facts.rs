@@ -1,0 +1,1 @@
+//! Structural facts (course notes Q1–Q5).

@@ -1,0 +1,90 @@
+//! Worked symbolic derivation of the Lagrangian dynamic model of a serial chain, in
+//! the course notes' way, exact and verified.
+//!
+//! [`derive_robot`] turns a robot file into a [`DynamicModel`] of exact values
+//! (kinetic energy by König, M(q) from T, U and g, the Christoffel matrices C_k, c, the
+//! factorization S and another one S', Ṁ), checks it ([`verify`]: exact identities, then
+//! agreement with the numeric algorithms at random points) and lays it out as a
+//! [`Derivation`](crate::derivation::Derivation) for the templates. A failed check is an
+//! error, never a page.
+
+mod chain;
+pub mod facts;
+pub mod json;
+mod model;
+mod page;
+pub mod verify;
+
+pub use chain::{SymbolicRobot, symbolic_robot};
+pub use model::{DynamicModel, LinkTerms, derive};
+pub use page::derivation;
+pub use verify::{CheckRecord, Verification};
+
+use crate::robot::{Model, ModelError};
+
+/// Errors of the symbolic derivation.
+#[derive(Debug, thiserror::Error)]
+pub enum DeriveError {
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    #[error("{file}: {item}: {rule}")]
+    Unsupported {
+        file: String,
+        item: String,
+        rule: String,
+    },
+    #[error("{file}: check failed: {what}: {detail}")]
+    CheckFailed {
+        file: String,
+        what: String,
+        detail: String,
+    },
+}
+
+/// Options of a derivation.
+#[derive(Debug, Clone, Copy)]
+pub struct DeriveOptions {
+    /// Substitute the `[values]` table first (exact rationals from the decimals).
+    pub numeric: bool,
+    /// Random points of the numeric comparison.
+    pub points: usize,
+    /// Seed of the random points.
+    pub seed: u64,
+}
+
+impl Default for DeriveOptions {
+    fn default() -> Self {
+        DeriveOptions {
+            numeric: false,
+            points: 5,
+            seed: 1,
+        }
+    }
+}
+
+/// A derived and verified model.
+#[derive(Debug, Clone)]
+pub struct Derived {
+    pub robot: SymbolicRobot,
+    pub model: DynamicModel,
+    pub verification: Verification,
+}
+
+/// Derives and verifies the model of `model`.
+pub fn derive_robot(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError> {
+    let robot = symbolic_robot(model, opts.numeric)?;
+    let d = derive(&robot);
+    let mut checks = verify::exact_checks(&d, &model.source)?;
+    checks.extend(verify::numeric_checks(model, &d, opts.numeric, opts.points, opts.seed)?);
+    let max_rel_error = checks.iter().map(|c| c.max_rel_error).fold(0.0, f64::max);
+    Ok(Derived {
+        robot,
+        model: d,
+        verification: Verification {
+            checks,
+            points: opts.points,
+            seed: opts.seed,
+            max_rel_error,
+        },
+    })
+}

@@ -1,0 +1,218 @@
+//! The exact Lagrangian model: kinetic energy by König, M(q), g(q), Christoffel
+//! symbols, c, S, Ṁ, and the non-conservative terms.
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use crate::dynamics::{com_jacobians, potential_energy};
+use super::chain::SymbolicRobot;
+use crate::robot::JointKind;
+use crate::symbolic::Expr;
+
+/// Per-link kinematic and energy terms.
+#[derive(Debug, Clone)]
+pub struct LinkTerms {
+    /// CoM position r_{0,ci}(q) in the base frame.
+    pub r_c: Vector3<Expr>,
+    /// CoM velocity v_ci = J_Li q̇ in the base frame.
+    pub v_c: Vector3<Expr>,
+    /// Angular velocity ω_i = J_Ai q̇ in the base frame.
+    pub omega: Vector3<Expr>,
+    /// Angular velocity expressed in the link frame, ^iω_i = R_iᵀ ω_i.
+    pub omega_local: Vector3<Expr>,
+    /// T_i = ½ m_i v_ciᵀ v_ci + ½ ^iω_iᵀ I_ci ^iω_i.
+    pub kinetic: Expr,
+}
+
+/// Everything the derivation states, as exact values.
+#[derive(Debug, Clone)]
+pub struct DynamicModel {
+    pub n: usize,
+    pub kinds: Vec<JointKind>,
+    pub links: Vec<LinkTerms>,
+    /// Kinetic energy of the rotors, ½ I_m n_r² q̇_k², per joint (zero without motor).
+    pub rotor_kinetic: Vec<Expr>,
+    /// T = Σ T_i + rotors.
+    pub t: Expr,
+    /// M(q), from T: m_kj = ∂²T/∂q̇_k∂q̇_j.
+    pub m: DMatrix<Expr>,
+    /// U(q) = −Σ m_i gᵀ r_{0,ci}.
+    pub u: Expr,
+    /// g(q) = (∂U/∂q)ᵀ.
+    pub g: DVector<Expr>,
+    /// ∂M/∂q_k, k = 1..N.
+    pub dm: Vec<DMatrix<Expr>>,
+    /// C_k(q), entry (i, j) = c_kij.
+    pub christoffel: Vec<DMatrix<Expr>>,
+    /// c_k = q̇ᵀ C_k q̇.
+    pub c: DVector<Expr>,
+    /// S with s_kj = Σ_i c_kij q̇_i.
+    pub s: DMatrix<Expr>,
+    /// Another factorization of c (c = S' q̇), with Ṁ − 2S' not skew-symmetric where one
+    /// exists (None for N = 1, where the factorization is unique).
+    pub s_alt: Option<DMatrix<Expr>>,
+    /// Ṁ = Σ_i ∂M/∂q_i q̇_i.
+    pub mdot: DMatrix<Expr>,
+    /// Viscous friction coefficient on the link side per joint: b_l + b_m n_r².
+    pub damping: Vec<Option<Expr>>,
+    /// Reduction ratio per joint with a motor.
+    pub n_r: Vec<Option<Expr>>,
+    /// J_tipᵀ F for a tip force, if any.
+    pub tip_torque: Option<DVector<Expr>>,
+    /// The tip force components, if any.
+    pub tip_force: Option<Vector3<Expr>>,
+}
+
+/// ½ xᵀ A y for vectors of expressions.
+fn dot(a: &Vector3<Expr>, b: &Vector3<Expr>) -> Expr {
+    a.iter().zip(b.iter()).map(|(x, y)| x * y).sum()
+}
+
+/// Derives the model of `robot` (built by [`super::chain::symbolic_robot`]).
+pub fn derive(robot: &SymbolicRobot) -> DynamicModel {
+    let chain = &robot.chain;
+    let n = chain.joints.len();
+    let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
+    let jac = com_jacobians(chain);
+    let half = Expr::ratio(1, 2);
+
+    let mut links = Vec::with_capacity(n);
+    let mut t = Expr::zero();
+    for i in 0..n {
+        let link = &chain.links[i];
+        let v_c: Vector3<Expr> = &jac.linear[i] * &qd;
+        let omega: Vector3<Expr> = &jac.angular[i] * &qd;
+        let r = &jac.kinematics.rotations[i + 1];
+        let omega_local: Vector3<Expr> = r.transpose() * &omega;
+        let trans = &half * &link.mass * dot(&v_c, &v_c);
+        let rot = &half * dot(&omega_local, &(&link.inertia * &omega_local));
+        let kinetic = trans + rot;
+        t += &kinetic;
+        links.push(LinkTerms {
+            r_c: jac.kinematics.coms[i].clone(),
+            v_c,
+            omega,
+            omega_local,
+            kinetic,
+        });
+    }
+    let mut rotor_kinetic = Vec::with_capacity(n);
+    for (k, motor) in chain.motors.iter().enumerate() {
+        let e = match motor {
+            Some((i_m, n_r)) => &half * i_m * n_r * n_r * Expr::qd(k as u32 + 1).pow(2),
+            None => Expr::zero(),
+        };
+        t += &e;
+        rotor_kinetic.push(e);
+    }
+
+    // m_kj = ∂²T/∂q̇_k ∂q̇_j (T is a quadratic form in q̇).
+    let dt: Vec<Expr> = (0..n).map(|k| t.diff_qd(k as u32 + 1)).collect();
+    let mut m = DMatrix::from_element(n, n, Expr::zero());
+    for k in 0..n {
+        for j in k..n {
+            let e = dt[k].diff_qd(j as u32 + 1);
+            m[(j, k)] = e.clone();
+            m[(k, j)] = e;
+        }
+    }
+
+    let u = potential_energy(chain);
+    let g = DVector::from_fn(n, |k, _| u.diff_q(k as u32 + 1));
+
+    let dm: Vec<DMatrix<Expr>> = (0..n)
+        .map(|k| m.map(|e| e.diff_q(k as u32 + 1)))
+        .collect();
+    let christoffel: Vec<DMatrix<Expr>> = (0..n)
+        .map(|k| {
+            DMatrix::from_fn(n, n, |i, j| {
+                &half * (&dm[j][(i, k)] + &dm[i][(j, k)] - &dm[k][(i, j)])
+            })
+        })
+        .collect();
+    let c = DVector::from_fn(n, |k, _| {
+        let ck = &christoffel[k];
+        let mut sum = Expr::zero();
+        for i in 0..n {
+            for j in 0..n {
+                if !ck[(i, j)].is_zero() {
+                    sum += &ck[(i, j)] * &qd[i] * &qd[j];
+                }
+            }
+        }
+        sum
+    });
+    let s = DMatrix::from_fn(n, n, |k, j| {
+        (0..n).map(|i| &christoffel[k][(i, j)] * &qd[i]).sum()
+    });
+    let mut mdot = DMatrix::from_element(n, n, Expr::zero());
+    for (i, d) in dm.iter().enumerate() {
+        mdot += d * qd[i].clone();
+    }
+    let s_alt = alternative_factorization(&dm, &qd, &s, &mdot);
+
+    let n_r = chain.motors.iter().map(|m| m.as_ref().map(|(_, n)| n.clone())).collect();
+
+    let damping = robot.damping.clone();
+    let (tip_torque, tip_force) = match &robot.tip {
+        Some((point, force)) => {
+            let last = n;
+            let p = &jac.kinematics.origins[last] + &jac.kinematics.rotations[last] * point;
+            let tau = DVector::from_fn(n, |k, _| {
+                (0..3).map(|r| p[r].diff_q(k as u32 + 1) * &force[r]).sum()
+            });
+            (Some(tau), Some(force.clone()))
+        }
+        None => (None, None),
+    };
+
+    DynamicModel {
+        n,
+        kinds: chain.joints.iter().map(|j| j.kind).collect(),
+        links,
+        rotor_kinetic,
+        t,
+        m,
+        u,
+        g,
+        dm,
+        christoffel,
+        c,
+        s,
+        s_alt,
+        mdot,
+        damping,
+        n_r,
+        tip_torque,
+        tip_force,
+    }
+}
+
+/// The factorization of the scalar derivation, s'_kj = Σ_i (∂m_kj/∂q_i − ½ ∂m_ij/∂q_k) q̇_i:
+/// it also satisfies c = S' q̇ but in general not the skew-symmetry of Ṁ − 2S'. When it
+/// happens to coincide with a skew-compatible one (e.g. constant M), S + X with
+/// X = (q̇_2 e_1ᵀ − q̇_1 e_1 e_2ᵀ ...) is used instead: X q̇ = 0 and Ṁ − 2X is not skew.
+fn alternative_factorization(
+    dm: &[DMatrix<Expr>],
+    qd: &DVector<Expr>,
+    s: &DMatrix<Expr>,
+    mdot: &DMatrix<Expr>,
+) -> Option<DMatrix<Expr>> {
+    let n = qd.len();
+    if n < 2 {
+        return None;
+    }
+    let half = Expr::ratio(1, 2);
+    let scalar = DMatrix::from_fn(n, n, |k, j| {
+        (0..n)
+            .map(|i| (&dm[i][(k, j)] - &half * &dm[k][(i, j)]) * &qd[i])
+            .sum::<Expr>()
+    });
+    let skew = |a: &DMatrix<Expr>| crate::symbolic::is_skew_symmetric(&(mdot - a * Expr::int(2)));
+    if !skew(&scalar) {
+        return Some(scalar);
+    }
+    let mut x = s.clone();
+    x[(0, 0)] += &qd[1];
+    x[(0, 1)] -= &qd[0];
+    Some(x)
+}

@@ -1,0 +1,272 @@
+//! Checks run before anything is printed: exact identities in the normal form, and
+//! agreement with the numeric algorithms at random points with random parameter values.
+
+use std::collections::BTreeMap;
+
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+
+use super::DeriveError;
+use super::model::DynamicModel;
+use crate::dynamics::{self, Data, NumericModel};
+use crate::robot::{Model, Param};
+use crate::symbolic::{Expr, Point, Symbol, is_skew_symmetric, is_symmetric};
+
+/// Relative tolerance of the numeric agreement. Errors are measured relative to
+/// `1 + Σ|terms|` of the symbolic entry at the point (its magnitude), so cancellation
+/// inside a large entry is not mistaken for a disagreement. Both sides are computed
+/// with a few hundred floating-point operations (≈1e-14 relative); 1e-9 leaves a wide
+/// margin and still catches any wrong coefficient, sign or index.
+pub const NUMERIC_TOL: f64 = 1e-9;
+
+/// One check that passed.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct CheckRecord {
+    pub what: String,
+    /// `true`: an exact equality of normal forms; `false`: numeric, see `max_rel_error`.
+    pub exact: bool,
+    pub max_rel_error: f64,
+    pub tolerance: f64,
+    /// Number of random points (0 for exact checks).
+    pub points: usize,
+}
+
+/// All checks of one derivation.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Verification {
+    pub checks: Vec<CheckRecord>,
+    pub points: usize,
+    pub seed: u64,
+    pub max_rel_error: f64,
+}
+
+fn exact(what: &str, holds: bool, file: &str) -> Result<CheckRecord, DeriveError> {
+    if holds {
+        Ok(CheckRecord {
+            what: what.to_owned(),
+            exact: true,
+            max_rel_error: 0.0,
+            tolerance: 0.0,
+            points: 0,
+        })
+    } else {
+        Err(DeriveError::CheckFailed {
+            file: file.to_owned(),
+            what: what.to_owned(),
+            detail: "the exact identity does not hold".to_owned(),
+        })
+    }
+}
+
+/// The exact identities every Lagrangian model satisfies.
+pub fn exact_checks(d: &DynamicModel, file: &str) -> Result<Vec<CheckRecord>, DeriveError> {
+    let n = d.n;
+    let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
+    let half = Expr::ratio(1, 2);
+    let quad = (qd.transpose() * &d.m * &qd)[(0, 0)].clone() * half;
+    let sum_t: Expr = d.links.iter().map(|l| l.kinetic.clone()).sum::<Expr>()
+        + d.rotor_kinetic.iter().cloned().sum::<Expr>();
+    let mut out = vec![
+        exact("$T = \\frac12 \\dot q^T M(q) \\dot q$", quad == d.t && sum_t == d.t, file)?,
+        exact("$M(q) = M^T(q)$", is_symmetric(&d.m), file)?,
+        exact(
+            "$M$ does not depend on $q_1$",
+            d.m.iter().all(|e| !e.depends_on_q(1)),
+            file,
+        )?,
+        exact(
+            &format!("$m_{{{n}{n}}}$ does not depend on $q$"),
+            (1..=n as u32).all(|i| !d.m[(n - 1, n - 1)].depends_on_q(i)),
+            file,
+        )?,
+        exact(
+            "$C_k = C_k^T$ for every $k$",
+            d.christoffel.iter().all(is_symmetric),
+            file,
+        )?,
+        exact(
+            "$c_{iii} = 0$ for every $i$",
+            (0..n).all(|i| d.christoffel[i][(i, i)].is_zero()),
+            file,
+        )?,
+    ];
+    let s_qd = &d.s * &qd;
+    out.push(exact("$c(q,\\dot q) = S(q,\\dot q)\\,\\dot q$", s_qd == d.c, file)?);
+    let n_mat = &d.mdot - &d.s * Expr::int(2);
+    out.push(exact(
+        "$\\dot M - 2S$ is skew-symmetric",
+        is_skew_symmetric(&n_mat),
+        file,
+    )?);
+    let time_dot = d.m.map(|e| e.time_derivative().unwrap_or_else(|_| Expr::zero()));
+    out.push(exact(
+        "$\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i = \\frac{d}{dt} M(q)$",
+        time_dot == d.mdot,
+        file,
+    )?);
+    if let Some(s_alt) = &d.s_alt {
+        out.push(exact(
+            "$c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q$",
+            &(s_alt * &qd) == &d.c,
+            file,
+        )?);
+        out.push(exact(
+            "$\\dot M - 2S'$ is not skew-symmetric",
+            !is_skew_symmetric(&(&d.mdot - s_alt * Expr::int(2))),
+            file,
+        )?);
+    }
+    Ok(out)
+}
+
+/// Random parameter values for the numeric comparison: each symbol's `[values]` entry
+/// scaled by a factor in [0.5, 1.5] (or a value in [0.5, 1.5] when it has none);
+/// constants given as multiples of π are kept. The identities hold for every value, so
+/// the values need not be physical.
+fn random_values(model: &Model, rng: &mut ChaCha8Rng, perturb: bool) -> BTreeMap<String, f64> {
+    let mut values = BTreeMap::new();
+    for name in model.symbols() {
+        let base = model.values.get(&name);
+        let v = match base {
+            Some(Param::Pi { .. }) => base.and_then(Param::constant).unwrap_or(0.0),
+            Some(p) => {
+                let v = p.constant().unwrap_or(1.0);
+                if perturb { v * rng.random_range(0.5..1.5) } else { v }
+            }
+            None => rng.random_range(0.5..1.5),
+        };
+        values.insert(name, v);
+    }
+    values
+}
+
+fn compare(
+    what: &str,
+    file: &str,
+    sym: &[&Expr],
+    num: &[f64],
+    point: &Point,
+) -> Result<f64, DeriveError> {
+    let mut worst: f64 = 0.0;
+    for (e, &x) in sym.iter().zip(num) {
+        let eval = |e: &Expr| {
+            e.eval(point).map_err(|err| DeriveError::CheckFailed {
+                file: file.to_owned(),
+                what: what.to_owned(),
+                detail: err.to_string(),
+            })
+        };
+        let v = eval(e)?;
+        let scale = 1.0 + e.eval_magnitude(point).unwrap_or(v.abs());
+        let err = (v - x).abs() / scale;
+        if !(err <= NUMERIC_TOL) {
+            return Err(DeriveError::CheckFailed {
+                file: file.to_owned(),
+                what: what.to_owned(),
+                detail: format!(
+                    "symbolic {v:.12e} vs numeric {x:.12e} (relative error {err:.2e} > {NUMERIC_TOL:.0e}) at q = {:?}, qd = {:?}",
+                    point.q, point.qd
+                ),
+            });
+        }
+        worst = worst.max(err);
+    }
+    Ok(worst)
+}
+
+fn entries(m: &DMatrix<Expr>) -> Vec<&Expr> {
+    m.iter().collect()
+}
+
+/// Compares the exact model with the numeric algorithms (CRBA, gravity, Christoffel
+/// symbols from the closed-form ∂M/∂q, the Coriolis vector, friction and tip force) at
+/// `points` random configurations and velocities.
+pub fn numeric_checks(
+    model: &Model,
+    d: &DynamicModel,
+    numeric: bool,
+    points: usize,
+    seed: u64,
+) -> Result<Vec<CheckRecord>, DeriveError> {
+    let file = model.source.as_str();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let n = d.n;
+    let names = [
+        "$M(q)$ against the composite-rigid-body algorithm",
+        "$g(q)$ against the Newton–Euler gravity pass",
+        "$C_k(q)$ against Christoffel symbols of the closed-form $\\partial M/\\partial q_k$",
+        "$c(q,\\dot q)$ against the numeric Coriolis vector",
+        "$\\dot M$ against the numeric $\\dot M$",
+        "non-conservative terms against the numeric friction and tip force",
+    ];
+    let mut worst = [0.0f64; 6];
+    for _ in 0..points {
+        let values = random_values(model, &mut rng, !numeric);
+        let nm = NumericModel::from_model(model, &values)?;
+        let mut data = Data::new(&nm);
+        let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let mut point = Point::new(&q, &qd, &vec![0.0; n]);
+        for (k, v) in &values {
+            point = point.with_param(k, *v);
+        }
+        let m = dynamics::crba(&nm, &mut data, &q).clone();
+        worst[0] = worst[0].max(compare(names[0], file, &entries(&d.m), m.as_slice(), &point)?);
+        let g = dynamics::gravity(&nm, &mut data, &q).clone();
+        let gs: Vec<&Expr> = d.g.iter().collect();
+        worst[1] = worst[1].max(compare(names[1], file, &gs, g.as_slice(), &point)?);
+        let ck: Vec<DMatrix<f64>> = dynamics::christoffel(&nm, &mut data, &q).to_vec();
+        for k in 0..n {
+            let e = compare(names[2], file, &entries(&d.christoffel[k]), ck[k].as_slice(), &point)?;
+            worst[2] = worst[2].max(e);
+        }
+        let c = dynamics::coriolis_vector(&nm, &mut data, &q, &qd).clone();
+        let cs: Vec<&Expr> = d.c.iter().collect();
+        worst[3] = worst[3].max(compare(names[3], file, &cs, c.as_slice(), &point)?);
+        let mdot = dynamics::inertia_matrix_derivative(&nm, &mut data, &q, &qd).clone();
+        worst[4] = worst[4].max(compare(names[4], file, &entries(&d.mdot), mdot.as_slice(), &point)?);
+        // Non-conservative terms: −(b_l + b_m n_r²) q̇ + J_tipᵀ F.
+        let mut fric = DVector::zeros(n);
+        dynamics::friction_force(&nm, &qd, &mut fric);
+        let tip = dynamics::tip_force(&nm, &mut data, &q).clone();
+        let sym_nc: Vec<Expr> = (0..n)
+            .map(|k| {
+                let mut e = Expr::zero();
+                if let Some(b) = &d.damping[k] {
+                    e -= b * Expr::qd(k as u32 + 1);
+                }
+                if let Some(t) = &d.tip_torque {
+                    e += &t[k];
+                }
+                e
+            })
+            .collect();
+        let num_nc: Vec<f64> = (0..n).map(|k| fric[k] + tip[k]).collect();
+        let refs: Vec<&Expr> = sym_nc.iter().collect();
+        worst[5] = worst[5].max(compare(names[5], file, &refs, &num_nc, &point)?);
+    }
+    Ok(names
+        .iter()
+        .zip(worst)
+        .map(|(what, e)| CheckRecord {
+            what: (*what).to_owned(),
+            exact: false,
+            max_rel_error: e,
+            tolerance: NUMERIC_TOL,
+            points,
+        })
+        .collect())
+}
+
+/// Which joint variables an expression depends on (1-based indices).
+pub fn joint_dependencies(e: &Expr) -> Vec<u32> {
+    e.symbols()
+        .into_iter()
+        .filter_map(|s| match s {
+            Symbol::Q(i) => Some(i),
+            _ => None,
+        })
+        .collect()
+}
