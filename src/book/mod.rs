@@ -4,7 +4,9 @@
 //!
 //! Directives have the form `{{#dynbook KIND ARGS...}}`:
 //!
-//! * `{{#dynbook homework ID}}`: the worked homework item `ID` (see `dynbook homework --list`).
+//! * `{{#dynbook homework ID}}`: the worked homework item `ID` (see `dynbook homework --list`);
+//! * `{{#dynbook derive PATH [--numeric]}}`: the verified derivation of the dynamic model
+//!   of the robot file `PATH` (relative to the book folder or to its parent).
 //!
 //! A backslash before the directive (`\{{#dynbook ...}}`) prints it literally.
 //!
@@ -55,7 +57,7 @@ impl DynbookPreprocessor {
     }
 
     /// Expands every directive of one chapter's Markdown.
-    pub fn expand(&self, chapter: &str, content: &str) -> Result<String, BookError> {
+    pub fn expand(&self, chapter: &str, content: &str, root: &Path) -> Result<String, BookError> {
         const OPEN: &str = "{{#dynbook";
         let mut out = String::with_capacity(content.len());
         let mut rest = content;
@@ -75,14 +77,20 @@ impl DynbookPreprocessor {
             })?;
             let directive = &after[..end + 2];
             let body = &after[OPEN.len()..end];
-            out.push_str(&self.directive(chapter, directive, body)?);
+            out.push_str(&self.directive(chapter, directive, body, root)?);
             rest = &after[end + 2..];
         }
         out.push_str(rest);
         Ok(out)
     }
 
-    fn directive(&self, chapter: &str, directive: &str, body: &str) -> Result<String, BookError> {
+    fn directive(
+        &self,
+        chapter: &str,
+        directive: &str,
+        body: &str,
+        root: &Path,
+    ) -> Result<String, BookError> {
         let err = |message: String| BookError::Directive {
             chapter: chapter.to_owned(),
             directive: directive.to_owned(),
@@ -95,15 +103,24 @@ impl DynbookPreprocessor {
                 .render(id, Format::Md, false)
                 .map_err(|e| err(e.to_string())),
             ["homework", ..] => Err(err("expected exactly one homework id".to_owned())),
+            ["derive", path, flags @ ..] => {
+                let numeric = match flags {
+                    [] => false,
+                    ["--numeric"] => true,
+                    _ => return Err(err("expected `derive PATH [--numeric]`".to_owned())),
+                };
+                derive_page(&resolve(root, path), numeric).map_err(|e| err(format!("{e:#}")))
+            }
+            ["derive"] => Err(err("expected a robot file: `derive PATH`".to_owned())),
             [kind, ..] => Err(err(format!(
-                "unknown directive kind '{kind}' (known: homework)"
+                "unknown directive kind '{kind}' (known: homework, derive)"
             ))),
-            [] => Err(err("missing directive kind (known: homework)".to_owned())),
+            [] => Err(err("missing directive kind (known: homework, derive)".to_owned())),
         }
     }
 
     /// Expands directives and (when `html`) converts math in every chapter of `book`.
-    pub fn process(&self, mut book: Book, html: bool) -> Result<Book, BookError> {
+    pub fn process(&self, mut book: Book, html: bool, root: &Path) -> Result<Book, BookError> {
         let mut result = Ok(());
         book.for_each_mut(|item| {
             if result.is_err() {
@@ -115,7 +132,7 @@ impl DynbookPreprocessor {
                     .as_ref()
                     .map(|p| p.display().to_string())
                     .unwrap_or_else(|| ch.name.clone());
-                let expanded = self.expand(&name, &ch.content).and_then(|text| {
+                let expanded = self.expand(&name, &ch.content, root).and_then(|text| {
                     if html {
                         markdown_math_to_mathml(&text).map_err(|source| BookError::Math {
                             chapter: name.clone(),
@@ -146,12 +163,41 @@ impl Preprocessor for DynbookPreprocessor {
         book: Book,
     ) -> mdbook_preprocessor::errors::Result<Book> {
         let html = ctx.renderer == "html";
-        Ok(self.process(book, html)?)
+        Ok(self.process(book, html, &ctx.root)?)
     }
 
     fn supports_renderer(&self, _renderer: &str) -> mdbook_preprocessor::errors::Result<bool> {
         Ok(true)
     }
+}
+
+/// A path of a directive: relative to the book folder, or else to its parent (the
+/// project, where `robots/` lives).
+fn resolve(root: &Path, path: &str) -> PathBuf {
+    let p = Path::new(path);
+    if p.is_absolute() {
+        return p.to_owned();
+    }
+    let in_book = root.join(p);
+    if in_book.exists() {
+        return in_book;
+    }
+    match root.parent() {
+        Some(parent) if parent.join(p).exists() => parent.join(p),
+        _ => in_book,
+    }
+}
+
+/// The derivation page of a robot file, as a Markdown fragment.
+fn derive_page(path: &Path, numeric: bool) -> anyhow::Result<String> {
+    let model = crate::robot::Model::load(path)?;
+    let opts = crate::derive::DeriveOptions {
+        numeric,
+        ..Default::default()
+    };
+    let derived = crate::derive::derive_robot(&model, opts)?;
+    let page = crate::derive::derivation(&model, &derived);
+    Ok(crate::render::render(&page, Format::Md, false)?)
 }
 
 /// Builds the workbook in `book_dir` with the in-process preprocessor and returns the

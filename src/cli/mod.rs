@@ -13,6 +13,7 @@ use clap::{Parser, Subcommand};
 
 mod book;
 mod check;
+mod derive;
 mod eval;
 mod expr;
 mod homework;
@@ -36,6 +37,7 @@ enum Command {
     Expr(expr::Args),
     Eval(eval::Args),
     Check(check::Args),
+    Derive(derive::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
@@ -58,6 +60,7 @@ pub fn main() -> ExitCode {
         Command::Expr(args) => expr::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Check(args) => check::run(args),
+        Command::Derive(args) => derive::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {

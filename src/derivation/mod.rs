@@ -45,6 +45,20 @@ pub struct Check {
     pub rel_error: f64,
     /// The tolerance the error had to stay under.
     pub tolerance: f64,
+    /// An exact equality of symbolic normal forms rather than a numeric comparison.
+    pub exact: bool,
+}
+
+impl Check {
+    /// The record of an exact identity that holds.
+    pub fn exact(what: impl Into<String>) -> Self {
+        Check {
+            what: what.into(),
+            rel_error: 0.0,
+            tolerance: 0.0,
+            exact: true,
+        }
+    }
 }
 
 /// One numbered step: an equation (LaTeX, displayed) and why it holds.
@@ -75,6 +89,8 @@ pub struct Derivation {
     /// The problem statement; paragraphs separated by blank lines, math between `$`.
     pub statement: String,
     pub sections: Vec<Section>,
+    /// A closing remark on how the page was verified (math between `$`).
+    pub note: Option<String>,
 }
 
 impl Derivation {
@@ -85,6 +101,7 @@ impl Derivation {
             title: title.to_owned(),
             statement: statement.trim().to_owned(),
             sections: Vec::new(),
+            note: None,
         }
     }
 
@@ -125,6 +142,20 @@ impl Derivation {
             check: Some(check),
         });
         Ok(())
+    }
+
+    /// Appends a step with an already established check (e.g. an exact identity).
+    pub fn step_with(
+        &mut self,
+        equation: impl Into<String>,
+        justification: impl Into<String>,
+        check: Option<Check>,
+    ) {
+        self.push(Step {
+            equation: equation.into(),
+            justification: justification.into(),
+            check,
+        });
     }
 
     fn push(&mut self, step: Step) {
@@ -208,6 +239,7 @@ impl<'a> Comparison<'a> {
                 what: self.what.clone(),
                 rel_error,
                 tolerance: self.tolerance,
+                exact: false,
             })
         } else {
             Err(DerivationError::CheckFailed {

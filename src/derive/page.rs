@@ -1,10 +1,684 @@
-//! The derivation as a page (plain data for the templates).
+//! The derivation as a page: plain data (sections of steps) for the templates.
 
+use std::collections::BTreeMap;
+
+use nalgebra::{DMatrix, Vector3};
+
+use super::facts;
+use super::model::DynamicModel;
+use super::verify::CheckRecord;
 use super::Derived;
-use crate::derivation::Derivation;
-use crate::robot::Model;
+use crate::derivation::{Check, Derivation, fmt_num};
+use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
+use crate::symbolic::Expr;
 
-/// Lays out a derived model as a [`Derivation`].
-pub fn derivation(_model: &Model, _d: &Derived) -> Derivation {
-    todo!()
+/// Longest right-hand side (in LaTeX characters) kept on one line.
+const LINE: usize = 130;
+
+/// Splits a long LaTeX sum at top-level `+`/`-` signs into lines of at most [`LINE`]
+/// characters, as an `aligned` block.
+pub fn equation(lhs: &str, rhs: &str) -> String {
+    if rhs.len() <= LINE {
+        return format!("{lhs} = {rhs}");
+    }
+    let mut parts: Vec<String> = Vec::new();
+    let mut depth = 0i32;
+    let mut cur = String::new();
+    let bytes: Vec<char> = rhs.chars().collect();
+    let mut k = 0;
+    while k < bytes.len() {
+        let ch = bytes[k];
+        match ch {
+            '{' | '(' | '[' => depth += 1,
+            '}' | ')' | ']' => depth -= 1,
+            _ => {}
+        }
+        // `\left(` and `\right)` count through their brackets above.
+        if depth == 0 && ch == ' ' && k + 2 < bytes.len() && (bytes[k + 1] == '+' || bytes[k + 1] == '-') && bytes[k + 2] == ' ' {
+            parts.push(std::mem::take(&mut cur));
+            cur.push(bytes[k + 1]);
+            cur.push(' ');
+            k += 3;
+            continue;
+        }
+        cur.push(ch);
+        k += 1;
+    }
+    parts.push(cur);
+    let mut lines: Vec<String> = Vec::new();
+    for p in parts {
+        match lines.last_mut() {
+            Some(last) if last.len() + p.len() < LINE => {
+                last.push(' ');
+                last.push_str(&p);
+            }
+            _ => lines.push(p),
+        }
+    }
+    if lines.len() == 1 {
+        return format!("{lhs} = {rhs}");
+    }
+    let body: Vec<String> = lines
+        .iter()
+        .enumerate()
+        .map(|(i, l)| if i == 0 { format!("{lhs} = {{}} & {l}") } else { format!("& \\quad {l}") })
+        .collect();
+    format!("\\begin{{aligned}} {} \\end{{aligned}}", body.join(" \\\\ "))
+}
+
+fn tex(e: &Expr) -> String {
+    e.to_latex()
+}
+
+/// A matrix of expressions as a `pmatrix`.
+fn matrix(m: &DMatrix<Expr>) -> String {
+    let rows: Vec<String> = (0..m.nrows())
+        .map(|r| (0..m.ncols()).map(|c| tex(&m[(r, c)])).collect::<Vec<_>>().join(" & "))
+        .collect();
+    format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", rows.join(" \\\\ "))
+}
+
+fn column(v: &[Expr]) -> String {
+    let rows: Vec<String> = v.iter().map(tex).collect();
+    format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", rows.join(" \\\\ "))
+}
+
+fn vec3(v: &Vector3<Expr>) -> Vec<Expr> {
+    v.iter().cloned().collect()
+}
+
+fn total_len(m: &DMatrix<Expr>) -> usize {
+    m.iter().map(|e| tex(e).len()).sum()
+}
+
+fn param_tex(p: &Param) -> String {
+    match p {
+        Param::Number { text, .. } => text.clone(),
+        Param::Pi { num, den } => {
+            let top = match num.abs() {
+                1 => "\\pi".to_owned(),
+                k => format!("{k}\\pi"),
+            };
+            let sign = if *num < 0 { "-" } else { "" };
+            if *den == 1 { format!("{sign}{top}") } else { format!("{sign}\\frac{{{top}}}{{{den}}}") }
+        }
+        Param::Symbol { name, negated } => {
+            let t = Expr::try_param(name).map(|e| e.to_latex()).unwrap_or_else(|_| name.clone());
+            if *negated { format!("-{t}") } else { t }
+        }
+    }
+}
+
+fn with_var(p: &Param, var: &str) -> String {
+    let t = param_tex(p);
+    if t == "0" { var.to_owned() } else if t.starts_with('-') { format!("{var} {t}") } else { format!("{var} + {t}") }
+}
+
+struct Checks<'a> {
+    records: BTreeMap<&'static str, &'a CheckRecord>,
+}
+
+impl Checks<'_> {
+    fn get(&self, key: &str) -> Option<Check> {
+        self.records.get(key).map(|r| {
+            let what = if r.exact {
+                r.what.clone()
+            } else {
+                format!("{} at {} random points", r.what, r.points)
+            };
+            Check {
+                what,
+                rel_error: r.max_rel_error,
+                tolerance: r.tolerance,
+                exact: r.exact,
+            }
+        })
+    }
+}
+
+/// Lays out a derived model as a [`Derivation`] (see the module doc of
+/// [`crate::derive`] for what it contains).
+pub fn derivation(model: &Model, derived: &Derived) -> Derivation {
+    let d = &derived.model;
+    let n = d.n;
+    let checks = Checks {
+        records: derived.verification.checks.iter().map(|c| (c.key, c)).collect(),
+    };
+    let kinds: Vec<&str> = d
+        .kinds
+        .iter()
+        .map(|k| match k {
+            JointKind::Revolute => "R",
+            JointKind::Prismatic => "P",
+        })
+        .collect();
+    let title = format!("Dynamic model: {} ({})", model.name, kinds.concat());
+    let symbols: Vec<String> = model
+        .symbols()
+        .iter()
+        .filter_map(|s| Expr::try_param(s).ok().map(|e| format!("${}$", e.to_latex())))
+        .collect();
+    let statement = format!(
+        "Derive the Lagrangian dynamic model $M(q)\\ddot q + c(q,\\dot q) + g(q) = u$ of this {n}-joint serial chain from its kinetic and potential energy, with exact symbolic expressions.{}",
+        if symbols.is_empty() {
+            " All its parameters are numbers.".to_owned()
+        } else {
+            format!(" Its parameters are {}.", symbols.join(", "))
+        }
+    );
+    let mut p = Derivation::new(&format!("derive-{}", model.name), &title, &statement);
+
+    setup(&mut p, model, d);
+    links(&mut p, d);
+    inertia(&mut p, d, &checks);
+    gravity(&mut p, d, &checks);
+    christoffel(&mut p, d, &checks);
+    factorization(&mut p, d, &checks);
+    full_model(&mut p, model, d, &checks);
+    structure(&mut p, model, d, &checks);
+
+    let v = &derived.verification;
+    p.note = Some(format!(
+        "Exact checks compare normal forms of the symbolic algebra; numeric checks evaluate the formulas at {} random configurations and velocities with random parameter values (seed {}) and compare them with the numeric algorithms.",
+        v.points, v.seed
+    ));
+    p
+}
+
+fn setup(p: &mut Derivation, model: &Model, d: &DynamicModel) {
+    let n = d.n;
+    let conv = match model.convention {
+        DhConvention::Standard => "standard",
+        DhConvention::Modified => "modified",
+    };
+    p.section(
+        "Setup",
+        Some(&format!(
+            "The joint variables are $q = ({})^T$; the frames follow the {conv} Denavit–Hartenberg convention, and every vector below is expressed in the base frame $RF_0$ unless said otherwise.",
+            if n <= 3 {
+                (1..=n).map(|i| format!("q_{i}")).collect::<Vec<_>>().join(", ")
+            } else {
+                format!("q_1, \\dots, q_{n}")
+            }
+        )),
+    );
+    let mut rows = Vec::new();
+    for (k, j) in model.joints.iter().enumerate() {
+        let i = k + 1;
+        let var = format!("q_{i}");
+        if let JointFrame::Dh(r) = &j.frame {
+            let (d_col, theta_col) = match j.kind {
+                JointKind::Revolute => (param_tex(&r.d), with_var(&r.theta, &var)),
+                JointKind::Prismatic => (with_var(&r.d, &var), param_tex(&r.theta)),
+            };
+            let kind = match j.kind {
+                JointKind::Revolute => "R",
+                JointKind::Prismatic => "P",
+            };
+            rows.push(format!(
+                "{i} & \\mathrm{{{kind}}} & {} & {} & {} & {} \\\\",
+                param_tex(&r.a),
+                param_tex(&r.alpha),
+                d_col,
+                theta_col
+            ));
+        }
+    }
+    p.step(
+        format!(
+            "\\begin{{array}}{{cc|cccc}} i & \\text{{joint}} & a_i & \\alpha_i & d_i & \\theta_i \\\\ \\hline {} \\end{{array}}",
+            rows.join(" ")
+        ),
+        "The DH table: each revolute joint adds its variable to $\\theta_i$, each prismatic joint to $d_i$.",
+    );
+    let g: Vec<Expr> = model
+        .gravity
+        .iter()
+        .map(|g| super::chain::Resolver::new(model, false).scalar("gravity", g).unwrap_or_else(|_| Expr::zero()))
+        .collect();
+    p.step(
+        format!("g = {}", column(&g)),
+        if g.iter().all(Expr::is_zero) {
+            "The robot moves in a horizontal plane (or gravity is ignored): the potential energy is constant."
+        } else {
+            "The gravity acceleration vector in the base frame."
+        },
+    );
+}
+
+fn links(p: &mut Derivation, d: &DynamicModel) {
+    p.section(
+        "Kinetic energy of each link",
+        Some("For each link, the position of its centre of mass follows from the product of the homogeneous transforms $^0A_1 \\cdots {}^{i-1}A_i$ applied to its constant position in $RF_i$; its velocity is $v_{ci} = J_{Li}(q)\\dot q$ and its angular velocity $\\omega_i = J_{Ai}(q)\\dot q$. The König theorem then gives $T_i = \\frac12 m_i v_{ci}^T v_{ci} + \\frac12 \\omega_i^T I_{ci}\\,\\omega_i$, with $\\omega_i$ and $I_{ci}$ in the same frame (the link frame, where $I_{ci}$ is constant)."),
+    );
+    for (k, l) in d.links.iter().enumerate() {
+        let i = k + 1;
+        p.step(
+            format!("r_{{0,c{i}}} = {}", column(&vec3(&l.r_c))),
+            format!("Position of the centre of mass of link {i}."),
+        );
+        p.step(
+            format!(
+                "v_{{c{i}}} = J_{{L{i}}}\\dot q = {}, \\qquad \\omega_{i} = J_{{A{i}}}\\dot q = {}",
+                column(&vec3(&l.v_c)),
+                column(&vec3(&l.omega))
+            ),
+            format!("Linear and angular velocity of link {i}: only the joints up to {i} contribute."),
+        );
+        p.step(
+            equation(&format!("T_{i}"), &tex(&l.kinetic)),
+            format!("Kinetic energy of link {i} by König (angular velocity taken in the link frame)."),
+        );
+    }
+    for (k, r) in d.rotor_kinetic.iter().enumerate() {
+        if !r.is_zero() {
+            p.step(
+                equation(&format!("T_{{m{}}}", k + 1), &tex(r)),
+                format!("The rotor of motor {} spins at $n_r \\dot q_{}$ and adds $\\frac12 I_m n_r^2 \\dot q_{}^2$ (its gyroscopic coupling is neglected).", k + 1, k + 1, k + 1),
+            );
+        }
+    }
+}
+
+fn inertia(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
+    let n = d.n;
+    p.section(
+        "The inertia matrix",
+        Some("Adding the link energies gives a quadratic form in the velocities, $T = \\frac12 \\dot q^T M(q)\\dot q = \\frac12 \\sum_{i,j} m_{ij}(q)\\dot q_i \\dot q_j$; its coefficients are $m_{kj} = \\partial^2 T / \\partial \\dot q_k \\partial \\dot q_j$."),
+    );
+    p.step_with(
+        equation("T", &tex(&d.t)),
+        "The total kinetic energy.",
+        checks.get("T"),
+    );
+    let mut first = true;
+    for k in 0..n {
+        for j in k..n {
+            let check = if first { checks.get("numeric-M") } else { None };
+            first = false;
+            p.step_with(
+                equation(&format!("m_{{{}{}}}", k + 1, j + 1), &tex(&d.m[(k, j)])),
+                if k == j {
+                    format!("Inertia seen at joint {} when it accelerates.", k + 1)
+                } else {
+                    format!("Inertia seen at joint {} when joint {} accelerates (and, by symmetry, the other way round).", k + 1, j + 1)
+                },
+                check,
+            );
+        }
+    }
+    if total_len(&d.m) < 600 {
+        p.step_with(
+            format!("M(q) = {}", matrix(&d.m)),
+            "The robot inertia matrix: symmetric and positive definite for every $q$.",
+            checks.get("M-symmetric"),
+        );
+    } else if let Some(c) = checks.get("M-symmetric") {
+        p.step_with("M(q) = M^T(q) \\succ 0", "The robot inertia matrix is symmetric and positive definite for every $q$.", Some(c));
+    }
+}
+
+fn gravity(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
+    let n = d.n;
+    p.section(
+        "Potential energy and gravity terms",
+        Some("Gravity is the only potential: $U = \\sum_i U_i$ with $U_i = -m_i\\, g^T r_{0,ci}$, and $g(q) = (\\partial U / \\partial q)^T$."),
+    );
+    p.step(equation("U", &tex(&d.u)), "The potential energy (up to a constant).");
+    let g: Vec<Expr> = d.g.iter().cloned().collect();
+    let short: usize = g.iter().map(|e| tex(e).len()).sum();
+    if short < 300 {
+        p.step_with(format!("g(q) = {}", column(&g)), "Gradient of $U$.", checks.get("numeric-g"));
+    } else {
+        for k in 0..n {
+            p.step_with(
+                equation(&format!("g_{}", k + 1), &tex(&d.g[k])),
+                format!("$g_{} = \\partial U / \\partial q_{}$.", k + 1, k + 1),
+                if k == 0 { checks.get("numeric-g") } else { None },
+            );
+        }
+    }
+}
+
+fn christoffel(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
+    let n = d.n;
+    p.section(
+        "Christoffel symbols and the velocity terms",
+        Some("The Euler–Lagrange equations give $c_k(q,\\dot q) = \\dot q^T C_k(q)\\dot q$ with $C_k = \\frac12 \\left( \\frac{\\partial M_k}{\\partial q} + \\left(\\frac{\\partial M_k}{\\partial q}\\right)^T - \\frac{\\partial M}{\\partial q_k} \\right)$, where $M_k$ is the $k$-th column of $M$; entry $(i,j)$ of $C_k$ is the Christoffel symbol $c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)$."),
+    );
+    for k in 0..n {
+        let ck = &d.christoffel[k];
+        let check = match k {
+            0 => checks.get("numeric-C"),
+            1 => checks.get("C-symmetric"),
+            _ => None,
+        };
+        if ck.iter().all(Expr::is_zero) {
+            p.step_with(format!("C_{} = 0", k + 1), format!("No velocity term acts on joint {}.", k + 1), check);
+        } else if total_len(ck) < 500 {
+            p.step_with(format!("C_{} = {}", k + 1, matrix(ck)), format!("Christoffel matrix of joint {}; it is symmetric.", k + 1), check);
+        } else {
+            let entries: Vec<String> = (0..n)
+                .flat_map(|i| (i..n).map(move |j| (i, j)))
+                .filter(|&(i, j)| !ck[(i, j)].is_zero())
+                .map(|(i, j)| format!("c_{{{},{}{}}} = {}", k + 1, i + 1, j + 1, tex(&ck[(i, j)])))
+                .collect();
+            p.step_with(
+                format!("\\begin{{aligned}} {} \\end{{aligned}}", entries.join(" \\\\ ")),
+                format!("The non-zero Christoffel symbols $c_{{{},ij}}$, $i \\le j$ (the others follow by symmetry).", k + 1),
+                check,
+            );
+        }
+    }
+    for k in 0..n {
+        p.step_with(
+            equation(&format!("c_{}", k + 1), &tex(&d.c[k])),
+            format!("Centrifugal and Coriolis terms at joint {}: $c_{} = \\dot q^T C_{} \\dot q$.", k + 1, k + 1, k + 1),
+            if k == 0 { checks.get("numeric-c") } else { None },
+        );
+    }
+}
+
+fn factorization(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
+    p.section(
+        "Factorizations of c",
+        Some("The velocity terms can be written $c(q,\\dot q) = S(q,\\dot q)\\dot q$. With the Christoffel symbols, $s_{kj} = \\sum_i c_{kij}\\dot q_i$, and then $\\dot M - 2S$ is skew-symmetric."),
+    );
+    let short = total_len(&d.s) + total_len(&d.mdot) < 700;
+    if short {
+        p.step_with(format!("S(q,\\dot q) = {}", matrix(&d.s)), "The factorization from the Christoffel symbols.", checks.get("c-Sqd"));
+        p.step_with(format!("\\dot M(q) = {}", matrix(&d.mdot)), "The time derivative of the inertia matrix, $\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i$.", checks.get("Mdot"));
+        p.step_with(
+            format!("\\dot M - 2S = {}", matrix(&(&d.mdot - &d.s * Expr::int(2)))),
+            "Entry by entry, $\\dot m_{kj} - 2 s_{kj} = \\sum_i \\left(\\frac{\\partial m_{ij}}{\\partial q_k} - \\frac{\\partial m_{ki}}{\\partial q_j}\\right)\\dot q_i$, which changes sign when $k$ and $j$ are swapped.",
+            checks.get("skew"),
+        );
+    } else {
+        for c in ["c-Sqd", "Mdot", "skew"] {
+            if let Some(ch) = checks.get(c) {
+                p.step_with("\\dot M - 2S = -(\\dot M - 2S)^T, \\qquad c = S\\dot q", "The factorization from the Christoffel symbols (entries too long to print).", Some(ch));
+            }
+        }
+    }
+    match &d.s_alt {
+        Some(s_alt) => {
+            let n_alt = &d.mdot - s_alt * Expr::int(2);
+            if total_len(s_alt) + total_len(&n_alt) < 700 {
+                p.step_with(
+                    format!("S'(q,\\dot q) = {}, \\qquad \\dot M - 2S' = {}", matrix(s_alt), matrix(&n_alt)),
+                    "Another factorization, read off the scalar form $c_k = \\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} - \\frac12\\frac{\\partial m_{ij}}{\\partial q_k}\\right)\\dot q_i\\dot q_j$ before the indices are symmetrized: it gives the same $c = S'\\dot q$, but $\\dot M - 2S'$ is not skew-symmetric. The factorization is not unique, and only the Christoffel one has the structural property.",
+                    checks.get("Salt-skew"),
+                );
+            } else {
+                p.step_with(
+                    "c = S'\\dot q, \\qquad \\dot M - 2S' \\ne -(\\dot M - 2S')^T",
+                    "Another factorization, from the scalar form before symmetrizing the indices, also reproduces $c$ but breaks the skew-symmetry (entries too long to print).",
+                    checks.get("Salt-skew"),
+                );
+            }
+            if let Some(ch) = checks.get("Salt-c") {
+                p.step_with("c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q", "Both factorizations reproduce the same velocity terms.", Some(ch));
+            }
+        }
+        None => p.step(
+            "S = s_{11}(q,\\dot q) = c_1 / \\dot q_1",
+            "With a single joint, $c = s\\,\\dot q$ determines $s$: the factorization is unique.",
+        ),
+    }
+}
+
+fn full_model(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Checks<'_>) {
+    let n = d.n;
+    p.section(
+        "The dynamic model",
+        Some("Collecting inertial, velocity and gravity terms gives $M(q)\\ddot q + c(q,\\dot q) + g(q) = u$, where $u$ gathers the non-conservative generalized forces that perform work on the joint variables."),
+    );
+    let qdd: Vec<String> = (1..=n).map(|i| format!("\\ddot q_{i}")).collect();
+    let us: Vec<String> = (1..=n).map(|i| format!("u_{i}")).collect();
+    let c: Vec<Expr> = d.c.iter().cloned().collect();
+    let g: Vec<Expr> = d.g.iter().cloned().collect();
+    if total_len(&d.m) + c.iter().chain(&g).map(|e| tex(e).len()).sum::<usize>() < 700 {
+        let g_part = if g.iter().all(Expr::is_zero) { String::new() } else { format!(" + {}", column(&g)) };
+        p.step(
+            format!(
+                "{} \\begin{{pmatrix}} {} \\end{{pmatrix}} + {}{} = \\begin{{pmatrix}} {} \\end{{pmatrix}}",
+                matrix(&d.m),
+                qdd.join(" \\\\ "),
+                column(&c),
+                g_part,
+                us.join(" \\\\ ")
+            ),
+            "The model in matrix form.",
+        );
+    } else {
+        p.step(
+            "M(q)\\ddot q + c(q,\\dot q) + g(q) = u",
+            "The model, with the entries derived above.",
+        );
+    }
+    let mut nc_steps = Vec::new();
+    for k in 0..n {
+        let i = k + 1;
+        let mut terms: Vec<String> = Vec::new();
+        match &d.n_r[k] {
+            Some(nr) => terms.push(format!("{} \\tau_{{m{i}}}", wrap(nr))),
+            None => terms.push(format!("\\tau_{i}")),
+        }
+        if let Some(b) = &d.damping[k] {
+            terms.push(format!("- {} \\dot q_{i}", wrap(b)));
+        }
+        if let Some(t) = &d.tip_torque {
+            if !t[k].is_zero() {
+                let te = tex(&t[k]);
+                if te.starts_with('-') { terms.push(te) } else { terms.push(format!("+ {te}")) }
+            }
+        }
+        if terms.len() > 1 || d.n_r[k].is_some() {
+            nc_steps.push(format!("u_{i} = {}", terms.join(" ")));
+        }
+    }
+    if !nc_steps.is_empty() {
+        p.step_with(
+            format!("\\begin{{aligned}} {} \\end{{aligned}}", nc_steps.join(" \\\\ ")),
+            "The non-conservative forces: a motor torque $\\tau_m$ reaches the link multiplied by the reduction ratio $n_r$, viscous friction on the link side ($b_l$) and on the motor side ($b_m$, moved to the link side with the factor $n_r^2$) opposes the motion, and a force $F$ at the tip acts through the transpose of the tip Jacobian, $J^T F$.",
+            checks.get("numeric-u"),
+        );
+    }
+    if n == 1 && d.n_r[0].is_some() {
+        pendulum_forms(p, model, d);
+    }
+}
+
+/// Wraps a sum in parentheses for a product.
+fn wrap(e: &Expr) -> String {
+    let t = tex(e);
+    if e.n_terms() > 1 { format!("\\left({t}\\right)") } else { t }
+}
+
+/// The one-joint model with a motor, in q = θ and in q = θ_m = n_r θ.
+fn pendulum_forms(p: &mut Derivation, _model: &Model, d: &DynamicModel) {
+    let theta = |s: String| {
+        s.replace("\\ddot q_1", "\\ddot\\theta")
+            .replace("\\dot q_1", "\\dot\\theta")
+            .replace("s_1", "\\sin\\theta")
+            .replace("c_1", "\\cos\\theta")
+    };
+    let inertia = wrap(&d.m[(0, 0)]);
+    let g = tex(&d.g[0]);
+    let b = d.damping[0].as_ref().map(wrap);
+    let tip = d.tip_torque.as_ref().map(|t| tex(&t[0]));
+    let mut rhs = "n_r \\tau_m".to_owned();
+    if let Some(b) = &b {
+        rhs.push_str(&format!(" - {b} \\dot\\theta"));
+    }
+    if let Some(t) = &tip {
+        rhs.push_str(&format!(" + {}", theta(t.clone())));
+    }
+    p.step(
+        format!("{} \\ddot\\theta + {} = {}", theta(inertia.clone()), theta(g.clone()), rhs),
+        "The model in $q = \\theta$, the link angle.",
+    );
+    let sub = |s: String| {
+        s.replace("\\sin\\theta", "\\sin\\frac{\\theta_m}{n_r}")
+            .replace("\\cos\\theta", "\\cos\\frac{\\theta_m}{n_r}")
+    };
+    let mut rhs_m = "\\tau_m".to_owned();
+    if let Some(b) = &b {
+        rhs_m.push_str(&format!(" - \\frac{{{b}}}{{n_r^2}}\\,\\dot\\theta_m"));
+    }
+    if let Some(t) = &tip {
+        rhs_m.push_str(&format!(" + \\frac{{1}}{{n_r}}\\left({}\\right)", sub(theta(t.clone()))));
+    }
+    p.step(
+        format!(
+            "\\frac{{{}}}{{n_r^2}}\\,\\ddot\\theta_m + \\frac{{1}}{{n_r}}\\left({}\\right) = {}",
+            theta(inertia),
+            sub(theta(g)),
+            rhs_m
+        ),
+        "Dividing by $n_r$ and substituting $\\theta = \\theta_m / n_r$ gives the model in $q = \\theta_m$, the motor angle: the link inertia is seen from the motor divided by $n_r^2$.",
+    );
+}
+
+fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Checks<'_>) {
+    let n = d.n;
+    p.section(
+        "Structural properties",
+        Some("The answers to the course notes' questions Q1–Q5 for this robot, read off the exact expressions."),
+    );
+    // Q1
+    let deps = facts::inertia_dependencies(d);
+    let dep_tex: Vec<String> = deps.iter().map(|i| format!("q_{i}")).collect();
+    p.step_with(
+        if dep_tex.is_empty() {
+            "\\frac{\\partial M}{\\partial q} = 0".to_owned()
+        } else {
+            format!("M = M({})", dep_tex.join(", "))
+        },
+        format!(
+            "Q1. {} $M$ never depends on $q_1$: moving the first joint displaces the whole chain rigidly with respect to the base, so the kinetic energy for given velocities does not change. In general $m_{{ij}}$ can depend only on the joints after the first of $i, j$.",
+            if deps.is_empty() {
+                "The inertia matrix is constant.".to_owned()
+            } else {
+                format!("The inertia matrix depends only on {}.", dep_tex.iter().map(|s| format!("${s}$")).collect::<Vec<_>>().join(", "))
+            }
+        ),
+        checks.get("M-q1"),
+    );
+    p.step_with(
+        format!("m_{{{n}{n}}} = {}", tex(&d.m[(n - 1, n - 1)])),
+        format!("The last diagonal element is constant: when only joint {n} moves, the last link moves about (or along) a fixed axis of its predecessor, whatever the configuration."),
+        checks.get("mNN"),
+    );
+    // Q2
+    let (centrifugal, coriolis) = facts::nonzero_christoffel(d);
+    let list = |v: &[facts::Symbol3]| -> String {
+        v.iter().map(|s| format!("c_{{{},{}{}}} = {}", s.k, s.i, s.j, tex(&s.value))).collect::<Vec<_>>().join(", \\quad ")
+    };
+    let q2_eq = match (centrifugal.is_empty(), coriolis.is_empty()) {
+        (true, true) => "c(q,\\dot q) = 0".to_owned(),
+        _ => {
+            let mut parts = Vec::new();
+            if !centrifugal.is_empty() {
+                parts.push(format!("\\text{{centrifugal: }} {}", list(&centrifugal)));
+            }
+            if !coriolis.is_empty() {
+                parts.push(format!("\\text{{Coriolis: }} {}", list(&coriolis)));
+            }
+            if parts.iter().map(String::len).sum::<usize>() > 400 {
+                format!(
+                    "\\#\\{{c_{{kii}} \\ne 0\\}} = {}, \\qquad \\#\\{{c_{{kij}} \\ne 0,\\ i < j\\}} = {}",
+                    centrifugal.len(),
+                    coriolis.len()
+                )
+            } else {
+                format!("\\begin{{aligned}} {} \\end{{aligned}}", parts.join(" \\\\ "))
+            }
+        }
+    };
+    let why = if coriolis.is_empty() && centrifugal.is_empty() {
+        "Q2. There are no centrifugal or Coriolis terms: every Christoffel symbol vanishes because $M$ does not vary with the configuration.".to_owned()
+    } else if coriolis.is_empty() {
+        "Q2. Only centrifugal terms ($i = j$) appear; every Coriolis symbol $c_{kij}$ with $i \\ne j$ vanishes, because the partial derivatives $\\partial m_{kj}/\\partial q_i$, $\\partial m_{ki}/\\partial q_j$ and $\\partial m_{ij}/\\partial q_k$ that would build it are zero or cancel. As always, $c_{iii} = \\frac12 \\partial m_{ii}/\\partial q_i = 0$.".to_owned()
+    } else {
+        format!("Q2. The non-zero Christoffel symbols with $i \\le j$: {} centrifugal and {} Coriolis ones; all others vanish because the derivatives of $M$ that build them are zero or cancel. As always, $c_{{iii}} = \\frac12 \\partial m_{{ii}}/\\partial q_i = 0$.", centrifugal.len(), coriolis.len())
+    };
+    p.step_with(q2_eq, why, checks.get("ciii"));
+    // Q3
+    let values = model.symbol_values(&BTreeMap::new()).unwrap_or_default();
+    let all: Vec<&Expr> = d.m.iter().collect();
+    let base = facts::point_for(&values, &all, n);
+    if n >= 2 {
+        let mut lines = Vec::new();
+        let mut words = Vec::new();
+        for k in 0..n {
+            for j in (k + 1)..n {
+                let e = &d.m[(k, j)];
+                if e.is_zero() {
+                    words.push(format!("$m_{{{}{}}} = 0$: at rest, a force at joint {} alone does not accelerate joint {} through the inertia coupling", k + 1, j + 1, j + 1, k + 1));
+                    continue;
+                }
+                lines.push(format!("m_{{{}{}}} = {}", k + 1, j + 1, tex(e)));
+                let dep = super::verify::joint_dependencies(e);
+                if dep.is_empty() {
+                    words.push(format!("$m_{{{}{}}}$ is a non-zero constant: the coupling between joints {} and {} is always present", k + 1, j + 1, k + 1, j + 1));
+                } else if dep.len() == 1 && facts::is_revolute(d, dep[0] as usize - 1) {
+                    let i = dep[0] as usize - 1;
+                    match facts::affine_trig(e, &base, i) {
+                        Some((a, b, c)) => {
+                            let zs = facts::trig_zeros(a, b, c);
+                            if zs.is_empty() {
+                                words.push(format!("$m_{{{}{}}}$ never vanishes with the file's values: the coupling is always present", k + 1, j + 1));
+                            } else {
+                                let z: Vec<String> = zs.iter().map(|z| format!("$q_{} = {}$", i + 1, facts::angle_tex(*z))).collect();
+                                words.push(format!("$m_{{{}{}}}$ vanishes only at {} (with the file's values), where the coupling disappears", k + 1, j + 1, z.join(" and ")));
+                            }
+                        }
+                        None => words.push(format!("$m_{{{}{}}}$ varies with $q_{}$", k + 1, j + 1, i + 1)),
+                    }
+                } else {
+                    words.push(format!("$m_{{{}{}}}$ depends on several joint variables", k + 1, j + 1));
+                }
+            }
+        }
+        p.step(
+            if lines.is_empty() { "M(q) = \\mathrm{diag}(m_{11}, \\dots, m_{NN})".to_owned() } else if lines.iter().map(String::len).sum::<usize>() > 500 { "u = M(q)\\ddot q \\quad (\\dot q = 0,\\ g = 0)".to_owned() } else { format!("\\begin{{aligned}} {} \\end{{aligned}}", lines.join(" \\\\ ")) },
+            format!(
+                "Q3. At rest and without gravity, $u = M(q)\\ddot q$: a force at one joint accelerates the others through the off-diagonal entries of $M$ (for two joints, $\\ddot q_2 = -m_{{21}}u_1/\\det M$ when only $u_1$ acts). {}.",
+                words.join("; ")
+            ),
+        );
+    }
+    // Q4
+    p.step(
+        if n == 1 { "S = s_{11}".to_owned() } else { "S \\ne S', \\qquad S\\dot q = S'\\dot q = c".to_owned() },
+        if n == 1 {
+            "Q4. With one joint the factorization $c = S\\dot q$ is unique.".to_owned()
+        } else {
+            "Q4. A factorization $S$ is given by the Christoffel symbols above; it is not unique (the factorization $S'$ above is another one), but it is the one for which $\\dot M - 2S$ is skew-symmetric.".to_owned()
+        },
+    );
+    // Q5
+    if deps.len() == 1 {
+        let i = *deps.iter().next().unwrap_or(&1) as usize - 1;
+        if facts::is_revolute(d, i) {
+            if let Some((amax, vmax, amin, vmin)) = facts::inertia_extremes(&d.m, &base, i) {
+                p.step(
+                    format!(
+                        "\\lambda_{{\\max}}(M) \\text{{ is largest at }} q_{} = {} \\ ({}) \\text{{ and smallest at }} q_{} = {} \\ ({})",
+                        i + 1, facts::angle_tex(amax), fmt_num(vmax), i + 1, facts::angle_tex(amin), fmt_num(vmin)
+                    ),
+                    format!(
+                        "Q5. $M$ depends on the single angle $q_{}$. Measuring the inertia of a configuration by the largest eigenvalue of $M$ (the largest kinetic energy for a unit joint velocity), with the robot file's values it is maximal and minimal at the configurations shown.",
+                        i + 1
+                    ),
+                );
+            }
+        }
+    } else if !deps.is_empty() {
+        p.step(
+            format!("M = M({})", dep_tex.join(", ")),
+            "Q5. $M$ depends on more than one joint variable, so the configuration of maximum inertia is a search over several variables; it is not reported here.",
+        );
+    }
 }

@@ -24,6 +24,9 @@ pub const NUMERIC_TOL: f64 = 1e-9;
 /// One check that passed.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct CheckRecord {
+    /// A short stable key (`"M-symmetric"`, `"numeric-M"`, ...) that places the check on
+    /// the step it verifies.
+    pub key: &'static str,
     pub what: String,
     /// `true`: an exact equality of normal forms; `false`: numeric, see `max_rel_error`.
     pub exact: bool,
@@ -42,9 +45,10 @@ pub struct Verification {
     pub max_rel_error: f64,
 }
 
-fn exact(what: &str, holds: bool, file: &str) -> Result<CheckRecord, DeriveError> {
+fn exact(key: &'static str, what: &str, holds: bool, file: &str) -> Result<CheckRecord, DeriveError> {
     if holds {
         Ok(CheckRecord {
+            key,
             what: what.to_owned(),
             exact: true,
             max_rel_error: 0.0,
@@ -69,50 +73,50 @@ pub fn exact_checks(d: &DynamicModel, file: &str) -> Result<Vec<CheckRecord>, De
     let sum_t: Expr = d.links.iter().map(|l| l.kinetic.clone()).sum::<Expr>()
         + d.rotor_kinetic.iter().cloned().sum::<Expr>();
     let mut out = vec![
-        exact("$T = \\frac12 \\dot q^T M(q) \\dot q$", quad == d.t && sum_t == d.t, file)?,
-        exact("$M(q) = M^T(q)$", is_symmetric(&d.m), file)?,
-        exact(
+        exact("T", "$T = \\frac12 \\dot q^T M(q) \\dot q$", quad == d.t && sum_t == d.t, file)?,
+        exact("M-symmetric", "$M(q) = M^T(q)$", is_symmetric(&d.m), file)?,
+        exact("M-q1", 
             "$M$ does not depend on $q_1$",
             d.m.iter().all(|e| !e.depends_on_q(1)),
             file,
         )?,
-        exact(
+        exact("mNN", 
             &format!("$m_{{{n}{n}}}$ does not depend on $q$"),
             (1..=n as u32).all(|i| !d.m[(n - 1, n - 1)].depends_on_q(i)),
             file,
         )?,
-        exact(
+        exact("C-symmetric", 
             "$C_k = C_k^T$ for every $k$",
             d.christoffel.iter().all(is_symmetric),
             file,
         )?,
-        exact(
+        exact("ciii", 
             "$c_{iii} = 0$ for every $i$",
             (0..n).all(|i| d.christoffel[i][(i, i)].is_zero()),
             file,
         )?,
     ];
     let s_qd = &d.s * &qd;
-    out.push(exact("$c(q,\\dot q) = S(q,\\dot q)\\,\\dot q$", s_qd == d.c, file)?);
+    out.push(exact("c-Sqd", "$c(q,\\dot q) = S(q,\\dot q)\\,\\dot q$", s_qd == d.c, file)?);
     let n_mat = &d.mdot - &d.s * Expr::int(2);
-    out.push(exact(
+    out.push(exact("skew", 
         "$\\dot M - 2S$ is skew-symmetric",
         is_skew_symmetric(&n_mat),
         file,
     )?);
     let time_dot = d.m.map(|e| e.time_derivative().unwrap_or_else(|_| Expr::zero()));
-    out.push(exact(
+    out.push(exact("Mdot", 
         "$\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i = \\frac{d}{dt} M(q)$",
         time_dot == d.mdot,
         file,
     )?);
     if let Some(s_alt) = &d.s_alt {
-        out.push(exact(
+        out.push(exact("Salt-c", 
             "$c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q$",
             &(s_alt * &qd) == &d.c,
             file,
         )?);
-        out.push(exact(
+        out.push(exact("Salt-skew", 
             "$\\dot M - 2S'$ is not skew-symmetric",
             !is_skew_symmetric(&(&d.mdot - s_alt * Expr::int(2))),
             file,
@@ -193,6 +197,14 @@ pub fn numeric_checks(
     let file = model.source.as_str();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let n = d.n;
+    let keys = [
+        "numeric-M",
+        "numeric-g",
+        "numeric-C",
+        "numeric-c",
+        "numeric-Mdot",
+        "numeric-u",
+    ];
     let names = [
         "$M(q)$ against the composite-rigid-body algorithm",
         "$g(q)$ against the Newton–Euler gravity pass",
@@ -249,8 +261,10 @@ pub fn numeric_checks(
     }
     Ok(names
         .iter()
+        .zip(keys)
         .zip(worst)
-        .map(|(what, e)| CheckRecord {
+        .map(|((what, key), e)| CheckRecord {
+            key,
             what: (*what).to_owned(),
             exact: false,
             max_rel_error: e,

@@ -1,0 +1,79 @@
+//! `dynbook derive`: the worked, verified symbolic derivation of a robot's dynamic model.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use dynbook::derive::{DeriveOptions, derivation, derive_robot, json::to_json};
+use dynbook::render::{Format, render};
+use dynbook::robot::Model;
+
+use super::Outcome;
+
+/// Output formats of `derive`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum DeriveFormat {
+    /// Markdown with $-math (the workbook's format).
+    Md,
+    /// A standalone LaTeX document (pdflatex compiles it).
+    Tex,
+    /// Machine-readable: M, c, g, C, S, T as {text, latex} and the checks.
+    Json,
+}
+
+/// Derive the Lagrangian dynamic model of a robot, step by step and exactly.
+///
+/// From the robot file (TOML with a DH table) dynbook computes the link positions and
+/// velocities, the kinetic energy by König, M(q), U and g(q), the Christoffel matrices
+/// C_k, c, two factorizations S and S', and answers the course's questions Q1–Q5.
+/// Before anything is printed, exact identities (M symmetric, C_k symmetric, Ṁ − 2S skew,
+/// c = S q̇) are checked and every formula is compared with the numeric algorithms at
+/// random points; a failed check is an error (exit 2), never a page.
+///
+/// Examples:
+///   dynbook derive robots/pr.toml
+///   dynbook derive robots/rr_planar.toml --format tex --out rr.tex
+///   dynbook derive robots/puma560.toml --numeric --format json
+#[derive(Debug, clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct Args {
+    /// The robot file (TOML with a DH table).
+    robot: PathBuf,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "md")]
+    format: DeriveFormat,
+    /// Write to FILE instead of standard output (atomically).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Substitute the file's [values] first (exact rationals from the decimals).
+    #[arg(long)]
+    numeric: bool,
+    /// Random points of the numeric verification.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    points: u32,
+    /// Seed of the random verification points.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let model = Model::load(&args.robot)?;
+    let opts = DeriveOptions {
+        numeric: args.numeric,
+        points: args.points as usize,
+        seed: args.seed,
+    };
+    let derived = derive_robot(&model, opts)?;
+    let text = match args.format {
+        DeriveFormat::Json => {
+            let mut s = serde_json::to_string_pretty(&to_json(&model.name, &derived))
+                .context("encoding JSON")?;
+            s.push('\n');
+            s
+        }
+        DeriveFormat::Md | DeriveFormat::Tex => {
+            let format = if args.format == DeriveFormat::Md { Format::Md } else { Format::Tex };
+            render(&derivation(&model, &derived), format, true)?
+        }
+    };
+    super::emit(args.out.as_deref(), &text)
+}
