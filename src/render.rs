@@ -207,7 +207,36 @@ pub fn render(d: &Derivation, format: Format, standalone: bool) -> Result<String
             template: name.to_owned(),
             message: error_chain(&e),
         })?;
-    Ok(tidy(&text))
+    let text = tidy(&text);
+    Ok(match format {
+        Format::Tex => wrap_long_lines(&text, 200),
+        Format::Md => text,
+    })
+}
+
+/// Breaks lines longer than `width` at spaces. TeX reads a line end as a space, so the
+/// document means the same, and pdflatex's input buffer (200 000 characters a line)
+/// is never exceeded by long formulas.
+fn wrap_long_lines(text: &str, width: usize) -> String {
+    let mut out = String::with_capacity(text.len() + text.len() / width);
+    for line in text.lines() {
+        let mut len = 0;
+        for (k, word) in line.split(' ').enumerate() {
+            if k > 0 {
+                if len + word.len() >= width && len > 0 {
+                    out.push('\n');
+                    len = 0;
+                } else {
+                    out.push(' ');
+                    len += 1;
+                }
+            }
+            out.push_str(word);
+            len += word.len();
+        }
+        out.push('\n');
+    }
+    out
 }
 
 fn error_chain(e: &dyn std::error::Error) -> String {

@@ -66,8 +66,23 @@ pub fn equation(lhs: &str, rhs: &str) -> String {
     format!("\\begin{{aligned}} {} \\end{{aligned}}", body.join(" \\\\ "))
 }
 
+/// Longest expression (in LaTeX characters) printed in full; a longer one is replaced
+/// by its term count (the JSON output always has everything).
+const MAX_PRINT: usize = 6000;
+
+/// Most Christoffel symbols listed for one joint.
+const MAX_LISTED: usize = 40;
+
 fn tex(e: &Expr) -> String {
-    e.to_latex()
+    let t = e.to_latex();
+    if t.len() > MAX_PRINT {
+        format!(
+            "\text{{(a polynomial of {} terms, too long to print: see }}\texttt{{--format json}}\text{{)}}",
+            e.n_terms()
+        )
+    } else {
+        t
+    }
 }
 
 /// A matrix of expressions as a `pmatrix`.
@@ -358,11 +373,18 @@ fn christoffel(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
         } else if total_len(ck) < 500 {
             p.step_with(format!("C_{} = {}", k + 1, matrix(ck)), format!("Christoffel matrix of joint {}; it is symmetric.", k + 1), check);
         } else {
-            let entries: Vec<String> = (0..n)
+            let nonzero: Vec<(usize, usize)> = (0..n)
                 .flat_map(|i| (i..n).map(move |j| (i, j)))
                 .filter(|&(i, j)| !ck[(i, j)].is_zero())
-                .map(|(i, j)| format!("c_{{{},{}{}}} = {}", k + 1, i + 1, j + 1, tex(&ck[(i, j)])))
                 .collect();
+            let mut entries: Vec<String> = nonzero
+                .iter()
+                .take(MAX_LISTED)
+                .map(|&(i, j)| format!("c_{{{},{}{}}} = {}", k + 1, i + 1, j + 1, tex(&ck[(i, j)])))
+                .collect();
+            if nonzero.len() > MAX_LISTED {
+                entries.push(format!("\text{{and {} more}}", nonzero.len() - MAX_LISTED));
+            }
             p.step_with(
                 format!("\\begin{{aligned}} {} \\end{{aligned}}", entries.join(" \\\\ ")),
                 format!("The non-zero Christoffel symbols $c_{{{},ij}}$, $i \\le j$ (the others follow by symmetry).", k + 1),

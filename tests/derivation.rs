@@ -1,0 +1,246 @@
+//! The exact symbolic derivation: it agrees with independent numeric computations at
+//! random points for random robots, reproduces the course notes' closed forms, and a
+//! corrupted formula is caught by its checks.
+
+#[path = "common/derive_strategies.rs"]
+mod derive_strategies;
+
+use std::collections::BTreeMap;
+
+use dynbook::derive::{DeriveOptions, derive_robot, verify};
+use dynbook::dynamics::{self, Data, NumericModel};
+use dynbook::robot::Model;
+use dynbook::symbolic::{Expr, Point, is_skew_symmetric, is_symmetric, parse};
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+
+fn root() -> std::path::PathBuf {
+    std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn load(name: &str) -> Model {
+    Model::load(root().join("robots").join(name)).unwrap()
+}
+
+fn expr(s: &str) -> Expr {
+    parse(s).unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+/// Relative error with the scale `1 + |a| + |b|`: both sides are sums of a few hundred
+/// rounded products at most, so 1e-9 is loose for agreement and tight for any error.
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + a.abs() + b.abs())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Symbolic M, g, c, C_k evaluated at random points with random parameter values equal
+    /// independent numeric computations: M by CRBA and by the f64 definition, g by central
+    /// differences of the potential energy, c by Newton–Euler (RNEA with q̈ = 0 minus g),
+    /// C_k by central differences of the numeric M.
+    #[test]
+    fn symbolic_model_equals_numeric_at_random_points(
+        model in derive_strategies::symbolic_robot(1..=4),
+        seed in any::<u64>(),
+    ) {
+        let derived = derive_robot(&model, DeriveOptions { points: 2, seed, ..Default::default() });
+        prop_assert!(derived.is_ok(), "{:?}", derived.err());
+        let d = derived.unwrap().model;
+        let n = d.n;
+        prop_assert!(is_symmetric(&d.m));
+        prop_assert!(d.christoffel.iter().all(is_symmetric));
+        prop_assert!(is_skew_symmetric(&(&d.mdot - &d.s * Expr::int(2))));
+
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x5eed);
+        let mut values = BTreeMap::new();
+        for s in model.symbols() {
+            values.insert(s, rng.random_range(0.2..1.5));
+        }
+        let nm = NumericModel::from_model(&model, &values).unwrap();
+        let mut data = Data::new(&nm);
+        let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let mut point = Point::new(&q, &qd, &vec![0.0; n]);
+        for (k, v) in &values {
+            point = point.with_param(k, *v);
+        }
+        let ev = |e: &Expr| e.eval(&point).unwrap();
+
+        let m_crba = dynamics::crba(&nm, &mut data, &q).clone();
+        let chain = dynamics::chain_values(&nm, &q).unwrap();
+        let m_def = dynamics::inertia_matrix_definition(&chain);
+        for i in 0..n {
+            for j in 0..n {
+                let s = ev(&d.m[(i, j)]);
+                prop_assert!(close(s, m_crba[(i, j)], 1e-9), "m{}{}: {s} vs CRBA {}", i + 1, j + 1, m_crba[(i, j)]);
+                prop_assert!(close(s, m_def[(i, j)], 1e-9), "m{}{}: {s} vs definition {}", i + 1, j + 1, m_def[(i, j)]);
+            }
+        }
+        // Central differences: error O(h²)·|f'''| ≈ 1e-10 with h = 1e-5, plus round-off
+        // ε·|f|/h ≈ 1e-11; the tolerance 1e-6 (relative) leaves margin on both.
+        let h = 1e-5;
+        for k in 0..n {
+            let mut qp = q.clone();
+            let mut qm = q.clone();
+            qp[k] += h;
+            qm[k] -= h;
+            let up = dynamics::gravitational_energy(&nm, &mut data, &qp);
+            let um = dynamics::gravitational_energy(&nm, &mut data, &qm);
+            let fd = (up - um) / (2.0 * h);
+            prop_assert!(close(ev(&d.g[k]), fd, 1e-6), "g{}: {} vs FD {fd}", k + 1, ev(&d.g[k]));
+        }
+        let g_num = dynamics::gravity(&nm, &mut data, &q).clone();
+        let rnea = dynamics::rnea(&nm, &mut data, &q, &qd, &vec![0.0; n]).clone();
+        for k in 0..n {
+            let c_ne = rnea[k] - g_num[k];
+            prop_assert!(close(ev(&d.c[k]), c_ne, 1e-9), "c{}: {} vs Newton–Euler {c_ne}", k + 1, ev(&d.c[k]));
+        }
+        let dm: Vec<DMatrix<f64>> = (0..n).map(|k| {
+            let mut qp = q.clone();
+            let mut qm = q.clone();
+            qp[k] += h;
+            qm[k] -= h;
+            let mp = dynamics::crba(&nm, &mut data, &qp).clone();
+            let mm = dynamics::crba(&nm, &mut data, &qm).clone();
+            (mp - mm) / (2.0 * h)
+        }).collect();
+        for k in 0..n {
+            for i in 0..n {
+                for j in 0..n {
+                    let fd = 0.5 * (dm[j][(k, i)] + dm[i][(k, j)] - dm[k][(i, j)]);
+                    let s = ev(&d.christoffel[k][(i, j)]);
+                    prop_assert!(close(s, fd, 1e-6), "c_{}{}{}: {s} vs FD {fd}", k + 1, i + 1, j + 1);
+                }
+            }
+        }
+    }
+}
+
+/// The PR robot comes out exactly as in the course notes.
+#[test]
+fn pr_robot_matches_the_course_notes() {
+    let d = derive_robot(&load("pr.toml"), DeriveOptions::default()).unwrap().model;
+    assert_eq!(d.m[(0, 0)], expr("m1 + m2"));
+    assert_eq!(d.m[(0, 1)], expr("-m2*d_c2*sin(q2)"));
+    assert_eq!(d.m[(1, 0)], expr("-m2*d_c2*sin(q2)"));
+    assert_eq!(d.m[(1, 1)], expr("I_c2zz + m2*d_c2^2"));
+    assert_eq!(d.c[0], expr("-m2*d_c2*cos(q2)*qd2^2"));
+    assert!(d.c[1].is_zero());
+    assert!(d.g.iter().all(Expr::is_zero));
+    // C_1 = [[0, 0], [0, −m2 d_c2 cos q2]], C_2 = 0 (the notes' computation).
+    assert_eq!(d.christoffel[0][(1, 1)], expr("-m2*d_c2*cos(q2)"));
+    assert!(d.christoffel[1].iter().all(Expr::is_zero));
+    // Snapshot of the LaTeX, written from the notes: M and c.
+    assert_eq!(d.m[(0, 0)].to_latex(), "m_1 + m_2");
+    assert_eq!(d.m[(0, 1)].to_latex(), "-m_2 d_{c2} s_2");
+    assert_eq!(d.m[(1, 1)].to_latex(), "I_{c2,zz} + m_2 d_{c2}^2");
+    assert_eq!(d.c[0].to_latex(), "-m_2 d_{c2} c_2 \\dot q_2^2");
+}
+
+/// The planar 2R arm: the textbook form, and LaTeX no longer than it.
+#[test]
+fn planar_2r_matches_the_textbook() {
+    let d = derive_robot(&load("rr_planar.toml"), DeriveOptions::default()).unwrap().model;
+    let m11 = "I_c1zz + m1*d_c1^2 + I_c2zz + m2*(l1^2 + d_c2^2 + 2*l1*d_c2*cos(q2))";
+    let m12 = "I_c2zz + m2*(d_c2^2 + l1*d_c2*cos(q2))";
+    let m22 = "I_c2zz + m2*d_c2^2";
+    assert_eq!(d.m[(0, 0)], expr(m11));
+    assert_eq!(d.m[(0, 1)], expr(m12));
+    assert_eq!(d.m[(1, 1)], expr(m22));
+    assert_eq!(d.c[0], expr("-m2*l1*d_c2*sin(q2)*(2*qd1*qd2 + qd2^2)"));
+    assert_eq!(d.c[1], expr("m2*l1*d_c2*sin(q2)*qd1^2"));
+    assert_eq!(d.g[0], expr("g0*(m1*d_c1 + m2*l1)*cos(q1) + m2*g0*d_c2*cos(q1+q2)"));
+    assert_eq!(d.g[1], expr("m2*g0*d_c2*cos(q1+q2)"));
+    // The textbook LaTeX of m_11, written by hand.
+    let textbook = "I_{c1,zz} + m_1 d_{c1}^2 + I_{c2,zz} + m_2 \\left(l_1^2 + d_{c2}^2 + 2 l_1 d_{c2} c_2\\right)";
+    assert!(d.m[(0, 0)].to_latex().len() <= textbook.len(), "{}", d.m[(0, 0)].to_latex());
+    assert_eq!(d.m[(1, 1)].to_latex(), "I_{c2,zz} + m_2 d_{c2}^2");
+    assert_eq!(d.g[1].to_latex(), "m_2 g_0 d_{c2} c_{12}");
+}
+
+/// The planar 3R arm: the textbook m_11 and no longer LaTeX than it.
+#[test]
+fn planar_3r_is_as_short_as_the_textbook() {
+    let d = derive_robot(&load("rrr_planar.toml"), DeriveOptions::default()).unwrap().model;
+    let m11 = "I_c1zz + I_c2zz + I_c3zz + m1*d_c1^2 + m2*(l1^2 + d_c2^2 + 2*l1*d_c2*cos(q2)) \
+               + m3*(l1^2 + l2^2 + d_c3^2 + 2*l1*l2*cos(q2) + 2*l1*d_c3*cos(q2+q3) + 2*l2*d_c3*cos(q3))";
+    assert_eq!(d.m[(0, 0)], expr(m11));
+    let textbook = "I_{c1,zz} + I_{c2,zz} + I_{c3,zz} + m_1 d_{c1}^2 + m_2 \\left(l_1^2 + d_{c2}^2 + 2 l_1 d_{c2} c_2\\right) + m_3 \\left(l_1^2 + l_2^2 + d_{c3}^2 + 2 l_1 l_2 c_2 + 2 l_1 d_{c3} c_{23} + 2 l_2 d_{c3} c_3\\right)";
+    assert!(d.m[(0, 0)].to_latex().len() <= textbook.len(), "{}", d.m[(0, 0)].to_latex());
+    assert_eq!(d.m[(2, 2)], expr("I_c3zz + m3*d_c3^2"));
+}
+
+/// The actuated pendulum of the course notes: I = I_l + m d² + I_m n_r², gravity
+/// m g0 d sin θ, friction b_l + b_m n_r², and the tip force l cos θ F_x.
+#[test]
+fn pendulum_matches_the_course_notes() {
+    let d = derive_robot(&load("pendulum.toml"), DeriveOptions::default()).unwrap().model;
+    assert_eq!(d.m[(0, 0)], expr("I_l + m*d^2 + I_m*n_r^2"));
+    assert_eq!(d.g[0], expr("m*g0*d*sin(q1)"));
+    assert!(d.c[0].is_zero());
+    assert_eq!(d.damping[0].clone().unwrap(), expr("b_l + b_m*n_r^2"));
+    let tip = d.tip_torque.clone().unwrap();
+    assert_eq!(tip[0], expr("l*cos(q1)*F_x"));
+}
+
+/// Every exact check must be able to fail: a wrong sign in one Christoffel symbol breaks
+/// c = S q̇ or the numeric agreement; a wrong S breaks the skew-symmetry.
+#[test]
+fn a_corrupted_step_is_caught() {
+    let model = load("rr_planar.toml");
+    let good = derive_robot(&model, DeriveOptions::default()).unwrap().model;
+    assert!(verify::exact_checks(&good, "rr").is_ok());
+    assert!(verify::numeric_checks(&model, &good, false, 3, 7).is_ok());
+
+    let mut bad = good.clone();
+    let v = bad.christoffel[0][(1, 1)].clone();
+    bad.christoffel[0][(1, 1)] = -v;
+    let err = verify::numeric_checks(&model, &bad, false, 3, 7).unwrap_err();
+    assert!(err.to_string().contains("C_k"), "{err}");
+
+    let mut bad = good.clone();
+    bad.s[(0, 1)] = &bad.s[(0, 1)] * Expr::int(2);
+    let err = verify::exact_checks(&bad, "rr").unwrap_err();
+    assert!(err.to_string().contains("check failed"), "{err}");
+
+    let mut bad = good.clone();
+    bad.m[(0, 0)] = &bad.m[(0, 0)] + Expr::param("m2");
+    assert!(verify::numeric_checks(&model, &bad, false, 3, 7).is_err());
+    assert!(verify::exact_checks(&bad, "rr").is_err(), "T no longer equals ½ q̇ᵀMq̇");
+
+    let mut bad = good;
+    bad.g[1] = -bad.g[1].clone();
+    assert!(verify::numeric_checks(&model, &bad, false, 3, 7).is_err());
+}
+
+/// `--numeric` substitutes the file's values exactly: the result has no parameters left
+/// and equals the symbolic result with the values substituted.
+#[test]
+fn numeric_mode_substitutes_exact_values() {
+    let model = load("rr_planar.toml");
+    let sym = derive_robot(&model, DeriveOptions::default()).unwrap().model;
+    let num = derive_robot(&model, DeriveOptions { numeric: true, ..Default::default() }).unwrap().model;
+    let mut e = sym.m[(0, 0)].clone();
+    for (name, p) in &model.values {
+        let v = Expr::from_decimal_str(&p.to_string()).unwrap();
+        e = e.subs(name, &v);
+    }
+    assert_eq!(e, num.m[(0, 0)]);
+    assert!(num.m.iter().all(|e| e.symbols().iter().all(|s| !matches!(s, dynbook::symbolic::Symbol::Param(_)))));
+}
+
+/// Every shipped DH robot derives, and its verification ran both kinds of checks.
+#[test]
+fn every_shipped_robot_derives() {
+    for f in [
+        "pendulum.toml", "pr.toml", "rr_planar.toml", "rrr_planar.toml", "rp_planar.toml",
+        "anthropomorphic.toml", "scara.toml", "cylindrical.toml", "puma560.toml", "panda.toml",
+    ] {
+        let d = derive_robot(&load(f), DeriveOptions { points: 2, ..Default::default() })
+            .unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(d.verification.checks.iter().any(|c| c.exact), "{f}");
+        assert!(d.verification.checks.iter().any(|c| !c.exact && c.points == 2), "{f}");
+    }
+}
