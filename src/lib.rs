@@ -14,3 +14,4 @@ pub mod homework;
 pub mod render;
 pub mod rigid_body;
 pub mod scalar;
+pub mod sim;
