@@ -21,6 +21,14 @@ pub struct LearningOptions {
     pub integrator: Integrator,
     /// Learning gains `(K_P, K_D)` of the update `u_{k+1} = u_k + K_P e_k + K_D ė_k`.
     pub gains: (f64, f64),
+    /// The update uses the error `lead` samples ahead, `e_k(t_{j+lead})` (clamped at T):
+    /// `u(t_j)` acts on the motion only after `t_j`, so with `lead = 0` the sample at
+    /// `t = 0`, where `e_k(0) = 0` on every trial, would never be learned. 1 is the usual choice.
+    pub lead: usize,
+    /// Smooth each correction with the zero-phase filter `(Δ_{j−1} + 2 Δ_j + Δ_{j+1}) / 4`
+    /// (a Q-filter): it removes the content near the Nyquist frequency `1/(2 T_c)`, where
+    /// the sampled PD update is not contractive, at a cost O(T_c² ü_d) in the limit.
+    pub smoothing: bool,
     /// Optional PD feedback `(K_P, K_D)` acting during each trial,
     /// `u = u_k(t) + K_P e + K_D ė`; `None` applies the feedforward `u_k` alone.
     pub feedback: Option<(f64, f64)>,
@@ -65,7 +73,7 @@ fn rms(t: &[f64], squared: &[f64]) -> f64 {
 /// Iterative learning control: trial k (k = 1..K) starts at `(q_d(0), q̇_d(0))`, applies
 /// `u_k` (interpolated linearly between the `T_c` samples, plus the optional PD feedback),
 /// measures `e_k = q_d − q_k` and `ė_k` at the sampling instants `t_j = j T_c` and updates
-/// `u_{k+1}(t_j) = u_k(t_j) + K_P e_k(t_j) + K_D ė_k(t_j)` (a PD-type update), starting
+/// `u_{k+1}(t_j) = u_k(t_j) + K_P e_k(t_{j+l}) + K_D ė_k(t_{j+l})` (l = `lead`) (a PD-type update), starting
 /// from `u_1 = 0`. Each trial is compared with the analytic `u_d` of [`inverse_dynamics`].
 /// When the update gains equal the feedback gains, `u_{k+1}` is `u_k` plus the feedback
 /// effort of trial k, and the fixed point `e ≡ 0` has `u = u_d` (Arimoto-type learning).
@@ -113,6 +121,8 @@ pub fn learn<P: Plant + ?Sized>(
     let (mut dq, mut dqd, mut dqdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
     let mut trials = Vec::with_capacity(options.trials);
     let (mut e2, mut du2) = (vec![0.0; samples], vec![0.0; samples]);
+    let (mut e, mut ed) = (vec![0.0; samples * n], vec![0.0; samples * n]);
+    let mut delta = vec![0.0; samples * n];
     for index in 1..=options.trials {
         let torque = match options.feedback {
             Some((fp, fd)) => Torque::Tracking {
@@ -125,25 +135,40 @@ pub fn learn<P: Plant + ?Sized>(
         };
         let traj = simulate(plant, &q0, &qd0, &torque, &sim)?;
         debug_assert_eq!(traj.len(), samples);
+        // Errors e_k(t_j), ė_k(t_j) on the sampling grid.
+        for j in 0..samples {
+            desired.eval(reference.t[j], &mut dq, &mut dqd, &mut dqdd);
+            let (q, qd) = (traj.q_at(j), traj.qd_at(j));
+            for i in 0..n {
+                e[j * n + i] = dq[i] - q[i];
+                ed[j * n + i] = dqd[i] - qd[i];
+            }
+        }
+        // Corrections Δ_j = K_P e_k(t_{j+l}) + K_D ė_k(t_{j+l}).
+        for j in 0..samples {
+            let ahead = (j + options.lead).min(samples - 1);
+            for i in 0..n {
+                delta[j * n + i] = kp * e[ahead * n + i] + kd * ed[ahead * n + i];
+            }
+        }
         let (mut error_max, mut torque_distance_max) = (0.0f64, 0.0f64);
         for j in 0..samples {
-            let t = reference.t[j];
-            desired.eval(t, &mut dq, &mut dqd, &mut dqdd);
-            let (q, qd) = (traj.q_at(j), traj.qd_at(j));
-            let w = feedforward.width();
-            let (ud, uk) = (
-                &reference.values[j * w..(j + 1) * w],
-                &mut feedforward.values[j * w..(j + 1) * w],
-            );
+            let (before, after) = (j.saturating_sub(1), (j + 1).min(samples - 1));
+            let uk = &mut feedforward.values[j * n..(j + 1) * n];
+            let ud = &reference.values[j * n..(j + 1) * n];
             let (mut se, mut su) = (0.0, 0.0);
             for i in 0..n {
-                let (e, ed) = (dq[i] - q[i], dqd[i] - qd[i]);
-                se += e * e;
-                error_max = error_max.max(e.abs());
+                let ej = e[j * n + i];
+                se += ej * ej;
+                error_max = error_max.max(ej.abs());
                 let d = uk[i] - ud[i];
                 su += d * d;
                 torque_distance_max = torque_distance_max.max(d.abs());
-                uk[i] += kp * e + kd * ed;
+                uk[i] += if options.smoothing {
+                    0.25 * (delta[before * n + i] + 2.0 * delta[j * n + i] + delta[after * n + i])
+                } else {
+                    delta[j * n + i]
+                };
             }
             e2[j] = se;
             du2[j] = su;
