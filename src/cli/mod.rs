@@ -13,7 +13,10 @@ use clap::{Parser, Subcommand};
 
 mod book;
 mod homework;
+mod inverse;
+mod learn;
 mod preprocessor;
+mod simulate;
 
 /// dynbook: the Lagrangian dynamic model of robots as a verified workbook.
 ///
@@ -30,6 +33,9 @@ struct Cli {
 enum Command {
     Homework(homework::Args),
     Book(book::Args),
+    Simulate(simulate::Args),
+    Inverse(inverse::Args),
+    Learn(learn::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
@@ -50,6 +56,9 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Homework(args) => homework::run(args),
         Command::Book(args) => book::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Inverse(args) => inverse::run(args),
+        Command::Learn(args) => learn::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {

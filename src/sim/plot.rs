@@ -75,6 +75,20 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
     }
 }
 
+/// At most about [`MAX_POINTS`] points per curve (every k-th point and the last one), so
+/// long simulations give SVGs small enough to inline in a page.
+pub const MAX_POINTS: usize = 600;
+
+fn thin(points: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64)> + '_ {
+    let stride = points.len().div_ceil(MAX_POINTS).max(1);
+    let last = points.len().saturating_sub(1);
+    points
+        .iter()
+        .enumerate()
+        .filter(move |(i, _)| i % stride == 0 || *i == last)
+        .map(|(_, p)| *p)
+}
+
 macro_rules! draw_panel {
     ($area:expr, $chart:expr, $x:expr, $y:expr) => {{
         let mut ctx = ChartBuilder::on($area)
@@ -92,10 +106,7 @@ macro_rules! draw_panel {
             .draw()?;
         for (k, curve) in $chart.curves.iter().enumerate() {
             let color = COLORS[k % COLORS.len()];
-            let points: Vec<(f64, f64)> = curve
-                .points
-                .iter()
-                .copied()
+            let points: Vec<(f64, f64)> = thin(&curve.points)
                 .filter(|(x, y)| x.is_finite() && y.is_finite() && (!$chart.log_y || *y > 0.0))
                 .collect();
             ctx.draw_series(LineSeries::new(points, color.stroke_width(2)))?

@@ -1,0 +1,185 @@
+//! `dynbook inverse`, and the desired-motion options shared with `learn`.
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use dynbook::sim::plot::{Chart, Curve, render_svg};
+use dynbook::sim::{
+    Desired, SimOptions, TimeSeries, Torque, format_number, inverse_dynamics, simulate,
+    tracking_error,
+};
+
+use super::Outcome;
+use super::simulate::{load_plant, parse_integrator, parse_vector};
+
+/// The desired motion q_d(t).
+#[derive(Debug, clap::Args)]
+pub struct MotionArgs {
+    /// quintic (rest to rest from --q0 to --q1 in --t s) or sine (q0 + A sin(2π f t)).
+    #[arg(long, value_name = "quintic|sine")]
+    trajectory: String,
+    /// Start (quintic) or centre (sine) positions, comma-separated (default 0).
+    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true)]
+    q0: Option<String>,
+    /// Goal positions of the quintic (default q0 + 1 per joint).
+    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true)]
+    q1: Option<String>,
+    /// Sine amplitudes A per joint (default 0.5).
+    #[arg(long, value_name = "A1,..,AN", allow_hyphen_values = true)]
+    amplitude: Option<String>,
+    /// Sine frequency f in Hz.
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 0.5,
+        allow_hyphen_values = true
+    )]
+    frequency: f64,
+    /// Duration T of the motion in s.
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 2.0,
+        allow_hyphen_values = true
+    )]
+    t: f64,
+}
+
+impl MotionArgs {
+    /// The desired motion for a robot with `n` joints.
+    pub(super) fn desired(&self, n: usize) -> anyhow::Result<Desired> {
+        let q0 = parse_vector("--q0", self.q0.as_deref(), n, 0.0)?;
+        match self.trajectory.as_str() {
+            "quintic" => {
+                let q1 = match &self.q1 {
+                    Some(_) => parse_vector("--q1", self.q1.as_deref(), n, 0.0)?,
+                    None => q0.iter().map(|q| q + 1.0).collect(),
+                };
+                Ok(Desired::quintic(q0, q1, self.t)?)
+            }
+            "sine" => {
+                let amplitude = parse_vector("--amplitude", self.amplitude.as_deref(), n, 0.5)?;
+                if !(self.t > 0.0 && self.t.is_finite()) {
+                    anyhow::bail!(
+                        "--t: the duration must be a finite number > 0 (s) (got {})",
+                        self.t
+                    );
+                }
+                Ok(Desired::sine(q0, amplitude, self.frequency)?)
+            }
+            other => anyhow::bail!("--trajectory: expected quintic or sine (got {other})"),
+        }
+    }
+
+    pub(super) fn duration(&self) -> f64 {
+        self.t
+    }
+}
+
+/// Inverse dynamics along a desired motion: u_d = M(q_d) q̈_d + c(q_d, q̇_d) + g(q_d) − f_nc.
+///
+/// Writes a CSV with columns t,q1..qN,qd1..qdN,qdd1..qddN,u1..uN (the desired motion and
+/// its torques; `dynbook simulate --torque` reads the u columns), then simulates the
+/// robot with u_d from q_d(0) and reports the largest tracking error.
+///
+/// Examples:
+///   dynbook inverse builtin:pendulum --trajectory quintic --q0 0 --q1 2 --t 2 --out u.csv
+///   dynbook inverse builtin:rr-planar --trajectory sine --q0 -1.57,0 --amplitude 0.5,0.8 --plot u.svg
+#[derive(Debug, clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct Args {
+    /// The robot (a file, or builtin:pendulum / builtin:rr-planar).
+    robot: String,
+    #[command(flatten)]
+    motion: MotionArgs,
+    /// Sampling step of u_d and integration step of the check in s.
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 1e-3,
+        allow_hyphen_values = true
+    )]
+    dt: f64,
+    /// Integrator of the check simulation: rk4 or semi-implicit-euler.
+    #[arg(long, value_name = "METHOD", default_value = "rk4")]
+    integrator: String,
+    /// Write the CSV here instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Write an SVG plot of u_d(t) here.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<PathBuf>,
+}
+
+/// The chart of the torques u_d(t).
+pub(super) fn torque_chart(series: &TimeSeries, n: usize, name: &str) -> Chart {
+    let curves = (1..=n)
+        .map(|i| {
+            let j = series
+                .names
+                .iter()
+                .position(|c| *c == format!("u{i}"))
+                .expect("u columns");
+            Curve::new(&format!("u{i}"), &series.t, &series.column(j))
+        })
+        .collect();
+    Chart {
+        title: format!("Inverse dynamics of the {name}: u_d = M q''_d + c + g - f_nc"),
+        x_label: "time t [s]".into(),
+        y_label: "torque u_d [N m] (force [N] for prismatic joints)".into(),
+        curves,
+        log_y: false,
+    }
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let mut plant = load_plant(&args.robot)?;
+    let n = plant.dof();
+    let desired = args.motion.desired(n)?;
+    let integrator = parse_integrator(&args.integrator)?;
+    let duration = args.motion.duration();
+    let series = inverse_dynamics(plant.as_mut(), &desired, duration, args.dt)?;
+    let names: Vec<String> = (1..=n).map(|i| format!("u{i}")).collect();
+    let u = series.select(&names, "u_d")?;
+    let (q0, qd0) = desired.initial_state();
+    let traj = simulate(
+        plant.as_mut(),
+        &q0,
+        &qd0,
+        &Torque::Table(&u),
+        &SimOptions::new(duration, args.dt, integrator),
+    )?;
+    let err = tracking_error(&traj, &desired);
+    let svg = match &args.plot {
+        Some(_) => Some(render_svg(
+            &[torque_chart(
+                &series,
+                n,
+                args.robot.trim_start_matches("builtin:"),
+            )],
+            900,
+            420,
+        )?),
+        None => None,
+    };
+    if let (Some(path), Some(svg)) = (&args.plot, &svg) {
+        dynbook::fsutil::write_atomic(path, svg.as_bytes())
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
+    super::emit(args.out.as_deref(), &series.to_csv())?;
+    let summary = format!(
+        "{}: u_d at {} samples; simulating with u_d ({}) reproduces q_d within max |q_d - q| = {} at t = {} s, max |qd_d - qd| = {}",
+        args.robot,
+        series.len(),
+        integrator.name(),
+        format_number(err.position),
+        format_number(err.at),
+        format_number(err.velocity),
+    );
+    if args.out.is_some() {
+        println!("{summary}");
+    } else {
+        eprintln!("{summary}");
+    }
+    Ok(Outcome::Success)
+}
