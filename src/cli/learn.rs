@@ -33,11 +33,16 @@ pub struct Args {
     #[arg(long, value_name = "K", default_value_t = 10)]
     trials: usize,
     /// Learning gains KP,KD of the update (≥ 0).
-    #[arg(long, value_name = "KP,KD", default_value = "100,20")]
+    #[arg(
+        long,
+        value_name = "KP,KD",
+        default_value = "100,20",
+        allow_hyphen_values = true
+    )]
     gains: String,
     /// Gains KP,KD of the PD feedback within each trial, or `none` for the feedforward
     /// alone (default: the learning gains).
-    #[arg(long, value_name = "KP,KD|none")]
+    #[arg(long, value_name = "KP,KD|none", allow_hyphen_values = true)]
     feedback: Option<String>,
     /// Sampling time T_c of the measurements and of u_k, in s.
     #[arg(
