@@ -700,3 +700,46 @@ fn plots_are_deterministic_and_labelled() {
         "no blank line, so the SVG can be inlined in Markdown"
     );
 }
+
+#[test]
+fn book_directives_render_deterministic_inline_figures() {
+    use dynbook::sim::figures::{book_directive, builtin_plant};
+    for (kind, robot, args) in [
+        (
+            "simulate",
+            "builtin:pendulum",
+            vec!["q0=1.5", "t=2", "dt=0.01"],
+        ),
+        (
+            "inverse",
+            "builtin:rr-planar",
+            vec!["q0=-1.5708,0", "q1=-0.5708,0.8", "dt=0.01"],
+        ),
+        (
+            "learn",
+            "builtin:pendulum",
+            vec!["q1=2", "trials=3", "dt=0.002"],
+        ),
+    ] {
+        let render =
+            || book_directive(kind, robot, builtin_plant(robot).unwrap().as_mut(), &args).unwrap();
+        let a = render();
+        assert_eq!(a, render(), "{kind}");
+        assert!(
+            a.starts_with("<figure") && a.contains("<svg") && a.contains("<figcaption>"),
+            "{kind}"
+        );
+        assert!(
+            !a.contains("\n\n"),
+            "{kind}: a blank line would end the HTML block"
+        );
+    }
+    let err = book_directive(
+        "simulate",
+        "builtin:pendulum",
+        builtin_plant("builtin:pendulum").unwrap().as_mut(),
+        &["dt=0"],
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("--dt"), "{err}");
+}

@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context as _;
-use dynbook::sim::plot::{Chart, Curve, render_svg};
+use dynbook::sim::figures;
+use dynbook::sim::plot::render_svg;
 use dynbook::sim::{
-    Desired, SimOptions, TimeSeries, Torque, format_number, inverse_dynamics, simulate,
-    tracking_error,
+    Desired, SimOptions, Torque, format_number, inverse_dynamics, simulate, tracking_error,
 };
 
 use super::Outcome;
@@ -111,27 +111,6 @@ pub struct Args {
     plot: Option<PathBuf>,
 }
 
-/// The chart of the torques u_d(t).
-pub(super) fn torque_chart(series: &TimeSeries, n: usize, name: &str) -> Chart {
-    let curves = (1..=n)
-        .map(|i| {
-            let j = series
-                .names
-                .iter()
-                .position(|c| *c == format!("u{i}"))
-                .expect("u columns");
-            Curve::new(&format!("u{i}"), &series.t, &series.column(j))
-        })
-        .collect();
-    Chart {
-        title: format!("Inverse dynamics of the {name}: u_d = M q''_d + c + g - f_nc"),
-        x_label: "time t [s]".into(),
-        y_label: "torque u_d [N m] (force [N] for prismatic joints)".into(),
-        curves,
-        log_y: false,
-    }
-}
-
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let mut plant = load_plant(&args.robot)?;
     let n = plant.dof();
@@ -152,7 +131,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let err = tracking_error(&traj, &desired);
     let svg = match &args.plot {
         Some(_) => Some(render_svg(
-            &[torque_chart(
+            &[figures::torque_chart(
                 &series,
                 n,
                 args.robot.trim_start_matches("builtin:"),

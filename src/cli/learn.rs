@@ -4,7 +4,8 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::Context as _;
-use dynbook::sim::plot::{Chart, Curve, render_svg};
+use dynbook::sim::figures;
+use dynbook::sim::plot::render_svg;
 use dynbook::sim::{LearningOptions, LearningReport, format_number, learn};
 
 use super::Outcome;
@@ -81,35 +82,6 @@ fn parse_gains(option: &str, text: &str) -> anyhow::Result<(f64, f64)> {
     Ok((v[0], v[1]))
 }
 
-/// The learning curves: position error and distance from u_d per trial (log scale).
-pub(super) fn learning_charts(report: &LearningReport, name: &str) -> Vec<Chart> {
-    let k: Vec<f64> = report.trials.iter().map(|t| t.index as f64).collect();
-    let col =
-        |f: fn(&dynbook::sim::Trial) -> f64| report.trials.iter().map(f).collect::<Vec<f64>>();
-    vec![
-        Chart {
-            title: format!("Iterative learning on the {name}: tracking error per trial"),
-            x_label: "trial k".into(),
-            y_label: "position error [rad] (log)".into(),
-            curves: vec![
-                Curve::new("RMS of e_k over [0, T]", &k, &col(|t| t.error_rms)),
-                Curve::new("max |e_k|", &k, &col(|t| t.error_max)),
-            ],
-            log_y: true,
-        },
-        Chart {
-            title: "Distance of the learned torque u_k from the analytic u_d".into(),
-            x_label: "trial k".into(),
-            y_label: "torque [N m] (log)".into(),
-            curves: vec![
-                Curve::new("RMS of u_k - u_d", &k, &col(|t| t.torque_distance_rms)),
-                Curve::new("max |u_k - u_d|", &k, &col(|t| t.torque_distance_max)),
-            ],
-            log_y: true,
-        },
-    ]
-}
-
 /// The per-trial table as CSV.
 pub(super) fn learning_csv(report: &LearningReport) -> String {
     let mut s = String::from("trial,e_rms,e_max,du_rms,du_max\n");
@@ -175,7 +147,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let csv = learning_csv(&report);
     if let Some(path) = &args.plot {
         let svg = render_svg(
-            &learning_charts(&report, args.robot.trim_start_matches("builtin:")),
+            &figures::learning_charts(&report, args.robot.trim_start_matches("builtin:")),
             900,
             380,
         )?;

@@ -3,9 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use dynbook::sim::analytic::{Pendulum, PlanarRR};
-use dynbook::sim::plot::{Chart, Curve, render_svg};
-use dynbook::sim::{Integrator, Plant, SimOptions, TimeSeries, Torque, Trajectory, simulate};
+use dynbook::sim::figures;
+use dynbook::sim::plot::render_svg;
+use dynbook::sim::{Integrator, Plant, SimOptions, TimeSeries, Torque, simulate};
 
 use super::Outcome;
 
@@ -61,19 +61,18 @@ pub struct Args {
 
 /// The plant of `robot`: a built-in closed-form model or a robot file.
 pub(super) fn load_plant(robot: &str) -> anyhow::Result<Box<dyn Plant>> {
-    match robot {
-        "builtin:pendulum" => Ok(Box::new(Pendulum::course_values())),
-        "builtin:rr-planar" => Ok(Box::new(PlanarRR::course_values())),
-        other if other.starts_with("builtin:") => {
-            anyhow::bail!(
-                "{other}: unknown built-in model (known: builtin:pendulum, builtin:rr-planar)"
-            )
-        }
-        path => anyhow::bail!(
-            "{path}: robot files need the robot-model loader (issue 4), which this build does not have yet; \
-             use builtin:pendulum or builtin:rr-planar"
-        ),
+    if let Some(plant) = figures::builtin_plant(robot) {
+        return Ok(plant);
     }
+    if robot.starts_with("builtin:") {
+        anyhow::bail!(
+            "{robot}: unknown built-in model (known: builtin:pendulum, builtin:rr-planar)"
+        );
+    }
+    anyhow::bail!(
+        "{robot}: robot files need the robot-model loader (issue 4), which this build does not have yet; \
+         use builtin:pendulum or builtin:rr-planar"
+    )
 }
 
 /// Parses a comma-separated vector of `n` finite numbers given to `option`; `None` gives
@@ -125,38 +124,6 @@ fn read_torque(path: &Path, n: usize) -> anyhow::Result<TimeSeries> {
     Ok(table.select(&names, &file)?)
 }
 
-/// The energy figure: T, U, E over time, and E(t) − E(0) against the work of the
-/// non-conservative forces.
-pub(super) fn energy_charts(traj: &Trajectory, name: &str) -> Vec<Chart> {
-    let kinetic: Vec<f64> = traj.energy.iter().map(|e| e.kinetic).collect();
-    let potential: Vec<f64> = traj.energy.iter().map(|e| e.potential).collect();
-    let total = traj.total_energy();
-    let change: Vec<f64> = total.iter().map(|e| e - total[0]).collect();
-    vec![
-        Chart {
-            title: format!("Energy of the {name}"),
-            x_label: "time t [s]".into(),
-            y_label: "energy [J]".into(),
-            curves: vec![
-                Curve::new("kinetic T", &traj.t, &kinetic),
-                Curve::new("potential U", &traj.t, &potential),
-                Curve::new("total E = T + U", &traj.t, &total),
-            ],
-            log_y: false,
-        },
-        Chart {
-            title: "Energy balance: E(t) - E(0) and the work of u and friction".into(),
-            x_label: "time t [s]".into(),
-            y_label: "energy [J]".into(),
-            curves: vec![
-                Curve::new("E(t) - E(0)", &traj.t, &change),
-                Curve::new("work of u + f_nc", &traj.t, &traj.work()),
-            ],
-            log_y: false,
-        },
-    ]
-}
-
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let mut plant = load_plant(&args.robot)?;
     let n = plant.dof();
@@ -191,7 +158,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let csv = traj.to_csv();
     let svg = match &args.plot {
         Some(_) => Some(render_svg(
-            &energy_charts(&traj, args.robot.trim_start_matches("builtin:")),
+            &figures::energy_charts(&traj, args.robot.trim_start_matches("builtin:")),
             900,
             380,
         )?),

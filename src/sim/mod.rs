@@ -19,6 +19,7 @@
 pub mod analytic;
 mod desired;
 mod error;
+pub mod figures;
 mod integrate;
 mod inverse;
 mod learning;
