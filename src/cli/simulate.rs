@@ -139,14 +139,14 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         (None, Some(table)) => table.end(),
         (None, None) => 5.0,
     };
-    if let (Some(table), Some(t)) = (&table, args.t) {
-        if t > table.end() * (1.0 + 1e-12) {
-            anyhow::bail!(
-                "{}: the torque table ends at t = {} s, before --t {t} s",
-                args.torque,
-                table.end()
-            );
-        }
+    if let (Some(table), Some(t)) = (&table, args.t)
+        && t > table.end() * (1.0 + 1e-12)
+    {
+        anyhow::bail!(
+            "{}: the torque table ends at t = {} s, before --t {t} s",
+            args.torque,
+            table.end()
+        );
     }
     let torque = match (&table, args.torque.as_str()) {
         (Some(table), _) => Torque::Table(table),

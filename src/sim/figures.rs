@@ -238,7 +238,7 @@ pub fn book_directive(
             let gains = vector("gains", &get("gains", "100,20"), 2)?;
             let tc = number("tc", &get("tc", "1e-2"))?;
             let trials = number("trials", &get("trials", "10"))?;
-            if !(trials >= 1.0 && trials <= 1000.0 && trials.fract() == 0.0) {
+            if !((1.0..=1000.0).contains(&trials) && trials.fract() == 0.0) {
                 return Err(SimError::option(
                     "trials",
                     "expected a whole number in 1..=1000",

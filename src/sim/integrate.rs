@@ -187,6 +187,7 @@ impl Stepper {
         &self.u
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn accel<P: Plant + ?Sized>(
         &mut self,
         plant: &mut P,
@@ -390,14 +391,13 @@ pub fn simulate<P: Plant + ?Sized>(
     | Torque::Tracking {
         feedforward: table, ..
     } = torque
+        && table.width() != n
     {
-        if table.width() != n {
-            return Err(SimError::option(
-                "--torque",
-                &format!("the torque table must have {n} columns u1..u{n}"),
-                format!("{} columns", table.width()),
-            ));
-        }
+        return Err(SimError::option(
+            "--torque",
+            &format!("the torque table must have {n} columns u1..u{n}"),
+            format!("{} columns", table.width()),
+        ));
     }
     if let Torque::Tracking {
         desired, kp, kd, ..

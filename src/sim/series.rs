@@ -198,13 +198,13 @@ impl TimeSeries {
                     row[j - 1] = x;
                 }
             }
-            if let Some(&last) = series.t.last() {
-                if t <= last {
-                    return Err(err(
-                        number,
-                        format!("times must strictly increase ({t} after {last})"),
-                    ));
-                }
+            if let Some(&last) = series.t.last()
+                && t <= last
+            {
+                return Err(err(
+                    number,
+                    format!("times must strictly increase ({t} after {last})"),
+                ));
             }
             series.push(t, &row);
         }
