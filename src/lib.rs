@@ -9,9 +9,12 @@
 
 pub mod book;
 pub mod derivation;
+pub mod dynamics;
 pub mod fsutil;
 pub mod homework;
 pub mod render;
 pub mod rigid_body;
+pub mod robot;
 pub mod scalar;
 pub mod sim;
+pub mod symbolic;

@@ -272,3 +272,52 @@ fn bad_torque_files_name_the_file_and_the_rule() {
         &["/nonexistent/u.csv", "cannot read"],
     );
 }
+
+#[test]
+fn robot_files_simulate_like_the_closed_form_models() {
+    // Two independent computations of the same pendulum: the TOML file through
+    // dynbook::dynamics and the closed form; the CSVs agree to rounding (1e-9 relative).
+    let root = env!("CARGO_MANIFEST_DIR");
+    let file = format!("{root}/robots/pendulum.toml");
+    let a = dynbook(&["simulate", &file, "--q0", "1.5", "--t", "1", "--dt", "0.01"]);
+    let b = dynbook(&[
+        "simulate",
+        "builtin:pendulum",
+        "--q0",
+        "1.5",
+        "--t",
+        "1",
+        "--dt",
+        "0.01",
+    ]);
+    assert!(a.status.success() && b.status.success(), "{}", stderr(&a));
+    let parse = |o: &Output| -> Vec<Vec<f64>> {
+        String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let (ra, rb) = (parse(&a), parse(&b));
+    assert_eq!(ra.len(), 101);
+    for (x, y) in ra.iter().flatten().zip(rb.iter().flatten()) {
+        assert!((x - y).abs() <= 1e-9 * (1.0 + x.abs()), "{x} vs {y}");
+    }
+    // Overrides reach the model: a heavier link changes the energy.
+    let c = dynbook(&[
+        "simulate", &file, "--q0", "1.5", "--t", "0.1", "--dt", "0.01", "--set", "m=3",
+    ]);
+    assert!(c.status.success(), "{}", stderr(&c));
+    assert_ne!(
+        String::from_utf8_lossy(&c.stdout).lines().nth(1),
+        String::from_utf8_lossy(&a.stdout).lines().nth(1)
+    );
+    assert_bad(
+        &["simulate", "/nonexistent/robot.toml"],
+        &["/nonexistent/robot.toml"],
+    );
+    assert_bad(
+        &["learn", &file, "--trajectory", "quintic", "--q0", "1,2"],
+        &["--q0", "expected 1"],
+    );
+}

@@ -3,11 +3,14 @@
 //! CSV and plots. Reference models are the closed-form pendulum and planar RR arm of the
 //! course notes (`dynbook::sim::analytic`), themselves checked against finite differences.
 
+#[path = "common/robot_strategies.rs"]
+mod robot_strategies;
+
 use dynbook::sim::analytic::{Pendulum, PlanarRR};
 use dynbook::sim::plot::{Chart, Curve, render_svg};
 use dynbook::sim::{
-    Desired, Energy, Integrator, LearningOptions, Plant, SimError, SimOptions, TimeSeries, Torque,
-    inverse_dynamics, learn, simulate, step_count, tracking_error,
+    Desired, Energy, Integrator, LearningOptions, Plant, RobotPlant, SimError, SimOptions,
+    TimeSeries, Torque, inverse_dynamics, learn, simulate, step_count, tracking_error,
 };
 use proptest::prelude::*;
 
@@ -742,4 +745,97 @@ fn book_directives_render_deterministic_inline_figures() {
     )
     .unwrap_err();
     assert!(err.to_string().contains("--dt"), "{err}");
+}
+
+// ---------------------------------------------------------------- robot models
+
+fn robot_file(name: &str) -> RobotPlant {
+    let path = format!("{}/robots/{name}", env!("CARGO_MANIFEST_DIR"));
+    let model = dynbook::robot::Model::load(&path)
+        .unwrap()
+        .numeric(&Default::default())
+        .unwrap();
+    RobotPlant::new(model)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    #[test]
+    fn robot_files_agree_with_the_closed_form_models(
+        q1 in -3.0..3.0f64, q2 in -3.0..3.0f64, v1 in -3.0..3.0f64, v2 in -3.0..3.0f64, u1 in -5.0..5.0f64, u2 in -5.0..5.0f64,
+    ) {
+        // Two independent computations: spatial-algebra CRBA/RNEA on the TOML files versus
+        // the closed forms of the course notes. Relative agreement 1e-9 (rounding only).
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+        let mut file = robot_file("rr_planar.toml");
+        let mut closed = PlanarRR::course_values();
+        let (q, qd, u) = ([q1, q2], [v1, v2], [u1, u2]);
+        let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+        file.acceleration(&q, &qd, &u, &mut a).unwrap();
+        closed.acceleration(&q, &qd, &u, &mut b).unwrap();
+        prop_assert!(close(a[0], b[0]) && close(a[1], b[1]), "{a:?} vs {b:?}");
+        file.inverse(&q, &qd, &u, &mut a);
+        closed.inverse(&q, &qd, &u, &mut b);
+        prop_assert!(close(a[0], b[0]) && close(a[1], b[1]), "{a:?} vs {b:?}");
+        let (ef, ec) = (file.energy(&q, &qd), closed.energy(&q, &qd));
+        prop_assert!(close(ef.kinetic, ec.kinetic) && close(ef.potential, ec.potential));
+        let mut pf = robot_file("pendulum.toml");
+        let mut pc = Pendulum::course_values();
+        let (mut x, mut y) = ([0.0], [0.0]);
+        pf.acceleration(&[q1], &[v1], &[u1], &mut x).unwrap();
+        pc.acceleration(&[q1], &[v1], &[u1], &mut y).unwrap();
+        prop_assert!(close(x[0], y[0]), "{x:?} vs {y:?}");
+        let (ef, ec) = (pf.energy(&[q1], &[v1]), pc.energy(&[q1], &[v1]));
+        prop_assert!(close(ef.total(), ec.total()));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    #[test]
+    fn random_robots_balance_energy_and_reproduce_inverse_dynamics(
+        model in robot_strategies::robot_with(1..=7),
+        seed in 0.0..1.0f64,
+    ) {
+        // Random valid robots (N ≤ 7, SPD inertias, motors and friction as generated):
+        // E(T) − E(0) = ∫ q̇ᵀ(u + f_nc) dt within the trapezoid error, and
+        // simulate(inverse(q_d)) ≈ q_d for a small, slow quintic.
+        let n = model.dof();
+        let mut plant = RobotPlant::new(model);
+        let q0: Vec<f64> = (0..n).map(|i| (seed * 7.0 + i as f64).sin()).collect();
+        let traj = simulate(&mut plant, &q0, &vec![0.0; n], &Torque::Zero, &SimOptions::new(0.2, 1e-3, Integrator::Rk4)).unwrap();
+        let e = traj.total_energy();
+        let w = traj.work();
+        let last = traj.len() - 1;
+        let scale = e.iter().chain(traj.energy.iter().map(|x| &x.kinetic)).fold(1e-3f64, |m, x| m.max(x.abs()));
+        prop_assert!((e[last] - e[0] - w[last]).abs() < 1e-4 * scale, "ΔE {} W {}", e[last] - e[0], w[last]);
+        let goal: Vec<f64> = q0.iter().map(|q| q + 0.05).collect();
+        let desired = Desired::quintic(q0.clone(), goal, 0.3).unwrap();
+        let u = u_columns(&inverse_dynamics(&mut plant, &desired, 0.3, 1e-3).unwrap(), n);
+        let (a, b) = desired.initial_state();
+        let traj = simulate(&mut plant, &a, &b, &Torque::Table(&u), &SimOptions::new(0.3, 1e-3, Integrator::Rk4)).unwrap();
+        prop_assert!(tracking_error(&traj, &desired).position < 1e-4 * 0.05 + 1e-6);
+    }
+}
+
+#[test]
+fn the_panda_conserves_energy_and_learning_converges_on_the_rr_file() {
+    let mut panda = robot_file("panda.toml");
+    let q0 = [0.0, -0.5, 0.0, -2.0, 0.0, 1.5, 0.8];
+    let d = |p: &mut RobotPlant, h| {
+        run(p, &q0, &[0.0; 7], &Torque::Zero, 0.5, h, Integrator::Rk4).energy_drift()
+    };
+    let (a, b) = (d(&mut panda, 2e-3), d(&mut panda, 1e-3));
+    // Fourth order (ratio ≈ 16, see above), unless both are at rounding level.
+    prop_assert_ratio(a, b);
+    assert_converges(&mut robot_file("rr_planar.toml"), &hanging_rr_motion(), 10);
+}
+
+fn prop_assert_ratio(a: f64, b: f64) {
+    assert!(
+        b < 1e-9 || (12.0..20.0).contains(&(a / b)),
+        "drift {a:e} then {b:e}"
+    );
 }

@@ -91,6 +91,8 @@ pub struct Args {
     /// The robot (a file, or builtin:pendulum / builtin:rr-planar).
     robot: String,
     #[command(flatten)]
+    robot_options: super::eval::RobotOptions,
+    #[command(flatten)]
     motion: MotionArgs,
     /// Sampling step of u_d and integration step of the check in s.
     #[arg(
@@ -112,7 +114,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let mut plant = load_plant(&args.robot)?;
+    let mut plant = load_plant(&args.robot, &args.robot_options)?;
     let n = plant.dof();
     let desired = args.motion.desired(n)?;
     let integrator = parse_integrator(&args.integrator)?;

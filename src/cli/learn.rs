@@ -29,6 +29,8 @@ pub struct Args {
     /// The robot (a file, or builtin:pendulum / builtin:rr-planar).
     robot: String,
     #[command(flatten)]
+    robot_options: super::eval::RobotOptions,
+    #[command(flatten)]
     motion: MotionArgs,
     /// Number of trials K.
     #[arg(long, value_name = "K", default_value_t = 10)]
@@ -100,7 +102,7 @@ pub(super) fn learning_csv(report: &LearningReport) -> String {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let mut plant = load_plant(&args.robot)?;
+    let mut plant = load_plant(&args.robot, &args.robot_options)?;
     let n = plant.dof();
     let desired = args.motion.desired(n)?;
     let integrator = parse_integrator(&args.integrator)?;

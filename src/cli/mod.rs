@@ -12,6 +12,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod book;
+mod check;
+mod eval;
+mod expr;
 mod homework;
 mod inverse;
 mod learn;
@@ -33,6 +36,9 @@ struct Cli {
 enum Command {
     Homework(homework::Args),
     Book(book::Args),
+    Expr(expr::Args),
+    Eval(eval::Args),
+    Check(check::Args),
     Simulate(simulate::Args),
     Inverse(inverse::Args),
     Learn(learn::Args),
@@ -42,7 +48,6 @@ enum Command {
 
 /// What a subcommand reports when it finishes without an error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[allow(dead_code)] // `Failure` is used by the checking commands.
 pub enum Outcome {
     /// Everything asked for was done and holds (exit code 0).
     Success,
@@ -56,6 +61,9 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Homework(args) => homework::run(args),
         Command::Book(args) => book::run(args),
+        Command::Expr(args) => expr::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Check(args) => check::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Inverse(args) => inverse::run(args),
         Command::Learn(args) => learn::run(args),

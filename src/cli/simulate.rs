@@ -5,9 +5,10 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use dynbook::sim::figures;
 use dynbook::sim::plot::render_svg;
-use dynbook::sim::{Integrator, Plant, SimOptions, TimeSeries, Torque, simulate};
+use dynbook::sim::{Integrator, Plant, RobotPlant, SimOptions, TimeSeries, Torque, simulate};
 
 use super::Outcome;
+use super::eval::{RobotOptions, load_robot};
 
 /// Direct dynamics: integrate the robot's model M(q) q̈ + c + g = u + f_nc over [0, T].
 ///
@@ -20,6 +21,7 @@ use super::Outcome;
 /// builtin:pendulum (the actuated pendulum) or builtin:rr-planar (the planar RR arm).
 ///
 /// Examples:
+///   dynbook simulate robots/pendulum.toml --q0 1.5 --t 5 --out traj.csv --plot energy.svg
 ///   dynbook simulate builtin:pendulum --q0 1.5 --t 5 --out traj.csv --plot energy.svg
 ///   dynbook simulate builtin:rr-planar --q0 0.3,1 --torque gravity --integrator semi-implicit-euler
 ///   dynbook simulate builtin:rr-planar --torque u.csv --out traj.csv
@@ -28,6 +30,8 @@ use super::Outcome;
 pub struct Args {
     /// The robot (a file, or builtin:pendulum / builtin:rr-planar).
     robot: String,
+    #[command(flatten)]
+    robot_options: RobotOptions,
     /// Initial joint positions q(0), comma-separated, one per joint (default 0).
     #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true)]
     q0: Option<String>,
@@ -60,7 +64,7 @@ pub struct Args {
 }
 
 /// The plant of `robot`: a built-in closed-form model or a robot file.
-pub(super) fn load_plant(robot: &str) -> anyhow::Result<Box<dyn Plant>> {
+pub(super) fn load_plant(robot: &str, options: &RobotOptions) -> anyhow::Result<Box<dyn Plant>> {
     if let Some(plant) = figures::builtin_plant(robot) {
         return Ok(plant);
     }
@@ -69,10 +73,8 @@ pub(super) fn load_plant(robot: &str) -> anyhow::Result<Box<dyn Plant>> {
             "{robot}: unknown built-in model (known: builtin:pendulum, builtin:rr-planar)"
         );
     }
-    anyhow::bail!(
-        "{robot}: robot files need the robot-model loader (issue 4), which this build does not have yet; \
-         use builtin:pendulum or builtin:rr-planar"
-    )
+    let model = load_robot(Path::new(robot), options)?;
+    Ok(Box::new(RobotPlant::new(model)))
 }
 
 /// Parses a comma-separated vector of `n` finite numbers given to `option`; `None` gives
@@ -125,7 +127,7 @@ fn read_torque(path: &Path, n: usize) -> anyhow::Result<TimeSeries> {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let mut plant = load_plant(&args.robot)?;
+    let mut plant = load_plant(&args.robot, &args.robot_options)?;
     let n = plant.dof();
     let q0 = parse_vector("--q0", args.q0.as_deref(), n, 0.0)?;
     let qd0 = parse_vector("--qd0", args.qd0.as_deref(), n, 0.0)?;

@@ -6,6 +6,7 @@
 //!
 //! * [`Plant`]: what a robot model must offer to be simulated (forward and inverse
 //!   dynamics, energies, gravity, non-conservative forces such as viscous friction);
+//!   [`RobotPlant`] adapts a [`NumericModel`](crate::dynamics::NumericModel);
 //!   [`analytic`] holds two closed-form plants from the course notes (the actuated
 //!   pendulum and the planar RR arm).
 //! * [`simulate`] with [`Integrator::Rk4`] or [`Integrator::SemiImplicitEuler`] under a
@@ -25,6 +26,7 @@ mod inverse;
 mod learning;
 mod plant;
 pub mod plot;
+mod robot_plant;
 mod series;
 
 pub use desired::Desired;
@@ -33,4 +35,5 @@ pub use integrate::{Integrator, SimOptions, Stepper, Torque, Trajectory, simulat
 pub use inverse::{TrackingError, inverse_dynamics, tracking_error};
 pub use learning::{LearningOptions, LearningReport, Trial, learn};
 pub use plant::{Energy, Plant};
+pub use robot_plant::RobotPlant;
 pub use series::{TimeSeries, format_number};
