@@ -17,4 +17,5 @@ pub mod render;
 pub mod rigid_body;
 pub mod robot;
 pub mod scalar;
+pub mod sim;
 pub mod symbolic;

@@ -17,7 +17,10 @@ mod derive;
 mod eval;
 mod expr;
 mod homework;
+mod inverse;
+mod learn;
 mod preprocessor;
+mod simulate;
 
 /// dynbook: the Lagrangian dynamic model of robots as a verified workbook.
 ///
@@ -38,6 +41,9 @@ enum Command {
     Eval(eval::Args),
     Check(check::Args),
     Derive(derive::Args),
+    Simulate(simulate::Args),
+    Inverse(inverse::Args),
+    Learn(learn::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
@@ -61,6 +67,9 @@ pub fn main() -> ExitCode {
         Command::Eval(args) => eval::run(args),
         Command::Check(args) => check::run(args),
         Command::Derive(args) => derive::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Inverse(args) => inverse::run(args),
+        Command::Learn(args) => learn::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {
