@@ -5,8 +5,16 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 const ROBOTS: &[&str] = &[
-    "pendulum", "pr", "rr_planar", "rrr_planar", "rp_planar", "anthropomorphic", "scara",
-    "cylindrical", "puma560", "panda",
+    "pendulum",
+    "pr",
+    "rr_planar",
+    "rrr_planar",
+    "rp_planar",
+    "anthropomorphic",
+    "scara",
+    "cylindrical",
+    "puma560",
+    "panda",
 ];
 
 fn robot(name: &str) -> String {
@@ -18,7 +26,10 @@ fn robot(name: &str) -> String {
 }
 
 fn dynbook(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dynbook")).args(args).output().expect("runs")
+    Command::new(env!("CARGO_BIN_EXE_dynbook"))
+        .args(args)
+        .output()
+        .expect("runs")
 }
 
 fn err(o: &Output) -> String {
@@ -38,7 +49,12 @@ fn every_robot_renders_in_every_format_and_the_latex_compiles() {
         assert!(md.status.success(), "{name}: {}", err(&md));
         let text = String::from_utf8(md.stdout).unwrap();
         assert!(text.starts_with("# Dynamic model"), "{name}");
-        for section in ["## Setup", "## The inertia matrix", "## Christoffel symbols", "## Structural properties"] {
+        for section in [
+            "## Setup",
+            "## The inertia matrix",
+            "## Christoffel symbols",
+            "## Structural properties",
+        ] {
             assert!(text.contains(section), "{name}: no {section}");
         }
         assert!(text.contains("Verified exactly"), "{name}");
@@ -51,13 +67,23 @@ fn every_robot_renders_in_every_format_and_the_latex_compiles() {
             assert!(v.get(key).is_some(), "{name}: no key {key}");
         }
         let m00 = &v["M"][0][0];
-        assert!(m00["text"].is_string() && m00["latex"].is_string(), "{name}");
+        assert!(
+            m00["text"].is_string() && m00["latex"].is_string(),
+            "{name}"
+        );
         // The plain text reads back to the same value.
         let text00 = m00["text"].as_str().unwrap();
         assert!(dynbook::symbolic::parse(text00).is_ok(), "{name}: {text00}");
 
         let tex = dir.path().join(format!("{name}.tex"));
-        let o = dynbook(&["derive", &path, "--format", "tex", "--out", tex.to_str().unwrap()]);
+        let o = dynbook(&[
+            "derive",
+            &path,
+            "--format",
+            "tex",
+            "--out",
+            tex.to_str().unwrap(),
+        ]);
         assert!(o.status.success(), "{name}: {}", err(&o));
         if pdflatex {
             let o = Command::new("pdflatex")
@@ -67,7 +93,11 @@ fn every_robot_renders_in_every_format_and_the_latex_compiles() {
                 .output()
                 .unwrap();
             let log = String::from_utf8_lossy(&o.stdout);
-            assert!(o.status.success(), "{name}: pdflatex failed:\n{}", &log[log.len().saturating_sub(1500)..]);
+            assert!(
+                o.status.success(),
+                "{name}: pdflatex failed:\n{}",
+                &log[log.len().saturating_sub(1500)..]
+            );
         }
     }
 }
@@ -87,19 +117,34 @@ fn pr_json_has_the_course_notes_model() {
     let eq = |text: &str, want: &str| {
         dynbook::symbolic::parse(text).unwrap() == dynbook::symbolic::parse(want).unwrap()
     };
-    assert!(eq(v["M"][0][1]["text"].as_str().unwrap(), "-m2*d_c2*sin(q2)"));
-    assert!(eq(v["c"][0]["text"].as_str().unwrap(), "-m2*d_c2*cos(q2)*qd2^2"));
+    assert!(eq(
+        v["M"][0][1]["text"].as_str().unwrap(),
+        "-m2*d_c2*sin(q2)"
+    ));
+    assert!(eq(
+        v["c"][0]["text"].as_str().unwrap(),
+        "-m2*d_c2*cos(q2)*qd2^2"
+    ));
     assert!(v["checks"]["checks"].as_array().unwrap().len() >= 10);
 }
 
 #[test]
 fn numeric_flag_substitutes_values() {
-    let o = dynbook(&["derive", &robot("rr_planar"), "--numeric", "--format", "json"]);
+    let o = dynbook(&[
+        "derive",
+        &robot("rr_planar"),
+        "--numeric",
+        "--format",
+        "json",
+    ]);
     assert!(o.status.success(), "{}", err(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let m22 = v["M"][1][1]["text"].as_str().unwrap();
     // I_c2zz + m2 d_c2² = 0.02 + 1.5 · 0.2² = 0.08 exactly.
-    assert!(dynbook::symbolic::parse(m22).unwrap() == dynbook::symbolic::parse("2/25").unwrap(), "{m22}");
+    assert!(
+        dynbook::symbolic::parse(m22).unwrap() == dynbook::symbolic::parse("2/25").unwrap(),
+        "{m22}"
+    );
 }
 
 fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
@@ -111,16 +156,33 @@ fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
 #[test]
 fn bad_inputs_are_one_line_errors_with_exit_2() {
     let dir = tempfile::tempdir().unwrap();
-    let non_pi = write(dir.path(), "twist.toml", "name = \"x\"\n[[joints]]\nkind = \"revolute\"\nalpha = 0.3\n[[links]]\nmass = 1\ncom = [0, 0, 0]\ninertia = { xx = 1, yy = 1, zz = 1 }\n");
-    let missing = write(dir.path(), "free.toml", "name = \"x\"\n[[joints]]\nkind = \"revolute\"\na = \"l1\"\n[[links]]\nmass = 1\ncom = [0, 0, 0]\ninertia = { xx = 1, yy = 1, zz = 1 }\n");
-    let urdf = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/arm_chain.urdf").display().to_string();
+    let non_pi = write(
+        dir.path(),
+        "twist.toml",
+        "name = \"x\"\n[[joints]]\nkind = \"revolute\"\nalpha = 0.3\n[[links]]\nmass = 1\ncom = [0, 0, 0]\ninertia = { xx = 1, yy = 1, zz = 1 }\n",
+    );
+    let missing = write(
+        dir.path(),
+        "free.toml",
+        "name = \"x\"\n[[joints]]\nkind = \"revolute\"\na = \"l1\"\n[[links]]\nmass = 1\ncom = [0, 0, 0]\ninertia = { xx = 1, yy = 1, zz = 1 }\n",
+    );
+    let urdf = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/arm_chain.urdf")
+        .display()
+        .to_string();
     let out = dir.path().join("out.md");
     let pr = robot("pr");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["derive", &non_pi], "multiples of pi"),
-        (vec!["derive", &missing, "--numeric"], "needs a value for symbol 'l1'"),
+        (
+            vec!["derive", &missing, "--numeric"],
+            "needs a value for symbol 'l1'",
+        ),
         (vec!["derive", &urdf], "needs a DH table"),
-        (vec!["derive", "/nonexistent/robot.toml"], "/nonexistent/robot.toml"),
+        (
+            vec!["derive", "/nonexistent/robot.toml"],
+            "/nonexistent/robot.toml",
+        ),
     ];
     for (args, expect) in cases {
         let mut args = args.clone();

@@ -121,7 +121,9 @@ proptest! {
 /// The PR robot comes out exactly as in the course notes.
 #[test]
 fn pr_robot_matches_the_course_notes() {
-    let d = derive_robot(&load("pr.toml"), DeriveOptions::default()).unwrap().model;
+    let d = derive_robot(&load("pr.toml"), DeriveOptions::default())
+        .unwrap()
+        .model;
     assert_eq!(d.m[(0, 0)], expr("m1 + m2"));
     assert_eq!(d.m[(0, 1)], expr("-m2*d_c2*sin(q2)"));
     assert_eq!(d.m[(1, 0)], expr("-m2*d_c2*sin(q2)"));
@@ -142,7 +144,9 @@ fn pr_robot_matches_the_course_notes() {
 /// The planar 2R arm: the textbook form, and LaTeX no longer than it.
 #[test]
 fn planar_2r_matches_the_textbook() {
-    let d = derive_robot(&load("rr_planar.toml"), DeriveOptions::default()).unwrap().model;
+    let d = derive_robot(&load("rr_planar.toml"), DeriveOptions::default())
+        .unwrap()
+        .model;
     let m11 = "I_c1zz + m1*d_c1^2 + I_c2zz + m2*(l1^2 + d_c2^2 + 2*l1*d_c2*cos(q2))";
     let m12 = "I_c2zz + m2*(d_c2^2 + l1*d_c2*cos(q2))";
     let m22 = "I_c2zz + m2*d_c2^2";
@@ -151,11 +155,18 @@ fn planar_2r_matches_the_textbook() {
     assert_eq!(d.m[(1, 1)], expr(m22));
     assert_eq!(d.c[0], expr("-m2*l1*d_c2*sin(q2)*(2*qd1*qd2 + qd2^2)"));
     assert_eq!(d.c[1], expr("m2*l1*d_c2*sin(q2)*qd1^2"));
-    assert_eq!(d.g[0], expr("g0*(m1*d_c1 + m2*l1)*cos(q1) + m2*g0*d_c2*cos(q1+q2)"));
+    assert_eq!(
+        d.g[0],
+        expr("g0*(m1*d_c1 + m2*l1)*cos(q1) + m2*g0*d_c2*cos(q1+q2)")
+    );
     assert_eq!(d.g[1], expr("m2*g0*d_c2*cos(q1+q2)"));
     // The textbook LaTeX of m_11, written by hand.
     let textbook = "I_{c1,zz} + m_1 d_{c1}^2 + I_{c2,zz} + m_2 \\left(l_1^2 + d_{c2}^2 + 2 l_1 d_{c2} c_2\\right)";
-    assert!(d.m[(0, 0)].to_latex().len() <= textbook.len(), "{}", d.m[(0, 0)].to_latex());
+    assert!(
+        d.m[(0, 0)].to_latex().len() <= textbook.len(),
+        "{}",
+        d.m[(0, 0)].to_latex()
+    );
     assert_eq!(d.m[(1, 1)].to_latex(), "I_{c2,zz} + m_2 d_{c2}^2");
     assert_eq!(d.g[1].to_latex(), "m_2 g_0 d_{c2} c_{12}");
 }
@@ -163,12 +174,18 @@ fn planar_2r_matches_the_textbook() {
 /// The planar 3R arm: the textbook m_11 and no longer LaTeX than it.
 #[test]
 fn planar_3r_is_as_short_as_the_textbook() {
-    let d = derive_robot(&load("rrr_planar.toml"), DeriveOptions::default()).unwrap().model;
+    let d = derive_robot(&load("rrr_planar.toml"), DeriveOptions::default())
+        .unwrap()
+        .model;
     let m11 = "I_c1zz + I_c2zz + I_c3zz + m1*d_c1^2 + m2*(l1^2 + d_c2^2 + 2*l1*d_c2*cos(q2)) \
                + m3*(l1^2 + l2^2 + d_c3^2 + 2*l1*l2*cos(q2) + 2*l1*d_c3*cos(q2+q3) + 2*l2*d_c3*cos(q3))";
     assert_eq!(d.m[(0, 0)], expr(m11));
     let textbook = "I_{c1,zz} + I_{c2,zz} + I_{c3,zz} + m_1 d_{c1}^2 + m_2 \\left(l_1^2 + d_{c2}^2 + 2 l_1 d_{c2} c_2\\right) + m_3 \\left(l_1^2 + l_2^2 + d_{c3}^2 + 2 l_1 l_2 c_2 + 2 l_1 d_{c3} c_{23} + 2 l_2 d_{c3} c_3\\right)";
-    assert!(d.m[(0, 0)].to_latex().len() <= textbook.len(), "{}", d.m[(0, 0)].to_latex());
+    assert!(
+        d.m[(0, 0)].to_latex().len() <= textbook.len(),
+        "{}",
+        d.m[(0, 0)].to_latex()
+    );
     assert_eq!(d.m[(2, 2)], expr("I_c3zz + m3*d_c3^2"));
 }
 
@@ -176,7 +193,9 @@ fn planar_3r_is_as_short_as_the_textbook() {
 /// m g0 d sin θ, friction b_l + b_m n_r², and the tip force l cos θ F_x.
 #[test]
 fn pendulum_matches_the_course_notes() {
-    let d = derive_robot(&load("pendulum.toml"), DeriveOptions::default()).unwrap().model;
+    let d = derive_robot(&load("pendulum.toml"), DeriveOptions::default())
+        .unwrap()
+        .model;
     assert_eq!(d.m[(0, 0)], expr("I_l + m*d^2 + I_m*n_r^2"));
     assert_eq!(d.g[0], expr("m*g0*d*sin(q1)"));
     assert!(d.c[0].is_zero());
@@ -190,7 +209,9 @@ fn pendulum_matches_the_course_notes() {
 #[test]
 fn a_corrupted_step_is_caught() {
     let model = load("rr_planar.toml");
-    let good = derive_robot(&model, DeriveOptions::default()).unwrap().model;
+    let good = derive_robot(&model, DeriveOptions::default())
+        .unwrap()
+        .model;
     assert!(verify::exact_checks(&good, "rr").is_ok());
     assert!(verify::numeric_checks(&model, &good, false, 3, 7).is_ok());
 
@@ -208,7 +229,10 @@ fn a_corrupted_step_is_caught() {
     let mut bad = good.clone();
     bad.m[(0, 0)] = &bad.m[(0, 0)] + Expr::param("m2");
     assert!(verify::numeric_checks(&model, &bad, false, 3, 7).is_err());
-    assert!(verify::exact_checks(&bad, "rr").is_err(), "T no longer equals ½ q̇ᵀMq̇");
+    assert!(
+        verify::exact_checks(&bad, "rr").is_err(),
+        "T no longer equals ½ q̇ᵀMq̇"
+    );
 
     let mut bad = good;
     bad.g[1] = -bad.g[1].clone();
@@ -220,27 +244,61 @@ fn a_corrupted_step_is_caught() {
 #[test]
 fn numeric_mode_substitutes_exact_values() {
     let model = load("rr_planar.toml");
-    let sym = derive_robot(&model, DeriveOptions::default()).unwrap().model;
-    let num = derive_robot(&model, DeriveOptions { numeric: true, ..Default::default() }).unwrap().model;
+    let sym = derive_robot(&model, DeriveOptions::default())
+        .unwrap()
+        .model;
+    let num = derive_robot(
+        &model,
+        DeriveOptions {
+            numeric: true,
+            ..Default::default()
+        },
+    )
+    .unwrap()
+    .model;
     let mut e = sym.m[(0, 0)].clone();
     for (name, p) in &model.values {
         let v = Expr::from_decimal_str(&p.to_string()).unwrap();
         e = e.subs(name, &v);
     }
     assert_eq!(e, num.m[(0, 0)]);
-    assert!(num.m.iter().all(|e| e.symbols().iter().all(|s| !matches!(s, dynbook::symbolic::Symbol::Param(_)))));
+    assert!(num.m.iter().all(|e| {
+        e.symbols()
+            .iter()
+            .all(|s| !matches!(s, dynbook::symbolic::Symbol::Param(_)))
+    }));
 }
 
 /// Every shipped DH robot derives, and its verification ran both kinds of checks.
 #[test]
 fn every_shipped_robot_derives() {
     for f in [
-        "pendulum.toml", "pr.toml", "rr_planar.toml", "rrr_planar.toml", "rp_planar.toml",
-        "anthropomorphic.toml", "scara.toml", "cylindrical.toml", "puma560.toml", "panda.toml",
+        "pendulum.toml",
+        "pr.toml",
+        "rr_planar.toml",
+        "rrr_planar.toml",
+        "rp_planar.toml",
+        "anthropomorphic.toml",
+        "scara.toml",
+        "cylindrical.toml",
+        "puma560.toml",
+        "panda.toml",
     ] {
-        let d = derive_robot(&load(f), DeriveOptions { points: 2, ..Default::default() })
-            .unwrap_or_else(|e| panic!("{f}: {e}"));
+        let d = derive_robot(
+            &load(f),
+            DeriveOptions {
+                points: 2,
+                ..Default::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(d.verification.checks.iter().any(|c| c.exact), "{f}");
-        assert!(d.verification.checks.iter().any(|c| !c.exact && c.points == 2), "{f}");
+        assert!(
+            d.verification
+                .checks
+                .iter()
+                .any(|c| !c.exact && c.points == 2),
+            "{f}"
+        );
     }
 }

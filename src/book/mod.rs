@@ -6,7 +6,10 @@
 //!
 //! * `{{#dynbook homework ID}}`: the worked homework item `ID` (see `dynbook homework --list`);
 //! * `{{#dynbook derive PATH [--numeric]}}`: the verified derivation of the dynamic model
-//!   of the robot file `PATH` (relative to the book folder or to its parent).
+//!   of the robot file `PATH` (relative to the book folder or to its parent);
+//! * `{{#dynbook simulate|inverse|learn ROBOT key=value ...}}`: a simulation, an
+//!   inverse-dynamics or an iterative-learning figure (inline SVG), see
+//!   [`crate::sim::figures::book_directive`].
 //!
 //! A backslash before the directive (`\{{#dynbook ...}}`) prints it literally.
 //!
@@ -112,10 +115,16 @@ impl DynbookPreprocessor {
                 derive_page(&resolve(root, path), numeric).map_err(|e| err(format!("{e:#}")))
             }
             ["derive"] => Err(err("expected a robot file: `derive PATH`".to_owned())),
-            [kind, ..] => Err(err(format!(
-                "unknown directive kind '{kind}' (known: homework, derive)"
+            [kind @ ("simulate" | "inverse" | "learn"), robot, rest @ ..] => {
+                simulation_figure(kind, robot, rest, root).map_err(|e| err(format!("{e:#}")))
+            }
+            [kind @ ("simulate" | "inverse" | "learn")] => Err(err(format!(
+                "expected a robot: `{kind} ROBOT key=value ...`"
             ))),
-            [] => Err(err("missing directive kind (known: homework, derive)".to_owned())),
+            [kind, ..] => Err(err(format!(
+                "unknown directive kind '{kind}' (known: {KINDS})"
+            ))),
+            [] => Err(err(format!("missing directive kind (known: {KINDS})"))),
         }
     }
 
@@ -169,6 +178,33 @@ impl Preprocessor for DynbookPreprocessor {
     fn supports_renderer(&self, _renderer: &str) -> mdbook_preprocessor::errors::Result<bool> {
         Ok(true)
     }
+}
+
+/// The directive kinds, for error messages.
+const KINDS: &str = "homework, derive, simulate, inverse, learn";
+
+/// A simulation, inverse-dynamics or learning figure (inline SVG) for `robot`: a
+/// built-in closed-form model (`builtin:pendulum`, `builtin:rr-planar`) or a robot file.
+fn simulation_figure(
+    kind: &str,
+    robot: &str,
+    args: &[&str],
+    root: &Path,
+) -> anyhow::Result<String> {
+    let mut plant = match crate::sim::figures::builtin_plant(robot) {
+        Some(p) => p,
+        None => {
+            let model = crate::robot::Model::load(resolve(root, robot))?;
+            let numeric = model.numeric(&std::collections::BTreeMap::new())?;
+            Box::new(crate::sim::RobotPlant::new(numeric)) as Box<dyn crate::sim::Plant>
+        }
+    };
+    Ok(crate::sim::figures::book_directive(
+        kind,
+        robot,
+        plant.as_mut(),
+        args,
+    )?)
 }
 
 /// A path of a directive: relative to the book folder, or else to its parent (the

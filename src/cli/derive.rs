@@ -71,7 +71,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             s
         }
         DeriveFormat::Md | DeriveFormat::Tex => {
-            let format = if args.format == DeriveFormat::Md { Format::Md } else { Format::Tex };
+            let format = if args.format == DeriveFormat::Md {
+                Format::Md
+            } else {
+                Format::Tex
+            };
             render(&derivation(&model, &derived), format, true)?
         }
     };

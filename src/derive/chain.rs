@@ -52,9 +52,8 @@ impl<'a> Resolver<'a> {
                             format!("--numeric needs a value for symbol '{name}' in [values]"),
                         ));
                     }
-                    (false, _) => Expr::try_param(name).map_err(|e| {
-                        self.err(item, format!("'{name}' cannot be a symbol: {e}"))
-                    })?,
+                    (false, _) => Expr::try_param(name)
+                        .map_err(|e| self.err(item, format!("'{name}' cannot be a symbol: {e}")))?,
                 };
                 Ok(if *negated { -value } else { value })
             }
@@ -123,7 +122,9 @@ pub fn symbolic_robot(model: &Model, numeric: bool) -> Result<SymbolicRobot, Der
         let (cos_theta, sin_theta, d) = match joint.kind {
             JointKind::Revolute => {
                 let theta = theta?;
-                let trig = |r: Result<Expr, _>| r.map_err(|e: crate::symbolic::SymbolicError| res.err(&item, e.to_string()));
+                let trig = |r: Result<Expr, _>| {
+                    r.map_err(|e: crate::symbolic::SymbolicError| res.err(&item, e.to_string()))
+                };
                 (
                     trig(Expr::cos_angle(i, &theta))?,
                     trig(Expr::sin_angle(i, &theta))?,
@@ -132,7 +133,9 @@ pub fn symbolic_robot(model: &Model, numeric: bool) -> Result<SymbolicRobot, Der
             }
             JointKind::Prismatic => {
                 let theta = theta?;
-                let trig = |r: Result<Expr, _>| r.map_err(|e: crate::symbolic::SymbolicError| res.err(&item, e.to_string()));
+                let trig = |r: Result<Expr, _>| {
+                    r.map_err(|e: crate::symbolic::SymbolicError| res.err(&item, e.to_string()))
+                };
                 (
                     trig(Expr::cos_const(&theta))?,
                     trig(Expr::sin_const(&theta))?,
@@ -180,10 +183,11 @@ pub fn symbolic_robot(model: &Model, numeric: bool) -> Result<SymbolicRobot, Der
         );
         let mut failure = None;
         let inertia = inertia_tensor(&link.inertia, mass.clone(), |p| {
-            res.scalar(&format!("{item}: inertia"), p).unwrap_or_else(|e| {
-                failure.get_or_insert(e);
-                Expr::zero()
-            })
+            res.scalar(&format!("{item}: inertia"), p)
+                .unwrap_or_else(|e| {
+                    failure.get_or_insert(e);
+                    Expr::zero()
+                })
         });
         if let Some(e) = failure {
             return Err(e);

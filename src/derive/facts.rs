@@ -121,7 +121,11 @@ pub fn angle_tex(x: f64) -> String {
         let (num, den) = (k / g, 12 / g);
         let sign = if num < 0 { "-" } else { "" };
         let num = num.abs();
-        let top = if num == 1 { "\\pi".to_owned() } else { format!("{num}\\pi") };
+        let top = if num == 1 {
+            "\\pi".to_owned()
+        } else {
+            format!("{num}\\pi")
+        };
         return if den == 1 {
             format!("{sign}{top}")
         } else {

@@ -75,7 +75,13 @@ pub fn derive_robot(model: &Model, opts: DeriveOptions) -> Result<Derived, Deriv
     let robot = symbolic_robot(model, opts.numeric)?;
     let d = derive(&robot);
     let mut checks = verify::exact_checks(&d, &model.source)?;
-    checks.extend(verify::numeric_checks(model, &d, opts.numeric, opts.points, opts.seed)?);
+    checks.extend(verify::numeric_checks(
+        model,
+        &d,
+        opts.numeric,
+        opts.points,
+        opts.seed,
+    )?);
     let max_rel_error = checks.iter().map(|c| c.max_rel_error).fold(0.0, f64::max);
     Ok(Derived {
         robot,

@@ -3,8 +3,8 @@
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
-use crate::dynamics::{com_jacobians, potential_energy};
 use super::chain::SymbolicRobot;
+use crate::dynamics::{com_jacobians, potential_energy};
 use crate::robot::JointKind;
 use crate::symbolic::Expr;
 
@@ -119,9 +119,7 @@ pub fn derive(robot: &SymbolicRobot) -> DynamicModel {
     let u = potential_energy(chain);
     let g = DVector::from_fn(n, |k, _| u.diff_q(k as u32 + 1));
 
-    let dm: Vec<DMatrix<Expr>> = (0..n)
-        .map(|k| m.map(|e| e.diff_q(k as u32 + 1)))
-        .collect();
+    let dm: Vec<DMatrix<Expr>> = (0..n).map(|k| m.map(|e| e.diff_q(k as u32 + 1))).collect();
     let christoffel: Vec<DMatrix<Expr>> = (0..n)
         .map(|k| {
             DMatrix::from_fn(n, n, |i, j| {
@@ -150,7 +148,11 @@ pub fn derive(robot: &SymbolicRobot) -> DynamicModel {
     }
     let s_alt = alternative_factorization(&dm, &qd, &s, &mdot);
 
-    let n_r = chain.motors.iter().map(|m| m.as_ref().map(|(_, n)| n.clone())).collect();
+    let n_r = chain
+        .motors
+        .iter()
+        .map(|m| m.as_ref().map(|(_, n)| n.clone()))
+        .collect();
 
     let damping = robot.damping.clone();
     let (tip_torque, tip_force) = match &robot.tip {

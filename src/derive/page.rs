@@ -4,10 +4,10 @@ use std::collections::BTreeMap;
 
 use nalgebra::{DMatrix, Vector3};
 
+use super::Derived;
 use super::facts;
 use super::model::DynamicModel;
 use super::verify::CheckRecord;
-use super::Derived;
 use crate::derivation::{Check, Derivation, fmt_num};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
 use crate::symbolic::Expr;
@@ -34,7 +34,12 @@ pub fn equation(lhs: &str, rhs: &str) -> String {
             _ => {}
         }
         // `\left(` and `\right)` count through their brackets above.
-        if depth == 0 && ch == ' ' && k + 2 < bytes.len() && (bytes[k + 1] == '+' || bytes[k + 1] == '-') && bytes[k + 2] == ' ' {
+        if depth == 0
+            && ch == ' '
+            && k + 2 < bytes.len()
+            && (bytes[k + 1] == '+' || bytes[k + 1] == '-')
+            && bytes[k + 2] == ' '
+        {
             parts.push(std::mem::take(&mut cur));
             cur.push(bytes[k + 1]);
             cur.push(' ');
@@ -61,9 +66,18 @@ pub fn equation(lhs: &str, rhs: &str) -> String {
     let body: Vec<String> = lines
         .iter()
         .enumerate()
-        .map(|(i, l)| if i == 0 { format!("{lhs} = {{}} & {l}") } else { format!("& \\quad {l}") })
+        .map(|(i, l)| {
+            if i == 0 {
+                format!("{lhs} = {{}} & {l}")
+            } else {
+                format!("& \\quad {l}")
+            }
+        })
         .collect();
-    format!("\\begin{{aligned}} {} \\end{{aligned}}", body.join(" \\\\ "))
+    format!(
+        "\\begin{{aligned}} {} \\end{{aligned}}",
+        body.join(" \\\\ ")
+    )
 }
 
 /// Longest expression (in LaTeX characters) printed in full; a longer one is replaced
@@ -88,14 +102,25 @@ fn tex(e: &Expr) -> String {
 /// A matrix of expressions as a `pmatrix`.
 fn matrix(m: &DMatrix<Expr>) -> String {
     let rows: Vec<String> = (0..m.nrows())
-        .map(|r| (0..m.ncols()).map(|c| tex(&m[(r, c)])).collect::<Vec<_>>().join(" & "))
+        .map(|r| {
+            (0..m.ncols())
+                .map(|c| tex(&m[(r, c)]))
+                .collect::<Vec<_>>()
+                .join(" & ")
+        })
         .collect();
-    format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", rows.join(" \\\\ "))
+    format!(
+        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
+        rows.join(" \\\\ ")
+    )
 }
 
 fn column(v: &[Expr]) -> String {
     let rows: Vec<String> = v.iter().map(tex).collect();
-    format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", rows.join(" \\\\ "))
+    format!(
+        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
+        rows.join(" \\\\ ")
+    )
 }
 
 fn vec3(v: &Vector3<Expr>) -> Vec<Expr> {
@@ -115,10 +140,16 @@ fn param_tex(p: &Param) -> String {
                 k => format!("{k}\\pi"),
             };
             let sign = if *num < 0 { "-" } else { "" };
-            if *den == 1 { format!("{sign}{top}") } else { format!("{sign}\\frac{{{top}}}{{{den}}}") }
+            if *den == 1 {
+                format!("{sign}{top}")
+            } else {
+                format!("{sign}\\frac{{{top}}}{{{den}}}")
+            }
         }
         Param::Symbol { name, negated } => {
-            let t = Expr::try_param(name).map(|e| e.to_latex()).unwrap_or_else(|_| name.clone());
+            let t = Expr::try_param(name)
+                .map(|e| e.to_latex())
+                .unwrap_or_else(|_| name.clone());
             if *negated { format!("-{t}") } else { t }
         }
     }
@@ -126,7 +157,13 @@ fn param_tex(p: &Param) -> String {
 
 fn with_var(p: &Param, var: &str) -> String {
     let t = param_tex(p);
-    if t == "0" { var.to_owned() } else if t.starts_with('-') { format!("{var} {t}") } else { format!("{var} + {t}") }
+    if t == "0" {
+        var.to_owned()
+    } else if t.starts_with('-') {
+        format!("{var} {t}")
+    } else {
+        format!("{var} + {t}")
+    }
 }
 
 struct Checks<'a> {
@@ -157,7 +194,12 @@ pub fn derivation(model: &Model, derived: &Derived) -> Derivation {
     let d = &derived.model;
     let n = d.n;
     let checks = Checks {
-        records: derived.verification.checks.iter().map(|c| (c.key, c)).collect(),
+        records: derived
+            .verification
+            .checks
+            .iter()
+            .map(|c| (c.key, c))
+            .collect(),
     };
     let kinds: Vec<&str> = d
         .kinds
@@ -171,7 +213,11 @@ pub fn derivation(model: &Model, derived: &Derived) -> Derivation {
     let symbols: Vec<String> = model
         .symbols()
         .iter()
-        .filter_map(|s| Expr::try_param(s).ok().map(|e| format!("${}$", e.to_latex())))
+        .filter_map(|s| {
+            Expr::try_param(s)
+                .ok()
+                .map(|e| format!("${}$", e.to_latex()))
+        })
         .collect();
     let statement = format!(
         "Derive the Lagrangian dynamic model $M(q)\\ddot q + c(q,\\dot q) + g(q) = u$ of this {n}-joint serial chain from its kinetic and potential energy, with exact symbolic expressions.{}",
@@ -249,7 +295,11 @@ fn setup(p: &mut Derivation, model: &Model, d: &DynamicModel) {
     let g: Vec<Expr> = model
         .gravity
         .iter()
-        .map(|g| super::chain::Resolver::new(model, false).scalar("gravity", g).unwrap_or_else(|_| Expr::zero()))
+        .map(|g| {
+            super::chain::Resolver::new(model, false)
+                .scalar("gravity", g)
+                .unwrap_or_else(|_| Expr::zero())
+        })
         .collect();
     p.step(
         format!("g = {}", column(&g)),
@@ -278,11 +328,15 @@ fn links(p: &mut Derivation, d: &DynamicModel) {
                 column(&vec3(&l.v_c)),
                 column(&vec3(&l.omega))
             ),
-            format!("Linear and angular velocity of link {i}: only the joints up to {i} contribute."),
+            format!(
+                "Linear and angular velocity of link {i}: only the joints up to {i} contribute."
+            ),
         );
         p.step(
             equation(&format!("T_{i}"), &tex(&l.kinetic)),
-            format!("Kinetic energy of link {i} by König (angular velocity taken in the link frame)."),
+            format!(
+                "Kinetic energy of link {i} by König (angular velocity taken in the link frame)."
+            ),
         );
     }
     for (k, r) in d.rotor_kinetic.iter().enumerate() {
@@ -329,7 +383,11 @@ fn inertia(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
             checks.get("M-symmetric"),
         );
     } else if let Some(c) = checks.get("M-symmetric") {
-        p.step_with("M(q) = M^T(q) \\succ 0", "The robot inertia matrix is symmetric and positive definite for every $q$.", Some(c));
+        p.step_with(
+            "M(q) = M^T(q) \\succ 0",
+            "The robot inertia matrix is symmetric and positive definite for every $q$.",
+            Some(c),
+        );
     }
 }
 
@@ -339,17 +397,28 @@ fn gravity(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
         "Potential energy and gravity terms",
         Some("Gravity is the only potential: $U = \\sum_i U_i$ with $U_i = -m_i\\, g^T r_{0,ci}$, and $g(q) = (\\partial U / \\partial q)^T$."),
     );
-    p.step(equation("U", &tex(&d.u)), "The potential energy (up to a constant).");
+    p.step(
+        equation("U", &tex(&d.u)),
+        "The potential energy (up to a constant).",
+    );
     let g: Vec<Expr> = d.g.iter().cloned().collect();
     let short: usize = g.iter().map(|e| tex(e).len()).sum();
     if short < 300 {
-        p.step_with(format!("g(q) = {}", column(&g)), "Gradient of $U$.", checks.get("numeric-g"));
+        p.step_with(
+            format!("g(q) = {}", column(&g)),
+            "Gradient of $U$.",
+            checks.get("numeric-g"),
+        );
     } else {
         for k in 0..n {
             p.step_with(
                 equation(&format!("g_{}", k + 1), &tex(&d.g[k])),
                 format!("$g_{} = \\partial U / \\partial q_{}$.", k + 1, k + 1),
-                if k == 0 { checks.get("numeric-g") } else { None },
+                if k == 0 {
+                    checks.get("numeric-g")
+                } else {
+                    None
+                },
             );
         }
     }
@@ -369,9 +438,17 @@ fn christoffel(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
             _ => None,
         };
         if ck.iter().all(Expr::is_zero) {
-            p.step_with(format!("C_{} = 0", k + 1), format!("No velocity term acts on joint {}.", k + 1), check);
+            p.step_with(
+                format!("C_{} = 0", k + 1),
+                format!("No velocity term acts on joint {}.", k + 1),
+                check,
+            );
         } else if total_len(ck) < 500 {
-            p.step_with(format!("C_{} = {}", k + 1, matrix(ck)), format!("Christoffel matrix of joint {}; it is symmetric.", k + 1), check);
+            p.step_with(
+                format!("C_{} = {}", k + 1, matrix(ck)),
+                format!("Christoffel matrix of joint {}; it is symmetric.", k + 1),
+                check,
+            );
         } else {
             let nonzero: Vec<(usize, usize)> = (0..n)
                 .flat_map(|i| (i..n).map(move |j| (i, j)))
@@ -395,8 +472,17 @@ fn christoffel(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
     for k in 0..n {
         p.step_with(
             equation(&format!("c_{}", k + 1), &tex(&d.c[k])),
-            format!("Centrifugal and Coriolis terms at joint {}: $c_{} = \\dot q^T C_{} \\dot q$.", k + 1, k + 1, k + 1),
-            if k == 0 { checks.get("numeric-c") } else { None },
+            format!(
+                "Centrifugal and Coriolis terms at joint {}: $c_{} = \\dot q^T C_{} \\dot q$.",
+                k + 1,
+                k + 1,
+                k + 1
+            ),
+            if k == 0 {
+                checks.get("numeric-c")
+            } else {
+                None
+            },
         );
     }
 }
@@ -408,7 +494,11 @@ fn factorization(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
     );
     let short = total_len(&d.s) + total_len(&d.mdot) < 700;
     if short {
-        p.step_with(format!("S(q,\\dot q) = {}", matrix(&d.s)), "The factorization from the Christoffel symbols.", checks.get("c-Sqd"));
+        p.step_with(
+            format!("S(q,\\dot q) = {}", matrix(&d.s)),
+            "The factorization from the Christoffel symbols.",
+            checks.get("c-Sqd"),
+        );
         p.step_with(format!("\\dot M(q) = {}", matrix(&d.mdot)), "The time derivative of the inertia matrix, $\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i$.", checks.get("Mdot"));
         p.step_with(
             format!("\\dot M - 2S = {}", matrix(&(&d.mdot - &d.s * Expr::int(2)))),
@@ -418,7 +508,11 @@ fn factorization(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
     } else {
         for c in ["c-Sqd", "Mdot", "skew"] {
             if let Some(ch) = checks.get(c) {
-                p.step_with("\\dot M - 2S = -(\\dot M - 2S)^T, \\qquad c = S\\dot q", "The factorization from the Christoffel symbols (entries too long to print).", Some(ch));
+                p.step_with(
+                    "\\dot M - 2S = -(\\dot M - 2S)^T, \\qquad c = S\\dot q",
+                    "The factorization from the Christoffel symbols (entries too long to print).",
+                    Some(ch),
+                );
             }
         }
     }
@@ -439,7 +533,11 @@ fn factorization(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
                 );
             }
             if let Some(ch) = checks.get("Salt-c") {
-                p.step_with("c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q", "Both factorizations reproduce the same velocity terms.", Some(ch));
+                p.step_with(
+                    "c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q",
+                    "Both factorizations reproduce the same velocity terms.",
+                    Some(ch),
+                );
             }
         }
         None => p.step(
@@ -460,7 +558,11 @@ fn full_model(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Chec
     let c: Vec<Expr> = d.c.iter().cloned().collect();
     let g: Vec<Expr> = d.g.iter().cloned().collect();
     if total_len(&d.m) + c.iter().chain(&g).map(|e| tex(e).len()).sum::<usize>() < 700 {
-        let g_part = if g.iter().all(Expr::is_zero) { String::new() } else { format!(" + {}", column(&g)) };
+        let g_part = if g.iter().all(Expr::is_zero) {
+            String::new()
+        } else {
+            format!(" + {}", column(&g))
+        };
         p.step(
             format!(
                 "{} \\begin{{pmatrix}} {} \\end{{pmatrix}} + {}{} = \\begin{{pmatrix}} {} \\end{{pmatrix}}",
@@ -492,7 +594,11 @@ fn full_model(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Chec
         if let Some(t) = &d.tip_torque {
             if !t[k].is_zero() {
                 let te = tex(&t[k]);
-                if te.starts_with('-') { terms.push(te) } else { terms.push(format!("+ {te}")) }
+                if te.starts_with('-') {
+                    terms.push(te)
+                } else {
+                    terms.push(format!("+ {te}"))
+                }
             }
         }
         if terms.len() > 1 || d.n_r[k].is_some() {
@@ -514,7 +620,11 @@ fn full_model(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Chec
 /// Wraps a sum in parentheses for a product.
 fn wrap(e: &Expr) -> String {
     let t = tex(e);
-    if e.n_terms() > 1 { format!("\\left({t}\\right)") } else { t }
+    if e.n_terms() > 1 {
+        format!("\\left({t}\\right)")
+    } else {
+        t
+    }
 }
 
 /// The one-joint model with a motor, in q = θ and in q = θ_m = n_r θ.
@@ -537,7 +647,12 @@ fn pendulum_forms(p: &mut Derivation, _model: &Model, d: &DynamicModel) {
         rhs.push_str(&format!(" + {}", theta(t.clone())));
     }
     p.step(
-        format!("{} \\ddot\\theta + {} = {}", theta(inertia.clone()), theta(g.clone()), rhs),
+        format!(
+            "{} \\ddot\\theta + {} = {}",
+            theta(inertia.clone()),
+            theta(g.clone()),
+            rhs
+        ),
         "The model in $q = \\theta$, the link angle.",
     );
     let sub = |s: String| {
@@ -549,7 +664,10 @@ fn pendulum_forms(p: &mut Derivation, _model: &Model, d: &DynamicModel) {
         rhs_m.push_str(&format!(" - \\frac{{{b}}}{{n_r^2}}\\,\\dot\\theta_m"));
     }
     if let Some(t) = &tip {
-        rhs_m.push_str(&format!(" + \\frac{{1}}{{n_r}}\\left({}\\right)", sub(theta(t.clone()))));
+        rhs_m.push_str(&format!(
+            " + \\frac{{1}}{{n_r}}\\left({}\\right)",
+            sub(theta(t.clone()))
+        ));
     }
     p.step(
         format!(
@@ -595,7 +713,10 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
     // Q2
     let (centrifugal, coriolis) = facts::nonzero_christoffel(d);
     let list = |v: &[facts::Symbol3]| -> String {
-        v.iter().map(|s| format!("c_{{{},{}{}}} = {}", s.k, s.i, s.j, tex(&s.value))).collect::<Vec<_>>().join(", \\quad ")
+        v.iter()
+            .map(|s| format!("c_{{{},{}{}}} = {}", s.k, s.i, s.j, tex(&s.value)))
+            .collect::<Vec<_>>()
+            .join(", \\quad ")
     };
     let q2_eq = match (centrifugal.is_empty(), coriolis.is_empty()) {
         (true, true) => "c(q,\\dot q) = 0".to_owned(),
@@ -614,7 +735,10 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
                     coriolis.len()
                 )
             } else {
-                format!("\\begin{{aligned}} {} \\end{{aligned}}", parts.join(" \\\\ "))
+                format!(
+                    "\\begin{{aligned}} {} \\end{{aligned}}",
+                    parts.join(" \\\\ ")
+                )
             }
         }
     };
@@ -623,7 +747,11 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
     } else if coriolis.is_empty() {
         "Q2. Only centrifugal terms ($i = j$) appear; every Coriolis symbol $c_{kij}$ with $i \\ne j$ vanishes, because the partial derivatives $\\partial m_{kj}/\\partial q_i$, $\\partial m_{ki}/\\partial q_j$ and $\\partial m_{ij}/\\partial q_k$ that would build it are zero or cancel. As always, $c_{iii} = \\frac12 \\partial m_{ii}/\\partial q_i = 0$.".to_owned()
     } else {
-        format!("Q2. The non-zero Christoffel symbols with $i \\le j$: {} centrifugal and {} Coriolis ones; all others vanish because the derivatives of $M$ that build them are zero or cancel. As always, $c_{{iii}} = \\frac12 \\partial m_{{ii}}/\\partial q_i = 0$.", centrifugal.len(), coriolis.len())
+        format!(
+            "Q2. The non-zero Christoffel symbols with $i \\le j$: {} centrifugal and {} Coriolis ones; all others vanish because the derivatives of $M$ that build them are zero or cancel. As always, $c_{{iii}} = \\frac12 \\partial m_{{ii}}/\\partial q_i = 0$.",
+            centrifugal.len(),
+            coriolis.len()
+        )
     };
     p.step_with(q2_eq, why, checks.get("ciii"));
     // Q3
@@ -652,14 +780,26 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
                             if zs.is_empty() {
                                 words.push(format!("$m_{{{}{}}}$ never vanishes with the file's values: the coupling is always present", k + 1, j + 1));
                             } else {
-                                let z: Vec<String> = zs.iter().map(|z| format!("$q_{} = {}$", i + 1, facts::angle_tex(*z))).collect();
+                                let z: Vec<String> = zs
+                                    .iter()
+                                    .map(|z| format!("$q_{} = {}$", i + 1, facts::angle_tex(*z)))
+                                    .collect();
                                 words.push(format!("$m_{{{}{}}}$ vanishes only at {} (with the file's values), where the coupling disappears", k + 1, j + 1, z.join(" and ")));
                             }
                         }
-                        None => words.push(format!("$m_{{{}{}}}$ varies with $q_{}$", k + 1, j + 1, i + 1)),
+                        None => words.push(format!(
+                            "$m_{{{}{}}}$ varies with $q_{}$",
+                            k + 1,
+                            j + 1,
+                            i + 1
+                        )),
                     }
                 } else {
-                    words.push(format!("$m_{{{}{}}}$ depends on several joint variables", k + 1, j + 1));
+                    words.push(format!(
+                        "$m_{{{}{}}}$ depends on several joint variables",
+                        k + 1,
+                        j + 1
+                    ));
                 }
             }
         }

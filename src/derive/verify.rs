@@ -45,7 +45,12 @@ pub struct Verification {
     pub max_rel_error: f64,
 }
 
-fn exact(key: &'static str, what: &str, holds: bool, file: &str) -> Result<CheckRecord, DeriveError> {
+fn exact(
+    key: &'static str,
+    what: &str,
+    holds: bool,
+    file: &str,
+) -> Result<CheckRecord, DeriveError> {
     if holds {
         Ok(CheckRecord {
             key,
@@ -73,50 +78,69 @@ pub fn exact_checks(d: &DynamicModel, file: &str) -> Result<Vec<CheckRecord>, De
     let sum_t: Expr = d.links.iter().map(|l| l.kinetic.clone()).sum::<Expr>()
         + d.rotor_kinetic.iter().cloned().sum::<Expr>();
     let mut out = vec![
-        exact("T", "$T = \\frac12 \\dot q^T M(q) \\dot q$", quad == d.t && sum_t == d.t, file)?,
+        exact(
+            "T",
+            "$T = \\frac12 \\dot q^T M(q) \\dot q$",
+            quad == d.t && sum_t == d.t,
+            file,
+        )?,
         exact("M-symmetric", "$M(q) = M^T(q)$", is_symmetric(&d.m), file)?,
-        exact("M-q1", 
+        exact(
+            "M-q1",
             "$M$ does not depend on $q_1$",
             d.m.iter().all(|e| !e.depends_on_q(1)),
             file,
         )?,
-        exact("mNN", 
+        exact(
+            "mNN",
             &format!("$m_{{{n}{n}}}$ does not depend on $q$"),
             (1..=n as u32).all(|i| !d.m[(n - 1, n - 1)].depends_on_q(i)),
             file,
         )?,
-        exact("C-symmetric", 
+        exact(
+            "C-symmetric",
             "$C_k = C_k^T$ for every $k$",
             d.christoffel.iter().all(is_symmetric),
             file,
         )?,
-        exact("ciii", 
+        exact(
+            "ciii",
             "$c_{iii} = 0$ for every $i$",
             (0..n).all(|i| d.christoffel[i][(i, i)].is_zero()),
             file,
         )?,
     ];
     let s_qd = &d.s * &qd;
-    out.push(exact("c-Sqd", "$c(q,\\dot q) = S(q,\\dot q)\\,\\dot q$", s_qd == d.c, file)?);
+    out.push(exact(
+        "c-Sqd",
+        "$c(q,\\dot q) = S(q,\\dot q)\\,\\dot q$",
+        s_qd == d.c,
+        file,
+    )?);
     let n_mat = &d.mdot - &d.s * Expr::int(2);
-    out.push(exact("skew", 
+    out.push(exact(
+        "skew",
         "$\\dot M - 2S$ is skew-symmetric",
         is_skew_symmetric(&n_mat),
         file,
     )?);
-    let time_dot = d.m.map(|e| e.time_derivative().unwrap_or_else(|_| Expr::zero()));
-    out.push(exact("Mdot", 
+    let time_dot =
+        d.m.map(|e| e.time_derivative().unwrap_or_else(|_| Expr::zero()));
+    out.push(exact(
+        "Mdot",
         "$\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i = \\frac{d}{dt} M(q)$",
         time_dot == d.mdot,
         file,
     )?);
     if let Some(s_alt) = &d.s_alt {
-        out.push(exact("Salt-c", 
+        out.push(exact(
+            "Salt-c",
             "$c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q$",
             &(s_alt * &qd) == &d.c,
             file,
         )?);
-        out.push(exact("Salt-skew", 
+        out.push(exact(
+            "Salt-skew",
             "$\\dot M - 2S'$ is not skew-symmetric",
             !is_skew_symmetric(&(&d.mdot - s_alt * Expr::int(2))),
             file,
@@ -137,7 +161,11 @@ fn random_values(model: &Model, rng: &mut ChaCha8Rng, perturb: bool) -> BTreeMap
             Some(Param::Pi { .. }) => base.and_then(Param::constant).unwrap_or(0.0),
             Some(p) => {
                 let v = p.constant().unwrap_or(1.0);
-                if perturb { v * rng.random_range(0.5..1.5) } else { v }
+                if perturb {
+                    v * rng.random_range(0.5..1.5)
+                } else {
+                    v
+                }
             }
             None => rng.random_range(0.5..1.5),
         };
@@ -225,20 +253,38 @@ pub fn numeric_checks(
             point = point.with_param(k, *v);
         }
         let m = dynamics::crba(&nm, &mut data, &q).clone();
-        worst[0] = worst[0].max(compare(names[0], file, &entries(&d.m), m.as_slice(), &point)?);
+        worst[0] = worst[0].max(compare(
+            names[0],
+            file,
+            &entries(&d.m),
+            m.as_slice(),
+            &point,
+        )?);
         let g = dynamics::gravity(&nm, &mut data, &q).clone();
         let gs: Vec<&Expr> = d.g.iter().collect();
         worst[1] = worst[1].max(compare(names[1], file, &gs, g.as_slice(), &point)?);
         let ck: Vec<DMatrix<f64>> = dynamics::christoffel(&nm, &mut data, &q).to_vec();
         for k in 0..n {
-            let e = compare(names[2], file, &entries(&d.christoffel[k]), ck[k].as_slice(), &point)?;
+            let e = compare(
+                names[2],
+                file,
+                &entries(&d.christoffel[k]),
+                ck[k].as_slice(),
+                &point,
+            )?;
             worst[2] = worst[2].max(e);
         }
         let c = dynamics::coriolis_vector(&nm, &mut data, &q, &qd).clone();
         let cs: Vec<&Expr> = d.c.iter().collect();
         worst[3] = worst[3].max(compare(names[3], file, &cs, c.as_slice(), &point)?);
         let mdot = dynamics::inertia_matrix_derivative(&nm, &mut data, &q, &qd).clone();
-        worst[4] = worst[4].max(compare(names[4], file, &entries(&d.mdot), mdot.as_slice(), &point)?);
+        worst[4] = worst[4].max(compare(
+            names[4],
+            file,
+            &entries(&d.mdot),
+            mdot.as_slice(),
+            &point,
+        )?);
         // Non-conservative terms: −(b_l + b_m n_r²) q̇ + J_tipᵀ F.
         let mut fric = DVector::zeros(n);
         dynamics::friction_force(&nm, &qd, &mut fric);

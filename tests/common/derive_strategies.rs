@@ -88,16 +88,18 @@ fn joint() -> impl Strategy<Value = JointSample> {
         proptest::option::of((positive(), positive())),
     )
         .prop_map(
-            |(prismatic, alpha_quarter, theta_quarter, a, d, mass, com, inertia, motor)| JointSample {
-                prismatic,
-                alpha_quarter,
-                theta_quarter,
-                a,
-                d,
-                mass,
-                com,
-                inertia,
-                motor,
+            |(prismatic, alpha_quarter, theta_quarter, a, d, mass, com, inertia, motor)| {
+                JointSample {
+                    prismatic,
+                    alpha_quarter,
+                    theta_quarter,
+                    a,
+                    d,
+                    mass,
+                    com,
+                    inertia,
+                    motor,
+                }
             },
         )
 }
@@ -117,7 +119,11 @@ pub fn build(samples: &[JointSample], modified: bool, gravity_axis: usize) -> Mo
     let mut links = Vec::new();
     for (k, s) in samples.iter().enumerate() {
         let i = k + 1;
-        let kind = if s.prismatic { JointKind::Prismatic } else { JointKind::Revolute };
+        let kind = if s.prismatic {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        };
         joints.push(Joint {
             name: format!("q{i}"),
             kind,
@@ -172,7 +178,11 @@ pub fn build(samples: &[JointSample], modified: bool, gravity_axis: usize) -> Mo
     Model {
         name: "random".into(),
         source: "<random>".into(),
-        convention: if modified { DhConvention::Modified } else { DhConvention::Standard },
+        convention: if modified {
+            DhConvention::Modified
+        } else {
+            DhConvention::Standard
+        },
         gravity,
         joints,
         links,
@@ -183,6 +193,10 @@ pub fn build(samples: &[JointSample], modified: bool, gravity_axis: usize) -> Mo
 
 /// A random robot file for the exact derivation, N in `dofs`.
 pub fn symbolic_robot(dofs: std::ops::RangeInclusive<usize>) -> impl Strategy<Value = Model> {
-    (prop::collection::vec(joint(), dofs), any::<bool>(), 0..3usize)
+    (
+        prop::collection::vec(joint(), dofs),
+        any::<bool>(),
+        0..3usize,
+    )
         .prop_map(|(j, modified, g)| build(&j, modified, g))
 }
