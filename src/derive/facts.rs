@@ -132,7 +132,7 @@ pub fn angle_tex(x: f64) -> String {
             format!("{sign}\\frac{{{top}}}{{{den}}}")
         };
     }
-    format!("{}", crate::derivation::fmt_num(x))
+    crate::derivation::fmt_num(x)
 }
 
 fn gcd(a: u64, b: u64) -> u64 {

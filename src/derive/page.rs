@@ -591,14 +591,12 @@ fn full_model(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Chec
         if let Some(b) = &d.damping[k] {
             terms.push(format!("- {} \\dot q_{i}", wrap(b)));
         }
-        if let Some(t) = &d.tip_torque {
-            if !t[k].is_zero() {
-                let te = tex(&t[k]);
-                if te.starts_with('-') {
-                    terms.push(te)
-                } else {
-                    terms.push(format!("+ {te}"))
-                }
+        if let Some(t) = d.tip_torque.as_ref().filter(|t| !t[k].is_zero()) {
+            let te = tex(&t[k]);
+            if te.starts_with('-') {
+                terms.push(te)
+            } else {
+                terms.push(format!("+ {te}"))
             }
         }
         if terms.len() > 1 || d.n_r[k].is_some() {
@@ -823,8 +821,11 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
     // Q5
     if deps.len() == 1 {
         let i = *deps.iter().next().unwrap_or(&1) as usize - 1;
-        if facts::is_revolute(d, i) {
-            if let Some((amax, vmax, amin, vmin)) = facts::inertia_extremes(&d.m, &base, i) {
+        let extremes = facts::is_revolute(d, i)
+            .then(|| facts::inertia_extremes(&d.m, &base, i))
+            .flatten();
+        {
+            if let Some((amax, vmax, amin, vmin)) = extremes {
                 p.step(
                     format!(
                         "\\lambda_{{\\max}}(M) \\text{{ is largest at }} q_{} = {} \\ ({}) \\text{{ and smallest at }} q_{} = {} \\ ({})",

@@ -136,7 +136,7 @@ pub fn exact_checks(d: &DynamicModel, file: &str) -> Result<Vec<CheckRecord>, De
         out.push(exact(
             "Salt-c",
             "$c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q$",
-            &(s_alt * &qd) == &d.c,
+            (s_alt * &qd) == d.c,
             file,
         )?);
         out.push(exact(
@@ -193,7 +193,7 @@ fn compare(
         let v = eval(e)?;
         let scale = 1.0 + e.eval_magnitude(point).unwrap_or(v.abs());
         let err = (v - x).abs() / scale;
-        if !(err <= NUMERIC_TOL) {
+        if err.is_nan() || err > NUMERIC_TOL {
             return Err(DeriveError::CheckFailed {
                 file: file.to_owned(),
                 what: what.to_owned(),
@@ -264,14 +264,8 @@ pub fn numeric_checks(
         let gs: Vec<&Expr> = d.g.iter().collect();
         worst[1] = worst[1].max(compare(names[1], file, &gs, g.as_slice(), &point)?);
         let ck: Vec<DMatrix<f64>> = dynamics::christoffel(&nm, &mut data, &q).to_vec();
-        for k in 0..n {
-            let e = compare(
-                names[2],
-                file,
-                &entries(&d.christoffel[k]),
-                ck[k].as_slice(),
-                &point,
-            )?;
+        for (sym_k, num_k) in d.christoffel.iter().zip(&ck) {
+            let e = compare(names[2], file, &entries(sym_k), num_k.as_slice(), &point)?;
             worst[2] = worst[2].max(e);
         }
         let c = dynamics::coriolis_vector(&nm, &mut data, &q, &qd).clone();
