@@ -1,0 +1,30 @@
+//! The full symbolic derivation (M, C_k, c, S, g, with its verification) and the page,
+//! as `dynbook derive` runs it: 2R, 3R anthropomorphic and 6-DoF PUMA 560, all with
+//! symbolic inertial parameters.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use dynbook::derive::{DeriveOptions, derivation, derive_robot};
+use dynbook::render::{Format, render};
+use dynbook::robot::Model;
+
+fn bench_derive(c: &mut Criterion) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let mut group = c.benchmark_group("derive");
+    group.sample_size(10);
+    for name in ["rr_planar", "rrr_planar", "anthropomorphic", "puma560"] {
+        let model = Model::load(dir.join(format!("{name}.toml"))).unwrap();
+        let d = derive_robot(&model, DeriveOptions::default()).unwrap();
+        let terms: usize = d.model.m.iter().map(|e| e.n_terms()).sum();
+        eprintln!("{name}: M has {terms} terms");
+        group.bench_function(format!("{name} model + checks + page"), |b| {
+            b.iter(|| {
+                let d = derive_robot(&model, DeriveOptions::default()).unwrap();
+                render(&derivation(&model, &d), Format::Md, true).unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench_derive);
+criterion_main!(benches);
