@@ -9,7 +9,7 @@
 
 mod number;
 
-pub use number::{fmt_num, tex_matrix, tex_vector};
+pub use number::{fmt_num, tex_matrix, tex_pmatrix, tex_vector};
 
 use serde::Serialize;
 

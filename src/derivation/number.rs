@@ -45,12 +45,12 @@ pub fn fmt_num(x: f64) -> String {
     }
 }
 
-/// A 3×3 matrix as a LaTeX `pmatrix`.
-pub fn tex_matrix(m: &Matrix3<f64>) -> String {
-    let rows: Vec<String> = (0..3)
+/// A LaTeX `pmatrix` with `nrows × ncols` entries given by `entry(row, col)`.
+pub fn tex_pmatrix(nrows: usize, ncols: usize, entry: impl Fn(usize, usize) -> String) -> String {
+    let rows: Vec<String> = (0..nrows)
         .map(|i| {
-            (0..3)
-                .map(|j| fmt_num(m[(i, j)]))
+            (0..ncols)
+                .map(|j| entry(i, j))
                 .collect::<Vec<_>>()
                 .join(" & ")
         })
@@ -59,6 +59,11 @@ pub fn tex_matrix(m: &Matrix3<f64>) -> String {
         "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
         rows.join(" \\\\ ")
     )
+}
+
+/// A 3×3 matrix as a LaTeX `pmatrix`.
+pub fn tex_matrix(m: &Matrix3<f64>) -> String {
+    tex_pmatrix(3, 3, |i, j| fmt_num(m[(i, j)]))
 }
 
 /// A 3-vector as a LaTeX column `pmatrix`.

@@ -8,7 +8,7 @@ use super::Derived;
 use super::facts;
 use super::model::DynamicModel;
 use super::verify::CheckRecord;
-use crate::derivation::{Check, Derivation, fmt_num};
+use crate::derivation::{Check, Derivation, fmt_num, tex_pmatrix};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
 use crate::symbolic::Expr;
 
@@ -101,26 +101,11 @@ fn tex(e: &Expr) -> String {
 
 /// A matrix of expressions as a `pmatrix`.
 fn matrix(m: &DMatrix<Expr>) -> String {
-    let rows: Vec<String> = (0..m.nrows())
-        .map(|r| {
-            (0..m.ncols())
-                .map(|c| tex(&m[(r, c)]))
-                .collect::<Vec<_>>()
-                .join(" & ")
-        })
-        .collect();
-    format!(
-        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
-        rows.join(" \\\\ ")
-    )
+    tex_pmatrix(m.nrows(), m.ncols(), |r, c| tex(&m[(r, c)]))
 }
 
 fn column(v: &[Expr]) -> String {
-    let rows: Vec<String> = v.iter().map(tex).collect();
-    format!(
-        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
-        rows.join(" \\\\ ")
-    )
+    tex_pmatrix(v.len(), 1, |r, _| tex(&v[r]))
 }
 
 fn vec3(v: &Vector3<Expr>) -> Vec<Expr> {
