@@ -27,6 +27,8 @@ fn bench_book(c: &mut Criterion) {
     let tmp = tempfile::tempdir().unwrap();
     let book = tmp.path().join("book");
     copy_dir(&src, &book);
+    // Chapters derive the models of the robot files beside the book.
+    copy_dir(&src.join("../robots"), &tmp.path().join("robots"));
     let mut group = c.benchmark_group("book");
     group.sample_size(10);
     group.bench_function("build whole workbook", |b| {

@@ -67,6 +67,8 @@ fn book_builds_with_mathml_and_no_remote_urls() {
     let tmp = tempfile::tempdir().unwrap();
     let book = tmp.path().join("book");
     copy_dir(&src, &book);
+    // Chapters derive the models of the robot files beside the book.
+    copy_dir(&src.join("../robots"), &tmp.path().join("robots"));
     let o = Command::new(env!("CARGO_BIN_EXE_dynbook"))
         .current_dir(tmp.path())
         .args(["book"])
