@@ -1,6 +1,9 @@
 //! Atoms (parameters and joint variables), their interning, and monomials.
 
+use std::cmp::Ordering;
 use std::collections::HashMap;
+use std::fmt;
+use std::hash::{Hash, Hasher};
 use std::sync::{Arc, OnceLock, RwLock};
 
 /// Kinds of atoms, stored in the top bits of an atom id.
@@ -105,82 +108,199 @@ pub(crate) fn f_exp(f: Factor) -> u32 {
     f as u32
 }
 
-/// A monomial: factors sorted by atom, each atom at most once, exponents >= 1.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
-pub(crate) struct Mono(pub(crate) Vec<Factor>);
+/// The additive hash weight of an atom (splitmix64 of its id): a monomial's hash
+/// is `Σ e · weight(a)` (wrapping), so the hash of a product is the sum of the
+/// hashes and exponent changes update it in O(1). Deterministic for given ids.
+pub(crate) fn weight(a: Atom) -> u64 {
+    let mut z = (a as u64).wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// The additive hash of a factor list.
+pub(crate) fn hash_of(f: &[Factor]) -> u64 {
+    f.iter().fold(0u64, |h, &x| {
+        h.wrapping_add((f_exp(x) as u64).wrapping_mul(weight(f_atom(x))))
+    })
+}
+
+/// Monomials with at most this many factors are stored inline (no allocation).
+const INLINE: usize = 12;
+
+#[derive(Clone)]
+enum Factors {
+    Inline(u8, [Factor; INLINE]),
+    Heap(Box<[Factor]>),
+}
+
+/// A monomial: factors sorted by atom, each atom at most once, exponents >= 1,
+/// with its cached additive hash ([`hash_of`]).
+///
+/// Monomials are ordered by hash, then lexicographically by factors: a total
+/// order that depends only on the value (and the process-local atom ids), which
+/// is all the normal form needs; comparisons rarely look past the hash.
+#[derive(Clone)]
+pub(crate) struct Mono {
+    hash: u64,
+    f: Factors,
+}
+
+impl Default for Mono {
+    fn default() -> Mono {
+        Mono::one()
+    }
+}
+
+impl PartialEq for Mono {
+    fn eq(&self, other: &Mono) -> bool {
+        self.hash == other.hash && self.factors() == other.factors()
+    }
+}
+
+impl Eq for Mono {}
+
+impl Ord for Mono {
+    fn cmp(&self, other: &Mono) -> Ordering {
+        self.hash
+            .cmp(&other.hash)
+            .then_with(|| self.factors().cmp(other.factors()))
+    }
+}
+
+impl PartialOrd for Mono {
+    fn partial_cmp(&self, other: &Mono) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Hash for Mono {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        state.write_u64(self.hash);
+    }
+}
+
+impl fmt::Debug for Mono {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_list().entries(self.factors()).finish()
+    }
+}
+
+/// Merges two sorted factor lists (the product of two monomials) into `out`.
+pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) {
+    out.clear();
+    let (mut i, mut j) = (0, 0);
+    while i < a.len() && j < b.len() {
+        let (fa, fb) = (f_atom(a[i]), f_atom(b[j]));
+        if fa < fb {
+            out.push(a[i]);
+            i += 1;
+        } else if fb < fa {
+            out.push(b[j]);
+            j += 1;
+        } else {
+            out.push(factor(fa, f_exp(a[i]) + f_exp(b[j])));
+            i += 1;
+            j += 1;
+        }
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
+}
 
 impl Mono {
     pub(crate) fn one() -> Mono {
-        Mono(Vec::new())
+        Mono {
+            hash: 0,
+            f: Factors::Inline(0, [0; INLINE]),
+        }
+    }
+
+    /// A monomial from sorted factors and their hash (`hash == hash_of(f)`).
+    pub(crate) fn from_parts(hash: u64, f: &[Factor]) -> Mono {
+        debug_assert_eq!(hash, hash_of(f));
+        let f = if f.len() <= INLINE {
+            let mut buf = [0; INLINE];
+            buf[..f.len()].copy_from_slice(f);
+            Factors::Inline(f.len() as u8, buf)
+        } else {
+            Factors::Heap(f.into())
+        };
+        Mono { hash, f }
+    }
+
+    /// A monomial from sorted factors.
+    pub(crate) fn from_factors(f: &[Factor]) -> Mono {
+        Mono::from_parts(hash_of(f), f)
     }
 
     pub(crate) fn single(a: Atom, exp: u32) -> Mono {
-        Mono(vec![factor(a, exp)])
+        Mono::from_factors(&[factor(a, exp)])
     }
 
-    pub(crate) fn mul(&self, other: &Mono) -> Mono {
-        let (a, b) = (&self.0, &other.0);
-        if a.is_empty() {
-            return other.clone();
+    pub(crate) fn factors(&self) -> &[Factor] {
+        match &self.f {
+            Factors::Inline(n, buf) => &buf[..*n as usize],
+            Factors::Heap(v) => v,
         }
-        if b.is_empty() {
-            return self.clone();
-        }
-        let mut out = Vec::with_capacity(a.len() + b.len());
-        let (mut i, mut j) = (0, 0);
-        while i < a.len() && j < b.len() {
-            let (fa, fb) = (f_atom(a[i]), f_atom(b[j]));
-            if fa < fb {
-                out.push(a[i]);
-                i += 1;
-            } else if fb < fa {
-                out.push(b[j]);
-                j += 1;
-            } else {
-                out.push(factor(fa, f_exp(a[i]) + f_exp(b[j])));
-                i += 1;
-                j += 1;
-            }
-        }
-        out.extend_from_slice(&a[i..]);
-        out.extend_from_slice(&b[j..]);
-        Mono(out)
+    }
+
+    pub(crate) fn hash_value(&self) -> u64 {
+        self.hash
+    }
+
+    pub(crate) fn is_one(&self) -> bool {
+        self.factors().is_empty()
     }
 
     pub(crate) fn exp_of(&self, a: Atom) -> u32 {
-        match self.0.binary_search_by_key(&a, |&f| f_atom(f)) {
-            Ok(k) => f_exp(self.0[k]),
+        let f = self.factors();
+        match f.binary_search_by_key(&a, |&x| f_atom(x)) {
+            Ok(k) => f_exp(f[k]),
             Err(_) => 0,
         }
     }
 
     /// The monomial with the exponent of `a` changed to `exp` (0 removes it).
     pub(crate) fn with_exp(&self, a: Atom, exp: u32) -> Mono {
-        let mut v = self.0.clone();
-        match v.binary_search_by_key(&a, |&f| f_atom(f)) {
-            Ok(k) => {
-                if exp == 0 {
-                    v.remove(k);
-                } else {
-                    v[k] = factor(a, exp);
-                }
-            }
-            Err(k) => {
-                if exp > 0 {
-                    v.insert(k, factor(a, exp));
-                }
-            }
-        }
-        Mono(v)
+        let mut v: Vec<Factor> = Vec::with_capacity(self.factors().len() + 1);
+        let old = set_exp(self.factors(), a, exp, &mut v);
+        let hash = self
+            .hash
+            .wrapping_add((exp as u64).wrapping_sub(old as u64).wrapping_mul(weight(a)));
+        Mono::from_parts(hash, &v)
     }
 
     pub(crate) fn atoms(&self) -> impl Iterator<Item = Atom> + '_ {
-        self.0.iter().map(|&f| f_atom(f))
+        self.factors().iter().map(|&f| f_atom(f))
     }
+}
 
-    pub(crate) fn has_high_sin(&self) -> bool {
-        self.0
-            .iter()
-            .any(|&f| kind(f_atom(f)) == Kind::Sin && f_exp(f) >= 2)
+/// Writes `f` with the exponent of `a` set to `exp` (0 removes it) into `out`;
+/// returns the old exponent.
+pub(crate) fn set_exp(f: &[Factor], a: Atom, exp: u32, out: &mut Vec<Factor>) -> u32 {
+    out.clear();
+    match f.binary_search_by_key(&a, |&x| f_atom(x)) {
+        Ok(k) => {
+            out.extend_from_slice(&f[..k]);
+            if exp > 0 {
+                out.push(factor(a, exp));
+            }
+            out.extend_from_slice(&f[k + 1..]);
+            f_exp(f[k])
+        }
+        Err(k) => {
+            out.extend_from_slice(&f[..k]);
+            if exp > 0 {
+                out.push(factor(a, exp));
+            }
+            out.extend_from_slice(&f[k..]);
+            0
+        }
     }
+}
+
+pub(crate) fn has_high_sin(f: &[Factor]) -> bool {
+    f.iter()
+        .any(|&x| kind(f_atom(x)) == Kind::Sin && f_exp(x) >= 2)
 }

@@ -3,6 +3,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
+use super::accum::Acc;
 use super::atom::{self, Atom, Kind, Mono, atom, f_atom, f_exp, kind};
 use super::coeff::Coeff;
 use super::{Expr, SymbolicError};
@@ -143,32 +144,43 @@ impl Expr {
                 terms.push((m.with_exp(a, e - 1), c.mul(&Coeff::int(e as i64))));
             }
         }
-        // Removing one atom from sorted distinct monomials keeps them distinct, but
-        // not necessarily sorted.
-        Expr::normalize(terms)
+        // Removing one atom from sorted distinct monomials keeps them distinct
+        // (and free of sin^2), but not necessarily sorted.
+        terms.sort_unstable_by(|x, y| x.0.cmp(&y.0));
+        Expr { terms }
     }
 
     /// `∂/∂q_i`, acting on `q_i`, `cos q_i` (→ `−sin q_i`) and `sin q_i` (→ `cos q_i`).
     pub fn diff_q(&self, i: u32) -> Expr {
         let (aq, ac, as_) = (atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i));
-        let mut raw = Vec::new();
+        let (wq, wc, ws) = (atom::weight(aq), atom::weight(ac), atom::weight(as_));
+        let mut acc = Acc::with_capacity(self.terms.len());
+        let (mut b1, mut b2) = (Vec::new(), Vec::new());
         for (m, c) in &self.terms {
+            let (f, h) = (m.factors(), m.hash_value());
             let (eq, ec, es) = (m.exp_of(aq), m.exp_of(ac), m.exp_of(as_));
             if eq > 0 {
-                raw.push((m.with_exp(aq, eq - 1), c.mul(&Coeff::int(eq as i64))));
+                atom::set_exp(f, aq, eq - 1, &mut b1);
+                acc.add(h.wrapping_sub(wq), &b1, c.mul(&Coeff::int(eq as i64)));
             }
             if ec > 0 {
                 // d(c^ec) = −ec c^(ec−1) s
-                let mm = m.with_exp(ac, ec - 1).with_exp(as_, es + 1);
-                raw.push((mm, c.mul(&Coeff::int(-(ec as i64)))));
+                atom::set_exp(f, ac, ec - 1, &mut b2);
+                atom::set_exp(&b2, as_, es + 1, &mut b1);
+                let h = h.wrapping_sub(wc).wrapping_add(ws);
+                acc.add(h, &b1, c.mul(&Coeff::int(-(ec as i64))));
             }
             if es > 0 {
                 // d(s^es) = es s^(es−1) c
-                let mm = m.with_exp(as_, es - 1).with_exp(ac, ec + 1);
-                raw.push((mm, c.mul(&Coeff::int(es as i64))));
+                atom::set_exp(f, as_, es - 1, &mut b2);
+                atom::set_exp(&b2, ac, ec + 1, &mut b1);
+                let h = h.wrapping_sub(ws).wrapping_add(wc);
+                acc.add(h, &b1, c.mul(&Coeff::int(es as i64)));
             }
         }
-        Expr::normalize(raw)
+        Expr {
+            terms: acc.finish(),
+        }
     }
 
     /// `∂/∂q̇_i`.
@@ -290,7 +302,7 @@ impl Expr {
         let mut sum = 0.0;
         for (m, c) in &self.terms {
             let mut v = 1.0;
-            for &fa in &m.0 {
+            for &fa in m.factors() {
                 v *= look(f_atom(fa)).powi(f_exp(fa) as i32);
             }
             sum += f(c.to_f64(), v);

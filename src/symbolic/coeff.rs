@@ -15,13 +15,58 @@ pub(crate) enum Coeff {
     Big(Box<BigRational>),
 }
 
-fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    while b != 0 {
-        let t = a % b;
-        a = b;
-        b = t;
+/// Binary gcd.
+fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
+    if a == 0 {
+        return b;
     }
-    a
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if let (Ok(x), Ok(y)) = (u64::try_from(a), u64::try_from(b)) {
+        return gcd_u64(x, y) as u128;
+    }
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// `Small(n, 1)` when `n` is representable.
+fn small_int(n: Option<i64>) -> Option<Coeff> {
+    match n {
+        Some(n) if n != i64::MIN => Some(Coeff::Small(n, 1)),
+        _ => None,
+    }
 }
 
 fn fits(v: i128) -> bool {
@@ -102,10 +147,17 @@ impl Coeff {
 
     pub(crate) fn add(&self, other: &Coeff) -> Coeff {
         match (self, other) {
-            (Coeff::Small(a, 1), Coeff::Small(c, 1)) => {
-                Coeff::from_i128(*a as i128 + *c as i128, 1)
-            }
+            (Coeff::Small(a, 1), Coeff::Small(c, 1)) => small_int(a.checked_add(*c))
+                .unwrap_or_else(|| Coeff::from_i128(*a as i128 + *c as i128, 1)),
             (Coeff::Small(a, b), Coeff::Small(c, d)) => {
+                if b == d
+                    && let Some(n) = a.checked_add(*c)
+                    && n != i64::MIN
+                {
+                    // gcd(n, b) divides both; b > 0, so zero gives Small(0, 1).
+                    let g = gcd_u64(n.unsigned_abs(), *b as u64) as i64;
+                    return Coeff::Small(n / g, b / g);
+                }
                 let (a, b, c, d) = (*a as i128, *b as i128, *c as i128, *d as i128);
                 Coeff::from_i128(a * d + c * b, b * d)
             }
@@ -113,12 +165,36 @@ impl Coeff {
         }
     }
 
+    /// `*self = *self + other`.
+    pub(crate) fn add_assign(&mut self, other: &Coeff) {
+        if let (Coeff::Small(a, 1), Coeff::Small(c, 1)) = (&mut *self, other)
+            && let Some(n) = a.checked_add(*c)
+            && n != i64::MIN
+        {
+            *a = n;
+            return;
+        }
+        *self = self.add(other);
+    }
+
     pub(crate) fn mul(&self, other: &Coeff) -> Coeff {
         match (self, other) {
-            (Coeff::Small(1, 1), x) | (x, Coeff::Small(1, 1)) => x.clone(),
+            (Coeff::Small(a, 1), Coeff::Small(c, 1)) => small_int(a.checked_mul(*c))
+                .unwrap_or_else(|| Coeff::from_i128(*a as i128 * *c as i128, 1)),
+            (Coeff::Small(0, _), _) | (_, Coeff::Small(0, _)) => Coeff::Small(0, 1),
             (Coeff::Small(a, b), Coeff::Small(c, d)) => {
+                // Cross-cancel: gcd(a, b) = gcd(c, d) = 1, so the result is reduced.
+                let g1 = gcd_u64(a.unsigned_abs(), *d as u64) as i64;
+                let g2 = gcd_u64(c.unsigned_abs(), *b as u64) as i64;
+                if let (Some(n), Some(m)) =
+                    ((a / g1).checked_mul(c / g2), (b / g2).checked_mul(d / g1))
+                    && n != i64::MIN
+                {
+                    return Coeff::Small(n, m);
+                }
                 Coeff::from_i128(*a as i128 * *c as i128, *b as i128 * *d as i128)
             }
+            (Coeff::Small(1, 1), x) | (x, Coeff::Small(1, 1)) => x.clone(),
             _ => Coeff::from_big(self.to_big() * other.to_big()),
         }
     }

@@ -35,6 +35,7 @@
 //! The storage order of terms depends on process-local parameter ids and is not
 //! observable: printed output is sorted by names.
 
+mod accum;
 mod atom;
 mod calculus;
 mod coeff;
@@ -46,11 +47,11 @@ mod trig;
 use std::fmt;
 use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Zero};
 
-use atom::{Kind, Mono, atom, f_atom, f_exp, factor, kind};
+use accum::Acc;
+use atom::{Kind, Mono, atom, f_atom, f_exp, kind};
 use coeff::Coeff;
 
 pub use calculus::{Point, Symbol};
@@ -206,14 +207,14 @@ impl Expr {
 
     /// True when the value is a rational constant (including 0).
     pub fn is_constant(&self) -> bool {
-        self.terms.is_empty() || (self.terms.len() == 1 && self.terms[0].0.0.is_empty())
+        self.terms.is_empty() || (self.terms.len() == 1 && self.terms[0].0.is_one())
     }
 
     /// The value as a rational number, if constant.
     pub fn as_rational(&self) -> Option<BigRational> {
         match self.terms.as_slice() {
             [] => Some(BigRational::zero()),
-            [(m, c)] if m.0.is_empty() => Some(c.to_big()),
+            [(m, c)] if m.is_one() => Some(c.to_big()),
             _ => None,
         }
     }
@@ -249,61 +250,31 @@ impl Expr {
     }
 
     /// Builds the normal form of an arbitrary list of terms.
-    fn normalize(mut raw: Vec<(Mono, Coeff)>) -> Expr {
-        if raw.iter().any(|(m, _)| m.has_high_sin()) {
-            raw = reduce_sines(raw);
-        }
-        raw.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        let mut out: Vec<(Mono, Coeff)> = Vec::with_capacity(raw.len());
+    fn normalize(raw: Vec<(Mono, Coeff)>) -> Expr {
+        let mut acc = Acc::with_capacity(raw.len());
         for (m, c) in raw {
-            match out.last_mut() {
-                Some((lm, lc)) if *lm == m => *lc = lc.add(&c),
-                _ => {
-                    if let Some((_, lc)) = out.last()
-                        && lc.is_zero()
-                    {
-                        out.pop();
-                    }
-                    out.push((m, c));
-                }
-            }
+            acc.add(m.hash_value(), m.factors(), c);
         }
-        if let Some((_, lc)) = out.last()
-            && lc.is_zero()
-        {
-            out.pop();
+        Expr {
+            terms: acc.finish(),
         }
-        Expr { terms: out }
+    }
+
+    /// `self ± other` by merging the sorted term lists; `self` is consumed.
+    fn add_owned(self, other: &Expr, negate: bool) -> Expr {
+        let b = other.terms.iter().map(|(m, c)| {
+            (m.clone(), if negate { c.neg() } else { c.clone() })
+        });
+        Expr {
+            terms: merge(self.terms.into_iter(), b, other.terms.len()),
+        }
     }
 
     fn add_ref(&self, other: &Expr, negate: bool) -> Expr {
-        let (a, b) = (&self.terms, &other.terms);
-        let mut out = Vec::with_capacity(a.len() + b.len());
-        let (mut i, mut j) = (0, 0);
-        let nb = |c: &Coeff| if negate { c.neg() } else { c.clone() };
-        while i < a.len() && j < b.len() {
-            match a[i].0.cmp(&b[j].0) {
-                std::cmp::Ordering::Less => {
-                    out.push(a[i].clone());
-                    i += 1;
-                }
-                std::cmp::Ordering::Greater => {
-                    out.push((b[j].0.clone(), nb(&b[j].1)));
-                    j += 1;
-                }
-                std::cmp::Ordering::Equal => {
-                    let c = a[i].1.add(&nb(&b[j].1));
-                    if !c.is_zero() {
-                        out.push((a[i].0.clone(), c));
-                    }
-                    i += 1;
-                    j += 1;
-                }
-            }
+        if self.terms.len() < other.terms.len() && !negate {
+            return other.clone().add_owned(self, false);
         }
-        out.extend_from_slice(&a[i..]);
-        out.extend(b[j..].iter().map(|(m, c)| (m.clone(), nb(c))));
-        Expr { terms: out }
+        self.clone().add_owned(other, negate)
     }
 
     fn mul_ref(&self, other: &Expr) -> Expr {
@@ -316,13 +287,19 @@ impl Expr {
         if other.is_constant() {
             return self.scale(&other.terms[0].1);
         }
-        let mut raw = Vec::with_capacity(self.terms.len() * other.terms.len());
-        for (ma, ca) in &self.terms {
-            for (mb, cb) in &other.terms {
-                raw.push((ma.mul(mb), ca.mul(cb)));
+        let (a, b) = (&self.terms, &other.terms);
+        let mut acc = Acc::with_capacity(a.len().saturating_mul(b.len()));
+        let mut buf = Vec::new();
+        for (ma, ca) in a {
+            for (mb, cb) in b {
+                atom::merge_into(ma.factors(), mb.factors(), &mut buf);
+                let h = ma.hash_value().wrapping_add(mb.hash_value());
+                acc.add(h, &buf, ca.mul(cb));
             }
         }
-        Expr::normalize(raw)
+        Expr {
+            terms: acc.finish(),
+        }
     }
 
     /// Test hook: the product computed *without* the `sin² → 1 − cos²` rule,
@@ -330,22 +307,18 @@ impl Expr {
     /// catch it. Not for use outside tests.
     #[doc(hidden)]
     pub fn mul_without_sine_reduction(&self, other: &Expr) -> Expr {
-        let mut raw = Vec::new();
+        let mut acc = Acc::with_capacity(self.terms.len() * other.terms.len());
+        let mut buf = Vec::new();
         for (ma, ca) in &self.terms {
             for (mb, cb) in &other.terms {
-                raw.push((ma.mul(mb), ca.mul(cb)));
+                atom::merge_into(ma.factors(), mb.factors(), &mut buf);
+                let h = ma.hash_value().wrapping_add(mb.hash_value());
+                acc.add_raw(h, &buf, ca.mul(cb));
             }
         }
-        raw.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        let mut out: Vec<(Mono, Coeff)> = Vec::new();
-        for (m, c) in raw {
-            match out.last_mut() {
-                Some((lm, lc)) if *lm == m => *lc = lc.add(&c),
-                _ => out.push((m, c)),
-            }
+        Expr {
+            terms: acc.finish(),
         }
-        out.retain(|(_, c)| !c.is_zero());
-        Expr { terms: out }
     }
 
     /// Checks every rule of the normal form; `Err` names the first violation.
@@ -364,12 +337,15 @@ impl Expr {
             if !c.is_canonical() {
                 return Err("coefficient not canonical".into());
             }
-            for w in m.0.windows(2) {
+            if m.hash_value() != atom::hash_of(m.factors()) {
+                return Err("stale monomial hash".into());
+            }
+            for w in m.factors().windows(2) {
                 if f_atom(w[0]) >= f_atom(w[1]) {
                     return Err("monomial atoms not strictly sorted".into());
                 }
             }
-            for &f in &m.0 {
+            for &f in m.factors() {
                 if f_exp(f) == 0 {
                     return Err("zero exponent stored".into());
                 }
@@ -382,46 +358,33 @@ impl Expr {
     }
 }
 
-/// Rewrites `sin^e q_i` (e ≥ 2) as `sin^(e mod 2) q_i · (1 − cos² q_i)^(e div 2)`.
-fn reduce_sines(raw: Vec<(Mono, Coeff)>) -> Vec<(Mono, Coeff)> {
-    let mut out = Vec::with_capacity(raw.len() * 2);
-    for (m, c) in raw {
-        if !m.has_high_sin() {
-            out.push((m, c));
-            continue;
-        }
-        let mut base = Mono(Vec::with_capacity(m.0.len()));
-        let mut highs = Vec::new();
-        for &f in &m.0 {
-            let a = f_atom(f);
-            if kind(a) == Kind::Sin && f_exp(f) >= 2 {
-                highs.push((atom::index(a), f_exp(f) / 2));
-                if f_exp(f) % 2 == 1 {
-                    base.0.push(factor(a, 1));
+/// Merges two sorted term lists, adding the coefficients of equal monomials.
+fn merge(
+    a: impl Iterator<Item = (Mono, Coeff)>,
+    b: impl Iterator<Item = (Mono, Coeff)>,
+    extra: usize,
+) -> Vec<(Mono, Coeff)> {
+    let (mut a, mut b) = (a.peekable(), b.peekable());
+    let mut out = Vec::with_capacity(a.size_hint().0 + extra);
+    loop {
+        let ord = match (a.peek(), b.peek()) {
+            (Some(x), Some(y)) => x.0.cmp(&y.0),
+            (Some(_), None) => std::cmp::Ordering::Less,
+            (None, Some(_)) => std::cmp::Ordering::Greater,
+            (None, None) => break,
+        };
+        match ord {
+            std::cmp::Ordering::Less => out.extend(a.next()),
+            std::cmp::Ordering::Greater => out.extend(b.next()),
+            std::cmp::Ordering::Equal => {
+                if let (Some((m, mut c)), Some((_, d))) = (a.next(), b.next()) {
+                    c.add_assign(&d);
+                    if !c.is_zero() {
+                        out.push((m, c));
+                    }
                 }
-            } else {
-                base.0.push(f);
             }
         }
-        let mut list = vec![(base, c)];
-        for (j, h) in highs {
-            let cos = atom(Kind::Cos, j);
-            let mut next = Vec::with_capacity(list.len() * (h as usize + 1));
-            let mut binom = BigInt::one();
-            for k in 0..=h {
-                let mut bc = Coeff::from_big(BigRational::from_integer(binom.clone()));
-                if k % 2 == 1 {
-                    bc = bc.neg();
-                }
-                for (lm, lc) in &list {
-                    let e = lm.exp_of(cos) + 2 * k;
-                    next.push((lm.with_exp(cos, e), lc.mul(&bc)));
-                }
-                binom = binom * BigInt::from(h - k) / BigInt::from(k + 1);
-            }
-            list = next;
-        }
-        out.extend(list);
     }
     out
 }
@@ -468,8 +431,45 @@ macro_rules! binop {
     };
 }
 
-binop!(Add, add, |a, b| a.add_ref(b, false));
-binop!(Sub, sub, |a, b| a.add_ref(b, true));
+macro_rules! addop {
+    ($tr:ident, $m:ident, $neg:expr) => {
+        impl $tr<&Expr> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                self.add_ref(rhs, $neg)
+            }
+        }
+        impl $tr<Expr> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                if !$neg && self.terms.len() < rhs.terms.len() {
+                    rhs.add_owned(&self, false)
+                } else {
+                    self.add_owned(&rhs, $neg)
+                }
+            }
+        }
+        impl $tr<&Expr> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                self.add_owned(rhs, $neg)
+            }
+        }
+        impl $tr<Expr> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                if $neg {
+                    self.add_ref(&rhs, true)
+                } else {
+                    rhs.add_owned(self, false)
+                }
+            }
+        }
+    };
+}
+
+addop!(Add, add, false);
+addop!(Sub, sub, true);
 binop!(Mul, mul, |a, b| a.mul_ref(b));
 
 macro_rules! assignop {
@@ -487,8 +487,23 @@ macro_rules! assignop {
     };
 }
 
-assignop!(AddAssign, add_assign, +);
-assignop!(SubAssign, sub_assign, -);
+macro_rules! add_assignop {
+    ($tr:ident, $m:ident, $neg:expr) => {
+        impl $tr<Expr> for Expr {
+            fn $m(&mut self, rhs: Expr) {
+                *self = std::mem::take(self).add_owned(&rhs, $neg);
+            }
+        }
+        impl $tr<&Expr> for Expr {
+            fn $m(&mut self, rhs: &Expr) {
+                *self = std::mem::take(self).add_owned(rhs, $neg);
+            }
+        }
+    };
+}
+
+add_assignop!(AddAssign, add_assign, false);
+add_assignop!(SubAssign, sub_assign, true);
 assignop!(MulAssign, mul_assign, *);
 
 impl Neg for &Expr {

@@ -422,7 +422,7 @@ impl Parser<'_> {
         let mut angles = Vec::new();
         let mut offset = BigRational::zero();
         for (m, c) in &arg.terms {
-            match m.0.as_slice() {
+            match m.factors() {
                 [] => return Err(bad(self)),
                 [f] if f_exp(*f) == 1 && f_atom(*f) == pi_atom() => offset = c.to_big(),
                 [f] if f_exp(*f) == 1 && kind(f_atom(*f)) == Kind::Q => match c.as_i64() {

@@ -135,7 +135,7 @@ fn display_terms(e: &Expr) -> Vec<DTerm> {
         .iter()
         .map(|(m, c)| {
             let mut factors: Vec<DFactor> =
-                m.0.iter()
+                m.factors().iter()
                     .map(|&f| {
                         let a = f_atom(f);
                         let i = atom::index(a);

@@ -1,0 +1,196 @@
+//! Accumulation of terms in a hash table keyed by monomial, with the
+//! `sin² q_i → 1 − cos² q_i` rule applied on insertion.
+//!
+//! Products, derivatives and [`super::Expr::normalize`] generate raw terms into an
+//! [`Acc`]; equal monomials are combined as they arrive (the additive monomial
+//! hash of [`super::atom::hash_of`] makes the hash of a product one addition), and
+//! [`Acc::finish`] sorts the survivors once into the normal form.
+
+use std::mem;
+
+use num_bigint::BigInt;
+use num_rational::BigRational;
+use num_traits::One;
+
+use super::atom::{self, Atom, Factor, Kind, Mono, atom, f_atom, f_exp, factor, kind, weight};
+use super::coeff::Coeff;
+
+const EMPTY: u32 = u32::MAX;
+
+/// A hash map from monomials to coefficients (open addressing, linear probing;
+/// the slot of a hash is its top bits) with insertion-ordered storage.
+pub(crate) struct Acc {
+    terms: Vec<(Mono, Coeff)>,
+    slots: Vec<u32>,
+    shift: u32,
+    /// Scratch buffers of the sine expansion.
+    base: Vec<Factor>,
+    tmp: Vec<Factor>,
+    tmp2: Vec<Factor>,
+    highs: Vec<(Atom, u32)>,
+    ks: Vec<u32>,
+}
+
+impl Acc {
+    /// An accumulator expecting about `n` distinct monomials.
+    pub(crate) fn with_capacity(n: usize) -> Acc {
+        let n = n.clamp(4, 1 << 22);
+        let slots = (2 * n).next_power_of_two();
+        Acc {
+            terms: Vec::with_capacity(n),
+            slots: vec![EMPTY; slots],
+            shift: 64 - slots.trailing_zeros(),
+            base: Vec::new(),
+            tmp: Vec::new(),
+            tmp2: Vec::new(),
+            highs: Vec::new(),
+            ks: Vec::new(),
+        }
+    }
+
+    fn grow(&mut self) {
+        let n = self.slots.len() * 2;
+        self.slots.clear();
+        self.slots.resize(n, EMPTY);
+        self.shift = 64 - n.trailing_zeros();
+        let mask = n - 1;
+        for (idx, (m, _)) in self.terms.iter().enumerate() {
+            let mut s = (m.hash_value() >> self.shift) as usize;
+            while self.slots[s] != EMPTY {
+                s = (s + 1) & mask;
+            }
+            self.slots[s] = idx as u32;
+        }
+    }
+
+    /// Adds `c · Π f` where `f` is a sorted factor list with `hash_of(f) == h`,
+    /// without the sine rule.
+    #[inline]
+    pub(crate) fn add_raw(&mut self, h: u64, f: &[Factor], c: Coeff) {
+        if self.terms.len() * 2 >= self.slots.len() {
+            assert!(self.terms.len() < EMPTY as usize / 2, "too many terms");
+            self.grow();
+        }
+        let mask = self.slots.len() - 1;
+        let mut s = (h >> self.shift) as usize;
+        loop {
+            let idx = self.slots[s];
+            if idx == EMPTY {
+                self.slots[s] = self.terms.len() as u32;
+                self.terms.push((Mono::from_parts(h, f), c));
+                return;
+            }
+            let t = &mut self.terms[idx as usize];
+            if t.0.hash_value() == h && t.0.factors() == f {
+                t.1.add_assign(&c);
+                return;
+            }
+            s = (s + 1) & mask;
+        }
+    }
+
+    /// Adds `c · Π f` (sorted factors, `hash_of(f) == h`), rewriting `sin^e q_i`
+    /// (e ≥ 2) as `sin^(e mod 2) q_i · (1 − cos² q_i)^(e div 2)`.
+    #[inline]
+    pub(crate) fn add(&mut self, h: u64, f: &[Factor], c: Coeff) {
+        if atom::has_high_sin(f) {
+            self.add_reduced(h, f, c);
+        } else {
+            self.add_raw(h, f, c);
+        }
+    }
+
+    #[cold]
+    fn add_reduced(&mut self, h: u64, f: &[Factor], c: Coeff) {
+        let mut base = mem::take(&mut self.base);
+        let mut highs = mem::take(&mut self.highs);
+        let mut ks = mem::take(&mut self.ks);
+        let mut tmp = mem::take(&mut self.tmp);
+        let mut tmp2 = mem::take(&mut self.tmp2);
+        base.clear();
+        highs.clear();
+        let mut hb = h;
+        for &x in f {
+            let (a, e) = (f_atom(x), f_exp(x));
+            if kind(a) == Kind::Sin && e >= 2 {
+                highs.push((atom(Kind::Cos, atom::index(a)), e / 2));
+                hb = hb.wrapping_sub(((e - e % 2) as u64).wrapping_mul(weight(a)));
+                if e % 2 == 1 {
+                    base.push(factor(a, 1));
+                }
+            } else {
+                base.push(x);
+            }
+        }
+        // Σ over k_j ∈ 0..=h_j of Π_j (−1)^k_j C(h_j, k_j) cos^(2 k_j) q_j · base.
+        ks.clear();
+        ks.resize(highs.len(), 0);
+        loop {
+            tmp.clear();
+            tmp.extend_from_slice(&base);
+            let mut hh = hb;
+            let mut coef = c.clone();
+            for (&(ca, hj), &k) in highs.iter().zip(&ks) {
+                if k == 0 {
+                    continue;
+                }
+                let old = exp_in(&tmp, ca);
+                atom::set_exp(&tmp, ca, old + 2 * k, &mut tmp2);
+                mem::swap(&mut tmp, &mut tmp2);
+                hh = hh.wrapping_add((2 * k as u64).wrapping_mul(weight(ca)));
+                coef = coef.mul(&signed_binomial(hj, k));
+            }
+            self.add_raw(hh, &tmp, coef);
+            let mut j = 0;
+            while j < ks.len() {
+                ks[j] += 1;
+                if ks[j] <= highs[j].1 {
+                    break;
+                }
+                ks[j] = 0;
+                j += 1;
+            }
+            if j == ks.len() {
+                break;
+            }
+        }
+        self.base = base;
+        self.highs = highs;
+        self.ks = ks;
+        self.tmp = tmp;
+        self.tmp2 = tmp2;
+    }
+
+    /// The accumulated terms without zeros, sorted: a normal form.
+    pub(crate) fn finish(self) -> Vec<(Mono, Coeff)> {
+        let mut terms = self.terms;
+        terms.retain(|(_, c)| !c.is_zero());
+        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+        terms
+    }
+}
+
+fn exp_in(f: &[Factor], a: Atom) -> u32 {
+    match f.binary_search_by_key(&a, |&x| f_atom(x)) {
+        Ok(k) => f_exp(f[k]),
+        Err(_) => 0,
+    }
+}
+
+/// `(−1)^k C(h, k)`.
+fn signed_binomial(h: u32, k: u32) -> Coeff {
+    let sign = if k % 2 == 1 { -1 } else { 1 };
+    if h <= 60 {
+        // C(h, i) · (h − i) < 2^64 · 60 fits in u128 at every step.
+        let mut b: u128 = 1;
+        for i in 0..k as u128 {
+            b = b * (h as u128 - i) / (i + 1);
+        }
+        return Coeff::from_i128(sign * b as i128, 1);
+    }
+    let mut b = BigInt::one();
+    for i in 0..k {
+        b = b * BigInt::from(h - i) / BigInt::from(i + 1);
+    }
+    Coeff::from_big(BigRational::from_integer(b * BigInt::from(sign)))
+}
