@@ -1,7 +1,7 @@
 //! Accumulation of terms in a hash table keyed by monomial, with the
 //! `sin² q_i → 1 − cos² q_i` rule applied on insertion.
 //!
-//! Products, derivatives and [`super::Expr::normalize`] generate raw terms into an
+//! Products, derivatives and substitutions generate raw terms into an
 //! [`Acc`]; equal monomials are combined as they arrive (the additive monomial
 //! hash of [`super::atom::hash_of`] makes the hash of a product one addition), and
 //! [`Acc::finish`] sorts the survivors once into the normal form.
@@ -12,15 +12,17 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::One;
 
-use super::atom::{self, Atom, Factor, Kind, Mono, atom, f_atom, f_exp, factor, kind, weight};
+use super::atom::{self, Atom, Factor, Kind, atom, exp_in, f_atom, f_exp, factor, kind, weight};
 use super::coeff::Coeff;
+use super::{Expr, Term, arena_index};
 
 const EMPTY: u32 = u32::MAX;
 
 /// A hash map from monomials to coefficients (open addressing, linear probing;
 /// the slot of a hash is its top bits) with insertion-ordered storage.
 pub(crate) struct Acc {
-    terms: Vec<(Mono, Coeff)>,
+    terms: Vec<Term>,
+    arena: Vec<Factor>,
     slots: Vec<u32>,
     shift: u32,
     /// Scratch buffers of the sine expansion.
@@ -38,6 +40,7 @@ impl Acc {
         let slots = (2 * n).next_power_of_two();
         Acc {
             terms: Vec::with_capacity(n),
+            arena: Vec::new(),
             slots: vec![EMPTY; slots],
             shift: 64 - slots.trailing_zeros(),
             base: Vec::new(),
@@ -54,8 +57,8 @@ impl Acc {
         self.slots.resize(n, EMPTY);
         self.shift = 64 - n.trailing_zeros();
         let mask = n - 1;
-        for (idx, (m, _)) in self.terms.iter().enumerate() {
-            let mut s = (m.hash_value() >> self.shift) as usize;
+        for (idx, t) in self.terms.iter().enumerate() {
+            let mut s = (t.hash >> self.shift) as usize;
             while self.slots[s] != EMPTY {
                 s = (s + 1) & mask;
             }
@@ -77,12 +80,19 @@ impl Acc {
             let idx = self.slots[s];
             if idx == EMPTY {
                 self.slots[s] = self.terms.len() as u32;
-                self.terms.push((Mono::from_parts(h, f), c));
+                let start = arena_index(self.arena.len());
+                self.arena.extend_from_slice(f);
+                self.terms.push(Term {
+                    hash: h,
+                    start,
+                    len: f.len() as u32,
+                    coeff: c,
+                });
                 return;
             }
             let t = &mut self.terms[idx as usize];
-            if t.0.hash_value() == h && t.0.factors() == f {
-                t.1.add_assign(&c);
+            if t.hash == h && &self.arena[t.start as usize..(t.start + t.len) as usize] == f {
+                t.coeff.add_assign(&c);
                 return;
             }
             s = (s + 1) & mask;
@@ -162,18 +172,16 @@ impl Acc {
     }
 
     /// The accumulated terms without zeros, sorted: a normal form.
-    pub(crate) fn finish(self) -> Vec<(Mono, Coeff)> {
-        let mut terms = self.terms;
-        terms.retain(|(_, c)| !c.is_zero());
-        terms.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        terms
-    }
-}
-
-fn exp_in(f: &[Factor], a: Atom) -> u32 {
-    match f.binary_search_by_key(&a, |&x| f_atom(x)) {
-        Ok(k) => f_exp(f[k]),
-        Err(_) => 0,
+    pub(crate) fn finish(self) -> Expr {
+        let (mut terms, arena) = (self.terms, self.arena);
+        terms.retain(|t| !t.coeff.is_zero());
+        let f = |t: &Term| &arena[t.start as usize..(t.start + t.len) as usize];
+        terms.sort_unstable_by(|a, b| atom::cmp_mono(a.hash, f(a), b.hash, f(b)));
+        let mut e = Expr { terms, arena };
+        if e.arena.len() > 2 * e.terms.iter().map(|t| t.len as usize).sum::<usize>() + 64 {
+            e.compact();
+        }
+        e
     }
 }
 

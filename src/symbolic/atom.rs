@@ -2,8 +2,6 @@
 
 use std::cmp::Ordering;
 use std::collections::HashMap;
-use std::fmt;
-use std::hash::{Hash, Hasher};
 use std::sync::{Arc, OnceLock, RwLock};
 
 /// Kinds of atoms, stored in the top bits of an atom id.
@@ -125,64 +123,44 @@ pub(crate) fn hash_of(f: &[Factor]) -> u64 {
     })
 }
 
-/// Monomials with at most this many factors are stored inline (no allocation).
-const INLINE: usize = 12;
-
-#[derive(Clone)]
-enum Factors {
-    Inline(u8, [Factor; INLINE]),
-    Heap(Box<[Factor]>),
-}
-
-/// A monomial: factors sorted by atom, each atom at most once, exponents >= 1,
-/// with its cached additive hash ([`hash_of`]).
+/// A monomial, borrowed from the factor arena of an expression: factors sorted
+/// by atom, each atom at most once, exponents >= 1, and its additive hash
+/// ([`hash_of`]).
 ///
-/// Monomials are ordered by hash, then lexicographically by factors: a total
-/// order that depends only on the value (and the process-local atom ids), which
-/// is all the normal form needs; comparisons rarely look past the hash.
-#[derive(Clone)]
-pub(crate) struct Mono {
-    hash: u64,
-    f: Factors,
+/// The terms of an expression are ordered by monomial hash, then
+/// lexicographically by factors: a total order that depends only on the value
+/// (and the process-local atom ids), which is all the normal form needs;
+/// comparisons rarely look past the hash.
+#[derive(Clone, Copy)]
+pub(crate) struct MonoRef<'a> {
+    pub(crate) hash: u64,
+    pub(crate) f: &'a [Factor],
 }
 
-impl Default for Mono {
-    fn default() -> Mono {
-        Mono::one()
+impl<'a> MonoRef<'a> {
+    pub(crate) fn factors(&self) -> &'a [Factor] {
+        self.f
+    }
+
+    pub(crate) fn exp_of(&self, a: Atom) -> u32 {
+        exp_in(self.f, a)
+    }
+
+    pub(crate) fn atoms(self) -> impl Iterator<Item = Atom> + 'a {
+        self.f.iter().map(|&f| f_atom(f))
     }
 }
 
-impl PartialEq for Mono {
-    fn eq(&self, other: &Mono) -> bool {
-        self.hash == other.hash && self.factors() == other.factors()
-    }
+/// The total order of monomials (hash, then factors).
+pub(crate) fn cmp_mono(ha: u64, a: &[Factor], hb: u64, b: &[Factor]) -> Ordering {
+    ha.cmp(&hb).then_with(|| a.cmp(b))
 }
 
-impl Eq for Mono {}
-
-impl Ord for Mono {
-    fn cmp(&self, other: &Mono) -> Ordering {
-        self.hash
-            .cmp(&other.hash)
-            .then_with(|| self.factors().cmp(other.factors()))
-    }
-}
-
-impl PartialOrd for Mono {
-    fn partial_cmp(&self, other: &Mono) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-impl Hash for Mono {
-    fn hash<H: Hasher>(&self, state: &mut H) {
-        state.write_u64(self.hash);
-    }
-}
-
-impl fmt::Debug for Mono {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_list().entries(self.factors()).finish()
+/// The exponent of `a` in the sorted factor list `f` (0 if absent).
+pub(crate) fn exp_in(f: &[Factor], a: Atom) -> u32 {
+    match f.binary_search_by_key(&a, |&x| f_atom(x)) {
+        Ok(k) => f_exp(f[k]),
+        Err(_) => 0,
     }
 }
 
@@ -206,74 +184,6 @@ pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) {
     }
     out.extend_from_slice(&a[i..]);
     out.extend_from_slice(&b[j..]);
-}
-
-impl Mono {
-    pub(crate) fn one() -> Mono {
-        Mono {
-            hash: 0,
-            f: Factors::Inline(0, [0; INLINE]),
-        }
-    }
-
-    /// A monomial from sorted factors and their hash (`hash == hash_of(f)`).
-    pub(crate) fn from_parts(hash: u64, f: &[Factor]) -> Mono {
-        debug_assert_eq!(hash, hash_of(f));
-        let f = if f.len() <= INLINE {
-            let mut buf = [0; INLINE];
-            buf[..f.len()].copy_from_slice(f);
-            Factors::Inline(f.len() as u8, buf)
-        } else {
-            Factors::Heap(f.into())
-        };
-        Mono { hash, f }
-    }
-
-    /// A monomial from sorted factors.
-    pub(crate) fn from_factors(f: &[Factor]) -> Mono {
-        Mono::from_parts(hash_of(f), f)
-    }
-
-    pub(crate) fn single(a: Atom, exp: u32) -> Mono {
-        Mono::from_factors(&[factor(a, exp)])
-    }
-
-    pub(crate) fn factors(&self) -> &[Factor] {
-        match &self.f {
-            Factors::Inline(n, buf) => &buf[..*n as usize],
-            Factors::Heap(v) => v,
-        }
-    }
-
-    pub(crate) fn hash_value(&self) -> u64 {
-        self.hash
-    }
-
-    pub(crate) fn is_one(&self) -> bool {
-        self.factors().is_empty()
-    }
-
-    pub(crate) fn exp_of(&self, a: Atom) -> u32 {
-        let f = self.factors();
-        match f.binary_search_by_key(&a, |&x| f_atom(x)) {
-            Ok(k) => f_exp(f[k]),
-            Err(_) => 0,
-        }
-    }
-
-    /// The monomial with the exponent of `a` changed to `exp` (0 removes it).
-    pub(crate) fn with_exp(&self, a: Atom, exp: u32) -> Mono {
-        let mut v: Vec<Factor> = Vec::with_capacity(self.factors().len() + 1);
-        let old = set_exp(self.factors(), a, exp, &mut v);
-        let hash = self
-            .hash
-            .wrapping_add((exp as u64).wrapping_sub(old as u64).wrapping_mul(weight(a)));
-        Mono::from_parts(hash, &v)
-    }
-
-    pub(crate) fn atoms(&self) -> impl Iterator<Item = Atom> + '_ {
-        self.factors().iter().map(|&f| f_atom(f))
-    }
 }
 
 /// Writes `f` with the exponent of `a` set to `exp` (0 removes it) into `out`;

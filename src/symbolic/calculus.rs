@@ -4,7 +4,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
 use super::accum::Acc;
-use super::atom::{self, Atom, Kind, Mono, atom, f_atom, f_exp, kind};
+use super::atom::{self, Atom, Kind, atom, f_atom, f_exp, kind};
 use super::coeff::Coeff;
 use super::{Expr, SymbolicError};
 
@@ -137,17 +137,18 @@ fn symbol_of(a: Atom) -> Symbol {
 impl Expr {
     /// `∂/∂a` for an atom without relations to others (parameter, q̇, q̈): power rule.
     fn diff_power(&self, a: Atom) -> Expr {
-        let mut terms = Vec::new();
-        for (m, c) in &self.terms {
+        let w = atom::weight(a);
+        let mut acc = Acc::with_capacity(self.terms.len());
+        let mut buf = Vec::new();
+        for (m, c) in self.iter() {
             let e = m.exp_of(a);
             if e > 0 {
-                terms.push((m.with_exp(a, e - 1), c.mul(&Coeff::int(e as i64))));
+                atom::set_exp(m.factors(), a, e - 1, &mut buf);
+                // Removing one atom keeps distinct monomials distinct and sin-reduced.
+                acc.add_raw(m.hash.wrapping_sub(w), &buf, c.mul(&Coeff::int(e as i64)));
             }
         }
-        // Removing one atom from sorted distinct monomials keeps them distinct
-        // (and free of sin^2), but not necessarily sorted.
-        terms.sort_unstable_by(|x, y| x.0.cmp(&y.0));
-        Expr { terms }
+        acc.finish()
     }
 
     /// `∂/∂q_i`, acting on `q_i`, `cos q_i` (→ `−sin q_i`) and `sin q_i` (→ `cos q_i`).
@@ -156,8 +157,8 @@ impl Expr {
         let (wq, wc, ws) = (atom::weight(aq), atom::weight(ac), atom::weight(as_));
         let mut acc = Acc::with_capacity(self.terms.len());
         let (mut b1, mut b2) = (Vec::new(), Vec::new());
-        for (m, c) in &self.terms {
-            let (f, h) = (m.factors(), m.hash_value());
+        for (m, c) in self.iter() {
+            let (f, h) = (m.factors(), m.hash);
             let (eq, ec, es) = (m.exp_of(aq), m.exp_of(ac), m.exp_of(as_));
             if eq > 0 {
                 atom::set_exp(f, aq, eq - 1, &mut b1);
@@ -178,9 +179,7 @@ impl Expr {
                 acc.add(h, &b1, c.mul(&Coeff::int(es as i64)));
             }
         }
-        Expr {
-            terms: acc.finish(),
-        }
+        acc.finish()
     }
 
     /// `∂/∂q̇_i`.
@@ -219,7 +218,7 @@ impl Expr {
     pub fn time_derivative(&self) -> Result<Expr, SymbolicError> {
         let mut joints = BTreeSet::new();
         let mut qds = BTreeSet::new();
-        for (m, _) in &self.terms {
+        for (m, _) in self.iter() {
             for a in m.atoms() {
                 match kind(a) {
                     Kind::Qdd => {
@@ -253,13 +252,17 @@ impl Expr {
             return self.clone();
         };
         // Group the terms by the exponent of `a`: Σ_e rest_e · value^e.
-        let mut by_exp: BTreeMap<u32, Vec<(Mono, Coeff)>> = BTreeMap::new();
-        for (m, c) in &self.terms {
+        let w = atom::weight(a);
+        let mut by_exp: BTreeMap<u32, Acc> = BTreeMap::new();
+        let mut buf = Vec::new();
+        for (m, c) in self.iter() {
             let e = m.exp_of(a);
+            atom::set_exp(m.factors(), a, 0, &mut buf);
+            let h = m.hash.wrapping_sub((e as u64).wrapping_mul(w));
             by_exp
                 .entry(e)
-                .or_default()
-                .push((if e > 0 { m.with_exp(a, 0) } else { m.clone() }, c.clone()));
+                .or_insert_with(|| Acc::with_capacity(16))
+                .add_raw(h, &buf, c.clone());
         }
         let mut out = Expr::zero();
         let mut pow = Expr::one();
@@ -269,14 +272,14 @@ impl Expr {
                 pow = &pow * value;
                 pow_e += 1;
             }
-            out += Expr::normalize(terms) * &pow;
+            out += terms.finish() * &pow;
         }
         out
     }
 
     /// The values of all atoms of the expression at `point`, sorted by atom.
     fn atom_values(&self, point: &Point) -> Result<Vec<(Atom, f64)>, SymbolicError> {
-        let mut atoms: Vec<Atom> = self.terms.iter().flat_map(|(m, _)| m.atoms()).collect();
+        let mut atoms: Vec<Atom> = self.iter().flat_map(|(m, _)| m.atoms()).collect();
         atoms.sort_unstable();
         atoms.dedup();
         atoms
@@ -300,7 +303,7 @@ impl Expr {
         let vals = self.atom_values(point)?;
         let look = |a: Atom| vals[vals.binary_search_by_key(&a, |&(b, _)| b).unwrap_or(0)].1;
         let mut sum = 0.0;
-        for (m, c) in &self.terms {
+        for (m, c) in self.iter() {
             let mut v = 1.0;
             for &fa in m.factors() {
                 v *= look(f_atom(fa)).powi(f_exp(fa) as i32);
@@ -312,7 +315,7 @@ impl Expr {
 
     /// The symbols the value depends on (`cos q_i`, `sin q_i` count as `q_i`).
     pub fn symbols(&self) -> BTreeSet<Symbol> {
-        let mut atoms: Vec<Atom> = self.terms.iter().flat_map(|(m, _)| m.atoms()).collect();
+        let mut atoms: Vec<Atom> = self.iter().flat_map(|(m, _)| m.atoms()).collect();
         atoms.sort_unstable();
         atoms.dedup();
         atoms.into_iter().map(symbol_of).collect()
@@ -321,8 +324,7 @@ impl Expr {
     /// True when the value depends on `q_i` (through `q_i`, `cos q_i` or `sin q_i`).
     pub fn depends_on_q(&self, i: u32) -> bool {
         let set = [atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i)];
-        self.terms
-            .iter()
+        self.iter()
             .any(|(m, _)| m.atoms().any(|a| set.contains(&a)))
     }
 

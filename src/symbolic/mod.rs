@@ -51,7 +51,7 @@ use num_rational::BigRational;
 use num_traits::{One, Zero};
 
 use accum::Acc;
-use atom::{Kind, Mono, atom, f_atom, f_exp, kind};
+use atom::{Factor, Kind, MonoRef, atom, f_atom, f_exp, kind};
 use coeff::Coeff;
 
 pub use calculus::{Point, Symbol};
@@ -90,9 +90,46 @@ pub enum SymbolicError {
 
 /// A polynomial in parameters, `q_i`, `cos q_i`, `sin q_i`, `q̇_i`, `q̈_i` with
 /// exact rational coefficients, in the normal form described in the module doc.
-#[derive(Clone, PartialEq, Eq, Hash, Default)]
+///
+/// Storage: the sorted terms refer to their factor lists in one arena per value,
+/// so a value costs two allocations however many terms it has. The arena may
+/// hold unreferenced factors (left by cancellations); equality and hashing look
+/// only at the terms.
+#[derive(Clone, Default)]
 pub struct Expr {
-    terms: Vec<(Mono, Coeff)>,
+    terms: Vec<Term>,
+    arena: Vec<Factor>,
+}
+
+/// A term `coeff · Π factors`, its factors at `arena[start..start + len]`.
+#[derive(Clone, Debug)]
+struct Term {
+    /// The additive hash of the monomial ([`atom::hash_of`]).
+    hash: u64,
+    start: u32,
+    len: u32,
+    coeff: Coeff,
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        self.terms.len() == other.terms.len()
+            && self.terms.iter().zip(&other.terms).all(|(a, b)| {
+                a.hash == b.hash && a.coeff == b.coeff && self.factors(a) == other.factors(b)
+            })
+    }
+}
+
+impl Eq for Expr {}
+
+impl std::hash::Hash for Expr {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        state.write_usize(self.terms.len());
+        for t in &self.terms {
+            state.write_u64(t.hash);
+            t.coeff.hash(state);
+        }
+    }
 }
 
 fn joint(i: u32) -> u32 {
@@ -106,7 +143,7 @@ fn joint(i: u32) -> u32 {
 impl Expr {
     /// The value 0.
     pub fn zero() -> Expr {
-        Expr { terms: Vec::new() }
+        Expr::default()
     }
 
     /// The value 1.
@@ -119,14 +156,27 @@ impl Expr {
             Expr::zero()
         } else {
             Expr {
-                terms: vec![(Mono::one(), c)],
+                terms: vec![Term {
+                    hash: 0,
+                    start: 0,
+                    len: 0,
+                    coeff: c,
+                }],
+                arena: Vec::new(),
             }
         }
     }
 
     fn atom_expr(a: atom::Atom) -> Expr {
+        let f = [atom::factor(a, 1)];
         Expr {
-            terms: vec![(Mono::single(a, 1), Coeff::ONE)],
+            terms: vec![Term {
+                hash: atom::hash_of(&f),
+                start: 0,
+                len: 1,
+                coeff: Coeff::ONE,
+            }],
+            arena: f.to_vec(),
         }
     }
 
@@ -207,14 +257,14 @@ impl Expr {
 
     /// True when the value is a rational constant (including 0).
     pub fn is_constant(&self) -> bool {
-        self.terms.is_empty() || (self.terms.len() == 1 && self.terms[0].0.is_one())
+        self.terms.is_empty() || (self.terms.len() == 1 && self.terms[0].len == 0)
     }
 
     /// The value as a rational number, if constant.
     pub fn as_rational(&self) -> Option<BigRational> {
         match self.terms.as_slice() {
             [] => Some(BigRational::zero()),
-            [(m, c)] if m.is_one() => Some(c.to_big()),
+            [t] if t.len == 0 => Some(t.coeff.to_big()),
             _ => None,
         }
     }
@@ -235,39 +285,107 @@ impl Expr {
         acc
     }
 
+    /// The factors of the term `t` of `self`.
+    fn factors(&self, t: &Term) -> &[Factor] {
+        &self.arena[t.start as usize..(t.start + t.len) as usize]
+    }
+
+    /// The terms as (monomial, coefficient), in storage order.
+    fn iter(&self) -> impl Iterator<Item = (MonoRef<'_>, &Coeff)> {
+        self.terms.iter().map(move |t| {
+            (
+                MonoRef {
+                    hash: t.hash,
+                    f: self.factors(t),
+                },
+                &t.coeff,
+            )
+        })
+    }
+
     /// Multiplies every coefficient by `c`.
     fn scale(&self, c: &Coeff) -> Expr {
         if c.is_zero() {
             return Expr::zero();
         }
-        Expr {
-            terms: self
-                .terms
-                .iter()
-                .map(|(m, k)| (m.clone(), k.mul(c)))
-                .collect(),
+        let mut e = self.clone();
+        for t in &mut e.terms {
+            t.coeff = t.coeff.mul(c);
         }
+        e
     }
 
-    /// Builds the normal form of an arbitrary list of terms.
-    fn normalize(raw: Vec<(Mono, Coeff)>) -> Expr {
-        let mut acc = Acc::with_capacity(raw.len());
-        for (m, c) in raw {
-            acc.add(m.hash_value(), m.factors(), c);
+    /// `self ± other` by merging the sorted term lists; `self` is consumed and
+    /// its arena reused.
+    fn add_owned(mut self, other: &Expr, negate: bool) -> Expr {
+        if other.is_zero() {
+            return self;
         }
-        Expr {
-            terms: acc.finish(),
+        let nb = |c: &Coeff| if negate { c.neg() } else { c.clone() };
+        let a = std::mem::take(&mut self.terms);
+        let mut arena = std::mem::take(&mut self.arena);
+        let b = &other.terms;
+        let mut terms = Vec::with_capacity(a.len() + b.len());
+        let mut live = 0usize;
+        let mut j = 0;
+        let push_b = |terms: &mut Vec<Term>, arena: &mut Vec<Factor>, t: &Term, coeff: Coeff| {
+            let start = arena.len();
+            arena.extend_from_slice(other.factors(t));
+            terms.push(Term {
+                hash: t.hash,
+                start: arena_index(start),
+                len: t.len,
+                coeff,
+            });
+        };
+        for mut ta in a {
+            while j < b.len() {
+                let tb = &b[j];
+                let ord = atom::cmp_mono(
+                    ta.hash,
+                    &arena[ta.start as usize..(ta.start + ta.len) as usize],
+                    tb.hash,
+                    other.factors(tb),
+                );
+                match ord {
+                    std::cmp::Ordering::Less => break,
+                    std::cmp::Ordering::Greater => {
+                        live += tb.len as usize;
+                        push_b(&mut terms, &mut arena, tb, nb(&tb.coeff));
+                        j += 1;
+                    }
+                    std::cmp::Ordering::Equal => {
+                        ta.coeff.add_assign(&nb(&tb.coeff));
+                        j += 1;
+                        break;
+                    }
+                }
+            }
+            if !ta.coeff.is_zero() {
+                live += ta.len as usize;
+                terms.push(ta);
+            }
         }
+        for tb in &b[j..] {
+            live += tb.len as usize;
+            push_b(&mut terms, &mut arena, tb, nb(&tb.coeff));
+        }
+        let mut e = Expr { terms, arena };
+        if e.arena.len() > 2 * live + 64 {
+            e.compact();
+        }
+        e
     }
 
-    /// `self ± other` by merging the sorted term lists; `self` is consumed.
-    fn add_owned(self, other: &Expr, negate: bool) -> Expr {
-        let b = other.terms.iter().map(|(m, c)| {
-            (m.clone(), if negate { c.neg() } else { c.clone() })
-        });
-        Expr {
-            terms: merge(self.terms.into_iter(), b, other.terms.len()),
+    /// Drops unreferenced factors from the arena.
+    fn compact(&mut self) {
+        let mut arena = Vec::with_capacity(self.terms.iter().map(|t| t.len as usize).sum());
+        for t in &mut self.terms {
+            let start = arena.len();
+            arena.extend_from_slice(&self.arena[t.start as usize..(t.start + t.len) as usize]);
+            t.start = arena_index(start);
         }
+        self.arena = arena;
     }
 
     fn add_ref(&self, other: &Expr, negate: bool) -> Expr {
@@ -282,24 +400,22 @@ impl Expr {
             return Expr::zero();
         }
         if self.is_constant() {
-            return other.scale(&self.terms[0].1);
+            return other.scale(&self.terms[0].coeff);
         }
         if other.is_constant() {
-            return self.scale(&other.terms[0].1);
+            return self.scale(&other.terms[0].coeff);
         }
-        let (a, b) = (&self.terms, &other.terms);
-        let mut acc = Acc::with_capacity(a.len().saturating_mul(b.len()));
+        let mut acc = Acc::with_capacity(self.terms.len().saturating_mul(other.terms.len()));
         let mut buf = Vec::new();
-        for (ma, ca) in a {
-            for (mb, cb) in b {
-                atom::merge_into(ma.factors(), mb.factors(), &mut buf);
-                let h = ma.hash_value().wrapping_add(mb.hash_value());
-                acc.add(h, &buf, ca.mul(cb));
+        for ta in &self.terms {
+            let fa = self.factors(ta);
+            for tb in &other.terms {
+                atom::merge_into(fa, other.factors(tb), &mut buf);
+                let h = ta.hash.wrapping_add(tb.hash);
+                acc.add(h, &buf, ta.coeff.mul(&tb.coeff));
             }
         }
-        Expr {
-            terms: acc.finish(),
-        }
+        acc.finish()
     }
 
     /// Test hook: the product computed *without* the `sin² → 1 − cos²` rule,
@@ -309,35 +425,39 @@ impl Expr {
     pub fn mul_without_sine_reduction(&self, other: &Expr) -> Expr {
         let mut acc = Acc::with_capacity(self.terms.len() * other.terms.len());
         let mut buf = Vec::new();
-        for (ma, ca) in &self.terms {
-            for (mb, cb) in &other.terms {
-                atom::merge_into(ma.factors(), mb.factors(), &mut buf);
-                let h = ma.hash_value().wrapping_add(mb.hash_value());
-                acc.add_raw(h, &buf, ca.mul(cb));
+        for ta in &self.terms {
+            for tb in &other.terms {
+                atom::merge_into(self.factors(ta), other.factors(tb), &mut buf);
+                let h = ta.hash.wrapping_add(tb.hash);
+                acc.add_raw(h, &buf, ta.coeff.mul(&tb.coeff));
             }
         }
-        Expr {
-            terms: acc.finish(),
-        }
+        acc.finish()
     }
 
     /// Checks every rule of the normal form; `Err` names the first violation.
     /// Used by the test suites on every computed value.
     #[doc(hidden)]
     pub fn check_normal_form(&self) -> Result<(), String> {
+        for t in &self.terms {
+            if (t.start + t.len) as usize > self.arena.len() {
+                return Err("factors out of the arena".into());
+            }
+        }
         for w in self.terms.windows(2) {
-            if w[0].0 >= w[1].0 {
+            let (a, b) = (&w[0], &w[1]);
+            if atom::cmp_mono(a.hash, self.factors(a), b.hash, self.factors(b)).is_ge() {
                 return Err("terms not strictly sorted".into());
             }
         }
-        for (m, c) in &self.terms {
+        for (m, c) in self.iter() {
             if c.is_zero() {
                 return Err("zero coefficient stored".into());
             }
             if !c.is_canonical() {
                 return Err("coefficient not canonical".into());
             }
-            if m.hash_value() != atom::hash_of(m.factors()) {
+            if m.hash != atom::hash_of(m.factors()) {
                 return Err("stale monomial hash".into());
             }
             for w in m.factors().windows(2) {
@@ -358,35 +478,9 @@ impl Expr {
     }
 }
 
-/// Merges two sorted term lists, adding the coefficients of equal monomials.
-fn merge(
-    a: impl Iterator<Item = (Mono, Coeff)>,
-    b: impl Iterator<Item = (Mono, Coeff)>,
-    extra: usize,
-) -> Vec<(Mono, Coeff)> {
-    let (mut a, mut b) = (a.peekable(), b.peekable());
-    let mut out = Vec::with_capacity(a.size_hint().0 + extra);
-    loop {
-        let ord = match (a.peek(), b.peek()) {
-            (Some(x), Some(y)) => x.0.cmp(&y.0),
-            (Some(_), None) => std::cmp::Ordering::Less,
-            (None, Some(_)) => std::cmp::Ordering::Greater,
-            (None, None) => break,
-        };
-        match ord {
-            std::cmp::Ordering::Less => out.extend(a.next()),
-            std::cmp::Ordering::Greater => out.extend(b.next()),
-            std::cmp::Ordering::Equal => {
-                if let (Some((m, mut c)), Some((_, d))) = (a.next(), b.next()) {
-                    c.add_assign(&d);
-                    if !c.is_zero() {
-                        out.push((m, c));
-                    }
-                }
-            }
-        }
-    }
-    out
+/// An arena position as stored in a [`Term`].
+fn arena_index(i: usize) -> u32 {
+    u32::try_from(i).expect("symbolic expression too large (more than 2^32 factors)")
 }
 
 impl fmt::Debug for Expr {
@@ -509,21 +603,15 @@ assignop!(MulAssign, mul_assign, *);
 impl Neg for &Expr {
     type Output = Expr;
     fn neg(self) -> Expr {
-        Expr {
-            terms: self
-                .terms
-                .iter()
-                .map(|(m, c)| (m.clone(), c.neg()))
-                .collect(),
-        }
+        -self.clone()
     }
 }
 
 impl Neg for Expr {
     type Output = Expr;
     fn neg(mut self) -> Expr {
-        for (_, c) in &mut self.terms {
-            *c = c.neg();
+        for t in &mut self.terms {
+            t.coeff = t.coeff.neg();
         }
         self
     }

@@ -421,7 +421,7 @@ impl Parser<'_> {
         };
         let mut angles = Vec::new();
         let mut offset = BigRational::zero();
-        for (m, c) in &arg.terms {
+        for (m, c) in arg.iter() {
             match m.factors() {
                 [] => return Err(bad(self)),
                 [f] if f_exp(*f) == 1 && f_atom(*f) == pi_atom() => offset = c.to_big(),

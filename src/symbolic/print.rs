@@ -131,8 +131,7 @@ struct DGroup {
 }
 
 fn display_terms(e: &Expr) -> Vec<DTerm> {
-    e.terms
-        .iter()
+    e.iter()
         .map(|(m, c)| {
             let mut factors: Vec<DFactor> =
                 m.factors().iter()
