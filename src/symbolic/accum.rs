@@ -36,11 +36,16 @@ pub(crate) struct Acc {
 impl Acc {
     /// An accumulator expecting about `n` distinct monomials.
     pub(crate) fn with_capacity(n: usize) -> Acc {
+        Acc::with_capacity_factors(n, 0)
+    }
+
+    /// An accumulator expecting about `n` distinct monomials with `len` factors each.
+    pub(crate) fn with_capacity_factors(n: usize, len: usize) -> Acc {
         let n = n.clamp(4, 1 << 22);
         let slots = (2 * n).next_power_of_two();
         Acc {
             terms: Vec::with_capacity(n),
-            arena: Vec::new(),
+            arena: Vec::with_capacity(n.saturating_mul(len)),
             slots: vec![EMPTY; slots],
             shift: 64 - slots.trailing_zeros(),
             base: Vec::new(),
@@ -132,25 +137,68 @@ impl Acc {
                 base.push(x);
             }
         }
+        if highs.len() <= 8 && highs.iter().all(|&(_, hj)| hj == 1) {
+            // Only squares: Σ_{S ⊆ highs} (−1)^|S| Π_{j∈S} cos² q_j · base.
+            let neg = c.neg();
+            for mask in 0u32..1 << highs.len() {
+                tmp2.clear();
+                let mut hh = hb;
+                for (j, &(ca, _)) in highs.iter().enumerate() {
+                    if mask & (1 << j) != 0 {
+                        tmp2.push(factor(ca, 2));
+                        hh = hh.wrapping_add(2u64.wrapping_mul(weight(ca)));
+                    }
+                }
+                atom::merge_into(&base, &tmp2, &mut tmp);
+                let coef = if mask.count_ones() % 2 == 1 {
+                    neg.clone()
+                } else {
+                    c.clone()
+                };
+                self.add_raw(hh, &tmp, coef);
+            }
+        } else {
+            self.expand_powers(hb, &base, &highs, &mut ks, &mut tmp, &mut tmp2, &c);
+        }
+        self.base = base;
+        self.highs = highs;
+        self.ks = ks;
+        self.tmp = tmp;
+        self.tmp2 = tmp2;
+    }
+
+    /// The general case of [`Acc::add_reduced`]: `sin^(2 h_j)` factors removed
+    /// from `base` (hash `hb`), expanded binomially.
+    #[allow(clippy::too_many_arguments)]
+    fn expand_powers(
+        &mut self,
+        hb: u64,
+        base: &[Factor],
+        highs: &[(Atom, u32)],
+        ks: &mut Vec<u32>,
+        tmp: &mut Vec<Factor>,
+        tmp2: &mut Vec<Factor>,
+        c: &Coeff,
+    ) {
         // Σ over k_j ∈ 0..=h_j of Π_j (−1)^k_j C(h_j, k_j) cos^(2 k_j) q_j · base.
         ks.clear();
         ks.resize(highs.len(), 0);
         loop {
             tmp.clear();
-            tmp.extend_from_slice(&base);
+            tmp.extend_from_slice(base);
             let mut hh = hb;
             let mut coef = c.clone();
-            for (&(ca, hj), &k) in highs.iter().zip(&ks) {
+            for (&(ca, hj), &k) in highs.iter().zip(ks.iter()) {
                 if k == 0 {
                     continue;
                 }
-                let old = exp_in(&tmp, ca);
-                atom::set_exp(&tmp, ca, old + 2 * k, &mut tmp2);
-                mem::swap(&mut tmp, &mut tmp2);
+                let old = exp_in(tmp, ca);
+                atom::set_exp(tmp, ca, old + 2 * k, tmp2);
+                mem::swap(tmp, tmp2);
                 hh = hh.wrapping_add((2 * k as u64).wrapping_mul(weight(ca)));
                 coef = coef.mul(&signed_binomial(hj, k));
             }
-            self.add_raw(hh, &tmp, coef);
+            self.add_raw(hh, tmp, coef);
             let mut j = 0;
             while j < ks.len() {
                 ks[j] += 1;
@@ -164,19 +212,54 @@ impl Acc {
                 break;
             }
         }
-        self.base = base;
-        self.highs = highs;
-        self.ks = ks;
-        self.tmp = tmp;
-        self.tmp2 = tmp2;
     }
 
     /// The accumulated terms without zeros, sorted: a normal form.
     pub(crate) fn finish(self) -> Expr {
-        let (mut terms, arena) = (self.terms, self.arena);
-        terms.retain(|t| !t.coeff.is_zero());
+        let (mut raw, arena, shift) = (self.terms, self.arena, self.shift);
+        // The slot of a hash is its top bits, so reading the table in slot order
+        // gives the terms almost sorted (probing moves them a few places; those
+        // that wrapped around the end go last).
+        let mut terms = Vec::with_capacity(raw.len());
+        let mut wrapped = Vec::new();
+        for (pos, &idx) in self.slots.iter().enumerate() {
+            if idx == EMPTY {
+                continue;
+            }
+            let t = &mut raw[idx as usize];
+            if t.coeff.is_zero() {
+                continue;
+            }
+            let t = Term {
+                hash: t.hash,
+                start: t.start,
+                len: t.len,
+                coeff: mem::replace(&mut t.coeff, Coeff::ONE),
+            };
+            if (t.hash >> shift) as usize > pos {
+                wrapped.push(t);
+            } else {
+                terms.push(t);
+            }
+        }
+        drop(raw);
+        terms.append(&mut wrapped);
         let f = |t: &Term| &arena[t.start as usize..(t.start + t.len) as usize];
-        terms.sort_unstable_by(|a, b| atom::cmp_mono(a.hash, f(a), b.hash, f(b)));
+        let less = |a: &Term, b: &Term| atom::cmp_mono(a.hash, f(a), b.hash, f(b)).is_lt();
+        // Insertion sort, with a budget against unlucky clustering.
+        let mut budget = 8 * terms.len() + 64;
+        'sort: for i in 1..terms.len() {
+            let mut j = i;
+            while j > 0 && less(&terms[j], &terms[j - 1]) {
+                terms.swap(j, j - 1);
+                j -= 1;
+                budget -= 1;
+                if budget == 0 {
+                    terms.sort_unstable_by(|a, b| atom::cmp_mono(a.hash, f(a), b.hash, f(b)));
+                    break 'sort;
+                }
+            }
+        }
         let mut e = Expr { terms, arena };
         if e.arena.len() > 2 * e.terms.iter().map(|t| t.len as usize).sum::<usize>() + 64 {
             e.compact();

@@ -405,7 +405,11 @@ impl Expr {
         if other.is_constant() {
             return self.scale(&other.terms[0].coeff);
         }
-        let mut acc = Acc::with_capacity(self.terms.len().saturating_mul(other.terms.len()));
+        let len = |e: &Expr| e.arena.len() / e.terms.len();
+        let mut acc = Acc::with_capacity_factors(
+            self.terms.len().saturating_mul(other.terms.len()),
+            len(self) + len(other),
+        );
         let mut buf = Vec::new();
         for ta in &self.terms {
             let fa = self.factors(ta);
