@@ -140,7 +140,14 @@ impl Expr {
         let w = atom::weight(a);
         let mut acc = Acc::with_capacity(self.terms.len());
         let mut buf = Vec::new();
-        for (m, c) in self.iter() {
+        for t in self.arena_order() {
+            let (m, c) = (
+                atom::MonoRef {
+                    hash: t.hash,
+                    f: self.factors(t),
+                },
+                &t.coeff,
+            );
             let e = m.exp_of(a);
             if e > 0 {
                 atom::set_exp(m.factors(), a, e - 1, &mut buf);
@@ -157,8 +164,9 @@ impl Expr {
         let (wq, wc, ws) = (atom::weight(aq), atom::weight(ac), atom::weight(as_));
         let mut acc = Acc::with_capacity(self.terms.len());
         let (mut b1, mut b2) = (Vec::new(), Vec::new());
-        for (m, c) in self.iter() {
-            let (f, h) = (m.factors(), m.hash);
+        for t in self.arena_order() {
+            let (f, h, c) = (self.factors(t), t.hash, &t.coeff);
+            let m = atom::MonoRef { hash: h, f };
             let (eq, ec, es) = (m.exp_of(aq), m.exp_of(ac), m.exp_of(as_));
             if eq > 0 {
                 atom::set_exp(f, aq, eq - 1, &mut b1);

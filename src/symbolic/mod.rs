@@ -303,6 +303,18 @@ impl Expr {
         })
     }
 
+    /// The terms in the order of their factors in the arena, for passes that do
+    /// not care about term order (they feed an [`Acc`]): large values produced
+    /// by an `Acc` keep factors in insertion order, and reading them in term
+    /// order would be a cache miss per term.
+    fn arena_order(&self) -> Vec<&Term> {
+        let mut v: Vec<&Term> = self.terms.iter().collect();
+        if v.len() > 2048 && !v.is_sorted_by_key(|t| t.start) {
+            v.sort_unstable_by_key(|t| t.start);
+        }
+        v
+    }
+
     /// Multiplies every coefficient by `c`.
     fn scale(&self, c: &Coeff) -> Expr {
         if c.is_zero() {
@@ -411,9 +423,10 @@ impl Expr {
             len(self) + len(other),
         );
         let mut buf = Vec::new();
-        for ta in &self.terms {
+        let bt = other.arena_order();
+        for ta in self.arena_order() {
             let fa = self.factors(ta);
-            for tb in &other.terms {
+            for &tb in &bt {
                 atom::merge_into(fa, other.factors(tb), &mut buf);
                 let h = ta.hash.wrapping_add(tb.hash);
                 acc.add(h, &buf, ta.coeff.mul(&tb.coeff));
