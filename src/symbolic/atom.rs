@@ -165,25 +165,35 @@ pub(crate) fn exp_in(f: &[Factor], a: Atom) -> u32 {
 }
 
 /// Merges two sorted factor lists (the product of two monomials) into `out`.
-pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) {
+/// Returns true when an atom `sin q_i` occurs in both (so the product has
+/// `sin^e q_i` with `e >= 2` if the inputs have exponents >= 1).
+#[inline]
+pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> bool {
     out.clear();
-    let (mut i, mut j) = (0, 0);
+    out.resize(a.len() + b.len(), 0);
+    let (mut i, mut j, mut k) = (0, 0, 0);
+    let mut sin = false;
+    // Branch-free merge step: the order of atoms is unpredictable.
     while i < a.len() && j < b.len() {
-        let (fa, fb) = (f_atom(a[i]), f_atom(b[j]));
-        if fa < fb {
-            out.push(a[i]);
-            i += 1;
-        } else if fb < fa {
-            out.push(b[j]);
-            j += 1;
-        } else {
-            out.push(factor(fa, f_exp(a[i]) + f_exp(b[j])));
-            i += 1;
-            j += 1;
-        }
+        let (x, y) = (a[i], b[j]);
+        let (ax, ay) = (f_atom(x), f_atom(y));
+        let eq = ax == ay;
+        let v = if ax <= ay { x } else { y };
+        let add = if eq { f_exp(y) as u64 } else { 0 };
+        debug_assert!(f_exp(v) as u64 + add <= u32::MAX as u64, "exponent overflow");
+        out[k] = v + add;
+        sin |= eq & (ax >> KIND_SHIFT == Kind::Sin as u32);
+        i += usize::from(ax <= ay);
+        j += usize::from(ay <= ax);
+        k += 1;
     }
-    out.extend_from_slice(&a[i..]);
-    out.extend_from_slice(&b[j..]);
+    let ra = a.len() - i;
+    out[k..k + ra].copy_from_slice(&a[i..]);
+    k += ra;
+    let rb = b.len() - j;
+    out[k..k + rb].copy_from_slice(&b[j..]);
+    out.truncate(k + rb);
+    sin
 }
 
 /// Writes `f` with the exponent of `a` set to `exp` (0 removes it) into `out`;

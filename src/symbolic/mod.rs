@@ -418,8 +418,10 @@ impl Expr {
             return self.scale(&other.terms[0].coeff);
         }
         let len = |e: &Expr| e.arena.len() / e.terms.len();
+        let (na, nb) = (self.terms.len(), other.terms.len());
+        // Products often collapse: start from a modest table and let it grow.
         let mut acc = Acc::with_capacity_factors(
-            self.terms.len().saturating_mul(other.terms.len()),
+            na.saturating_mul(nb).min(16 * (na + nb)),
             len(self) + len(other),
         );
         let mut buf = Vec::new();
@@ -427,9 +429,15 @@ impl Expr {
         for ta in self.arena_order() {
             let fa = self.factors(ta);
             for &tb in &bt {
-                atom::merge_into(fa, other.factors(tb), &mut buf);
+                let sin = atom::merge_into(fa, other.factors(tb), &mut buf);
                 let h = ta.hash.wrapping_add(tb.hash);
-                acc.add(h, &buf, ta.coeff.mul(&tb.coeff));
+                let c = ta.coeff.mul(&tb.coeff);
+                // Both factors are sin-reduced: only a shared sin q_i makes a square.
+                if sin {
+                    acc.add(h, &buf, c);
+                } else {
+                    acc.add_raw(h, &buf, c);
+                }
             }
         }
         acc.finish()
