@@ -568,3 +568,144 @@ mod f64_eval {
         }
     }
 }
+
+/// Monomials of the reference implementation: atom name → exponent.
+type RefMono = std::collections::BTreeMap<String, u32>;
+type RefPoly = std::collections::BTreeMap<RefMono, BigRational>;
+
+fn to_ref(e: &Expr) -> RefPoly {
+    let mut out = RefPoly::new();
+    for (f, c) in e.terms_for_test() {
+        let m: RefMono = f.into_iter().collect();
+        assert!(out.insert(m, c).is_none(), "monomial stored twice in {e:?}");
+    }
+    out
+}
+
+fn ref_add(p: &mut RefPoly, m: RefMono, c: BigRational) {
+    let e = p
+        .entry(m)
+        .or_insert_with(|| BigRational::from_integer(0.into()));
+    *e += c;
+}
+
+/// Naive product (every pair of terms, exponents in maps), then a separate
+/// pass rewriting `sin^e` (e ≥ 2) one `sin² = 1 − cos²` at a time until none
+/// is left: an independent second computation of the normal form.
+fn ref_mul(a: &RefPoly, b: &RefPoly) -> RefPoly {
+    let mut work: Vec<(RefMono, BigRational)> = Vec::new();
+    for (ma, ca) in a {
+        for (mb, cb) in b {
+            let mut m = ma.clone();
+            for (k, e) in mb {
+                *m.entry(k.clone()).or_insert(0) += e;
+            }
+            work.push((m, ca * cb));
+        }
+    }
+    let mut out = RefPoly::new();
+    while let Some((mut m, c)) = work.pop() {
+        let Some(s) = m
+            .iter()
+            .find(|(k, e)| k.starts_with("s:") && **e >= 2)
+            .map(|(k, _)| k.clone())
+        else {
+            ref_add(&mut out, m, c);
+            continue;
+        };
+        let e = m[&s] - 2;
+        if e == 0 {
+            m.remove(&s);
+        } else {
+            m.insert(s.clone(), e);
+        }
+        let mut mc = m.clone();
+        *mc.entry(format!("c:{}", &s[2..])).or_insert(0) += 2;
+        work.push((m, c.clone()));
+        work.push((mc, -c));
+    }
+    out.retain(|_, c| *c != BigRational::from_integer(0.into()));
+    out
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// The hash-accumulated product equals the naive reference product term by term.
+    #[test]
+    fn product_matches_naive_reference(a in expr(), b in expr()) {
+        let ab = &a * &b;
+        nf(&ab);
+        prop_assert_eq!(to_ref(&ab), ref_mul(&to_ref(&a), &to_ref(&b)));
+    }
+
+    /// Sums and derivatives of large operands agree with the reference too.
+    #[test]
+    fn sums_of_products_match_reference(a in expr(), b in expr(), c in expr()) {
+        let (ra, rb, rc) = (to_ref(&a), to_ref(&b), to_ref(&c));
+        let lhs = &a * &b - &a * &c;
+        nf(&lhs);
+        let mut want = ref_mul(&ra, &rb);
+        for (m, k) in ref_mul(&ra, &rc) {
+            ref_add(&mut want, m, -k);
+        }
+        want.retain(|_, c| *c != BigRational::from_integer(0.into()));
+        prop_assert_eq!(to_ref(&lhs), want);
+    }
+
+    /// Coefficients near the i64 limits: the small-rational fast paths fall back
+    /// to big rationals on overflow and return to the small form when they fit.
+    #[test]
+    fn coefficient_overflow_falls_back_exactly(
+        p1 in prop_oneof![any::<i64>(), (i64::MAX - 3)..=i64::MAX, i64::MIN..=(i64::MIN + 3), -5i64..=5],
+        q1 in prop_oneof![1i64..=i64::MAX, (i64::MAX - 3)..=i64::MAX, 1i64..=6],
+        p2 in prop_oneof![any::<i64>(), (i64::MAX - 3)..=i64::MAX, i64::MIN..=(i64::MIN + 3), -5i64..=5],
+        q2 in prop_oneof![1i64..=i64::MAX, (i64::MAX - 3)..=i64::MAX, 1i64..=6],
+    ) {
+        let r = |p: i64, q: i64| BigRational::new(BigInt::from(p), BigInt::from(q));
+        let (x, y) = (Expr::ratio(p1, q1), Expr::ratio(p2, q2));
+        let (rx, ry) = (r(p1, q1), r(p2, q2));
+        let m = Expr::param("m1");
+        for (got, want) in [
+            (&x * &y, &rx * &ry),
+            (&x + &y, &rx + &ry),
+            (&x - &y, &rx - &ry),
+            (&x * &x * &y, &rx * &rx * &ry),
+        ] {
+            nf(&got);
+            prop_assert_eq!(got.as_rational(), Some(want.clone()));
+            // The same arithmetic on coefficients of a monomial.
+            let gm = (&x * &m) * (&y * &m) ;
+            nf(&gm);
+            prop_assert_eq!(gm.diff_param("m1").diff_param("m1"), Expr::rational(&rx * &ry * BigRational::from_integer(2.into())));
+        }
+        // Big intermediate results that reduce back to small ones.
+        let back = (&x * &y) * (Expr::rational(ry.recip_or_zero()));
+        nf(&back);
+        prop_assert_eq!(back, if p2 == 0 { Expr::zero() } else { x.clone() });
+    }
+}
+
+trait RecipOrZero {
+    fn recip_or_zero(&self) -> BigRational;
+}
+
+impl RecipOrZero for BigRational {
+    fn recip_or_zero(&self) -> BigRational {
+        if *self == BigRational::from_integer(0.into()) {
+            self.clone()
+        } else {
+            self.recip()
+        }
+    }
+}
+
+/// The reference comparison catches a product that skips the sine rule.
+#[test]
+fn naive_reference_catches_missing_sine_rule() {
+    let a = Expr::sin_q(1) * Expr::param("m1") + Expr::cos_q(2);
+    let b = Expr::sin_q(1) - Expr::qd(2);
+    let want = ref_mul(&to_ref(&a), &to_ref(&b));
+    assert_eq!(to_ref(&(&a * &b)), want);
+    assert_ne!(to_ref(&a.mul_without_sine_reduction(&b)), want);
+}

@@ -288,3 +288,48 @@ fn signed_binomial(h: u32, k: u32) -> Coeff {
     }
     Coeff::from_big(BigRational::from_integer(b * BigInt::from(sign)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::atom::{Kind, atom, factor, hash_of};
+    use super::super::{Coeff, Expr};
+    use super::Acc;
+
+    /// `sin^e` with e ≥ 3 never arises from sin-reduced operands; the general
+    /// binomial expansion is checked here against repeated multiplication.
+    #[test]
+    fn high_sine_powers_expand_binomially() {
+        for (e1, e2, ec) in [(3, 0, 0), (5, 1, 0), (4, 2, 3), (2, 7, 1), (6, 6, 2)] {
+            let mut f = vec![factor(atom(Kind::Cos, 1), 1)];
+            if ec > 0 {
+                f.push(factor(atom(Kind::Cos, 2), ec));
+            }
+            f.push(factor(atom(Kind::Sin, 1), e1));
+            if e2 > 0 {
+                f.push(factor(atom(Kind::Sin, 2), e2));
+            }
+            f.sort_unstable();
+            let mut acc = Acc::with_capacity(1);
+            acc.add(hash_of(&f), &f, Coeff::int(-3));
+            let got = acc.finish();
+            let want = Expr::int(-3)
+                * Expr::cos_q(1)
+                * Expr::cos_q(2).pow(ec)
+                * Expr::sin_q(1).pow(e1)
+                * Expr::sin_q(2).pow(e2);
+            assert_eq!(got.check_normal_form(), Ok(()));
+            assert_eq!(got, want, "sin^{e1} q1 sin^{e2} q2 cos^{ec} q2");
+        }
+    }
+
+    /// A binomial coefficient beyond the u128 fast path.
+    #[test]
+    fn large_binomials() {
+        let f = vec![factor(atom(Kind::Sin, 1), 130)];
+        let mut acc = Acc::with_capacity(1);
+        acc.add(hash_of(&f), &f, Coeff::ONE);
+        let got = acc.finish();
+        assert_eq!(got, (Expr::one() - Expr::cos_q(1).pow(2)).pow(65));
+        assert_eq!(got.n_terms(), 66);
+    }
+}

@@ -180,7 +180,10 @@ pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> b
         let eq = ax == ay;
         let v = if ax <= ay { x } else { y };
         let add = if eq { f_exp(y) as u64 } else { 0 };
-        debug_assert!(f_exp(v) as u64 + add <= u32::MAX as u64, "exponent overflow");
+        debug_assert!(
+            f_exp(v) as u64 + add <= u32::MAX as u64,
+            "exponent overflow"
+        );
         out[k] = v + add;
         sin |= eq & (ax >> KIND_SHIFT == Kind::Sin as u32);
         i += usize::from(ax <= ay);

@@ -460,6 +460,36 @@ impl Expr {
         acc.finish()
     }
 
+    /// Test hook: the terms as `(factors, coefficient)` in storage order, each
+    /// factor as (atom, exponent) with the atom spelled `p:<name>`, `q:<i>`,
+    /// `c:<i>`, `s:<i>`, `qd:<i>` or `qdd:<i>`, so that suites can compare
+    /// against an independent implementation. Not for use outside tests.
+    #[doc(hidden)]
+    pub fn terms_for_test(&self) -> Vec<(Vec<(String, u32)>, BigRational)> {
+        self.iter()
+            .map(|(m, c)| {
+                let f = m
+                    .factors()
+                    .iter()
+                    .map(|&f| {
+                        let a = f_atom(f);
+                        let i = atom::index(a);
+                        let name = match kind(a) {
+                            Kind::Param => format!("p:{}", atom::param_name(a)),
+                            Kind::Q => format!("q:{i}"),
+                            Kind::Cos => format!("c:{i}"),
+                            Kind::Sin => format!("s:{i}"),
+                            Kind::Qd => format!("qd:{i}"),
+                            Kind::Qdd => format!("qdd:{i}"),
+                        };
+                        (name, f_exp(f))
+                    })
+                    .collect();
+                (f, c.to_big())
+            })
+            .collect()
+    }
+
     /// Checks every rule of the normal form; `Err` names the first violation.
     /// Used by the test suites on every computed value.
     #[doc(hidden)]

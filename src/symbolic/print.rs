@@ -133,25 +133,26 @@ struct DGroup {
 fn display_terms(e: &Expr) -> Vec<DTerm> {
     e.iter()
         .map(|(m, c)| {
-            let mut factors: Vec<DFactor> =
-                m.factors().iter()
-                    .map(|&f| {
-                        let a = f_atom(f);
-                        let i = atom::index(a);
-                        let atom = match kind(a) {
-                            Kind::Param => DAtom::Param(atom::param_name(a)),
-                            Kind::Q => DAtom::Q(i),
-                            Kind::Cos => DAtom::Cos(vec![i]),
-                            Kind::Sin => DAtom::Sin(vec![i]),
-                            Kind::Qd => DAtom::Qd(i),
-                            Kind::Qdd => DAtom::Qdd(i),
-                        };
-                        DFactor {
-                            atom,
-                            exp: f_exp(f),
-                        }
-                    })
-                    .collect();
+            let mut factors: Vec<DFactor> = m
+                .factors()
+                .iter()
+                .map(|&f| {
+                    let a = f_atom(f);
+                    let i = atom::index(a);
+                    let atom = match kind(a) {
+                        Kind::Param => DAtom::Param(atom::param_name(a)),
+                        Kind::Q => DAtom::Q(i),
+                        Kind::Cos => DAtom::Cos(vec![i]),
+                        Kind::Sin => DAtom::Sin(vec![i]),
+                        Kind::Qd => DAtom::Qd(i),
+                        Kind::Qdd => DAtom::Qdd(i),
+                    };
+                    DFactor {
+                        atom,
+                        exp: f_exp(f),
+                    }
+                })
+                .collect();
             factors.sort();
             DTerm {
                 coeff: c.clone(),
