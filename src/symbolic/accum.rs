@@ -29,6 +29,7 @@ pub(crate) struct Acc {
     base: Vec<Factor>,
     tmp: Vec<Factor>,
     tmp2: Vec<Factor>,
+    prod: Vec<Factor>,
     highs: Vec<(Atom, u32)>,
     ks: Vec<u32>,
 }
@@ -36,21 +37,25 @@ pub(crate) struct Acc {
 impl Acc {
     /// An accumulator expecting about `n` distinct monomials.
     pub(crate) fn with_capacity(n: usize) -> Acc {
-        Acc::with_capacity_factors(n, 0)
+        Acc::with_capacity_factors(n, n, 0)
     }
 
-    /// An accumulator expecting about `n` distinct monomials with `len` factors each.
-    pub(crate) fn with_capacity_factors(n: usize, len: usize) -> Acc {
+    /// An accumulator with a table for about `n` distinct monomials and room
+    /// for `reserve` terms of `len` factors each (reserving is cheap: untouched
+    /// memory is never paged in, while the table is filled at once).
+    pub(crate) fn with_capacity_factors(n: usize, reserve: usize, len: usize) -> Acc {
         let n = n.clamp(4, 1 << 22);
+        let reserve = reserve.clamp(n, 1 << 20);
         let slots = (2 * n).next_power_of_two();
         Acc {
-            terms: Vec::with_capacity(n),
-            arena: Vec::with_capacity(n.saturating_mul(len)),
+            terms: Vec::with_capacity(reserve),
+            arena: Vec::with_capacity(reserve.saturating_mul(len)),
             slots: vec![EMPTY; slots],
             shift: 64 - slots.trailing_zeros(),
             base: Vec::new(),
             tmp: Vec::new(),
             tmp2: Vec::new(),
+            prod: Vec::new(),
             highs: Vec::new(),
             ks: Vec::new(),
         }
@@ -71,10 +76,45 @@ impl Acc {
         }
     }
 
-    /// Adds `c · Π f` where `f` is a sorted factor list with `hash_of(f) == h`,
-    /// without the sine rule.
+    /// Adds `c · fa · fb` for sin-reduced factor lists with `hash_of(fa · fb) == h`,
+    /// merging them straight into the arena.
     #[inline]
-    pub(crate) fn add_raw(&mut self, h: u64, f: &[Factor], c: Coeff) {
+    pub(crate) fn add_product(&mut self, h: u64, fa: &[Factor], fb: &[Factor], c: Coeff) {
+        let start = self.arena.len();
+        let sin = atom::merge_append(fa, fb, &mut self.arena);
+        self.add_tail(h, start, c, sin);
+    }
+
+    /// Adds `c · m` where `build` appends the sorted factors of `m` (with
+    /// `hash_of == h`) to the vector it is given; `sin` tells whether `m` may
+    /// contain `sin^e`, e ≥ 2.
+    #[inline]
+    pub(crate) fn add_built(
+        &mut self,
+        h: u64,
+        c: Coeff,
+        sin: bool,
+        build: impl FnOnce(&mut Vec<Factor>),
+    ) {
+        let start = self.arena.len();
+        build(&mut self.arena);
+        let sin = sin && atom::has_high_sin(&self.arena[start..]);
+        self.add_tail(h, start, c, sin);
+    }
+
+    /// Adds `c · Π arena[start..]`, keeping those factors as the new term's or
+    /// taking them back if the monomial is present.
+    #[inline]
+    fn add_tail(&mut self, h: u64, start: usize, c: Coeff, sin: bool) {
+        if sin {
+            let mut buf = mem::take(&mut self.prod);
+            buf.clear();
+            buf.extend_from_slice(&self.arena[start..]);
+            self.arena.truncate(start);
+            self.add_reduced(h, &buf, c);
+            self.prod = buf;
+            return;
+        }
         if self.terms.len() * 2 >= self.slots.len() {
             assert!(self.terms.len() < EMPTY as usize / 2, "too many terms");
             self.grow();
@@ -85,37 +125,36 @@ impl Acc {
             let idx = self.slots[s];
             if idx == EMPTY {
                 self.slots[s] = self.terms.len() as u32;
-                let start = arena_index(self.arena.len());
-                self.arena.extend_from_slice(f);
                 self.terms.push(Term {
                     hash: h,
-                    start,
-                    len: f.len() as u32,
+                    start: arena_index(start),
+                    len: (self.arena.len() - start) as u32,
                     coeff: c,
                 });
                 return;
             }
             let t = &mut self.terms[idx as usize];
-            if t.hash == h && &self.arena[t.start as usize..(t.start + t.len) as usize] == f {
+            if t.hash == h
+                && self.arena[t.start as usize..(t.start + t.len) as usize] == self.arena[start..]
+            {
                 t.coeff.add_assign(&c);
+                self.arena.truncate(start);
                 return;
             }
             s = (s + 1) & mask;
         }
     }
 
-    /// Adds `c · Π f` (sorted factors, `hash_of(f) == h`), rewriting `sin^e q_i`
-    /// (e ≥ 2) as `sin^(e mod 2) q_i · (1 − cos² q_i)^(e div 2)`.
+    /// Adds `c · Π f` where `f` is a sorted factor list with `hash_of(f) == h`,
+    /// without the sine rule.
     #[inline]
-    pub(crate) fn add(&mut self, h: u64, f: &[Factor], c: Coeff) {
-        if atom::has_high_sin(f) {
-            self.add_reduced(h, f, c);
-        } else {
-            self.add_raw(h, f, c);
-        }
+    pub(crate) fn add_raw(&mut self, h: u64, f: &[Factor], c: Coeff) {
+        self.add_built(h, c, false, |out| out.extend_from_slice(f));
     }
 
     #[cold]
+    /// Adds `c · Π f`, rewriting `sin^e q_i` (e ≥ 2) as
+    /// `sin^(e mod 2) q_i · (1 − cos² q_i)^(e div 2)`.
     fn add_reduced(&mut self, h: u64, f: &[Factor], c: Coeff) {
         let mut base = mem::take(&mut self.base);
         let mut highs = mem::take(&mut self.highs);
@@ -310,7 +349,9 @@ mod tests {
             }
             f.sort_unstable();
             let mut acc = Acc::with_capacity(1);
-            acc.add(hash_of(&f), &f, Coeff::int(-3));
+            acc.add_built(hash_of(&f), Coeff::int(-3), true, |out| {
+                out.extend_from_slice(&f)
+            });
             let got = acc.finish();
             let want = Expr::int(-3)
                 * Expr::cos_q(1)
@@ -327,7 +368,9 @@ mod tests {
     fn large_binomials() {
         let f = vec![factor(atom(Kind::Sin, 1), 130)];
         let mut acc = Acc::with_capacity(1);
-        acc.add(hash_of(&f), &f, Coeff::ONE);
+        acc.add_built(hash_of(&f), Coeff::ONE, true, |out| {
+            out.extend_from_slice(&f)
+        });
         let got = acc.finish();
         assert_eq!(got, (Expr::one() - Expr::cos_q(1).pow(2)).pow(65));
         assert_eq!(got.n_terms(), 66);

@@ -167,11 +167,16 @@ pub(crate) fn exp_in(f: &[Factor], a: Atom) -> u32 {
 /// Merges two sorted factor lists (the product of two monomials) into `out`.
 /// Returns true when an atom `sin q_i` occurs in both (so the product has
 /// `sin^e q_i` with `e >= 2` if the inputs have exponents >= 1).
-#[inline]
 pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> bool {
     out.clear();
-    out.resize(a.len() + b.len(), 0);
-    let (mut i, mut j, mut k) = (0, 0, 0);
+    merge_append(a, b, out)
+}
+
+/// [`merge_into`], appending to `out`.
+#[inline]
+pub(crate) fn merge_append(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> bool {
+    out.reserve(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
     let mut sin = false;
     // Branch-free merge step: the order of atoms is unpredictable.
     while i < a.len() && j < b.len() {
@@ -184,19 +189,51 @@ pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> b
             f_exp(v) as u64 + add <= u32::MAX as u64,
             "exponent overflow"
         );
-        out[k] = v + add;
+        out.push(v + add);
         sin |= eq & (ax >> KIND_SHIFT == Kind::Sin as u32);
         i += usize::from(ax <= ay);
         j += usize::from(ay <= ax);
-        k += 1;
     }
-    let ra = a.len() - i;
-    out[k..k + ra].copy_from_slice(&a[i..]);
-    k += ra;
-    let rb = b.len() - j;
-    out[k..k + rb].copy_from_slice(&b[j..]);
-    out.truncate(k + rb);
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
     sin
+}
+
+/// Appends `f` with the exponents of `a1 < a2` set to `e1`, `e2` (0 removes)
+/// to `out`.
+pub(crate) fn set_two_append(
+    f: &[Factor],
+    (a1, e1): (Atom, u32),
+    (a2, e2): (Atom, u32),
+    out: &mut Vec<Factor>,
+) {
+    debug_assert!(a1 < a2);
+    out.reserve(f.len() + 2);
+    let (mut done1, mut done2) = (false, false);
+    for &x in f {
+        let a = f_atom(x);
+        if !done1 && a >= a1 {
+            if e1 > 0 {
+                out.push(factor(a1, e1));
+            }
+            done1 = true;
+        }
+        if !done2 && a >= a2 {
+            if e2 > 0 {
+                out.push(factor(a2, e2));
+            }
+            done2 = true;
+        }
+        if a != a1 && a != a2 {
+            out.push(x);
+        }
+    }
+    if !done1 && e1 > 0 {
+        out.push(factor(a1, e1));
+    }
+    if !done2 && e2 > 0 {
+        out.push(factor(a2, e2));
+    }
 }
 
 /// Writes `f` with the exponent of `a` set to `exp` (0 removes it) into `out`;

@@ -162,29 +162,37 @@ impl Expr {
     pub fn diff_q(&self, i: u32) -> Expr {
         let (aq, ac, as_) = (atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i));
         let (wq, wc, ws) = (atom::weight(aq), atom::weight(ac), atom::weight(as_));
-        let mut acc = Acc::with_capacity(self.terms.len());
-        let (mut b1, mut b2) = (Vec::new(), Vec::new());
+        let len = self.arena.len() / self.terms.len().max(1) + 1;
+        let mut acc = Acc::with_capacity_factors(self.terms.len(), 2 * self.terms.len(), len);
         for t in self.arena_order() {
             let (f, h, c) = (self.factors(t), t.hash, &t.coeff);
             let m = atom::MonoRef { hash: h, f };
             let (eq, ec, es) = (m.exp_of(aq), m.exp_of(ac), m.exp_of(as_));
             if eq > 0 {
-                atom::set_exp(f, aq, eq - 1, &mut b1);
-                acc.add(h.wrapping_sub(wq), &b1, c.mul(&Coeff::int(eq as i64)));
+                let c = c.mul(&Coeff::int(eq as i64));
+                acc.add_built(h.wrapping_sub(wq), c, false, |out| {
+                    atom::set_two_append(f, (aq, eq - 1), (ac, ec), out)
+                });
             }
             if ec > 0 {
                 // d(c^ec) = −ec c^(ec−1) s
-                atom::set_exp(f, ac, ec - 1, &mut b2);
-                atom::set_exp(&b2, as_, es + 1, &mut b1);
-                let h = h.wrapping_sub(wc).wrapping_add(ws);
-                acc.add(h, &b1, c.mul(&Coeff::int(-(ec as i64))));
+                let (h, c) = (
+                    h.wrapping_sub(wc).wrapping_add(ws),
+                    c.mul(&Coeff::int(-(ec as i64))),
+                );
+                acc.add_built(h, c, true, |out| {
+                    atom::set_two_append(f, (ac, ec - 1), (as_, es + 1), out)
+                });
             }
             if es > 0 {
                 // d(s^es) = es s^(es−1) c
-                atom::set_exp(f, as_, es - 1, &mut b2);
-                atom::set_exp(&b2, ac, ec + 1, &mut b1);
-                let h = h.wrapping_sub(ws).wrapping_add(wc);
-                acc.add(h, &b1, c.mul(&Coeff::int(es as i64)));
+                let (h, c) = (
+                    h.wrapping_sub(ws).wrapping_add(wc),
+                    c.mul(&Coeff::int(es as i64)),
+                );
+                acc.add_built(h, c, false, |out| {
+                    atom::set_two_append(f, (ac, ec + 1), (as_, es - 1), out)
+                });
             }
         }
         acc.finish()

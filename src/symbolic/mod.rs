@@ -422,22 +422,15 @@ impl Expr {
         // Products often collapse: start from a modest table and let it grow.
         let mut acc = Acc::with_capacity_factors(
             na.saturating_mul(nb).min(16 * (na + nb)),
+            na.saturating_mul(nb),
             len(self) + len(other),
         );
-        let mut buf = Vec::new();
         let bt = other.arena_order();
         for ta in self.arena_order() {
             let fa = self.factors(ta);
             for &tb in &bt {
-                let sin = atom::merge_into(fa, other.factors(tb), &mut buf);
                 let h = ta.hash.wrapping_add(tb.hash);
-                let c = ta.coeff.mul(&tb.coeff);
-                // Both factors are sin-reduced: only a shared sin q_i makes a square.
-                if sin {
-                    acc.add(h, &buf, c);
-                } else {
-                    acc.add_raw(h, &buf, c);
-                }
+                acc.add_product(h, fa, other.factors(tb), ta.coeff.mul(&tb.coeff));
             }
         }
         acc.finish()
