@@ -45,7 +45,7 @@ impl Acc {
     /// memory is never paged in, while the table is filled at once).
     pub(crate) fn with_capacity_factors(n: usize, reserve: usize, len: usize) -> Acc {
         let n = n.clamp(4, 1 << 22);
-        let reserve = reserve.clamp(n, 1 << 20);
+        let reserve = reserve.min(1 << 20).max(n);
         let slots = (2 * n).next_power_of_two();
         Acc {
             terms: Vec::with_capacity(reserve),
@@ -374,5 +374,14 @@ mod tests {
         let got = acc.finish();
         assert_eq!(got, (Expr::one() - Expr::cos_q(1).pow(2)).pow(65));
         assert_eq!(got.n_terms(), 66);
+    }
+
+    /// Table sizes beyond the reservation cap (values of millions of terms).
+    #[test]
+    fn large_tables() {
+        for n in [0, 1, 1 << 20, (1 << 20) + 1, 3 << 20, usize::MAX] {
+            let acc = Acc::with_capacity_factors(n, n / 2, 3);
+            assert!(acc.slots.len() >= 8 && acc.slots.len().is_power_of_two());
+        }
     }
 }
