@@ -32,8 +32,11 @@
 //! multiples of π/2 are expanded on construction; they reappear only in printing
 //! ([`Expr::to_latex`], [`Expr::to_display_text`]), which never changes the value.
 //!
-//! The storage order of terms depends on process-local parameter ids and is not
-//! observable: printed output is sorted by names.
+//! Monomials are ordered by an additive hash (`Σ e · w(atom)` with a fixed
+//! pseudo-random weight per atom id, so the hash of a product is the sum of the
+//! hashes), then lexicographically by factors. The storage order of terms thus
+//! depends on process-local parameter ids and is not observable: printed output
+//! is sorted by names.
 
 mod accum;
 mod atom;
