@@ -1,5 +1,6 @@
 //! Atoms (parameters and joint variables), their interning, and monomials.
 
+use std::cmp::Ordering;
 use std::collections::HashMap;
 use std::sync::{Arc, OnceLock, RwLock};
 
@@ -105,82 +106,161 @@ pub(crate) fn f_exp(f: Factor) -> u32 {
     f as u32
 }
 
-/// A monomial: factors sorted by atom, each atom at most once, exponents >= 1.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
-pub(crate) struct Mono(pub(crate) Vec<Factor>);
+/// The additive hash weight of an atom (splitmix64 of its id): a monomial's hash
+/// is `Σ e · weight(a)` (wrapping), so the hash of a product is the sum of the
+/// hashes and exponent changes update it in O(1). Deterministic for given ids.
+pub(crate) fn weight(a: Atom) -> u64 {
+    let mut z = (a as u64).wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
 
-impl Mono {
-    pub(crate) fn one() -> Mono {
-        Mono(Vec::new())
-    }
+/// The additive hash of a factor list.
+pub(crate) fn hash_of(f: &[Factor]) -> u64 {
+    f.iter().fold(0u64, |h, &x| {
+        h.wrapping_add((f_exp(x) as u64).wrapping_mul(weight(f_atom(x))))
+    })
+}
 
-    pub(crate) fn single(a: Atom, exp: u32) -> Mono {
-        Mono(vec![factor(a, exp)])
-    }
+/// A monomial, borrowed from the factor arena of an expression: factors sorted
+/// by atom, each atom at most once, exponents >= 1, and its additive hash
+/// ([`hash_of`]).
+///
+/// The terms of an expression are ordered by monomial hash, then
+/// lexicographically by factors: a total order that depends only on the value
+/// (and the process-local atom ids), which is all the normal form needs;
+/// comparisons rarely look past the hash.
+#[derive(Clone, Copy)]
+pub(crate) struct MonoRef<'a> {
+    pub(crate) hash: u64,
+    pub(crate) f: &'a [Factor],
+}
 
-    pub(crate) fn mul(&self, other: &Mono) -> Mono {
-        let (a, b) = (&self.0, &other.0);
-        if a.is_empty() {
-            return other.clone();
-        }
-        if b.is_empty() {
-            return self.clone();
-        }
-        let mut out = Vec::with_capacity(a.len() + b.len());
-        let (mut i, mut j) = (0, 0);
-        while i < a.len() && j < b.len() {
-            let (fa, fb) = (f_atom(a[i]), f_atom(b[j]));
-            if fa < fb {
-                out.push(a[i]);
-                i += 1;
-            } else if fb < fa {
-                out.push(b[j]);
-                j += 1;
-            } else {
-                out.push(factor(fa, f_exp(a[i]) + f_exp(b[j])));
-                i += 1;
-                j += 1;
-            }
-        }
-        out.extend_from_slice(&a[i..]);
-        out.extend_from_slice(&b[j..]);
-        Mono(out)
+impl<'a> MonoRef<'a> {
+    pub(crate) fn factors(&self) -> &'a [Factor] {
+        self.f
     }
 
     pub(crate) fn exp_of(&self, a: Atom) -> u32 {
-        match self.0.binary_search_by_key(&a, |&f| f_atom(f)) {
-            Ok(k) => f_exp(self.0[k]),
-            Err(_) => 0,
+        exp_in(self.f, a)
+    }
+
+    pub(crate) fn atoms(self) -> impl Iterator<Item = Atom> + 'a {
+        self.f.iter().map(|&f| f_atom(f))
+    }
+}
+
+/// The total order of monomials (hash, then factors).
+pub(crate) fn cmp_mono(ha: u64, a: &[Factor], hb: u64, b: &[Factor]) -> Ordering {
+    ha.cmp(&hb).then_with(|| a.cmp(b))
+}
+
+/// The exponent of `a` in the sorted factor list `f` (0 if absent).
+pub(crate) fn exp_in(f: &[Factor], a: Atom) -> u32 {
+    match f.binary_search_by_key(&a, |&x| f_atom(x)) {
+        Ok(k) => f_exp(f[k]),
+        Err(_) => 0,
+    }
+}
+
+/// Merges two sorted factor lists (the product of two monomials) into `out`.
+/// Returns true when an atom `sin q_i` occurs in both (so the product has
+/// `sin^e q_i` with `e >= 2` if the inputs have exponents >= 1).
+pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> bool {
+    out.clear();
+    merge_append(a, b, out)
+}
+
+/// [`merge_into`], appending to `out`.
+#[inline]
+pub(crate) fn merge_append(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> bool {
+    out.reserve(a.len() + b.len());
+    let (mut i, mut j) = (0, 0);
+    let mut sin = false;
+    // Branch-free merge step: the order of atoms is unpredictable.
+    while i < a.len() && j < b.len() {
+        let (x, y) = (a[i], b[j]);
+        let (ax, ay) = (f_atom(x), f_atom(y));
+        let eq = ax == ay;
+        let v = if ax <= ay { x } else { y };
+        let add = if eq { f_exp(y) as u64 } else { 0 };
+        debug_assert!(
+            f_exp(v) as u64 + add <= u32::MAX as u64,
+            "exponent overflow"
+        );
+        out.push(v + add);
+        sin |= eq & (ax >> KIND_SHIFT == Kind::Sin as u32);
+        i += usize::from(ax <= ay);
+        j += usize::from(ay <= ax);
+    }
+    out.extend_from_slice(&a[i..]);
+    out.extend_from_slice(&b[j..]);
+    sin
+}
+
+/// Appends `f` with the exponents of `a1 < a2` set to `e1`, `e2` (0 removes)
+/// to `out`.
+pub(crate) fn set_two_append(
+    f: &[Factor],
+    (a1, e1): (Atom, u32),
+    (a2, e2): (Atom, u32),
+    out: &mut Vec<Factor>,
+) {
+    debug_assert!(a1 < a2);
+    out.reserve(f.len() + 2);
+    let (mut done1, mut done2) = (false, false);
+    for &x in f {
+        let a = f_atom(x);
+        if !done1 && a >= a1 {
+            if e1 > 0 {
+                out.push(factor(a1, e1));
+            }
+            done1 = true;
+        }
+        if !done2 && a >= a2 {
+            if e2 > 0 {
+                out.push(factor(a2, e2));
+            }
+            done2 = true;
+        }
+        if a != a1 && a != a2 {
+            out.push(x);
         }
     }
+    if !done1 && e1 > 0 {
+        out.push(factor(a1, e1));
+    }
+    if !done2 && e2 > 0 {
+        out.push(factor(a2, e2));
+    }
+}
 
-    /// The monomial with the exponent of `a` changed to `exp` (0 removes it).
-    pub(crate) fn with_exp(&self, a: Atom, exp: u32) -> Mono {
-        let mut v = self.0.clone();
-        match v.binary_search_by_key(&a, |&f| f_atom(f)) {
-            Ok(k) => {
-                if exp == 0 {
-                    v.remove(k);
-                } else {
-                    v[k] = factor(a, exp);
-                }
+/// Writes `f` with the exponent of `a` set to `exp` (0 removes it) into `out`;
+/// returns the old exponent.
+pub(crate) fn set_exp(f: &[Factor], a: Atom, exp: u32, out: &mut Vec<Factor>) -> u32 {
+    out.clear();
+    match f.binary_search_by_key(&a, |&x| f_atom(x)) {
+        Ok(k) => {
+            out.extend_from_slice(&f[..k]);
+            if exp > 0 {
+                out.push(factor(a, exp));
             }
-            Err(k) => {
-                if exp > 0 {
-                    v.insert(k, factor(a, exp));
-                }
-            }
+            out.extend_from_slice(&f[k + 1..]);
+            f_exp(f[k])
         }
-        Mono(v)
+        Err(k) => {
+            out.extend_from_slice(&f[..k]);
+            if exp > 0 {
+                out.push(factor(a, exp));
+            }
+            out.extend_from_slice(&f[k..]);
+            0
+        }
     }
+}
 
-    pub(crate) fn atoms(&self) -> impl Iterator<Item = Atom> + '_ {
-        self.0.iter().map(|&f| f_atom(f))
-    }
-
-    pub(crate) fn has_high_sin(&self) -> bool {
-        self.0
-            .iter()
-            .any(|&f| kind(f_atom(f)) == Kind::Sin && f_exp(f) >= 2)
-    }
+pub(crate) fn has_high_sin(f: &[Factor]) -> bool {
+    f.iter()
+        .any(|&x| kind(f_atom(x)) == Kind::Sin && f_exp(x) >= 2)
 }

@@ -3,7 +3,8 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
 
-use super::atom::{self, Atom, Kind, Mono, atom, f_atom, f_exp, kind};
+use super::accum::Acc;
+use super::atom::{self, Atom, Kind, atom, f_atom, f_exp, kind};
 use super::coeff::Coeff;
 use super::{Expr, SymbolicError};
 
@@ -136,39 +137,65 @@ fn symbol_of(a: Atom) -> Symbol {
 impl Expr {
     /// `∂/∂a` for an atom without relations to others (parameter, q̇, q̈): power rule.
     fn diff_power(&self, a: Atom) -> Expr {
-        let mut terms = Vec::new();
-        for (m, c) in &self.terms {
+        let w = atom::weight(a);
+        let mut acc = Acc::with_capacity(self.terms.len());
+        let mut buf = Vec::new();
+        for t in self.arena_order() {
+            let (m, c) = (
+                atom::MonoRef {
+                    hash: t.hash,
+                    f: self.factors(t),
+                },
+                &t.coeff,
+            );
             let e = m.exp_of(a);
             if e > 0 {
-                terms.push((m.with_exp(a, e - 1), c.mul(&Coeff::int(e as i64))));
+                atom::set_exp(m.factors(), a, e - 1, &mut buf);
+                // Removing one atom keeps distinct monomials distinct and sin-reduced.
+                acc.add_raw(m.hash.wrapping_sub(w), &buf, c.mul(&Coeff::int(e as i64)));
             }
         }
-        // Removing one atom from sorted distinct monomials keeps them distinct, but
-        // not necessarily sorted.
-        Expr::normalize(terms)
+        acc.finish()
     }
 
     /// `∂/∂q_i`, acting on `q_i`, `cos q_i` (→ `−sin q_i`) and `sin q_i` (→ `cos q_i`).
     pub fn diff_q(&self, i: u32) -> Expr {
         let (aq, ac, as_) = (atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i));
-        let mut raw = Vec::new();
-        for (m, c) in &self.terms {
+        let (wq, wc, ws) = (atom::weight(aq), atom::weight(ac), atom::weight(as_));
+        let len = self.arena.len() / self.terms.len().max(1) + 1;
+        let mut acc = Acc::with_capacity_factors(self.terms.len(), 2 * self.terms.len(), len);
+        for t in self.arena_order() {
+            let (f, h, c) = (self.factors(t), t.hash, &t.coeff);
+            let m = atom::MonoRef { hash: h, f };
             let (eq, ec, es) = (m.exp_of(aq), m.exp_of(ac), m.exp_of(as_));
             if eq > 0 {
-                raw.push((m.with_exp(aq, eq - 1), c.mul(&Coeff::int(eq as i64))));
+                let c = c.mul(&Coeff::int(eq as i64));
+                acc.add_built(h.wrapping_sub(wq), c, false, |out| {
+                    atom::set_two_append(f, (aq, eq - 1), (ac, ec), out)
+                });
             }
             if ec > 0 {
                 // d(c^ec) = −ec c^(ec−1) s
-                let mm = m.with_exp(ac, ec - 1).with_exp(as_, es + 1);
-                raw.push((mm, c.mul(&Coeff::int(-(ec as i64)))));
+                let (h, c) = (
+                    h.wrapping_sub(wc).wrapping_add(ws),
+                    c.mul(&Coeff::int(-(ec as i64))),
+                );
+                acc.add_built(h, c, true, |out| {
+                    atom::set_two_append(f, (ac, ec - 1), (as_, es + 1), out)
+                });
             }
             if es > 0 {
                 // d(s^es) = es s^(es−1) c
-                let mm = m.with_exp(as_, es - 1).with_exp(ac, ec + 1);
-                raw.push((mm, c.mul(&Coeff::int(es as i64))));
+                let (h, c) = (
+                    h.wrapping_sub(ws).wrapping_add(wc),
+                    c.mul(&Coeff::int(es as i64)),
+                );
+                acc.add_built(h, c, false, |out| {
+                    atom::set_two_append(f, (ac, ec + 1), (as_, es - 1), out)
+                });
             }
         }
-        Expr::normalize(raw)
+        acc.finish()
     }
 
     /// `∂/∂q̇_i`.
@@ -207,7 +234,7 @@ impl Expr {
     pub fn time_derivative(&self) -> Result<Expr, SymbolicError> {
         let mut joints = BTreeSet::new();
         let mut qds = BTreeSet::new();
-        for (m, _) in &self.terms {
+        for (m, _) in self.iter() {
             for a in m.atoms() {
                 match kind(a) {
                     Kind::Qdd => {
@@ -241,13 +268,17 @@ impl Expr {
             return self.clone();
         };
         // Group the terms by the exponent of `a`: Σ_e rest_e · value^e.
-        let mut by_exp: BTreeMap<u32, Vec<(Mono, Coeff)>> = BTreeMap::new();
-        for (m, c) in &self.terms {
+        let w = atom::weight(a);
+        let mut by_exp: BTreeMap<u32, Acc> = BTreeMap::new();
+        let mut buf = Vec::new();
+        for (m, c) in self.iter() {
             let e = m.exp_of(a);
+            atom::set_exp(m.factors(), a, 0, &mut buf);
+            let h = m.hash.wrapping_sub((e as u64).wrapping_mul(w));
             by_exp
                 .entry(e)
-                .or_default()
-                .push((if e > 0 { m.with_exp(a, 0) } else { m.clone() }, c.clone()));
+                .or_insert_with(|| Acc::with_capacity(16))
+                .add_raw(h, &buf, c.clone());
         }
         let mut out = Expr::zero();
         let mut pow = Expr::one();
@@ -257,14 +288,14 @@ impl Expr {
                 pow = &pow * value;
                 pow_e += 1;
             }
-            out += Expr::normalize(terms) * &pow;
+            out += terms.finish() * &pow;
         }
         out
     }
 
     /// The values of all atoms of the expression at `point`, sorted by atom.
     fn atom_values(&self, point: &Point) -> Result<Vec<(Atom, f64)>, SymbolicError> {
-        let mut atoms: Vec<Atom> = self.terms.iter().flat_map(|(m, _)| m.atoms()).collect();
+        let mut atoms: Vec<Atom> = self.iter().flat_map(|(m, _)| m.atoms()).collect();
         atoms.sort_unstable();
         atoms.dedup();
         atoms
@@ -288,9 +319,9 @@ impl Expr {
         let vals = self.atom_values(point)?;
         let look = |a: Atom| vals[vals.binary_search_by_key(&a, |&(b, _)| b).unwrap_or(0)].1;
         let mut sum = 0.0;
-        for (m, c) in &self.terms {
+        for (m, c) in self.iter() {
             let mut v = 1.0;
-            for &fa in &m.0 {
+            for &fa in m.factors() {
                 v *= look(f_atom(fa)).powi(f_exp(fa) as i32);
             }
             sum += f(c.to_f64(), v);
@@ -300,7 +331,7 @@ impl Expr {
 
     /// The symbols the value depends on (`cos q_i`, `sin q_i` count as `q_i`).
     pub fn symbols(&self) -> BTreeSet<Symbol> {
-        let mut atoms: Vec<Atom> = self.terms.iter().flat_map(|(m, _)| m.atoms()).collect();
+        let mut atoms: Vec<Atom> = self.iter().flat_map(|(m, _)| m.atoms()).collect();
         atoms.sort_unstable();
         atoms.dedup();
         atoms.into_iter().map(symbol_of).collect()
@@ -309,8 +340,7 @@ impl Expr {
     /// True when the value depends on `q_i` (through `q_i`, `cos q_i` or `sin q_i`).
     pub fn depends_on_q(&self, i: u32) -> bool {
         let set = [atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i)];
-        self.terms
-            .iter()
+        self.iter()
             .any(|(m, _)| m.atoms().any(|a| set.contains(&a)))
     }
 

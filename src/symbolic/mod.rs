@@ -32,9 +32,13 @@
 //! multiples of π/2 are expanded on construction; they reappear only in printing
 //! ([`Expr::to_latex`], [`Expr::to_display_text`]), which never changes the value.
 //!
-//! The storage order of terms depends on process-local parameter ids and is not
-//! observable: printed output is sorted by names.
+//! Monomials are ordered by an additive hash (`Σ e · w(atom)` with a fixed
+//! pseudo-random weight per atom id, so the hash of a product is the sum of the
+//! hashes), then lexicographically by factors. The storage order of terms thus
+//! depends on process-local parameter ids and is not observable: printed output
+//! is sorted by names.
 
+mod accum;
 mod atom;
 mod calculus;
 mod coeff;
@@ -46,11 +50,11 @@ mod trig;
 use std::fmt;
 use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Zero};
 
-use atom::{Kind, Mono, atom, f_atom, f_exp, factor, kind};
+use accum::Acc;
+use atom::{Factor, Kind, MonoRef, atom, f_atom, f_exp, kind};
 use coeff::Coeff;
 
 pub use calculus::{Point, Symbol};
@@ -89,9 +93,46 @@ pub enum SymbolicError {
 
 /// A polynomial in parameters, `q_i`, `cos q_i`, `sin q_i`, `q̇_i`, `q̈_i` with
 /// exact rational coefficients, in the normal form described in the module doc.
-#[derive(Clone, PartialEq, Eq, Hash, Default)]
+///
+/// Storage: the sorted terms refer to their factor lists in one arena per value,
+/// so a value costs two allocations however many terms it has. The arena may
+/// hold unreferenced factors (left by cancellations); equality and hashing look
+/// only at the terms.
+#[derive(Clone, Default)]
 pub struct Expr {
-    terms: Vec<(Mono, Coeff)>,
+    terms: Vec<Term>,
+    arena: Vec<Factor>,
+}
+
+/// A term `coeff · Π factors`, its factors at `arena[start..start + len]`.
+#[derive(Clone, Debug)]
+struct Term {
+    /// The additive hash of the monomial ([`atom::hash_of`]).
+    hash: u64,
+    start: u32,
+    len: u32,
+    coeff: Coeff,
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Expr) -> bool {
+        self.terms.len() == other.terms.len()
+            && self.terms.iter().zip(&other.terms).all(|(a, b)| {
+                a.hash == b.hash && a.coeff == b.coeff && self.factors(a) == other.factors(b)
+            })
+    }
+}
+
+impl Eq for Expr {}
+
+impl std::hash::Hash for Expr {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        state.write_usize(self.terms.len());
+        for t in &self.terms {
+            state.write_u64(t.hash);
+            t.coeff.hash(state);
+        }
+    }
 }
 
 fn joint(i: u32) -> u32 {
@@ -105,7 +146,7 @@ fn joint(i: u32) -> u32 {
 impl Expr {
     /// The value 0.
     pub fn zero() -> Expr {
-        Expr { terms: Vec::new() }
+        Expr::default()
     }
 
     /// The value 1.
@@ -118,14 +159,27 @@ impl Expr {
             Expr::zero()
         } else {
             Expr {
-                terms: vec![(Mono::one(), c)],
+                terms: vec![Term {
+                    hash: 0,
+                    start: 0,
+                    len: 0,
+                    coeff: c,
+                }],
+                arena: Vec::new(),
             }
         }
     }
 
     fn atom_expr(a: atom::Atom) -> Expr {
+        let f = [atom::factor(a, 1)];
         Expr {
-            terms: vec![(Mono::single(a, 1), Coeff::ONE)],
+            terms: vec![Term {
+                hash: atom::hash_of(&f),
+                start: 0,
+                len: 1,
+                coeff: Coeff::ONE,
+            }],
+            arena: f.to_vec(),
         }
     }
 
@@ -206,14 +260,14 @@ impl Expr {
 
     /// True when the value is a rational constant (including 0).
     pub fn is_constant(&self) -> bool {
-        self.terms.is_empty() || (self.terms.len() == 1 && self.terms[0].0.0.is_empty())
+        self.terms.is_empty() || (self.terms.len() == 1 && self.terms[0].len == 0)
     }
 
     /// The value as a rational number, if constant.
     pub fn as_rational(&self) -> Option<BigRational> {
         match self.terms.as_slice() {
             [] => Some(BigRational::zero()),
-            [(m, c)] if m.0.is_empty() => Some(c.to_big()),
+            [t] if t.len == 0 => Some(t.coeff.to_big()),
             _ => None,
         }
     }
@@ -234,76 +288,126 @@ impl Expr {
         acc
     }
 
+    /// The factors of the term `t` of `self`.
+    fn factors(&self, t: &Term) -> &[Factor] {
+        &self.arena[t.start as usize..(t.start + t.len) as usize]
+    }
+
+    /// The terms as (monomial, coefficient), in storage order.
+    fn iter(&self) -> impl Iterator<Item = (MonoRef<'_>, &Coeff)> {
+        self.terms.iter().map(move |t| {
+            (
+                MonoRef {
+                    hash: t.hash,
+                    f: self.factors(t),
+                },
+                &t.coeff,
+            )
+        })
+    }
+
+    /// The terms in the order of their factors in the arena, for passes that do
+    /// not care about term order (they feed an [`Acc`]): large values produced
+    /// by an `Acc` keep factors in insertion order, and reading them in term
+    /// order would be a cache miss per term.
+    fn arena_order(&self) -> Vec<&Term> {
+        let mut v: Vec<&Term> = self.terms.iter().collect();
+        if v.len() > 2048 && !v.is_sorted_by_key(|t| t.start) {
+            v.sort_unstable_by_key(|t| t.start);
+        }
+        v
+    }
+
     /// Multiplies every coefficient by `c`.
     fn scale(&self, c: &Coeff) -> Expr {
         if c.is_zero() {
             return Expr::zero();
         }
-        Expr {
-            terms: self
-                .terms
-                .iter()
-                .map(|(m, k)| (m.clone(), k.mul(c)))
-                .collect(),
+        let mut e = self.clone();
+        for t in &mut e.terms {
+            t.coeff = t.coeff.mul(c);
         }
+        e
     }
 
-    /// Builds the normal form of an arbitrary list of terms.
-    fn normalize(mut raw: Vec<(Mono, Coeff)>) -> Expr {
-        if raw.iter().any(|(m, _)| m.has_high_sin()) {
-            raw = reduce_sines(raw);
+    /// `self ± other` by merging the sorted term lists; `self` is consumed and
+    /// its arena reused.
+    fn add_owned(mut self, other: &Expr, negate: bool) -> Expr {
+        if other.is_zero() {
+            return self;
         }
-        raw.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        let mut out: Vec<(Mono, Coeff)> = Vec::with_capacity(raw.len());
-        for (m, c) in raw {
-            match out.last_mut() {
-                Some((lm, lc)) if *lm == m => *lc = lc.add(&c),
-                _ => {
-                    if let Some((_, lc)) = out.last()
-                        && lc.is_zero()
-                    {
-                        out.pop();
+        let nb = |c: &Coeff| if negate { c.neg() } else { c.clone() };
+        let a = std::mem::take(&mut self.terms);
+        let mut arena = std::mem::take(&mut self.arena);
+        let b = &other.terms;
+        let mut terms = Vec::with_capacity(a.len() + b.len());
+        let mut live = 0usize;
+        let mut j = 0;
+        let push_b = |terms: &mut Vec<Term>, arena: &mut Vec<Factor>, t: &Term, coeff: Coeff| {
+            let start = arena.len();
+            arena.extend_from_slice(other.factors(t));
+            terms.push(Term {
+                hash: t.hash,
+                start: arena_index(start),
+                len: t.len,
+                coeff,
+            });
+        };
+        for mut ta in a {
+            while j < b.len() {
+                let tb = &b[j];
+                let ord = atom::cmp_mono(
+                    ta.hash,
+                    &arena[ta.start as usize..(ta.start + ta.len) as usize],
+                    tb.hash,
+                    other.factors(tb),
+                );
+                match ord {
+                    std::cmp::Ordering::Less => break,
+                    std::cmp::Ordering::Greater => {
+                        live += tb.len as usize;
+                        push_b(&mut terms, &mut arena, tb, nb(&tb.coeff));
+                        j += 1;
                     }
-                    out.push((m, c));
+                    std::cmp::Ordering::Equal => {
+                        ta.coeff.add_assign(&nb(&tb.coeff));
+                        j += 1;
+                        break;
+                    }
                 }
             }
+            if !ta.coeff.is_zero() {
+                live += ta.len as usize;
+                terms.push(ta);
+            }
         }
-        if let Some((_, lc)) = out.last()
-            && lc.is_zero()
-        {
-            out.pop();
+        for tb in &b[j..] {
+            live += tb.len as usize;
+            push_b(&mut terms, &mut arena, tb, nb(&tb.coeff));
         }
-        Expr { terms: out }
+        let mut e = Expr { terms, arena };
+        if e.arena.len() > 2 * live + 64 {
+            e.compact();
+        }
+        e
+    }
+
+    /// Drops unreferenced factors from the arena.
+    fn compact(&mut self) {
+        let mut arena = Vec::with_capacity(self.terms.iter().map(|t| t.len as usize).sum());
+        for t in &mut self.terms {
+            let start = arena.len();
+            arena.extend_from_slice(&self.arena[t.start as usize..(t.start + t.len) as usize]);
+            t.start = arena_index(start);
+        }
+        self.arena = arena;
     }
 
     fn add_ref(&self, other: &Expr, negate: bool) -> Expr {
-        let (a, b) = (&self.terms, &other.terms);
-        let mut out = Vec::with_capacity(a.len() + b.len());
-        let (mut i, mut j) = (0, 0);
-        let nb = |c: &Coeff| if negate { c.neg() } else { c.clone() };
-        while i < a.len() && j < b.len() {
-            match a[i].0.cmp(&b[j].0) {
-                std::cmp::Ordering::Less => {
-                    out.push(a[i].clone());
-                    i += 1;
-                }
-                std::cmp::Ordering::Greater => {
-                    out.push((b[j].0.clone(), nb(&b[j].1)));
-                    j += 1;
-                }
-                std::cmp::Ordering::Equal => {
-                    let c = a[i].1.add(&nb(&b[j].1));
-                    if !c.is_zero() {
-                        out.push((a[i].0.clone(), c));
-                    }
-                    i += 1;
-                    j += 1;
-                }
-            }
+        if self.terms.len() < other.terms.len() && !negate {
+            return other.clone().add_owned(self, false);
         }
-        out.extend_from_slice(&a[i..]);
-        out.extend(b[j..].iter().map(|(m, c)| (m.clone(), nb(c))));
-        Expr { terms: out }
+        self.clone().add_owned(other, negate)
     }
 
     fn mul_ref(&self, other: &Expr) -> Expr {
@@ -311,18 +415,28 @@ impl Expr {
             return Expr::zero();
         }
         if self.is_constant() {
-            return other.scale(&self.terms[0].1);
+            return other.scale(&self.terms[0].coeff);
         }
         if other.is_constant() {
-            return self.scale(&other.terms[0].1);
+            return self.scale(&other.terms[0].coeff);
         }
-        let mut raw = Vec::with_capacity(self.terms.len() * other.terms.len());
-        for (ma, ca) in &self.terms {
-            for (mb, cb) in &other.terms {
-                raw.push((ma.mul(mb), ca.mul(cb)));
+        let len = |e: &Expr| e.arena.len() / e.terms.len();
+        let (na, nb) = (self.terms.len(), other.terms.len());
+        // Products often collapse: start from a modest table and let it grow.
+        let mut acc = Acc::with_capacity_factors(
+            na.saturating_mul(nb).min(16 * (na + nb)),
+            na.saturating_mul(nb),
+            len(self) + len(other),
+        );
+        let bt = other.arena_order();
+        for ta in self.arena_order() {
+            let fa = self.factors(ta);
+            for &tb in &bt {
+                let h = ta.hash.wrapping_add(tb.hash);
+                acc.add_product(h, fa, other.factors(tb), ta.coeff.mul(&tb.coeff));
             }
         }
-        Expr::normalize(raw)
+        acc.finish()
     }
 
     /// Test hook: the product computed *without* the `sin² → 1 − cos²` rule,
@@ -330,46 +444,79 @@ impl Expr {
     /// catch it. Not for use outside tests.
     #[doc(hidden)]
     pub fn mul_without_sine_reduction(&self, other: &Expr) -> Expr {
-        let mut raw = Vec::new();
-        for (ma, ca) in &self.terms {
-            for (mb, cb) in &other.terms {
-                raw.push((ma.mul(mb), ca.mul(cb)));
+        let mut acc = Acc::with_capacity(self.terms.len() * other.terms.len());
+        let mut buf = Vec::new();
+        for ta in &self.terms {
+            for tb in &other.terms {
+                atom::merge_into(self.factors(ta), other.factors(tb), &mut buf);
+                let h = ta.hash.wrapping_add(tb.hash);
+                acc.add_raw(h, &buf, ta.coeff.mul(&tb.coeff));
             }
         }
-        raw.sort_unstable_by(|a, b| a.0.cmp(&b.0));
-        let mut out: Vec<(Mono, Coeff)> = Vec::new();
-        for (m, c) in raw {
-            match out.last_mut() {
-                Some((lm, lc)) if *lm == m => *lc = lc.add(&c),
-                _ => out.push((m, c)),
-            }
-        }
-        out.retain(|(_, c)| !c.is_zero());
-        Expr { terms: out }
+        acc.finish()
+    }
+
+    /// Test hook: the terms as `(factors, coefficient)` in storage order, each
+    /// factor as (atom, exponent) with the atom spelled `p:<name>`, `q:<i>`,
+    /// `c:<i>`, `s:<i>`, `qd:<i>` or `qdd:<i>`, so that suites can compare
+    /// against an independent implementation. Not for use outside tests.
+    #[doc(hidden)]
+    pub fn terms_for_test(&self) -> Vec<(Vec<(String, u32)>, BigRational)> {
+        self.iter()
+            .map(|(m, c)| {
+                let f = m
+                    .factors()
+                    .iter()
+                    .map(|&f| {
+                        let a = f_atom(f);
+                        let i = atom::index(a);
+                        let name = match kind(a) {
+                            Kind::Param => format!("p:{}", atom::param_name(a)),
+                            Kind::Q => format!("q:{i}"),
+                            Kind::Cos => format!("c:{i}"),
+                            Kind::Sin => format!("s:{i}"),
+                            Kind::Qd => format!("qd:{i}"),
+                            Kind::Qdd => format!("qdd:{i}"),
+                        };
+                        (name, f_exp(f))
+                    })
+                    .collect();
+                (f, c.to_big())
+            })
+            .collect()
     }
 
     /// Checks every rule of the normal form; `Err` names the first violation.
     /// Used by the test suites on every computed value.
     #[doc(hidden)]
     pub fn check_normal_form(&self) -> Result<(), String> {
+        for t in &self.terms {
+            if (t.start + t.len) as usize > self.arena.len() {
+                return Err("factors out of the arena".into());
+            }
+        }
         for w in self.terms.windows(2) {
-            if w[0].0 >= w[1].0 {
+            let (a, b) = (&w[0], &w[1]);
+            if atom::cmp_mono(a.hash, self.factors(a), b.hash, self.factors(b)).is_ge() {
                 return Err("terms not strictly sorted".into());
             }
         }
-        for (m, c) in &self.terms {
+        for (m, c) in self.iter() {
             if c.is_zero() {
                 return Err("zero coefficient stored".into());
             }
             if !c.is_canonical() {
                 return Err("coefficient not canonical".into());
             }
-            for w in m.0.windows(2) {
+            if m.hash != atom::hash_of(m.factors()) {
+                return Err("stale monomial hash".into());
+            }
+            for w in m.factors().windows(2) {
                 if f_atom(w[0]) >= f_atom(w[1]) {
                     return Err("monomial atoms not strictly sorted".into());
                 }
             }
-            for &f in &m.0 {
+            for &f in m.factors() {
                 if f_exp(f) == 0 {
                     return Err("zero exponent stored".into());
                 }
@@ -382,48 +529,9 @@ impl Expr {
     }
 }
 
-/// Rewrites `sin^e q_i` (e ≥ 2) as `sin^(e mod 2) q_i · (1 − cos² q_i)^(e div 2)`.
-fn reduce_sines(raw: Vec<(Mono, Coeff)>) -> Vec<(Mono, Coeff)> {
-    let mut out = Vec::with_capacity(raw.len() * 2);
-    for (m, c) in raw {
-        if !m.has_high_sin() {
-            out.push((m, c));
-            continue;
-        }
-        let mut base = Mono(Vec::with_capacity(m.0.len()));
-        let mut highs = Vec::new();
-        for &f in &m.0 {
-            let a = f_atom(f);
-            if kind(a) == Kind::Sin && f_exp(f) >= 2 {
-                highs.push((atom::index(a), f_exp(f) / 2));
-                if f_exp(f) % 2 == 1 {
-                    base.0.push(factor(a, 1));
-                }
-            } else {
-                base.0.push(f);
-            }
-        }
-        let mut list = vec![(base, c)];
-        for (j, h) in highs {
-            let cos = atom(Kind::Cos, j);
-            let mut next = Vec::with_capacity(list.len() * (h as usize + 1));
-            let mut binom = BigInt::one();
-            for k in 0..=h {
-                let mut bc = Coeff::from_big(BigRational::from_integer(binom.clone()));
-                if k % 2 == 1 {
-                    bc = bc.neg();
-                }
-                for (lm, lc) in &list {
-                    let e = lm.exp_of(cos) + 2 * k;
-                    next.push((lm.with_exp(cos, e), lc.mul(&bc)));
-                }
-                binom = binom * BigInt::from(h - k) / BigInt::from(k + 1);
-            }
-            list = next;
-        }
-        out.extend(list);
-    }
-    out
+/// An arena position as stored in a [`Term`].
+fn arena_index(i: usize) -> u32 {
+    u32::try_from(i).expect("symbolic expression too large (more than 2^32 factors)")
 }
 
 impl fmt::Debug for Expr {
@@ -468,8 +576,45 @@ macro_rules! binop {
     };
 }
 
-binop!(Add, add, |a, b| a.add_ref(b, false));
-binop!(Sub, sub, |a, b| a.add_ref(b, true));
+macro_rules! addop {
+    ($tr:ident, $m:ident, $neg:expr) => {
+        impl $tr<&Expr> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                self.add_ref(rhs, $neg)
+            }
+        }
+        impl $tr<Expr> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                if !$neg && self.terms.len() < rhs.terms.len() {
+                    rhs.add_owned(&self, false)
+                } else {
+                    self.add_owned(&rhs, $neg)
+                }
+            }
+        }
+        impl $tr<&Expr> for Expr {
+            type Output = Expr;
+            fn $m(self, rhs: &Expr) -> Expr {
+                self.add_owned(rhs, $neg)
+            }
+        }
+        impl $tr<Expr> for &Expr {
+            type Output = Expr;
+            fn $m(self, rhs: Expr) -> Expr {
+                if $neg {
+                    self.add_ref(&rhs, true)
+                } else {
+                    rhs.add_owned(self, false)
+                }
+            }
+        }
+    };
+}
+
+addop!(Add, add, false);
+addop!(Sub, sub, true);
 binop!(Mul, mul, |a, b| a.mul_ref(b));
 
 macro_rules! assignop {
@@ -487,28 +632,37 @@ macro_rules! assignop {
     };
 }
 
-assignop!(AddAssign, add_assign, +);
-assignop!(SubAssign, sub_assign, -);
+macro_rules! add_assignop {
+    ($tr:ident, $m:ident, $neg:expr) => {
+        impl $tr<Expr> for Expr {
+            fn $m(&mut self, rhs: Expr) {
+                *self = std::mem::take(self).add_owned(&rhs, $neg);
+            }
+        }
+        impl $tr<&Expr> for Expr {
+            fn $m(&mut self, rhs: &Expr) {
+                *self = std::mem::take(self).add_owned(rhs, $neg);
+            }
+        }
+    };
+}
+
+add_assignop!(AddAssign, add_assign, false);
+add_assignop!(SubAssign, sub_assign, true);
 assignop!(MulAssign, mul_assign, *);
 
 impl Neg for &Expr {
     type Output = Expr;
     fn neg(self) -> Expr {
-        Expr {
-            terms: self
-                .terms
-                .iter()
-                .map(|(m, c)| (m.clone(), c.neg()))
-                .collect(),
-        }
+        -self.clone()
     }
 }
 
 impl Neg for Expr {
     type Output = Expr;
     fn neg(mut self) -> Expr {
-        for (_, c) in &mut self.terms {
-            *c = c.neg();
+        for t in &mut self.terms {
+            t.coeff = t.coeff.neg();
         }
         self
     }
