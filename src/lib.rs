@@ -11,6 +11,7 @@ pub mod book;
 pub mod derivation;
 pub mod derive;
 pub mod dynamics;
+pub mod exercise;
 pub mod fsutil;
 pub mod homework;
 pub mod render;

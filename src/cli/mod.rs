@@ -15,7 +15,9 @@ mod book;
 mod check;
 mod derive;
 mod eval;
+mod exercise;
 mod expr;
+mod grade;
 mod homework;
 mod inverse;
 mod learn;
@@ -44,6 +46,8 @@ enum Command {
     Simulate(simulate::Args),
     Inverse(inverse::Args),
     Learn(learn::Args),
+    Exercise(exercise::Args),
+    Grade(grade::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
@@ -70,6 +74,8 @@ pub fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Inverse(args) => inverse::run(args),
         Command::Learn(args) => learn::run(args),
+        Command::Exercise(args) => exercise::run(args),
+        Command::Grade(args) => grade::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {

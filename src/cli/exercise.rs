@@ -1,0 +1,103 @@
+//! `dynbook exercise`: a randomized exercise sheet with solutions, key and Moodle quiz.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use dynbook::exercise::{self, Kind, render};
+
+use super::Outcome;
+
+/// Generate a randomized, verified exercise sheet for instructors.
+///
+/// Writes into DIR: sheet.md, sheet.tex (the statements), solutions.md, solutions.tex
+/// (statements with worked solutions), key.json (every answer slot with its expected
+/// value in plain-text syntax and LaTeX, and its tolerance) and moodle.xml (the numeric
+/// answers as Moodle "numerical" questions). The same seed always gives byte-identical
+/// files; every key entry is re-verified against the numeric algorithms (or quadrature
+/// for rigid bodies) before anything is written, and the files appear all together or
+/// not at all.
+///
+/// Without --kinds the sheet cycles through every kind; --count defaults to the number of
+/// kinds chosen.
+///
+/// Examples:
+///   dynbook exercise --list-kinds
+///   dynbook exercise --seed 7
+///   dynbook exercise --seed 7 --count 4 --kinds inertia-matrix,gravity --out week3
+///   pdflatex -output-directory week3 week3/sheet.tex
+///   dynbook grade --key week3/key.json --answers alice.toml
+#[derive(Debug, clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct Args {
+    /// Seed of the variants: same seed, same sheet.
+    #[arg(long, required_unless_present = "list_kinds")]
+    seed: Option<u64>,
+    /// Number of exercises (1..=200).
+    #[arg(long)]
+    count: Option<usize>,
+    /// Comma-separated kinds (see --list-kinds), used in turn.
+    #[arg(long, value_name = "K1,K2")]
+    kinds: Option<String>,
+    /// Output folder (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "exercises")]
+    out: PathBuf,
+    /// List the kinds with one line each.
+    #[arg(long, conflicts_with_all = ["seed", "count", "kinds"])]
+    list_kinds: bool,
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    if args.list_kinds {
+        let w = Kind::ALL.iter().map(|k| k.id().len()).max().unwrap_or(0);
+        for k in Kind::ALL {
+            println!("{:w$}  {}", k.id(), k.description());
+        }
+        return Ok(Outcome::Success);
+    }
+    let kinds = match &args.kinds {
+        Some(list) => exercise::parse_kinds(list)?,
+        None => Vec::new(),
+    };
+    let count = args.count.unwrap_or(if kinds.is_empty() {
+        Kind::ALL.len()
+    } else {
+        kinds.len()
+    });
+    let sheet = exercise::generate(args.seed.unwrap_or_default(), count, &kinds)?;
+    let files = [
+        ("sheet.md", render::markdown(&sheet, false)),
+        ("sheet.tex", render::latex(&sheet, false)),
+        ("solutions.md", render::markdown(&sheet, true)),
+        ("solutions.tex", render::latex(&sheet, true)),
+        ("key.json", render::key_json(&sheet)),
+        ("moodle.xml", render::moodle_xml(&sheet)),
+    ];
+    write_all(&args.out, &files)?;
+    eprintln!(
+        "wrote {} exercises ({} answer slots) to {}",
+        sheet.exercises.len(),
+        sheet.key().slots.len(),
+        args.out.display()
+    );
+    Ok(Outcome::Success)
+}
+
+/// Writes every file to a temporary file in `dir` first, then renames them all: on an
+/// error no partial file is left and existing files stay untouched.
+fn write_all(dir: &Path, files: &[(&str, String)]) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let mut temps = Vec::new();
+    for (name, text) in files {
+        let mut t = tempfile::NamedTempFile::new_in(dir)
+            .with_context(|| format!("{}: cannot create a temporary file", dir.display()))?;
+        t.write_all(text.as_bytes())
+            .with_context(|| format!("{}: cannot write", dir.join(name).display()))?;
+        temps.push((t, dir.join(name)));
+    }
+    for (t, path) in temps {
+        t.persist(&path)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
+    Ok(())
+}

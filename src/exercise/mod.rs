@@ -1,0 +1,253 @@
+//! Randomized exercise sheets for instructors: seeded variants of the course notes'
+//! exercises, with verified solution keys, answer checking ([`grade`]) and a Moodle
+//! export ([`render::moodle_xml`]).
+//!
+//! A sheet is plain data ([`Sheet`]: exercises made of [`Block`]s and answer slots
+//! [`KeySlot`]); [`render`] only lays it out. Every variant is drawn from one
+//! `ChaCha8Rng` seeded with the sheet's seed, so a seed always gives the same files.
+//! Degenerate variants (a constant M when the exercise asks about coupling, a zero c
+//! when it asks for Christoffel symbols, a duplicate of an earlier exercise) are redrawn
+//! with the same generator, a bounded number of times. Every key entry is re-verified
+//! before it is written ([`verify`]): symbolic answers against the numeric algorithms
+//! (CRBA, the Newton–Euler gravity pass, Christoffel symbols, the Coriolis vector) at
+//! random points, rigid-body answers against exact Gauss quadrature of the defining
+//! integrals. A failed verification is an error, never a sheet.
+
+mod generate;
+pub mod grade;
+pub mod render;
+mod robot;
+pub mod verify;
+
+use serde::{Deserialize, Serialize};
+
+pub use generate::generate;
+pub use grade::{GradeError, Report, SlotResult, grade};
+
+/// Identifier of the key format written to `key.json`.
+pub const KEY_FORMAT: &str = "dynbook-exercise-key/1";
+
+/// Relative tolerance of the numeric comparison of symbolic answers: the grader evaluates
+/// answer and key at random points and accepts a difference below this fraction of
+/// `1 + Σ|terms|` of the key. Exact answers differ by rounding only (≈1e-14); 1e-6 also
+/// accepts coefficients written as decimals rounded to 7 significant digits, and still
+/// rejects any changed coefficient, sign or joint index (a change of at least ~1 %).
+pub const SYMBOLIC_TOL: f64 = 1e-6;
+
+/// Relative tolerance of numeric answers (0.1 %): students evaluate by hand or with a
+/// calculator, so three significant digits are asked for.
+pub const NUMBER_REL_TOL: f64 = 1e-3;
+
+/// The kinds of exercises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Kind {
+    PrimitiveInertia,
+    Steiner,
+    Koenig,
+    InertiaMatrix,
+    Christoffel,
+    Gravity,
+    Factorization,
+    Structure,
+    NumericInstance,
+}
+
+impl Kind {
+    /// All kinds, in the order of the course notes.
+    pub const ALL: [Kind; 9] = [
+        Kind::PrimitiveInertia,
+        Kind::Steiner,
+        Kind::Koenig,
+        Kind::InertiaMatrix,
+        Kind::Christoffel,
+        Kind::Gravity,
+        Kind::Factorization,
+        Kind::Structure,
+        Kind::NumericInstance,
+    ];
+
+    /// The id used on the command line and in `key.json`.
+    pub fn id(self) -> &'static str {
+        match self {
+            Kind::PrimitiveInertia => "primitive-inertia",
+            Kind::Steiner => "steiner",
+            Kind::Koenig => "koenig",
+            Kind::InertiaMatrix => "inertia-matrix",
+            Kind::Christoffel => "christoffel",
+            Kind::Gravity => "gravity",
+            Kind::Factorization => "factorization",
+            Kind::Structure => "structure",
+            Kind::NumericInstance => "numeric-instance",
+        }
+    }
+
+    /// One line describing the kind.
+    pub fn description(self) -> &'static str {
+        match self {
+            Kind::PrimitiveInertia => "inertia matrix I_c of a homogeneous primitive body",
+            Kind::Steiner => "Steiner: inertia matrix about a point shifted from the CoM",
+            Kind::Koenig => "König: kinetic energy of a body given v_c and omega",
+            Kind::InertiaMatrix => "M(q) of a random 2-3 DoF robot (planar or spatial)",
+            Kind::Christoffel => "Christoffel matrices C_k and c(q, qd) of a random robot",
+            Kind::Gravity => "gravity vector g(q) for a given gravity direction",
+            Kind::Factorization => "is a given S a factorization? is Mdot - 2S skew?",
+            Kind::Structure => "the course notes' questions Q1-Q3 for a random robot",
+            Kind::NumericInstance => "evaluate M, c, g at given q, qd with numeric parameters",
+        }
+    }
+
+    /// The kind with id `id`.
+    pub fn from_id(id: &str) -> Option<Kind> {
+        Kind::ALL.into_iter().find(|k| k.id() == id)
+    }
+}
+
+/// Errors of the exercise generator.
+#[derive(Debug, thiserror::Error)]
+pub enum ExerciseError {
+    #[error("--kinds: unknown kind '{kind}' (known: {known})")]
+    UnknownKind { kind: String, known: String },
+    #[error("--count: {count}: the count must be between 1 and {max}")]
+    Count { count: usize, max: usize },
+    #[error(
+        "exercise {exercise} ({kind}): no non-degenerate variant found in {tries} draws: {reason}"
+    )]
+    Degenerate {
+        exercise: String,
+        kind: &'static str,
+        tries: usize,
+        reason: String,
+    },
+    #[error("exercise {exercise} ({kind}): key verification failed: {slot}: {detail}")]
+    Verification {
+        exercise: String,
+        kind: &'static str,
+        slot: String,
+        detail: String,
+    },
+    #[error("exercise {exercise}: derivation failed: {source}")]
+    Derive {
+        exercise: String,
+        #[source]
+        source: crate::derive::DeriveError,
+    },
+}
+
+/// A piece of an exercise text. Inline math is written `$...$` in the prose (valid in
+/// Markdown and, after [`crate::render::prose_tex`], in LaTeX).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Block {
+    /// A paragraph of prose with inline math.
+    Text(String),
+    /// A displayed equation (LaTeX, without delimiters).
+    Math(String),
+    /// A table: header cells and rows, each cell prose with inline math.
+    Table(Vec<String>, Vec<Vec<String>>),
+}
+
+/// The expected value of an answer slot.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case")]
+pub enum Expected {
+    /// A symbolic expression (plain-text syntax of [`crate::symbolic::parse`]).
+    Expr { text: String, latex: String },
+    /// A matrix (a vector is a one-column matrix) of symbolic entries, row by row.
+    Matrix {
+        rows: usize,
+        cols: usize,
+        entries: Vec<Vec<Entry>>,
+    },
+    /// A number; `tolerance` of the slot is absolute.
+    Number {
+        value: f64,
+        text: String,
+        latex: String,
+    },
+    /// One of a few short answers (e.g. `yes` / `no`).
+    Choice { value: String, options: Vec<String> },
+    /// A set of joint variables, e.g. `q2, q3` (`none` for the empty set).
+    Joints { joints: Vec<u32>, text: String },
+}
+
+/// One entry of a matrix answer.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Entry {
+    pub text: String,
+    pub latex: String,
+}
+
+/// One answer slot of the key.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct KeySlot {
+    /// Stable id, e.g. `e3-M` (a TOML bare key).
+    pub id: String,
+    /// Kind id of the exercise it belongs to.
+    pub kind: String,
+    /// What is asked, in plain text.
+    pub prompt: String,
+    #[serde(flatten)]
+    pub expected: Expected,
+    /// Relative tolerance of the numeric comparison for symbolic slots
+    /// ([`SYMBOLIC_TOL`]), absolute tolerance for numbers, 0 for choices.
+    pub tolerance: f64,
+    /// Parameters (symbols other than q, q̇) an answer may use.
+    pub symbols: Vec<String>,
+    /// Number of joints of the robot (0 for rigid-body exercises).
+    pub dof: usize,
+}
+
+/// The key of a sheet (`key.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Key {
+    pub format: String,
+    pub seed: u64,
+    pub slots: Vec<KeySlot>,
+}
+
+/// One exercise: statement, worked solution and answer slots.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Exercise {
+    /// `e1`, `e2`, ...
+    pub id: String,
+    pub kind: Kind,
+    pub title: String,
+    pub statement: Vec<Block>,
+    pub solution: Vec<Block>,
+    pub slots: Vec<KeySlot>,
+}
+
+/// A generated, verified sheet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sheet {
+    pub seed: u64,
+    pub exercises: Vec<Exercise>,
+}
+
+impl Sheet {
+    /// The answer key of every slot, in sheet order.
+    pub fn key(&self) -> Key {
+        Key {
+            format: KEY_FORMAT.to_owned(),
+            seed: self.seed,
+            slots: self
+                .exercises
+                .iter()
+                .flat_map(|e| e.slots.iter().cloned())
+                .collect(),
+        }
+    }
+}
+
+/// Parses a comma-separated list of kind ids.
+pub fn parse_kinds(list: &str) -> Result<Vec<Kind>, ExerciseError> {
+    list.split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .map(|s| {
+            Kind::from_id(s).ok_or_else(|| ExerciseError::UnknownKind {
+                kind: s.to_owned(),
+                known: Kind::ALL.map(Kind::id).join(", "),
+            })
+        })
+        .collect()
+}
