@@ -150,7 +150,7 @@ fn ascii_tex(s: &str) -> String {
         .replace('²', "\\ensuremath{^2}")
         .replace('…', "\\ldots{}")
         .replace('–', "--")
-        .replace('ö', "\\"o")
+        .replace('ö', "\\\"o")
         .replace('≤', "\\ensuremath{\\le}")
 }
 
