@@ -407,6 +407,9 @@ fn rigid(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                     Block::Math(format!("I_c = {}", pmatrix(&dyn_m(&i_c)))),
                 ],
                 slots: vec![slot],
+                robot: None,
+                body: Some(body),
+                at: None,
             }))
         }
         Kind::Steiner => {
@@ -435,6 +438,9 @@ fn rigid(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                     Block::Math(format!("I_O = {}", pmatrix(&dyn_m(&i_o)))),
                 ],
                 slots: vec![slot],
+                robot: None,
+                body: Some(body),
+                at: None,
             }))
         }
         _ => {
@@ -466,6 +472,9 @@ fn rigid(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                     Block::Math(format!("T = {} \\approx {}\\ \\mathrm{{J}}", t.to_latex(), number_text(tv))),
                 ],
                 slots: vec![slot],
+                robot: None,
+                body: Some(body),
+                at: None,
             }))
         }
     }
@@ -698,6 +707,9 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
         statement,
         solution,
         slots,
+        robot: Some(model),
+        body: None,
+        at: None,
     }))
 }
 
@@ -761,5 +773,8 @@ fn numeric_instance(id: &str, rng: &mut ChaCha8Rng) -> Draw {
         statement,
         solution,
         slots,
+        robot: Some(model),
+        body: None,
+        at: Some((q, qd)),
     }))
 }

@@ -214,6 +214,12 @@ pub struct Exercise {
     pub statement: Vec<Block>,
     pub solution: Vec<Block>,
     pub slots: Vec<KeySlot>,
+    /// The robot of a robot exercise (its `[values]` are the sheet's values).
+    pub robot: Option<crate::robot::Model>,
+    /// The body of a rigid-body exercise.
+    pub body: Option<crate::rigid_body::Body>,
+    /// The configuration and velocity `(q, q̇)` of a numeric instance.
+    pub at: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// A generated, verified sheet.

@@ -1,0 +1,337 @@
+//! Exercise sheets: determinism, distinct variants, every key entry re-verified here
+//! against the numeric algorithms and closed forms independently of the generator, and
+//! the grader accepting equivalent rewrites and rejecting perturbations.
+
+use std::collections::BTreeMap;
+
+use dynbook::dynamics::{self, Data, NumericModel};
+use dynbook::exercise::grade::{Answer, Verdict, read_answers};
+use dynbook::exercise::{Expected, Key, KeySlot, Kind, Sheet, generate, grade, render, verify};
+use dynbook::symbolic::{Expr, Point, parse};
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn files(sheet: &Sheet) -> Vec<String> {
+    vec![
+        render::markdown(sheet, false),
+        render::latex(sheet, false),
+        render::markdown(sheet, true),
+        render::latex(sheet, true),
+        render::key_json(sheet),
+        render::moodle_xml(sheet),
+    ]
+}
+
+#[test]
+fn same_seed_same_files_and_distinct_seeds_distinct_variants() {
+    let a = generate(11, 9, &[]).unwrap();
+    let b = generate(11, 9, &[]).unwrap();
+    assert_eq!(files(&a), files(&b));
+    let c = generate(12, 9, &[]).unwrap();
+    assert_ne!(render::key_json(&a), render::key_json(&c));
+    // Every exercise of a different seed differs from its counterpart.
+    let differs = a
+        .exercises
+        .iter()
+        .zip(&c.exercises)
+        .filter(|(x, y)| x.statement != y.statement)
+        .count();
+    assert!(differs >= 8, "only {differs} of 9 exercises differ");
+}
+
+#[test]
+fn no_duplicate_variants_within_a_sheet() {
+    let s = generate(3, 12, &[Kind::PrimitiveInertia, Kind::Gravity]).unwrap();
+    for (i, x) in s.exercises.iter().enumerate() {
+        for y in &s.exercises[i + 1..] {
+            assert_ne!(x.statement, y.statement, "{} duplicates {}", x.id, y.id);
+        }
+    }
+}
+
+fn entries(slot: &KeySlot) -> Vec<Vec<Expr>> {
+    match &slot.expected {
+        Expected::Matrix { entries, .. } => entries
+            .iter()
+            .map(|r| r.iter().map(|e| parse(&e.text).unwrap()).collect())
+            .collect(),
+        other => panic!("{}: not a matrix: {other:?}", slot.id),
+    }
+}
+
+/// Tolerance: relative to 1 + Σ|terms| of the key at the point; both sides are a few
+/// hundred flops (≈1e-14), 1e-9 catches any wrong coefficient.
+const TOL: f64 = 1e-9;
+
+fn agree(slot: &str, key: &[Vec<Expr>], num: &DMatrix<f64>, p: &Point) {
+    for (r, row) in key.iter().enumerate() {
+        for (c, e) in row.iter().enumerate() {
+            let v = e.eval(p).unwrap();
+            let scale = 1.0 + e.eval_magnitude(p).unwrap();
+            assert!(
+                (v - num[(r, c)]).abs() <= TOL * scale,
+                "{slot} ({r},{c}): key {v} vs numeric {}",
+                num[(r, c)]
+            );
+        }
+    }
+}
+
+/// Re-verifies every symbolic robot key of `sheet` with the numeric algorithms called
+/// here, and every rigid-body key against the closed-form `Body::inertia_matrix`.
+fn reverify(sheet: &Sheet) -> usize {
+    let mut checked = 0;
+    let mut rng = ChaCha8Rng::seed_from_u64(99);
+    for ex in &sheet.exercises {
+        if let Some(body) = &ex.body
+            && ex.kind == Kind::PrimitiveInertia
+        {
+            let key = entries(&ex.slots[0]);
+            let i = body.inertia_matrix();
+            let p = Point::new(&[], &[], &[]);
+            agree(&ex.slots[0].id, &key, &DMatrix::from_fn(3, 3, |r, c| i[(r, c)]), &p);
+            checked += 1;
+        }
+        let Some(model) = &ex.robot else { continue };
+        let n = model.dof();
+        for _ in 0..3 {
+            let values: BTreeMap<String, f64> = model
+                .symbols()
+                .into_iter()
+                .map(|s| (s, rng.random_range(0.5..1.5)))
+                .collect();
+            let nm = NumericModel::from_model(model, &values).unwrap();
+            let mut data = Data::new(&nm);
+            let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+            let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+            let mut p = Point::new(&q, &qd, &vec![0.0; n]);
+            for (k, v) in &values {
+                p = p.with_param(k, *v);
+            }
+            for slot in &ex.slots {
+                let name = slot.id.rsplit('-').next().unwrap();
+                let num: DMatrix<f64> = match name {
+                    "M" => dynamics::crba(&nm, &mut data, &q).clone(),
+                    "g" => DMatrix::from_column_slice(n, 1, dynamics::gravity(&nm, &mut data, &q).as_slice()),
+                    "c" => DMatrix::from_column_slice(
+                        n,
+                        1,
+                        dynamics::coriolis_vector(&nm, &mut data, &q, &qd).as_slice(),
+                    ),
+                    k if k.starts_with('C') => {
+                        let k: usize = k[1..].parse().unwrap();
+                        dynamics::christoffel(&nm, &mut data, &q)[k - 1].clone()
+                    }
+                    _ => continue,
+                };
+                agree(&slot.id, &entries(slot), &num, &p);
+                checked += 1;
+            }
+        }
+    }
+    checked
+}
+
+#[test]
+fn every_key_entry_agrees_with_the_numeric_algorithms() {
+    let kinds = [
+        Kind::PrimitiveInertia,
+        Kind::InertiaMatrix,
+        Kind::Christoffel,
+        Kind::Gravity,
+    ];
+    let mut checked = 0;
+    for seed in 0..4 {
+        checked += reverify(&generate(seed, 8, &kinds).unwrap());
+    }
+    assert!(checked > 50, "only {checked} checks");
+}
+
+#[test]
+fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
+    let s = generate(5, 3, &[Kind::NumericInstance]).unwrap();
+    for ex in &s.exercises {
+        let model = ex.robot.as_ref().unwrap();
+        let values: BTreeMap<String, f64> = model
+            .values
+            .iter()
+            .map(|(k, v)| (k.clone(), v.constant().unwrap()))
+            .collect();
+        let nm = NumericModel::from_model(model, &values).unwrap();
+        let mut data = Data::new(&nm);
+        let (q, qd) = ex.at.clone().unwrap();
+        let m = dynamics::crba(&nm, &mut data, &q).clone();
+        let c = dynamics::coriolis_vector(&nm, &mut data, &q, &qd).clone();
+        let g = dynamics::gravity(&nm, &mut data, &q).clone();
+        for slot in &ex.slots {
+            let Expected::Number { value, .. } = slot.expected else { panic!() };
+            let name = slot.id.rsplit('-').next().unwrap();
+            let idx: Vec<usize> = name[1..].chars().map(|d| d.to_digit(10).unwrap() as usize - 1).collect();
+            let want = match &name[..1] {
+                "m" => m[(idx[0], idx[1])],
+                "c" => c[idx[0]],
+                _ => g[idx[0]],
+            };
+            // The key is printed with 6 decimals; the slot tolerance is 0.1 %.
+            assert!((value - want).abs() <= slot.tolerance, "{}: {value} vs {want}", slot.id);
+        }
+    }
+}
+
+#[test]
+fn a_deliberately_wrong_key_is_caught_by_the_verification() {
+    let s = generate(2, 1, &[Kind::InertiaMatrix]).unwrap();
+    let ex = &s.exercises[0];
+    let model = ex.robot.as_ref().unwrap();
+    let mut key = entries(&ex.slots[0]);
+    assert!(verify::check_robot(model, verify::Quantity::M, &key, 1).is_ok());
+    key[0][0] = &key[0][0] * Expr::ratio(21, 20);
+    assert!(verify::check_robot(model, verify::Quantity::M, &key, 1).is_err());
+    // And a swapped gravity key.
+    let g: Vec<Vec<Expr>> = (0..model.dof()).map(|_| vec![Expr::zero()]).collect();
+    assert!(verify::check_robot(model, verify::Quantity::G, &g, 1).is_err());
+}
+
+// ------------------------------------------------------------------ grading
+
+fn key_of(seed: u64, kinds: &[Kind]) -> Key {
+    generate(seed, kinds.len(), kinds).unwrap().key()
+}
+
+fn answers_from_key(key: &Key) -> BTreeMap<String, Answer> {
+    key.slots
+        .iter()
+        .map(|s| {
+            let a = match &s.expected {
+                Expected::Expr { text, .. } => Answer::One(text.clone()),
+                Expected::Matrix { entries, .. } => Answer::Rows(
+                    entries
+                        .iter()
+                        .map(|r| r.iter().map(|e| e.text.clone()).collect())
+                        .collect(),
+                ),
+                Expected::Number { value, .. } => Answer::One(format!("{value}")),
+                Expected::Choice { value, .. } => Answer::One(value.to_uppercase()),
+                Expected::Joints { joints, .. } => Answer::One(
+                    joints.iter().rev().map(|i| format!("q{i}")).collect::<Vec<_>>().join(","),
+                ),
+            };
+            (s.id.clone(), a)
+        })
+        .collect()
+}
+
+#[test]
+fn the_key_itself_scores_full_marks_and_wrong_answers_are_caught() {
+    let key = key_of(4, &Kind::ALL);
+    let mut answers = answers_from_key(&key);
+    let r = grade(&key, &answers, "a.json").unwrap();
+    assert_eq!(r.score, r.max_score, "{}", r.table());
+    // Flip every choice and scale every number: each such slot becomes wrong.
+    let mut flipped = 0;
+    for s in &key.slots {
+        match &s.expected {
+            Expected::Choice { value, .. } => {
+                let other = if value == "yes" { "no" } else { "yes" };
+                answers.insert(s.id.clone(), Answer::One(other.into()));
+                flipped += 1;
+            }
+            Expected::Number { value, .. } => {
+                answers.insert(s.id.clone(), Answer::One(format!("{}", value * 1.01 + 0.01)));
+                flipped += 1;
+            }
+            _ => {}
+        }
+    }
+    let r = grade(&key, &answers, "a.json").unwrap();
+    assert!((r.max_score - r.score - flipped as f64).abs() < 1e-12, "{}", r.table());
+}
+
+#[test]
+fn parse_errors_missing_and_unknown_slots() {
+    let key = key_of(4, &[Kind::Gravity]);
+    let id = key.slots[0].id.clone();
+    let mut a = BTreeMap::new();
+    let mut rows: Vec<Vec<String>> = (0..key.slots[0].dof).map(|_| vec!["0".to_owned()]).collect();
+    rows[0][0] = "m1*(".into();
+    a.insert(id.clone(), Answer::Rows(rows));
+    let r = grade(&key, &a, "a.toml").unwrap();
+    assert_eq!(r.slots[0].verdict, Verdict::DidNotParse);
+    assert!(r.slots[0].entries[0].message.contains("column 4"), "{:?}", r.slots[0]);
+    let r = grade(&key, &BTreeMap::new(), "a.toml").unwrap();
+    assert_eq!(r.slots[0].verdict, Verdict::Missing);
+    a.insert("e99-M".into(), Answer::One("0".into()));
+    let e = grade(&key, &a, "a.toml").unwrap_err().to_string();
+    assert!(e.contains("unknown slot id 'e99-M'"), "{e}");
+    assert!(read_answers("a.toml", "x = [").is_err());
+    assert!(read_answers("a.json", "[1, 2]").is_err());
+}
+
+/// Symbolic slots of a few sheets with robot answers: (slot, entry text).
+fn symbolic_entries() -> Vec<(KeySlot, String)> {
+    let mut out = Vec::new();
+    for seed in 0..3 {
+        let key = key_of(seed, &[Kind::InertiaMatrix, Kind::Gravity, Kind::Christoffel]);
+        for s in key.slots {
+            if let Expected::Matrix { entries, .. } = &s.expected {
+                for e in entries.iter().flatten() {
+                    if parse(&e.text).unwrap() != Expr::zero() {
+                        out.push((s.clone(), e.text.clone()));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn single(slot: &KeySlot, text: &str, answer: &str) -> Verdict {
+    dynbook::exercise::grade::compare_expr(slot, text, answer).verdict
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn equivalent_rewrites_are_accepted(pick in any::<prop::sample::Index>(), how in 0..5usize, j in 1..=3u32) {
+        let all = symbolic_entries();
+        let (slot, text) = &all[pick.index(all.len())];
+        let e = parse(text).unwrap();
+        let rewritten = match how {
+            // Multiply by sin² + cos² of some joint.
+            0 => format!("({text})*(sin(q{j})^2 + cos(q{j})^2)"),
+            // cos² ↔ 1 − sin² wherever it occurs.
+            1 => text.replace(&format!("cos(q{j})^2"), &format!("(1 - sin(q{j})^2)")),
+            // The collected display form.
+            2 => e.to_display_text(),
+            // Expand/collect: (t)(1 + x) − (t)x.
+            3 => format!("({text})*(1 + q{j}) - q{j}*({text})"),
+            // Terms in reverse order.
+            _ => {
+                let neg = parse(&format!("-({text})")).unwrap().to_text();
+                format!("-({neg})")
+            }
+        };
+        let v = single(slot, text, &rewritten);
+        prop_assert!(matches!(v, Verdict::Correct | Verdict::CorrectNumeric), "{rewritten} for {text}: {v:?}");
+    }
+
+    #[test]
+    fn perturbations_are_rejected(pick in any::<prop::sample::Index>(), how in 0..3usize, j in 1..=3u32) {
+        let all = symbolic_entries();
+        let (slot, text) = &all[pick.index(all.len())];
+        let perturbed = match how {
+            0 => format!("101/100*({text})"),
+            1 => format!("-({text})"),
+            _ => {
+                let k = if j == 3 { 1 } else { j + 1 };
+                text.replace(&format!("q{j}"), &format!("q{k}"))
+            }
+        };
+        prop_assume!(parse(&perturbed).unwrap() != parse(text).unwrap());
+        let v = single(slot, text, &perturbed);
+        prop_assert_eq!(v, Verdict::Wrong, "{} accepted for {}", perturbed, text);
+    }
+}
