@@ -259,7 +259,7 @@ fn parse_errors_missing_and_unknown_slots() {
     a.insert(id.clone(), Answer::Rows(rows));
     let r = grade(&key, &a, "a.toml").unwrap();
     assert_eq!(r.slots[0].verdict, Verdict::DidNotParse);
-    assert!(r.slots[0].entries[0].message.contains("column 4"), "{:?}", r.slots[0]);
+    assert!(r.slots[0].entries[0].message.contains("column 5"), "{:?}", r.slots[0]);
     let r = grade(&key, &BTreeMap::new(), "a.toml").unwrap();
     assert_eq!(r.slots[0].verdict, Verdict::Missing);
     a.insert("e99-M".into(), Answer::One("0".into()));

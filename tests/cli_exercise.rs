@@ -1,0 +1,225 @@
+//! `dynbook exercise` and `dynbook grade` from the command line: the six files,
+//! byte-identical per seed, LaTeX that compiles, a well-formed Moodle quiz with one
+//! question per numeric slot, grading and its errors (exit 2, one line).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn dynbook(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dynbook"))
+        .args(args)
+        .output()
+        .expect("run dynbook")
+}
+
+fn err(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const FILES: [&str; 6] = [
+    "sheet.md",
+    "sheet.tex",
+    "solutions.md",
+    "solutions.tex",
+    "key.json",
+    "moodle.xml",
+];
+
+fn exercise(dir: &Path, seed: &str, extra: &[&str]) -> Output {
+    let mut args = vec!["exercise", "--seed", seed, "--out", dir.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    dynbook(&args)
+}
+
+/// A minimal XML well-formedness check: declaration, balanced and properly nested tags,
+/// entity references only from the predefined five, no raw `<` or `&` in text.
+fn well_formed(xml: &str) -> Result<usize, String> {
+    let body = xml
+        .strip_prefix("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n")
+        .ok_or("missing declaration")?;
+    let mut stack: Vec<String> = Vec::new();
+    let mut rest = body;
+    let mut elements = 0;
+    while let Some(i) = rest.find(['<', '&']) {
+        let text = &rest[..i];
+        if text.contains('>') {
+            return Err(format!("raw '>' in text near {text:?}"));
+        }
+        rest = &rest[i..];
+        if rest.starts_with('&') {
+            let end = rest.find(';').ok_or("unterminated entity")?;
+            let name = &rest[1..end];
+            if !["amp", "lt", "gt", "quot", "apos"].contains(&name) {
+                return Err(format!("unknown entity &{name};"));
+            }
+            rest = &rest[end + 1..];
+            continue;
+        }
+        let end = rest.find('>').ok_or("unterminated tag")?;
+        let tag = &rest[1..end];
+        if tag.contains('<') {
+            return Err(format!("'<' inside tag {tag:?}"));
+        }
+        if let Some(name) = tag.strip_prefix('/') {
+            let open = stack.pop().ok_or(format!("unbalanced </{name}>"))?;
+            if open != name {
+                return Err(format!("<{open}> closed by </{name}>"));
+            }
+        } else if !tag.ends_with('/') {
+            let name = tag.split_whitespace().next().unwrap_or("").to_owned();
+            // Attribute values must be quoted in pairs.
+            if tag.matches('"').count() % 2 != 0 {
+                return Err(format!("unbalanced quotes in <{tag}>"));
+            }
+            stack.push(name);
+            elements += 1;
+        }
+        rest = &rest[end + 1..];
+    }
+    if rest.trim().is_empty() && stack.is_empty() {
+        Ok(elements)
+    } else {
+        Err(format!("unclosed {stack:?}"))
+    }
+}
+
+#[test]
+fn well_formedness_checker_catches_broken_xml() {
+    let decl = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+    assert!(well_formed(&format!("{decl}<a><b>x</b></a>\n")).is_ok());
+    assert!(well_formed(&format!("{decl}<a><b>x</a></b>\n")).is_err());
+    assert!(well_formed(&format!("{decl}<a>x & y</a>\n")).is_err());
+    assert!(well_formed(&format!("{decl}<a>x < y</a>\n")).is_err());
+    assert!(well_formed(&format!("{decl}<a>\n")).is_err());
+}
+
+#[test]
+fn exercise_writes_six_identical_files_per_seed_and_they_are_valid() {
+    let a = tempfile::tempdir().unwrap();
+    let b = tempfile::tempdir().unwrap();
+    let o = exercise(a.path(), "21", &[]);
+    assert!(o.status.success(), "{}", err(&o));
+    assert!(exercise(b.path(), "21", &[]).status.success());
+    for f in FILES {
+        let x = std::fs::read(a.path().join(f)).unwrap();
+        assert_eq!(x, std::fs::read(b.path().join(f)).unwrap(), "{f} differs");
+        assert!(!x.is_empty());
+    }
+    let c = tempfile::tempdir().unwrap();
+    assert!(exercise(c.path(), "22", &[]).status.success());
+    assert_ne!(
+        std::fs::read(a.path().join("key.json")).unwrap(),
+        std::fs::read(c.path().join("key.json")).unwrap()
+    );
+    // Moodle: well-formed, one numerical question per numeric slot.
+    let key: Value =
+        serde_json::from_str(&std::fs::read_to_string(a.path().join("key.json")).unwrap()).unwrap();
+    let slots = key["slots"].as_array().unwrap();
+    let numeric = slots.iter().filter(|s| s["type"] == "number").count();
+    assert!(numeric > 3);
+    for s in slots {
+        assert!(s["id"].is_string() && s["kind"].is_string() && s["tolerance"].is_number());
+        if s["type"] == "matrix" {
+            assert!(s["entries"][0][0]["text"].is_string() && s["entries"][0][0]["latex"].is_string());
+        }
+    }
+    let xml = std::fs::read_to_string(a.path().join("moodle.xml")).unwrap();
+    well_formed(&xml).unwrap();
+    assert_eq!(xml.matches("<question type=\"numerical\">").count(), numeric);
+    assert_eq!(xml.matches("<tolerance>").count(), numeric);
+    if std::env::var_os("DYNBOOK_SKIP_LATEX").is_none() {
+        for f in ["sheet.tex", "solutions.tex"] {
+            let o = Command::new("pdflatex")
+                .args(["-interaction=nonstopmode", "-halt-on-error", f])
+                .current_dir(a.path())
+                .output()
+                .expect("pdflatex (set DYNBOOK_SKIP_LATEX to skip)");
+            assert!(o.status.success(), "{f}: {}", String::from_utf8_lossy(&o.stdout));
+        }
+    }
+}
+
+#[test]
+fn list_kinds_and_bad_usage() {
+    let o = dynbook(&["exercise", "--list-kinds"]);
+    assert!(o.status.success());
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert_eq!(out.lines().count(), 9);
+    assert!(out.contains("numeric-instance"));
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("x");
+    let o = exercise(&out, "1", &["--kinds", "steiner,nope"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(err(&o).lines().count(), 1, "{}", err(&o));
+    assert!(err(&o).contains("unknown kind 'nope'"), "{}", err(&o));
+    assert!(!out.exists(), "no partial output");
+    let o = exercise(&out, "1", &["--count", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> String {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_owned()
+}
+
+#[test]
+fn grade_scores_answers_and_reports_bad_files() {
+    let d = tempfile::tempdir().unwrap();
+    assert!(exercise(d.path(), "5", &["--kinds", "gravity,koenig,structure"]).status.success());
+    let key_path = d.path().join("key.json");
+    let key: Value = serde_json::from_str(&std::fs::read_to_string(&key_path).unwrap()).unwrap();
+    let keyp = key_path.to_str().unwrap();
+    // Answers from the key: the gravity vector as a flat array, the rest as text.
+    let mut answers = serde_json::Map::new();
+    let mut toml = String::new();
+    for s in key["slots"].as_array().unwrap() {
+        let id = s["id"].as_str().unwrap().to_owned();
+        let v = match s["type"].as_str().unwrap() {
+            "matrix" => Value::Array(
+                s["entries"].as_array().unwrap().iter().map(|r| r[0]["text"].clone()).collect(),
+            ),
+            "number" => s["value"].clone(),
+            "choice" => s["value"].clone(),
+            _ => s["text"].clone(),
+        };
+        toml.push_str(&format!("{id} = {v}\n"));
+        answers.insert(id, v);
+    }
+    let good = write(d.path(), "good.json", &Value::Object(answers.clone()).to_string());
+    let o = dynbook(&["grade", "--key", keyp, "--answers", &good, "--json"]);
+    assert!(o.status.success(), "{}", err(&o));
+    let r: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(r["score"], r["max_score"], "{r}");
+    let good_toml = write(d.path(), "good.toml", &toml);
+    let o = dynbook(&["grade", "--key", keyp, "--answers", &good_toml]);
+    assert!(o.status.success(), "{}", err(&o));
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(table.contains("total: 5.00 / 5"), "{table}");
+    // A deliberately wrong answer: the gravity entry with a flipped sign.
+    let gid = "e1-g";
+    let g0 = answers[gid][0].as_str().unwrap().to_owned();
+    answers[gid][0] = Value::String(format!("-({g0})"));
+    let bad = write(d.path(), "bad.json", &Value::Object(answers.clone()).to_string());
+    let o = dynbook(&["grade", "--key", keyp, "--answers", &bad]);
+    assert!(o.status.success(), "grading is not a failure");
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(table.contains("e1-g") && table.contains("wrong"), "{table}");
+    assert!(!table.contains("total: 5.00"), "{table}");
+    // Unknown slot, malformed files: exit 2, one line naming the file.
+    answers.insert("e9-x".into(), Value::String("0".into()));
+    let unknown = write(d.path(), "unknown.json", &Value::Object(answers).to_string());
+    for (file, needle) in [
+        (unknown, "unknown slot id 'e9-x'"),
+        (write(d.path(), "broken.toml", "e1-g = [\n"), "broken.toml"),
+        (write(d.path(), "broken.json", "{\"e1-g\": "), "broken.json"),
+        (write(d.path(), "list.json", "[1]"), "expected a map"),
+    ] {
+        let o = dynbook(&["grade", "--key", keyp, "--answers", &file]);
+        assert_eq!(o.status.code(), Some(2), "{file}");
+        assert_eq!(err(&o).lines().count(), 1, "{}", err(&o));
+        assert!(err(&o).contains(needle), "{}", err(&o));
+    }
+}
