@@ -122,12 +122,17 @@ fn exercise_writes_six_identical_files_per_seed_and_they_are_valid() {
     for s in slots {
         assert!(s["id"].is_string() && s["kind"].is_string() && s["tolerance"].is_number());
         if s["type"] == "matrix" {
-            assert!(s["entries"][0][0]["text"].is_string() && s["entries"][0][0]["latex"].is_string());
+            assert!(
+                s["entries"][0][0]["text"].is_string() && s["entries"][0][0]["latex"].is_string()
+            );
         }
     }
     let xml = std::fs::read_to_string(a.path().join("moodle.xml")).unwrap();
     well_formed(&xml).unwrap();
-    assert_eq!(xml.matches("<question type=\"numerical\">").count(), numeric);
+    assert_eq!(
+        xml.matches("<question type=\"numerical\">").count(),
+        numeric
+    );
     assert_eq!(xml.matches("<tolerance>").count(), numeric);
     if std::env::var_os("DYNBOOK_SKIP_LATEX").is_none() {
         for f in ["sheet.tex", "solutions.tex"] {
@@ -136,7 +141,11 @@ fn exercise_writes_six_identical_files_per_seed_and_they_are_valid() {
                 .current_dir(a.path())
                 .output()
                 .expect("pdflatex (set DYNBOOK_SKIP_LATEX to skip)");
-            assert!(o.status.success(), "{f}: {}", String::from_utf8_lossy(&o.stdout));
+            assert!(
+                o.status.success(),
+                "{f}: {}",
+                String::from_utf8_lossy(&o.stdout)
+            );
         }
     }
 }
@@ -168,7 +177,11 @@ fn write(dir: &Path, name: &str, text: &str) -> String {
 #[test]
 fn grade_scores_answers_and_reports_bad_files() {
     let d = tempfile::tempdir().unwrap();
-    assert!(exercise(d.path(), "5", &["--kinds", "gravity,koenig,structure"]).status.success());
+    assert!(
+        exercise(d.path(), "5", &["--kinds", "gravity,koenig,structure"])
+            .status
+            .success()
+    );
     let key_path = d.path().join("key.json");
     let key: Value = serde_json::from_str(&std::fs::read_to_string(&key_path).unwrap()).unwrap();
     let keyp = key_path.to_str().unwrap();
@@ -179,7 +192,12 @@ fn grade_scores_answers_and_reports_bad_files() {
         let id = s["id"].as_str().unwrap().to_owned();
         let v = match s["type"].as_str().unwrap() {
             "matrix" => Value::Array(
-                s["entries"].as_array().unwrap().iter().map(|r| r[0]["text"].clone()).collect(),
+                s["entries"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|r| r[0]["text"].clone())
+                    .collect(),
             ),
             "number" => s["value"].clone(),
             "choice" => s["value"].clone(),
@@ -188,7 +206,11 @@ fn grade_scores_answers_and_reports_bad_files() {
         toml.push_str(&format!("{id} = {v}\n"));
         answers.insert(id, v);
     }
-    let good = write(d.path(), "good.json", &Value::Object(answers.clone()).to_string());
+    let good = write(
+        d.path(),
+        "good.json",
+        &Value::Object(answers.clone()).to_string(),
+    );
     let o = dynbook(&["grade", "--key", keyp, "--answers", &good, "--json"]);
     assert!(o.status.success(), "{}", err(&o));
     let r: Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -202,7 +224,11 @@ fn grade_scores_answers_and_reports_bad_files() {
     let gid = "e1-g";
     let g0 = answers[gid][0].as_str().unwrap().to_owned();
     answers[gid][0] = Value::String(format!("-({g0})"));
-    let bad = write(d.path(), "bad.json", &Value::Object(answers.clone()).to_string());
+    let bad = write(
+        d.path(),
+        "bad.json",
+        &Value::Object(answers.clone()).to_string(),
+    );
     let o = dynbook(&["grade", "--key", keyp, "--answers", &bad]);
     assert!(o.status.success(), "grading is not a failure");
     let table = String::from_utf8(o.stdout).unwrap();
@@ -210,7 +236,11 @@ fn grade_scores_answers_and_reports_bad_files() {
     assert!(!table.contains("total: 5.00"), "{table}");
     // Unknown slot, malformed files: exit 2, one line naming the file.
     answers.insert("e9-x".into(), Value::String("0".into()));
-    let unknown = write(d.path(), "unknown.json", &Value::Object(answers).to_string());
+    let unknown = write(
+        d.path(),
+        "unknown.json",
+        &Value::Object(answers).to_string(),
+    );
     for (file, needle) in [
         (unknown, "unknown slot id 'e9-x'"),
         (write(d.path(), "broken.toml", "e1-g = [\n"), "broken.toml"),

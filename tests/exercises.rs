@@ -91,7 +91,12 @@ fn reverify(sheet: &Sheet) -> usize {
             let key = entries(&ex.slots[0]);
             let i = body.inertia_matrix();
             let p = Point::new(&[], &[], &[]);
-            agree(&ex.slots[0].id, &key, &DMatrix::from_fn(3, 3, |r, c| i[(r, c)]), &p);
+            agree(
+                &ex.slots[0].id,
+                &key,
+                &DMatrix::from_fn(3, 3, |r, c| i[(r, c)]),
+                &p,
+            );
             checked += 1;
         }
         let Some(model) = &ex.robot else { continue };
@@ -114,7 +119,11 @@ fn reverify(sheet: &Sheet) -> usize {
                 let name = slot.id.rsplit('-').next().unwrap();
                 let num: DMatrix<f64> = match name {
                     "M" => dynamics::crba(&nm, &mut data, &q).clone(),
-                    "g" => DMatrix::from_column_slice(n, 1, dynamics::gravity(&nm, &mut data, &q).as_slice()),
+                    "g" => DMatrix::from_column_slice(
+                        n,
+                        1,
+                        dynamics::gravity(&nm, &mut data, &q).as_slice(),
+                    ),
                     "c" => DMatrix::from_column_slice(
                         n,
                         1,
@@ -166,16 +175,25 @@ fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
         let c = dynamics::coriolis_vector(&nm, &mut data, &q, &qd).clone();
         let g = dynamics::gravity(&nm, &mut data, &q).clone();
         for slot in &ex.slots {
-            let Expected::Number { value, .. } = slot.expected else { panic!() };
+            let Expected::Number { value, .. } = slot.expected else {
+                panic!()
+            };
             let name = slot.id.rsplit('-').next().unwrap();
-            let idx: Vec<usize> = name[1..].chars().map(|d| d.to_digit(10).unwrap() as usize - 1).collect();
+            let idx: Vec<usize> = name[1..]
+                .chars()
+                .map(|d| d.to_digit(10).unwrap() as usize - 1)
+                .collect();
             let want = match &name[..1] {
                 "m" => m[(idx[0], idx[1])],
                 "c" => c[idx[0]],
                 _ => g[idx[0]],
             };
             // The key is printed with 6 decimals; the slot tolerance is 0.1 %.
-            assert!((value - want).abs() <= slot.tolerance, "{}: {value} vs {want}", slot.id);
+            assert!(
+                (value - want).abs() <= slot.tolerance,
+                "{}: {value} vs {want}",
+                slot.id
+            );
         }
     }
 }
@@ -215,7 +233,12 @@ fn answers_from_key(key: &Key) -> BTreeMap<String, Answer> {
                 Expected::Number { value, .. } => Answer::One(format!("{value}")),
                 Expected::Choice { value, .. } => Answer::One(value.to_uppercase()),
                 Expected::Joints { joints, .. } => Answer::One(
-                    joints.iter().rev().map(|i| format!("q{i}")).collect::<Vec<_>>().join(","),
+                    joints
+                        .iter()
+                        .rev()
+                        .map(|i| format!("q{i}"))
+                        .collect::<Vec<_>>()
+                        .join(","),
                 ),
             };
             (s.id.clone(), a)
@@ -239,14 +262,21 @@ fn the_key_itself_scores_full_marks_and_wrong_answers_are_caught() {
                 flipped += 1;
             }
             Expected::Number { value, .. } => {
-                answers.insert(s.id.clone(), Answer::One(format!("{}", value * 1.01 + 0.01)));
+                answers.insert(
+                    s.id.clone(),
+                    Answer::One(format!("{}", value * 1.01 + 0.01)),
+                );
                 flipped += 1;
             }
             _ => {}
         }
     }
     let r = grade(&key, &answers, "a.json").unwrap();
-    assert!((r.max_score - r.score - flipped as f64).abs() < 1e-12, "{}", r.table());
+    assert!(
+        (r.max_score - r.score - flipped as f64).abs() < 1e-12,
+        "{}",
+        r.table()
+    );
 }
 
 #[test]
@@ -254,12 +284,18 @@ fn parse_errors_missing_and_unknown_slots() {
     let key = key_of(4, &[Kind::Gravity]);
     let id = key.slots[0].id.clone();
     let mut a = BTreeMap::new();
-    let mut rows: Vec<Vec<String>> = (0..key.slots[0].dof).map(|_| vec!["0".to_owned()]).collect();
+    let mut rows: Vec<Vec<String>> = (0..key.slots[0].dof)
+        .map(|_| vec!["0".to_owned()])
+        .collect();
     rows[0][0] = "m1*(".into();
     a.insert(id.clone(), Answer::Rows(rows));
     let r = grade(&key, &a, "a.toml").unwrap();
     assert_eq!(r.slots[0].verdict, Verdict::DidNotParse);
-    assert!(r.slots[0].entries[0].message.contains("column 5"), "{:?}", r.slots[0]);
+    assert!(
+        r.slots[0].entries[0].message.contains("column 5"),
+        "{:?}",
+        r.slots[0]
+    );
     let r = grade(&key, &BTreeMap::new(), "a.toml").unwrap();
     assert_eq!(r.slots[0].verdict, Verdict::Missing);
     a.insert("e99-M".into(), Answer::One("0".into()));
@@ -273,7 +309,10 @@ fn parse_errors_missing_and_unknown_slots() {
 fn symbolic_entries() -> Vec<(KeySlot, String)> {
     let mut out = Vec::new();
     for seed in 0..3 {
-        let key = key_of(seed, &[Kind::InertiaMatrix, Kind::Gravity, Kind::Christoffel]);
+        let key = key_of(
+            seed,
+            &[Kind::InertiaMatrix, Kind::Gravity, Kind::Christoffel],
+        );
         for s in key.slots {
             if let Expected::Matrix { entries, .. } = &s.expected {
                 for e in entries.iter().flatten() {

@@ -121,6 +121,12 @@ impl DynbookPreprocessor {
             [kind @ ("simulate" | "inverse" | "learn")] => Err(err(format!(
                 "expected a robot: `{kind} ROBOT key=value ...`"
             ))),
+            ["exercise", part @ ("sheet" | "solutions"), seed, kinds @ ..] => {
+                exercise_page(part, seed, kinds).map_err(err)
+            }
+            ["exercise", ..] => Err(err(
+                "expected `exercise sheet|solutions SEED [kinds...]`".to_owned()
+            )),
             [kind, ..] => Err(err(format!(
                 "unknown directive kind '{kind}' (known: {KINDS})"
             ))),
@@ -181,7 +187,7 @@ impl Preprocessor for DynbookPreprocessor {
 }
 
 /// The directive kinds, for error messages.
-const KINDS: &str = "homework, derive, simulate, inverse, learn";
+const KINDS: &str = "homework, derive, simulate, inverse, learn, exercise";
 
 /// A simulation, inverse-dynamics or learning figure (inline SVG) for `robot`: a
 /// built-in closed-form model (`builtin:pendulum`, `builtin:rr-planar`) or a robot file.
@@ -254,4 +260,25 @@ pub fn build(book_dir: &Path, catalog: Catalog) -> anyhow::Result<PathBuf> {
         .with_context(|| format!("{}: building the book failed", book_dir.display()))?;
     let out = book.build_dir_for("html");
     Ok(out.join("index.html"))
+}
+
+/// The sheet or the solutions of `{{#dynbook exercise sheet|solutions SEED [kinds...]}}`,
+/// without the file header (the chapter gives its own title).
+fn exercise_page(part: &str, seed: &str, kinds: &[&str]) -> Result<String, String> {
+    let seed: u64 = seed
+        .parse()
+        .map_err(|_| format!("seed '{seed}': expected a non-negative integer"))?;
+    let kinds = crate::exercise::parse_kinds(&kinds.join(",")).map_err(|e| e.to_string())?;
+    let count = if kinds.is_empty() {
+        crate::exercise::Kind::ALL.len()
+    } else {
+        kinds.len()
+    };
+    let sheet = crate::exercise::generate(seed, count, &kinds).map_err(|e| e.to_string())?;
+    let md = crate::exercise::render::markdown(&sheet, part == "solutions");
+    // Drop the page title and the generator line: the chapter has its own heading.
+    Ok(md
+        .split_once("\n## ")
+        .map(|(_, rest)| format!("## {rest}"))
+        .unwrap_or(md))
 }

@@ -59,7 +59,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         );
     }
     let file = args.answers.display().to_string();
-    let text = std::fs::read_to_string(&args.answers).with_context(|| format!("{file}: cannot read"))?;
+    let text =
+        std::fs::read_to_string(&args.answers).with_context(|| format!("{file}: cannot read"))?;
     let answers = grade::read_answers(&file, &text)?;
     let report = grade(&key, &answers, &file)?;
     if args.json {

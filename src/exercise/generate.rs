@@ -9,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use super::robot::{decimal_text, describe, hundredths_expr, random_robot};
 use super::verify::{self, Quantity};
 use super::{
-    Block, Entry, Exercise, ExerciseError, Expected, Kind, KeySlot, NUMBER_REL_TOL, SYMBOLIC_TOL,
+    Block, Entry, Exercise, ExerciseError, Expected, KeySlot, Kind, NUMBER_REL_TOL, SYMBOLIC_TOL,
     Sheet,
 };
 use crate::derive::{DeriveOptions, DynamicModel, derive_robot, facts};
@@ -203,7 +203,12 @@ fn verification(id: &str, kind: Kind, slot: &str, detail: String) -> ExerciseErr
 
 /// The entries of a slot's key parsed back from their text (row-major), after checking
 /// they equal `m` exactly.
-fn parsed_entries(id: &str, kind: Kind, slot: &KeySlot, m: &DMatrix<Expr>) -> Result<Vec<Vec<Expr>>, ExerciseError> {
+fn parsed_entries(
+    id: &str,
+    kind: Kind,
+    slot: &KeySlot,
+    m: &DMatrix<Expr>,
+) -> Result<Vec<Vec<Expr>>, ExerciseError> {
     let Expected::Matrix { entries, .. } = &slot.expected else {
         return Err(verification(id, kind, &slot.id, "not a matrix slot".into()));
     };
@@ -230,7 +235,8 @@ fn check(
     seed: u64,
 ) -> Result<(), ExerciseError> {
     let entries = parsed_entries(id, kind, slot, m)?;
-    verify::check_robot(model, what, &entries, seed).map_err(|d| verification(id, kind, &slot.id, d))
+    verify::check_robot(model, what, &entries, seed)
+        .map_err(|d| verification(id, kind, &slot.id, d))
 }
 
 fn column(v: &DVector<Expr>) -> DMatrix<Expr> {
@@ -248,7 +254,10 @@ fn pmatrix(m: &DMatrix<Expr>) -> String {
                 .join(" & ")
         })
         .collect();
-    format!("\\begin{{pmatrix}} {} \\end{{pmatrix}}", rows.join(" \\\\ "))
+    format!(
+        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
+        rows.join(" \\\\ ")
+    )
 }
 
 /// The entries of a symmetric matrix (upper triangle) or of a vector, one per equation.
@@ -264,7 +273,10 @@ fn entry_lines(name: &str, m: &DMatrix<Expr>, symmetric: bool) -> Vec<Block> {
             } else {
                 format!("{}{}", r + 1, c + 1)
             };
-            out.push(Block::Math(format!("{name}_{{{sub}}} = {}", m[(r, c)].to_latex())));
+            out.push(Block::Math(format!(
+                "{name}_{{{sub}}} = {}",
+                m[(r, c)].to_latex()
+            )));
         }
     }
     out
@@ -348,7 +360,9 @@ fn random_body(rng: &mut ChaCha8Rng) -> (Body, [Expr; 3], String) {
             let r = dim(1, 10);
             let v = &m * Expr::ratio(2, 5) * e(r).pow(2);
             (
-                Primitive::SolidSphere { r: r as f64 / 100.0 },
+                Primitive::SolidSphere {
+                    r: r as f64 / 100.0,
+                },
                 [v.clone(), v.clone(), v],
                 format!(
                     "a homogeneous solid sphere of radius $r = {}$ m",
@@ -367,7 +381,14 @@ fn random_body(rng: &mut ChaCha8Rng) -> (Body, [Expr; 3], String) {
 
 fn nice_vector(rng: &mut ChaCha8Rng, lo: i64, hi: i64) -> ([i64; 3], Vector3<Expr>) {
     let k = [0, 1, 2].map(|_| 5 * rng.random_range(lo..=hi));
-    (k, Vector3::new(hundredths_expr(k[0]), hundredths_expr(k[1]), hundredths_expr(k[2])))
+    (
+        k,
+        Vector3::new(
+            hundredths_expr(k[0]),
+            hundredths_expr(k[1]),
+            hundredths_expr(k[2]),
+        ),
+    )
 }
 
 fn vec_tex(k: &[i64; 3]) -> String {
@@ -380,17 +401,33 @@ fn vec_tex(k: &[i64; 3]) -> String {
 }
 
 fn to_f64(m: &Matrix3<Expr>) -> Matrix3<f64> {
-    m.map(|e| e.eval(&crate::symbolic::Point::new(&[], &[], &[])).unwrap_or(f64::NAN))
+    m.map(|e| {
+        e.eval(&crate::symbolic::Point::new(&[], &[], &[]))
+            .unwrap_or(f64::NAN)
+    })
 }
 
 fn rigid(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
     let (body, diag, text) = random_body(rng);
-    let i_c = Matrix3::from_fn(|r, c| if r == c { diag[r].clone() } else { Expr::zero() });
+    let i_c = Matrix3::from_fn(|r, c| {
+        if r == c {
+            diag[r].clone()
+        } else {
+            Expr::zero()
+        }
+    });
     let mass = hundredths_expr((body.mass * 100.0).round() as i64);
     let dyn_m = |m: &Matrix3<Expr>| DMatrix::from_fn(3, 3, |r, c| m[(r, c)].clone());
     match kind {
         Kind::PrimitiveInertia => {
-            let slot = matrix_slot(format!("{id}-I_c"), kind, "inertia matrix I_c about the CoM in the body frame (3x3)", &dyn_m(&i_c), &[], 0);
+            let slot = matrix_slot(
+                format!("{id}-I_c"),
+                kind,
+                "inertia matrix I_c about the CoM in the body frame (3x3)",
+                &dyn_m(&i_c),
+                &[],
+                0,
+            );
             parsed_entries(id, kind, &slot, &dyn_m(&i_c))?;
             verify::check_inertia(&body, &Vector3::zeros(), &to_f64(&i_c))
                 .map_err(|d| verification(id, kind, &slot.id, d))?;
@@ -415,10 +452,19 @@ fn rigid(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
         Kind::Steiner => {
             let (k, r) = nice_vector(rng, -10, 10);
             if k.iter().filter(|x| **x != 0).count() < 2 {
-                return Ok(Err("the shift has fewer than two non-zero components".into()));
+                return Ok(Err(
+                    "the shift has fewer than two non-zero components".into()
+                ));
             }
             let i_o = steiner(&i_c, mass.clone(), &r);
-            let slot = matrix_slot(format!("{id}-I_O"), kind, "inertia matrix about the point O (3x3)", &dyn_m(&i_o), &[], 0);
+            let slot = matrix_slot(
+                format!("{id}-I_O"),
+                kind,
+                "inertia matrix about the point O (3x3)",
+                &dyn_m(&i_o),
+                &[],
+                0,
+            );
             parsed_entries(id, kind, &slot, &dyn_m(&i_o))?;
             let shift = Vector3::new(k[0] as f64, k[1] as f64, k[2] as f64) / 100.0;
             verify::check_inertia(&body, &shift, &to_f64(&i_o))
@@ -450,8 +496,16 @@ fn rigid(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                 return Ok(Err("zero velocity".into()));
             }
             let t = koenig_kinetic_energy(mass.clone(), &v_c, &omega, &i_c);
-            let tv = t.eval(&crate::symbolic::Point::new(&[], &[], &[])).unwrap_or(f64::NAN);
-            let slot = number_slot(format!("{id}-T"), kind, "kinetic energy T in J", tv, Some(&t));
+            let tv = t
+                .eval(&crate::symbolic::Point::new(&[], &[], &[]))
+                .unwrap_or(f64::NAN);
+            let slot = number_slot(
+                format!("{id}-T"),
+                kind,
+                "kinetic energy T in J",
+                tv,
+                Some(&t),
+            );
             verify::roundtrip(&t.to_text(), &t).map_err(|d| verification(id, kind, &slot.id, d))?;
             let f = |k: &[i64; 3]| Vector3::new(k[0] as f64, k[1] as f64, k[2] as f64) / 100.0;
             verify::check_kinetic(&body, &f(&kv), &f(&kw), tv)
@@ -522,14 +576,23 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                 return Ok(Err("M is constant or has no coupling m_12".into()));
             }
             title = "The inertia matrix $M(q)$".to_owned();
-            let slot = matrix_slot(format!("{id}-M"), kind, "inertia matrix M(q), full n x n", &d.m, &symbols, n);
+            let slot = matrix_slot(
+                format!("{id}-M"),
+                kind,
+                "inertia matrix M(q), full n x n",
+                &d.m,
+                &symbols,
+                n,
+            );
             check(id, kind, &model, &slot, &d.m, Quantity::M, seed)?;
             statement.push(Block::Text(format!(
                 "Compute the kinetic energy $T$ by König and give the inertia matrix $M(q)$ ({n}×{n}, slot `{}`).",
                 slot.id
             )));
             solution.push(Block::Math(format!("T = {}", d.t.to_latex())));
-            solution.push(Block::Text("From $T = \\frac12 \\dot q^T M(q) \\dot q$:".to_owned()));
+            solution.push(Block::Text(
+                "From $T = \\frac12 \\dot q^T M(q) \\dot q$:".to_owned(),
+            ));
             solution.extend(entry_lines("m", &d.m, true));
             slots.push(slot);
         }
@@ -544,13 +607,39 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
             statement.extend(entry_lines("m", &d.m, true));
             solution.push(Block::Text("$c_{kij} = \\frac12 \\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)$, $c_k = \\dot q^T C_k(q) \\dot q$.".to_owned()));
             for k in 0..n {
-                let slot = matrix_slot(format!("{id}-C{}", k + 1), kind, &format!("Christoffel matrix C_{} (n x n)", k + 1), &d.christoffel[k], &symbols, n);
-                check(id, kind, &model, &slot, &d.christoffel[k], Quantity::C(k), seed)?;
-                solution.push(Block::Math(format!("C_{} = {}", k + 1, pmatrix(&d.christoffel[k]))));
+                let slot = matrix_slot(
+                    format!("{id}-C{}", k + 1),
+                    kind,
+                    &format!("Christoffel matrix C_{} (n x n)", k + 1),
+                    &d.christoffel[k],
+                    &symbols,
+                    n,
+                );
+                check(
+                    id,
+                    kind,
+                    &model,
+                    &slot,
+                    &d.christoffel[k],
+                    Quantity::C(k),
+                    seed,
+                )?;
+                solution.push(Block::Math(format!(
+                    "C_{} = {}",
+                    k + 1,
+                    pmatrix(&d.christoffel[k])
+                )));
                 slots.push(slot);
             }
             let c = column(&d.c);
-            let slot = matrix_slot(format!("{id}-c"), kind, "vector c(q, qd) (n x 1)", &c, &symbols, n);
+            let slot = matrix_slot(
+                format!("{id}-c"),
+                kind,
+                "vector c(q, qd) (n x 1)",
+                &c,
+                &symbols,
+                n,
+            );
             check(id, kind, &model, &slot, &c, Quantity::Coriolis, seed)?;
             solution.extend(entry_lines("c", &c, false));
             slots.push(slot);
@@ -561,7 +650,14 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
             }
             title = "The gravity vector $g(q)$".to_owned();
             let g = column(&d.g);
-            let slot = matrix_slot(format!("{id}-g"), kind, "gravity vector g(q) (n x 1)", &g, &symbols, n);
+            let slot = matrix_slot(
+                format!("{id}-g"),
+                kind,
+                "gravity vector g(q) (n x 1)",
+                &g,
+                &symbols,
+                n,
+            );
             check(id, kind, &model, &slot, &g, Quantity::G, seed)?;
             statement.push(Block::Text(format!(
                 "Compute the potential energy $U(q)$ and give the gravity vector $g(q) = (\\partial U / \\partial q)^T$ (slot `{}`, {n}×1).",
@@ -578,9 +674,18 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
             let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
             let variant = rng.random_range(0..3);
             let (s, origin) = match (variant, &d.s_alt) {
-                (1, Some(alt)) => (alt.clone(), "another factorization $S'$ (valid, but $\\dot M - 2S'$ is not skew-symmetric)"),
-                (2, _) => (d.s.transpose(), "the transpose $S^T$ of the Christoffel factorization"),
-                _ => (d.s.clone(), "the factorization from the Christoffel symbols, $s_{kj} = \\dot q^T c_{kj}$"),
+                (1, Some(alt)) => (
+                    alt.clone(),
+                    "another factorization $S'$ (valid, but $\\dot M - 2S'$ is not skew-symmetric)",
+                ),
+                (2, _) => (
+                    d.s.transpose(),
+                    "the transpose $S^T$ of the Christoffel factorization",
+                ),
+                _ => (
+                    d.s.clone(),
+                    "the factorization from the Christoffel symbols, $s_{kj} = \\dot q^T c_{kj}$",
+                ),
             };
             if variant == 2 && d.s.transpose() == d.s {
                 return Ok(Err("S is symmetric: its transpose is no new case".into()));
@@ -599,7 +704,11 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                 let c = verify::numeric(&nm, &mut data, Quantity::Coriolis, &q, &qdv);
                 let mdot = verify::numeric(&nm, &mut data, Quantity::MDot, &q, &qdv);
                 let sn = s.map(|e| e.eval(&point).unwrap_or(f64::NAN));
-                let scale = 1.0 + s.iter().map(|e| e.eval_magnitude(&point).unwrap_or(0.0)).fold(0.0, f64::max) * (1.0 + qdv.iter().map(|x| x.abs()).sum::<f64>());
+                let scale = 1.0
+                    + s.iter()
+                        .map(|e| e.eval_magnitude(&point).unwrap_or(0.0))
+                        .fold(0.0, f64::max)
+                        * (1.0 + qdv.iter().map(|x| x.abs()).sum::<f64>());
                 let sq = &sn * DVector::from_column_slice(&qdv);
                 if (0..n).any(|i| (sq[i] - c[(i, 0)]).abs() > verify::VERIFY_TOL * scale) {
                     num_valid = false;
@@ -610,14 +719,21 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                 }
             }
             if valid != num_valid || skew != num_skew {
-                return Err(verification(id, kind, "S", format!(
-                    "exact (valid {valid}, skew {skew}) and numeric (valid {num_valid}, skew {num_skew}) disagree"
-                )));
+                return Err(verification(
+                    id,
+                    kind,
+                    "S",
+                    format!(
+                        "exact (valid {valid}, skew {skew}) and numeric (valid {num_valid}, skew {num_skew}) disagree"
+                    ),
+                ));
             }
             title = "Is this a factorization?".to_owned();
             statement.push(Block::Text("Its inertia matrix is".to_owned()));
             statement.extend(entry_lines("m", &d.m, true));
-            statement.push(Block::Text("and a student proposes the matrix $S(q,\\dot q)$ with entries".to_owned()));
+            statement.push(Block::Text(
+                "and a student proposes the matrix $S(q,\\dot q)$ with entries".to_owned(),
+            ));
             statement.extend(entry_lines("s", &s, false));
             statement.push(Block::Text(format!(
                 "(a) Is $S$ a valid factorization, i.e. $c(q,\\dot q) = S(q,\\dot q)\\,\\dot q$? (slot `{id}-valid`, yes/no) (b) Is $\\dot M - 2S$ skew-symmetric? (slot `{id}-skew`, yes/no)"
@@ -628,10 +744,26 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                 "(a) {}: $S\\dot q$ {} $c$. (b) {}.",
                 if valid { "yes" } else { "no" },
                 if valid { "equals" } else { "differs from" },
-                if skew { "yes, $\\dot M - 2S$ is skew-symmetric" } else { "no, $\\dot M - 2S$ is not skew-symmetric" }
+                if skew {
+                    "yes, $\\dot M - 2S$ is skew-symmetric"
+                } else {
+                    "no, $\\dot M - 2S$ is not skew-symmetric"
+                }
             )));
-            slots.push(choice_slot(format!("{id}-valid"), kind, "is S a valid factorization (c = S qd)? yes/no", valid, n));
-            slots.push(choice_slot(format!("{id}-skew"), kind, "is Mdot - 2S skew-symmetric? yes/no", skew, n));
+            slots.push(choice_slot(
+                format!("{id}-valid"),
+                kind,
+                "is S a valid factorization (c = S qd)? yes/no",
+                valid,
+                n,
+            ));
+            slots.push(choice_slot(
+                format!("{id}-skew"),
+                kind,
+                "is Mdot - 2S skew-symmetric? yes/no",
+                skew,
+                n,
+            ));
         }
         _ => {
             // Structure: Q1–Q3 of the course notes.
@@ -670,8 +802,13 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                 num_coupled |= m0[(0, 1)].abs() > 1e-9 * scale;
             }
             let num_deps: Vec<u32> = num_deps.into_iter().collect();
-            if num_deps != deps || num_cor != !coriolis.is_empty() || num_coupled != coupled {
-                return Err(verification(id, kind, "Q1-Q3", "exact facts and the numeric algorithms disagree".into()));
+            if num_deps != deps || num_cor == coriolis.is_empty() || num_coupled != coupled {
+                return Err(verification(
+                    id,
+                    kind,
+                    "Q1-Q3",
+                    "exact facts and the numeric algorithms disagree".into(),
+                ));
             }
             title = "Structure of the model (Q1–Q3)".to_owned();
             statement.push(Block::Text(format!(
@@ -696,8 +833,20 @@ fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {
                 symbols: Vec::new(),
                 dof: n,
             });
-            slots.push(choice_slot(format!("{id}-Q2"), kind, "are Coriolis terms present? yes/no", !coriolis.is_empty(), n));
-            slots.push(choice_slot(format!("{id}-Q3"), kind, "does u_1 alone accelerate joint 2 (m_12 != 0)? yes/no", coupled, n));
+            slots.push(choice_slot(
+                format!("{id}-Q2"),
+                kind,
+                "are Coriolis terms present? yes/no",
+                !coriolis.is_empty(),
+                n,
+            ));
+            slots.push(choice_slot(
+                format!("{id}-Q3"),
+                kind,
+                "does u_1 alone accelerate joint 2 (m_12 != 0)? yes/no",
+                coupled,
+                n,
+            ));
         }
     }
     Ok(Ok(Exercise {
@@ -747,20 +896,46 @@ fn numeric_instance(id: &str, rng: &mut ChaCha8Rng) -> Draw {
                 if sym && c < r {
                     continue;
                 }
-                let sub = if m.ncols() == 1 { format!("{}", r + 1) } else { format!("{}{}", r + 1, c + 1) };
+                let sub = if m.ncols() == 1 {
+                    format!("{}", r + 1)
+                } else {
+                    format!("{}{}", r + 1, c + 1)
+                };
                 let slot_id = format!("{id}-{name}{sub}");
-                let v = m[(r, c)].eval(&point).map_err(|e| verification(id, kind, &slot_id, e.to_string()))?;
+                let v = m[(r, c)]
+                    .eval(&point)
+                    .map_err(|e| verification(id, kind, &slot_id, e.to_string()))?;
                 let scale = 1.0 + m[(r, c)].eval_magnitude(&point).unwrap_or(v.abs());
                 if (v - num[(r, c)]).abs() > verify::VERIFY_TOL * scale {
-                    return Err(verification(id, kind, &slot_id, format!("exact {v} vs numeric {}", num[(r, c)])));
+                    return Err(verification(
+                        id,
+                        kind,
+                        &slot_id,
+                        format!("exact {v} vs numeric {}", num[(r, c)]),
+                    ));
                 }
-                solution.push(Block::Math(format!("{name}_{{{sub}}} = {} \\approx {}", m[(r, c)].to_latex(), number_text(v))));
-                slots.push(number_slot(slot_id, kind, &format!("{name}_{sub} at the given q, qd"), v, None));
+                solution.push(Block::Math(format!(
+                    "{name}_{{{sub}}} = {} \\approx {}",
+                    m[(r, c)].to_latex(),
+                    number_text(v)
+                )));
+                slots.push(number_slot(
+                    slot_id,
+                    kind,
+                    &format!("{name}_{sub} at the given q, qd"),
+                    v,
+                    None,
+                ));
             }
         }
     }
     let mut statement = describe(&model, true);
-    let list = |k: &[i64]| k.iter().map(|x| decimal_text(*x)).collect::<Vec<_>>().join(", ");
+    let list = |k: &[i64]| {
+        k.iter()
+            .map(|x| decimal_text(*x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
     statement.push(Block::Text(format!(
         "With $g_0 = 9.81$ m/s², evaluate at $q = ({})$ (rad or m) and $\\dot q = ({})$ the entries $m_{{ij}}$ ($i \\le j$) of $M(q)$, the vector $c(q,\\dot q)$ and $g(q)$ (slots `{id}-m11`, `{id}-m12`, …, `{id}-c1`, …, `{id}-g1`, …; 0.1 % tolerance).",
         list(&kq),

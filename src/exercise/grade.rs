@@ -92,7 +92,13 @@ pub struct Report {
 impl Report {
     /// A plain-text table: slot, verdict, score, message; then the total.
     pub fn table(&self) -> String {
-        let w = self.slots.iter().map(|s| s.id.len()).max().unwrap_or(4).max(4);
+        let w = self
+            .slots
+            .iter()
+            .map(|s| s.id.len())
+            .max()
+            .unwrap_or(4)
+            .max(4);
         let mut out = format!("{:w$}  {:16}  {:>5}  feedback\n", "slot", "result", "score");
         for s in &self.slots {
             let msg: Vec<String> = s
@@ -145,22 +151,27 @@ pub fn read_answers(file: &str, text: &str) -> Result<BTreeMap<String, Answer>, 
         rule,
     };
     let value: serde_json::Value = if file.ends_with(".toml") {
-        let t: toml::Table = toml::from_str(text).map_err(|e| {
-            malformed("TOML", e.message().to_owned())
-        })?;
+        let t: toml::Table =
+            toml::from_str(text).map_err(|e| malformed("TOML", e.message().to_owned()))?;
         serde_json::to_value(t).map_err(|e| malformed("TOML", e.to_string()))?
     } else {
         serde_json::from_str(text).map_err(|e| malformed("JSON", e.to_string()))?
     };
     let serde_json::Value::Object(map) = value else {
-        return Err(malformed("file", "expected a map from slot id to answer".into()));
+        return Err(malformed(
+            "file",
+            "expected a map from slot id to answer".into(),
+        ));
     };
     let scalar = |id: &str, v: &serde_json::Value| -> Result<String, GradeError> {
         match v {
             serde_json::Value::String(s) => Ok(s.clone()),
             serde_json::Value::Number(n) => Ok(n.to_string()),
             serde_json::Value::Bool(b) => Ok(if *b { "yes" } else { "no" }.to_owned()),
-            _ => Err(malformed(id, "expected an expression string, a number or an array of them".into())),
+            _ => Err(malformed(
+                id,
+                "expected an expression string, a number or an array of them".into(),
+            )),
         }
     };
     let mut out = BTreeMap::new();
@@ -171,7 +182,9 @@ pub fn read_answers(file: &str, text: &str) -> Result<BTreeMap<String, Answer>, 
                 for item in items {
                     match item {
                         serde_json::Value::Array(row) => rows.push(
-                            row.iter().map(|x| scalar(id, x)).collect::<Result<Vec<_>, _>>()?,
+                            row.iter()
+                                .map(|x| scalar(id, x))
+                                .collect::<Result<Vec<_>, _>>()?,
                         ),
                         x => rows.push(vec![scalar(id, x)?]),
                     }
@@ -187,13 +200,21 @@ pub fn read_answers(file: &str, text: &str) -> Result<BTreeMap<String, Answer>, 
 
 /// Grades `answers` against `key`. Unknown slot ids are an error; missing ones get no
 /// credit.
-pub fn grade(key: &Key, answers: &BTreeMap<String, Answer>, file: &str) -> Result<Report, GradeError> {
+pub fn grade(
+    key: &Key,
+    answers: &BTreeMap<String, Answer>,
+    file: &str,
+) -> Result<Report, GradeError> {
     let ids: BTreeSet<&str> = key.slots.iter().map(|s| s.id.as_str()).collect();
     if let Some(id) = answers.keys().find(|id| !ids.contains(id.as_str())) {
         return Err(GradeError::UnknownSlot {
             file: file.to_owned(),
             id: id.clone(),
-            known: format!("{} slots, e.g. {}", ids.len(), ids.iter().take(3).cloned().collect::<Vec<_>>().join(", ")),
+            known: format!(
+                "{} slots, e.g. {}",
+                ids.len(),
+                ids.iter().take(3).cloned().collect::<Vec<_>>().join(", ")
+            ),
         });
     }
     let mut slots = Vec::new();
@@ -218,8 +239,9 @@ fn entry(verdict: Verdict, message: impl Into<String>) -> EntryResult {
 
 fn seed_of(id: &str) -> u64 {
     // FNV-1a: a deterministic seed per slot, so grading is reproducible.
-    id.bytes()
-        .fold(0xcbf29ce484222325u64, |h, b| (h ^ b as u64).wrapping_mul(0x100000001b3))
+    id.bytes().fold(0xcbf29ce484222325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x100000001b3)
+    })
 }
 
 /// Compares one symbolic answer with the key text.
@@ -232,7 +254,10 @@ pub fn compare_expr(slot: &KeySlot, key_text: &str, answer: &str) -> EntryResult
         Err(e) => {
             return entry(
                 Verdict::DidNotParse,
-                format!("did not parse at column {}: expected {}", e.column, e.expected),
+                format!(
+                    "did not parse at column {}: expected {}",
+                    e.column, e.expected
+                ),
             );
         }
     };
@@ -247,11 +272,17 @@ pub fn compare_expr(slot: &KeySlot, key_text: &str, answer: &str) -> EntryResult
             Symbol::Qdd(_) => false,
         };
         if !ok {
-            return entry(Verdict::Wrong, format!("unexpected symbol {}", symbol_text(&s)));
+            return entry(
+                Verdict::Wrong,
+                format!("unexpected symbol {}", symbol_text(&s)),
+            );
         }
     }
     if numerically_equal(slot, &expected, &got) {
-        entry(Verdict::CorrectNumeric, "equal within the tolerance at random points")
+        entry(
+            Verdict::CorrectNumeric,
+            "equal within the tolerance at random points",
+        )
     } else {
         entry(Verdict::Wrong, "")
     }
@@ -271,7 +302,8 @@ fn numerically_equal(slot: &KeySlot, expected: &Expr, got: &Expr) -> bool {
             return false;
         };
         let scale = 1.0 + expected.eval_magnitude(&p).unwrap_or(a.abs());
-        if !((a - b).abs() <= slot.tolerance * scale) {
+        let err = (a - b).abs();
+        if err.is_nan() || err > slot.tolerance * scale {
             return false;
         }
     }
@@ -295,11 +327,20 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
     let entries = match &slot.expected {
         Expected::Expr { text, .. } => match one(answer) {
             Some(a) => vec![compare_expr(slot, text, &a)],
-            None => vec![entry(Verdict::Wrong, "expected one expression, got an array")],
+            None => vec![entry(
+                Verdict::Wrong,
+                "expected one expression, got an array",
+            )],
         },
-        Expected::Matrix { rows, cols, entries } => {
+        Expected::Matrix {
+            rows,
+            cols,
+            entries,
+        } => {
             let got: Option<Vec<Vec<String>>> = match answer {
-                Answer::Rows(r) if r.len() == *rows && r.iter().all(|x| x.len() == *cols) => Some(r.clone()),
+                Answer::Rows(r) if r.len() == *rows && r.iter().all(|x| x.len() == *cols) => {
+                    Some(r.clone())
+                }
                 // A vector written as one row.
                 Answer::Rows(r) if *cols == 1 && r.len() == 1 && r[0].len() == *rows => {
                     Some(r[0].iter().map(|x| vec![x.clone()]).collect())
@@ -308,7 +349,10 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
                 _ => None,
             };
             match got {
-                None => vec![entry(Verdict::Wrong, format!("expected a {rows}x{cols} array (rows of entries)"))],
+                None => vec![entry(
+                    Verdict::Wrong,
+                    format!("expected a {rows}x{cols} array (rows of entries)"),
+                )],
                 Some(got) => {
                     let mut out = Vec::new();
                     for r in 0..*rows {
@@ -325,9 +369,17 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
         Expected::Number { value, .. } => match one(answer) {
             None => vec![entry(Verdict::Wrong, "expected one number")],
             Some(a) => match parse(&a) {
-                Err(e) => vec![entry(Verdict::DidNotParse, format!("did not parse at column {}: expected {}", e.column, e.expected))],
+                Err(e) => vec![entry(
+                    Verdict::DidNotParse,
+                    format!(
+                        "did not parse at column {}: expected {}",
+                        e.column, e.expected
+                    ),
+                )],
                 Ok(e) => match e.eval(&Point::new(&[], &[], &[])) {
-                    Ok(v) if (v - value).abs() <= slot.tolerance => vec![entry(Verdict::Correct, "")],
+                    Ok(v) if (v - value).abs() <= slot.tolerance => {
+                        vec![entry(Verdict::Correct, "")]
+                    }
                     Ok(_) => vec![entry(Verdict::Wrong, "")],
                     Err(_) => vec![entry(Verdict::Wrong, "expected a number")],
                 },
@@ -342,13 +394,20 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
                 } else if options.contains(&a) {
                     vec![entry(Verdict::Wrong, "")]
                 } else {
-                    vec![entry(Verdict::DidNotParse, format!("expected one of {}", options.join(", ")))]
+                    vec![entry(
+                        Verdict::DidNotParse,
+                        format!("expected one of {}", options.join(", ")),
+                    )]
                 }
             }
         },
         Expected::Joints { joints, .. } => {
             let items: Vec<String> = match answer {
-                Answer::One(s) => s.split(',').map(|x| x.trim().to_owned()).filter(|x| !x.is_empty()).collect(),
+                Answer::One(s) => s
+                    .split(',')
+                    .map(|x| x.trim().to_owned())
+                    .filter(|x| !x.is_empty())
+                    .collect(),
                 Answer::Rows(r) => r.iter().flatten().map(|x| x.trim().to_owned()).collect(),
             };
             let mut set = BTreeSet::new();
@@ -366,7 +425,10 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
             }
             let want: BTreeSet<u32> = joints.iter().copied().collect();
             match bad {
-                Some(b) => vec![entry(Verdict::DidNotParse, format!("'{b}' is not a joint variable q<i>"))],
+                Some(b) => vec![entry(
+                    Verdict::DidNotParse,
+                    format!("'{b}' is not a joint variable q<i>"),
+                )],
                 None if set == want => vec![entry(Verdict::Correct, "")],
                 None => vec![entry(Verdict::Wrong, "")],
             }

@@ -46,7 +46,11 @@ fn blocks_tex(blocks: &[Block], out: &mut String) {
                     "c".repeat(head.len())
                 ));
                 let line = |cells: &[String]| {
-                    cells.iter().map(|c| prose_tex(c)).collect::<Vec<_>>().join(" & ")
+                    cells
+                        .iter()
+                        .map(|c| prose_tex(c))
+                        .collect::<Vec<_>>()
+                        .join(" & ")
                 };
                 out.push_str(&format!("{} \\\\\n\\hline\n", line(head)));
                 for r in rows {
@@ -99,9 +103,17 @@ fn key_md(e: &Expected) -> String {
         Expected::Matrix { entries, .. } => {
             let rows: Vec<String> = entries
                 .iter()
-                .map(|r| r.iter().map(|e| e.latex.clone()).collect::<Vec<_>>().join(" & "))
+                .map(|r| {
+                    r.iter()
+                        .map(|e| e.latex.clone())
+                        .collect::<Vec<_>>()
+                        .join(" & ")
+                })
                 .collect();
-            format!("$\\begin{{pmatrix}} {} \\end{{pmatrix}}$", rows.join(" \\\\ "))
+            format!(
+                "$\\begin{{pmatrix}} {} \\end{{pmatrix}}$",
+                rows.join(" \\\\ ")
+            )
         }
         Expected::Number { latex, text, .. } => {
             if latex == text {
@@ -203,9 +215,16 @@ pub fn moodle_xml(sheet: &Sheet) -> String {
             let Expected::Number { value, text, .. } = &s.expected else {
                 continue;
             };
-            let body = format!("{html}<p><b>{}</b>: {}</p>", escape_xml(&s.id), escape_xml(&s.prompt));
+            let body = format!(
+                "{html}<p><b>{}</b>: {}</p>",
+                escape_xml(&s.id),
+                escape_xml(&s.prompt)
+            );
             out.push_str("  <question type=\"numerical\">\n");
-            out.push_str(&format!("    <name><text>{}</text></name>\n", escape_xml(&s.id)));
+            out.push_str(&format!(
+                "    <name><text>{}</text></name>\n",
+                escape_xml(&s.id)
+            ));
             out.push_str(&format!(
                 "    <questiontext format=\"html\"><text>{}</text></questiontext>\n",
                 escape_xml(&body)

@@ -6,7 +6,9 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::Block;
-use crate::robot::{DhConvention, DhRow, InertiaSpec, Joint, JointFrame, JointKind, Link, Model, Param};
+use crate::robot::{
+    DhConvention, DhRow, InertiaSpec, Joint, JointFrame, JointKind, Link, Model, Param,
+};
 use crate::symbolic::Expr;
 
 /// `k/100` as a decimal parameter with exact text (e.g. `0.35`).

@@ -35,7 +35,9 @@ pub fn roundtrip(text: &str, expected: &Expr) -> Result<(), String> {
     if &parsed == expected {
         Ok(())
     } else {
-        Err(format!("the printed key {text:?} does not parse back to the value"))
+        Err(format!(
+            "the printed key {text:?} does not parse back to the value"
+        ))
     }
 }
 
