@@ -36,6 +36,8 @@ pub fn latex_to_mathml(tex: &str, display: bool) -> Result<String, MathError> {
         tex: tex.trim().to_owned(),
         message: e.to_string(),
     })?;
+    // pulldown-latex 0.8 writes the no-break space of `~` as an escaped entity.
+    let out = out.replace("&amp;nbsp;", "\u{a0}");
     Ok(protect_from_markdown(&out))
 }
 
@@ -127,6 +129,13 @@ mod tests {
         assert!(html.contains("display=\"block\""), "{html}");
         assert!(html.contains("`$not math$`"), "{html}");
         assert!(!html.contains("$m_2$"));
+    }
+
+    #[test]
+    fn tie_becomes_a_no_break_space() {
+        let html = latex_to_mathml("1~\\mathrm{J}", false).unwrap();
+        assert!(!html.contains("&amp;nbsp;"), "{html}");
+        assert!(html.contains('\u{a0}'), "{html}");
     }
 
     #[test]
