@@ -284,7 +284,7 @@ pub fn compare_expr(slot: &KeySlot, key_text: &str, answer: &str) -> EntryResult
             "equal within the tolerance at random points",
         )
     } else {
-        entry(Verdict::Wrong, "")
+        entry(Verdict::Wrong, "not equal to the key")
     }
 }
 
@@ -380,7 +380,14 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
                     Ok(v) if (v - value).abs() <= slot.tolerance => {
                         vec![entry(Verdict::Correct, "")]
                     }
-                    Ok(_) => vec![entry(Verdict::Wrong, "")],
+                    Ok(v) => vec![entry(
+                        Verdict::Wrong,
+                        format!(
+                            "off by {} (tolerance {})",
+                            crate::derivation::fmt_num(v - value),
+                            crate::derivation::fmt_num(slot.tolerance)
+                        ),
+                    )],
                     Err(_) => vec![entry(Verdict::Wrong, "expected a number")],
                 },
             },
