@@ -85,19 +85,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
 /// Writes every file to a temporary file in `dir` first, then renames them all: on an
 /// error no partial file is left and existing files stay untouched.
 fn write_all(dir: &Path, files: &[(&str, String)]) -> anyhow::Result<()> {
-    use std::io::Write as _;
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-    let mut temps = Vec::new();
-    for (name, text) in files {
-        let mut t = tempfile::NamedTempFile::new_in(dir)
-            .with_context(|| format!("{}: cannot create a temporary file", dir.display()))?;
-        t.write_all(text.as_bytes())
-            .with_context(|| format!("{}: cannot write", dir.join(name).display()))?;
-        temps.push((t, dir.join(name)));
-    }
-    for (t, path) in temps {
-        t.persist(&path)
-            .with_context(|| format!("{}: cannot write", path.display()))?;
-    }
-    Ok(())
+    let files: Vec<(&str, &[u8])> = files.iter().map(|(n, t)| (*n, t.as_bytes())).collect();
+    dynbook::fsutil::write_all_atomic(dir, &files)
+        .with_context(|| format!("{}: cannot write the exercise files", dir.display()))
 }
