@@ -15,49 +15,16 @@ pub(crate) enum Coeff {
     Big(Box<BigRational>),
 }
 
-/// Binary gcd.
-fn gcd_u64(mut a: u64, mut b: u64) -> u64 {
-    if a == 0 {
-        return b;
-    }
-    if b == 0 {
-        return a;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
-    }
+/// gcd of machine integers (num-integer's binary algorithm).
+fn gcd_u64(a: u64, b: u64) -> u64 {
+    num_integer::gcd(a, b)
 }
 
-fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
-    if let (Ok(x), Ok(y)) = (u64::try_from(a), u64::try_from(b)) {
-        return gcd_u64(x, y) as u128;
-    }
-    if a == 0 {
-        return b;
-    }
-    if b == 0 {
-        return a;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
+/// gcd of 128-bit integers, through the 64-bit path when both fit.
+fn gcd_u128(a: u128, b: u128) -> u128 {
+    match (u64::try_from(a), u64::try_from(b)) {
+        (Ok(x), Ok(y)) => gcd_u64(x, y) as u128,
+        _ => num_integer::gcd(a, b),
     }
 }
 
