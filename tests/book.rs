@@ -4,20 +4,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for entry in std::fs::read_dir(from).unwrap() {
-        let entry = entry.unwrap();
-        let target = to.join(entry.file_name());
-        if entry.file_type().unwrap().is_dir() {
-            if entry.file_name() != "build" {
-                copy_dir(&entry.path(), &target);
-            }
-        } else {
-            std::fs::copy(entry.path(), &target).unwrap();
-        }
-    }
-}
+#[path = "common/workbook.rs"]
+mod workbook;
+
+use workbook::copy_workbook;
 
 fn html_files(dir: &Path, out: &mut Vec<PathBuf>) {
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -63,12 +53,8 @@ fn remote_references(text: &str) -> Vec<String> {
 
 #[test]
 fn book_builds_with_mathml_and_no_remote_urls() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("book");
     let tmp = tempfile::tempdir().unwrap();
-    let book = tmp.path().join("book");
-    copy_dir(&src, &book);
-    // Chapters derive the models of the robot files beside the book.
-    copy_dir(&src.join("../robots"), &tmp.path().join("robots"));
+    let book = copy_workbook(tmp.path());
     let o = Command::new(env!("CARGO_BIN_EXE_dynbook"))
         .current_dir(tmp.path())
         .args(["book"])
@@ -114,7 +100,6 @@ fn the_remote_reference_check_can_fail() {
 
 #[test]
 fn a_broken_formula_or_directive_stops_the_build() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("book");
     for (text, expect) in [
         ("# Bad\n\n$\\frac{1}{$\n", "unmatched `$`"),
         ("# Bad\n\nSee $\\notacommand x$.\n", "does not render"),
@@ -132,8 +117,7 @@ fn a_broken_formula_or_directive_stops_the_build() {
         ),
     ] {
         let tmp = tempfile::tempdir().unwrap();
-        let book = tmp.path().join("book");
-        copy_dir(&src, &book);
+        let book = copy_workbook(tmp.path());
         std::fs::write(book.join("src/introduction.md"), text).unwrap();
         let o = Command::new(env!("CARGO_BIN_EXE_dynbook"))
             .args(["book", "--book-dir", book.to_str().unwrap()])
