@@ -1,22 +1,38 @@
 #![forbid(unsafe_code)]
 //! dynbook: the Lagrangian dynamic model of robots as a verified teaching workbook.
 //!
-//! The library is organised the way the course notes are: rigid bodies first
-//! ([`rigid_body`]), then exact symbolic algebra ([`symbolic`]), robot models
-//! ([`robot`]) and their numeric dynamics ([`dynamics`]), and finally the
-//! generators that turn verified derivations into pages ([`derivation`],
-//! [`homework`], [`book`]).
+//! The modules are listed in pipeline order, the order of the course notes:
+//!
+//! 1. [`rigid_body`] — body inertia, the Euler matrix, Steiner and König;
+//! 2. [`robot`] — the fixed model of a serial chain (robot files, URDF import);
+//! 3. [`dynamics`] — numeric algorithms on a model (CRBA, RNEA, Christoffel symbols,
+//!    gravity), and [`symbolic`] — exact trigonometric polynomials;
+//! 4. [`lagrange`] — the exact Lagrangian model of a robot and its verification
+//!    (data only, no layout);
+//! 5. [`page`] — the typed document model, its checks and its Markdown/LaTeX layout;
+//! 6. the producers of pages: [`robot_page`], [`homework`], [`exercise`], and the
+//!    workbook [`book`]; [`sim`] adds simulation figures;
+//! 7. the command line (the `dynbook` binary, `src/cli/`).
+//!
+//! [`scalar`], [`number`] and [`fsutil`] are small shared utilities.
+
+pub mod rigid_body;
+
+pub mod robot;
+
+pub mod dynamics;
+pub mod symbolic;
+
+pub mod lagrange;
+
+pub mod page;
 
 pub mod book;
-pub mod derivation;
-pub mod derive;
-pub mod dynamics;
 pub mod exercise;
-pub mod fsutil;
 pub mod homework;
-pub mod render;
-pub mod rigid_body;
-pub mod robot;
-pub mod scalar;
+pub mod robot_page;
 pub mod sim;
-pub mod symbolic;
+
+pub mod fsutil;
+pub mod number;
+pub mod scalar;

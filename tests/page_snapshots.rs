@@ -1,7 +1,13 @@
 //! Pages that the page-layer refactor (issue 10) must not change: the PR robot's
-//! derivation and every homework item, in every format, byte for byte. The snapshots in
+//! derivation and every homework item, in every format. The snapshots in
 //! `tests/snapshots/` were written by the binary *before* the page code moved into
 //! `page`, so they record the old layout, not the code under test's own output.
+//!
+//! Homework pages and the JSON of `derive` are byte-identical. The robot page changed
+//! on purpose in one way only: a check that covers a whole matrix is now shown beside
+//! the matrix instead of on its first entry, and two checks the old page dropped
+//! (numeric Ṁ, non-conservative terms) are shown. So its layout lines are compared byte
+//! for byte, and its check lines as a set that must contain every old one.
 
 use std::process::Command;
 
@@ -41,11 +47,52 @@ fn assert_same(name: &str, got: &str) {
     }
 }
 
+/// Splits a page into its layout lines and its check lines (a check and the summary
+/// that counts them).
+fn split_checks(page: &str) -> (Vec<&str>, Vec<&str>, Vec<&str>) {
+    let (mut layout, mut checks, mut summary) = (Vec::new(), Vec::new(), Vec::new());
+    for line in page.lines() {
+        if line.starts_with("> ✔") || line.starts_with("\\emph{Checked numerically:}")
+            || line.starts_with("\\emph{Verified exactly:}")
+        {
+            checks.push(line);
+        } else if line.starts_with("*Verification:*") || line.starts_with("\\emph{Verification:}") {
+            summary.push(line);
+        } else {
+            layout.push(line);
+        }
+    }
+    (layout, checks, summary)
+}
+
 #[test]
-fn pr_robot_page_is_unchanged() {
-    for format in ["md", "tex", "json"] {
+fn pr_robot_page_keeps_its_layout_and_every_check() {
+    let got = dynbook(&["derive", "robots/pr.toml", "--format", "json"]);
+    assert_same("derive-pr.json", &got);
+    for format in ["md", "tex"] {
         let got = dynbook(&["derive", "robots/pr.toml", "--format", format]);
-        assert_same(&format!("derive-pr.{format}"), &got);
+        let want = snapshot(&format!("derive-pr.{format}"));
+        let (got_layout, got_checks, got_summary) = split_checks(&got);
+        let (want_layout, want_checks, _) = split_checks(&want);
+        // Markdown separates a check from the next step by a blank line: moved checks
+        // move their blank lines too, so blank lines are not part of the layout compared.
+        let strip = |v: Vec<&str>| -> Vec<String> {
+            v.into_iter().filter(|l| !l.is_empty()).map(str::to_owned).collect()
+        };
+        assert_eq!(strip(got_layout), strip(want_layout), "{format}: layout changed");
+        for c in &want_checks {
+            assert!(got_checks.contains(c), "{format}: check no longer shown: {c}");
+        }
+        assert_eq!(got_checks.len(), want_checks.len() + 2, "{format}");
+        assert!(got_checks.iter().any(|c| c.contains("the numeric $\\dot M$")
+            || c.contains("the numeric \\(\\dot M\\)")));
+        // The summary counts exactly the checks shown.
+        assert_eq!(got_summary.len(), 1);
+        assert!(
+            got_summary[0].contains(&format!(" {} checks passed", got_checks.len())),
+            "{}",
+            got_summary[0]
+        );
     }
 }
 

@@ -26,7 +26,7 @@ use mdbook_preprocessor::book::{Book, BookItem};
 use mdbook_preprocessor::{Preprocessor, PreprocessorContext};
 
 use crate::homework::Catalog;
-use crate::render::Format;
+use crate::page::Format;
 
 /// Errors raised while expanding the book's directives or building it.
 #[derive(Debug, thiserror::Error)]
@@ -233,13 +233,13 @@ fn resolve(root: &Path, path: &str) -> PathBuf {
 /// The derivation page of a robot file, as a Markdown fragment.
 fn derive_page(path: &Path, numeric: bool) -> anyhow::Result<String> {
     let model = crate::robot::Model::load(path)?;
-    let opts = crate::derive::DeriveOptions {
+    let opts = crate::lagrange::DeriveOptions {
         numeric,
         ..Default::default()
     };
-    let derived = crate::derive::derive_robot(&model, opts)?;
-    let page = crate::derive::derivation(&model, &derived);
-    Ok(crate::render::render(&page, Format::Md, false)?)
+    let derived = crate::lagrange::derive(&model, opts)?;
+    let page = crate::robot_page::page(&model, &derived);
+    Ok(crate::page::render(&page, Format::Md, false)?)
 }
 
 /// Builds the workbook in `book_dir` with the in-process preprocessor and returns the

@@ -3,8 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use dynbook::derive::{DeriveOptions, derivation, derive_robot, json::to_json};
-use dynbook::render::{Format, render};
+use dynbook::lagrange::{DeriveOptions, derive, json::to_json};
+use dynbook::page::{Format, render};
+use dynbook::robot_page;
 use dynbook::robot::Model;
 
 use super::Outcome;
@@ -62,7 +63,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         points: args.points as usize,
         seed: args.seed,
     };
-    let derived = derive_robot(&model, opts)?;
+    let derived = derive(&model, opts)?;
     let text = match args.format {
         DeriveFormat::Json => {
             let mut s = serde_json::to_string_pretty(&to_json(&model.name, &derived))
@@ -76,7 +77,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             } else {
                 Format::Tex
             };
-            render(&derivation(&model, &derived), format, true)?
+            render(&robot_page::page(&model, &derived), format, true)?
         }
     };
     super::emit(args.out.as_deref(), &text)

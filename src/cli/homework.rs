@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use dynbook::homework::Catalog;
-use dynbook::render::Format;
+use dynbook::page::Format;
 
 use super::Outcome;
 
@@ -27,13 +27,31 @@ pub struct Args {
     list: bool,
     /// Output format: Markdown with $-math, or a standalone LaTeX document.
     #[arg(long, value_enum, default_value = "md")]
-    format: Format,
+    format: PageFormat,
     /// Write to FILE instead of standard output (atomically: no partial file on error).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Read the homework items from DIR/*.toml instead of the built-in ones.
     #[arg(long, value_name = "DIR")]
     homework_dir: Option<PathBuf>,
+}
+
+/// Output formats of a page on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PageFormat {
+    /// Markdown with $-math (the workbook's format).
+    Md,
+    /// A standalone LaTeX document (pdflatex compiles it).
+    Tex,
+}
+
+impl From<PageFormat> for Format {
+    fn from(f: PageFormat) -> Format {
+        match f {
+            PageFormat::Md => Format::Md,
+            PageFormat::Tex => Format::Tex,
+        }
+    }
 }
 
 /// The catalogue to use: a folder given on the command line, or the built-in items.
@@ -56,6 +74,6 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         return Ok(Outcome::Success);
     }
     let id = args.id.as_deref().unwrap_or_default();
-    let text = catalog.render(id, args.format, true)?;
+    let text = catalog.render(id, args.format.into(), true)?;
     super::emit(args.out.as_deref(), &text)
 }

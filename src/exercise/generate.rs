@@ -12,7 +12,7 @@ use super::{
     Block, Entry, Exercise, ExerciseError, Expected, KeySlot, Kind, NUMBER_REL_TOL, SYMBOLIC_TOL,
     Sheet,
 };
-use crate::derive::{DeriveOptions, DynamicModel, derive_robot, facts};
+use crate::lagrange::{DeriveOptions, SymbolicData, derive, facts};
 use crate::dynamics::{Data, NumericModel};
 use crate::rigid_body::{Body, Primitive, koenig_kinetic_energy, steiner};
 use crate::robot::Model;
@@ -540,12 +540,12 @@ fn draw_robot(
     id: &str,
     rng: &mut ChaCha8Rng,
     numeric: bool,
-) -> Result<(Model, DynamicModel, bool), ExerciseError> {
+) -> Result<(Model, SymbolicData, bool), ExerciseError> {
     let n = rng.random_range(2..=3);
     let spatial = rng.random_bool(0.5);
     let model = random_robot(rng, n, spatial, id);
     let verify_seed: u64 = rng.random();
-    let derived = derive_robot(
+    let derived = derive(
         &model,
         DeriveOptions {
             numeric,
@@ -557,7 +557,7 @@ fn draw_robot(
         exercise: id.to_owned(),
         source,
     })?;
-    Ok((model, derived.model, spatial))
+    Ok((model, derived.data, spatial))
 }
 
 fn robot_exercise(kind: Kind, id: &str, rng: &mut ChaCha8Rng) -> Draw {

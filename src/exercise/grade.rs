@@ -384,8 +384,8 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
                         Verdict::Wrong,
                         format!(
                             "off by {} (tolerance {})",
-                            crate::derivation::fmt_num(v - value),
-                            crate::derivation::fmt_num(slot.tolerance)
+                            crate::page::tex::num(v - value),
+                            crate::page::tex::num(slot.tolerance)
                         ),
                     )],
                     Err(_) => vec![entry(Verdict::Wrong, "expected a number")],

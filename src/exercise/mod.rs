@@ -129,12 +129,12 @@ pub enum ExerciseError {
     Derive {
         exercise: String,
         #[source]
-        source: crate::derive::DeriveError,
+        source: crate::lagrange::DeriveError,
     },
 }
 
 /// A piece of an exercise text. Inline math is written `$...$` in the prose (valid in
-/// Markdown and, after [`crate::render::prose_tex`], in LaTeX).
+/// Markdown and, after [`crate::page::Prose::to_tex`], in LaTeX).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Block {
     /// A paragraph of prose with inline math.

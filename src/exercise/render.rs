@@ -2,7 +2,11 @@
 //! Moodle XML quiz. Layout only: every value comes verified from [`super::generate`].
 
 use super::{Block, Exercise, Expected, Sheet};
-use crate::render::prose_tex;
+
+/// dynbook's prose (math between `$`) as LaTeX.
+fn prose_tex(s: &str) -> String {
+    crate::page::Prose::trusted(s).to_tex()
+}
 
 fn blocks_md(blocks: &[Block], out: &mut String) {
     for b in blocks {

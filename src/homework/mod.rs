@@ -13,7 +13,7 @@
 //! ```
 //!
 //! The generator (one Rust function per kind of derivation, see [`GENERATORS`]) builds
-//! a [`Derivation`] whose every computable claim was checked numerically against an
+//! a [`Page`] whose every computable claim was checked numerically against an
 //! independent computation (exact Gauss quadrature of the defining integrals).
 //! The items shipped with dynbook are compiled in; `--homework-dir` reads another folder.
 
@@ -25,8 +25,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
-use crate::derivation::{Derivation, DerivationError};
-use crate::render::{Format, RenderError, render};
+use crate::page::{Format, Page, PageError, Prose, RenderError, render};
 
 /// The generator names and the functions behind them.
 pub const GENERATORS: &[(&str, generators::Generator)] = generators::ALL;
@@ -85,10 +84,10 @@ pub enum HomeworkError {
     #[error("{dir}: no homework files (*.toml) found")]
     Empty { dir: PathBuf },
     #[error("{path}: {source}")]
-    Derivation {
+    Page {
         path: PathBuf,
         #[source]
-        source: DerivationError,
+        source: PageError,
     },
     #[error("{path}: {source}")]
     Render {
@@ -162,8 +161,19 @@ impl Item {
         }
     }
 
-    /// Runs the item's generator: the verified derivation.
-    pub fn derive(&self) -> Result<Derivation, HomeworkError> {
+    /// An empty page for this item: its title and statement come from the user's file,
+    /// so they are escaped per format and their math is kept only when it is safe
+    /// (see [`crate::page::prose`]).
+    pub fn new_page(&self) -> Page {
+        Page::new(
+            &self.id,
+            Prose::user(&self.title),
+            Prose::user(self.statement.trim()),
+        )
+    }
+
+    /// Runs the item's generator: the verified page.
+    pub fn page(&self) -> Result<Page, HomeworkError> {
         let generator =
             generators::find(&self.generator).ok_or_else(|| HomeworkError::UnknownGenerator {
                 path: self.path.clone(),
@@ -246,7 +256,7 @@ impl Catalog {
         standalone: bool,
     ) -> Result<String, HomeworkError> {
         let item = self.get(id)?;
-        let d = item.derive()?;
+        let d = item.page()?;
         render(&d, format, standalone).map_err(|source| HomeworkError::Render {
             path: item.path.clone(),
             source,

@@ -7,7 +7,7 @@ use super::{
     BoxInstance, Checked, QUAD_TOL, TubeInstance, box_body, checked, inertia_by_quadrature,
     inertia_scale, tube_body,
 };
-use crate::derivation::{Derivation, fmt_num, tex_matrix};
+use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item};
 
 #[derive(Debug, Deserialize)]
@@ -17,11 +17,11 @@ struct Instance {
     cylinder: TubeInstance,
 }
 
-pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
+pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
     let p: Instance = item.instance()?;
     let cuboid = box_body(item, p.parallelepiped)?;
     let tube = tube_body(item, p.cylinder)?;
-    let mut d = Derivation::new(&item.id, &item.title, &item.statement);
+    let mut d = item.new_page();
 
     d.section("Parallelepiped", Some(
         "A homogeneous box of mass $m$ with side $a$ along $x$, $b$ along $y$, $c$ along $z$, centred at its centre of mass; its density is $\\rho = m/(abc)$.",
@@ -53,11 +53,11 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "I_c = \\begin{{pmatrix}} \\frac{{1}}{{12}} m(b^2+c^2) & 0 & 0 \\\\ 0 & \\frac{{1}}{{12}} m(a^2+c^2) & 0 \\\\ 0 & 0 & \\frac{{1}}{{12}} m(a^2+b^2) \\end{{pmatrix}} \\overset{{m={},\\,a={},\\,b={},\\,c={}}}{{=}} {}",
-                fmt_num(m),
-                fmt_num(a),
-                fmt_num(b),
-                fmt_num(c),
-                tex_matrix(&table)
+                tex::num(m),
+                tex::num(a),
+                tex::num(b),
+                tex::num(c),
+                tex::matrix3(&table)
             ),
             why: "Each moment of inertia is the integral of the squared distance from its axis, e.g. $I_{xx} = \\int (y^2+z^2)\\,dm$.",
             what: "the closed form against quadrature of $\\int_B (r^Tr E - r r^T)\\,dm$",
@@ -105,11 +105,11 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "I_c = \\begin{{pmatrix}} \\frac12 m(a^2+b^2) & 0 & 0 \\\\ 0 & \\frac{{1}}{{12}} m\\left(3(a^2+b^2)+h^2\\right) & 0 \\\\ 0 & 0 & I_{{zz}} \\end{{pmatrix}}, \\quad I_{{zz}} = I_{{yy}} \\overset{{m={},\\,h={},\\,a={},\\,b={}}}{{=}} {}",
-                fmt_num(m),
-                fmt_num(h),
-                fmt_num(a),
-                fmt_num(b),
-                tex_matrix(&table)
+                tex::num(m),
+                tex::num(h),
+                tex::num(a),
+                tex::num(b),
+                tex::matrix3(&table)
             ),
             why: "Then $I_{yy} = \\int (x^2 + z^2)\\,dm = \\frac{m h^2}{12} + \\frac{m(a^2+b^2)}{4}$; the products of inertia vanish by the symmetry of the tube.",
             what: "the closed form against quadrature of $\\int_B (r^Tr E - r r^T)\\,dm$",

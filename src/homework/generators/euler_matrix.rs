@@ -6,7 +6,7 @@ use serde::Deserialize;
 use super::{
     BoxInstance, Checked, QUAD_TOL, box_body, checked, euler_by_quadrature, inertia_scale,
 };
-use crate::derivation::{Derivation, fmt_num, tex_matrix};
+use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item, quadrature};
 use crate::rigid_body::{euler_from_inertia, inertia_from_euler};
 
@@ -21,7 +21,7 @@ struct Instance {
     turn_deg: f64,
 }
 
-pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
+pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
     let p: Instance = item.instance()?;
     if !p.turn_deg.is_finite() {
         return Err(item.instance_error("turn_deg: must be a finite number of degrees"));
@@ -35,7 +35,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
             c: p.c,
         },
     )?;
-    let mut d = Derivation::new(&item.id, &item.title, &item.statement);
+    let mut d = item.new_page();
 
     d.section("The Euler matrix", Some(
         "All vectors are expressed in a body frame $RF_c$ with its origin at the centre of mass, so that $\\int_B r\\,dm = 0$.",
@@ -66,7 +66,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         "Numeric instance",
         Some(&format!(
             "A homogeneous parallelepiped of mass $m = {}$ with sides $a = {}$ (along $x$), $b = {}$ (along $y$) and $c = {}$ (along $z$).",
-            fmt_num(m), fmt_num(a), fmt_num(b), fmt_num(c)
+            tex::num(m), tex::num(a), tex::num(b), tex::num(c)
         )),
     );
     let j = body.euler_matrix();
@@ -78,7 +78,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "J_c = \\frac{{m}}{{12}}\\begin{{pmatrix}} a^2 & 0 & 0 \\\\ 0 & b^2 & 0 \\\\ 0 & 0 & c^2 \\end{{pmatrix}} = {}",
-                tex_matrix(&j)
+                tex::matrix3(&j)
             ),
             why: "For the centred box, $\\int x^2\\,dm = \\frac{m}{a}\\int_{-a/2}^{a/2} x^2\\,dx = \\frac{m a^2}{12}$, and the mixed moments vanish because their integrands are odd in at least one coordinate.",
             what: "the closed form of $J_c$ against Gauss quadrature of $\\int_B r\\,r^T\\,dm$",
@@ -98,7 +98,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         item,
         &mut d,
         Checked {
-            equation: format!("I_c = \\mathrm{{tr}}(J_c)\\,E - J_c = {}", tex_matrix(&i_c)),
+            equation: format!("I_c = \\mathrm{{tr}}(J_c)\\,E - J_c = {}", tex::matrix3(&i_c)),
             why: "Applying the map of the previous section gives the inertia matrix of the course notes' table, $I_{xx} = \\frac{1}{12}m(b^2+c^2)$ and its two companions.",
             what: "$\\mathrm{tr}(J_c)E - J_c$ against the table of body inertia matrices",
             left: i_c.as_slice(),
@@ -121,12 +121,12 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "J_c' = R_z\\,J_c\\,R_z^T = {}, \\qquad \\int x'y'\\,dm = {}",
-                tex_matrix(&j_turned),
-                fmt_num(j_turned[(0, 1)])
+                tex::matrix3(&j_turned),
+                tex::num(j_turned[(0, 1)])
             ),
             why: &format!(
                 "Turning the body by ${}^\\circ$ about $z$ moves every point to $r' = R_z r$, so $J_c' = \\int r' r'^T dm = R_z J_c R_z^T$: the product $\\int x'y'\\,dm$ no longer vanishes once the frame is not aligned with the axes of symmetry.",
-                fmt_num(p.turn_deg)
+                tex::num(p.turn_deg)
             ),
             what: "$R_z J_c R_z^T$ against quadrature of $\\int r' r'^T dm$ over the turned body",
             left: j_turned.as_slice(),
@@ -143,7 +143,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "I_c' = {}, \\qquad \\tfrac12\\mathrm{{tr}}(I_c')\\,E - I_c' = J_c'",
-                tex_matrix(&i_turned)
+                tex::matrix3(&i_turned)
             ),
             why: "The turned inertia matrix carries the products of inertia with a minus sign, and the inverse map recovers $J_c'$ from it.",
             what: "$J_c'$ recovered from $I_c'$ against $J_c'$",

@@ -3,7 +3,7 @@
 use serde::Deserialize;
 
 use super::{BoxInstance, Checked, QUAD_TOL, box_body, checked, inertia_scale, vector};
-use crate::derivation::{Derivation, fmt_num, tex_matrix, tex_vector};
+use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item, quadrature};
 use crate::rigid_body::{koenig_kinetic_energy, rotational_energy_trace};
 
@@ -18,7 +18,7 @@ struct Instance {
     omega: [f64; 3],
 }
 
-pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
+pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
     let p: Instance = item.instance()?;
     let body = box_body(
         item,
@@ -32,7 +32,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     let v_c = vector(item, "v_c", p.v_c)?;
     let omega = vector(item, "omega", p.omega)?;
     let m = p.mass;
-    let mut d = Derivation::new(&item.id, &item.title, &item.statement);
+    let mut d = item.new_page();
 
     d.section("Splitting the kinetic energy", Some(
         "Every point of a rigid body moves with the velocity of the centre of mass plus the rotation about it; $r$ is the position of the mass element relative to the centre of mass.",
@@ -58,7 +58,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         "Numeric instance",
         Some(&format!(
             "A parallelepiped of mass $m = {}$ and sides $a = {}$, $b = {}$, $c = {}$ moving with $v_c = {}$ and $\\omega = {}$.",
-            fmt_num(m), fmt_num(p.a), fmt_num(p.b), fmt_num(p.c), tex_vector(&v_c), tex_vector(&omega)
+            tex::num(m), tex::num(p.a), tex::num(p.b), tex::num(p.c), tex::vector3(&v_c), tex::vector3(&omega)
         )),
     );
     let first_moment = quadrature::integrate(&body, |r| *r);
@@ -89,10 +89,10 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "T = \\tfrac12 \\cdot {} \\cdot {} + \\tfrac12\\,\\omega^T {} \\,\\omega = {}",
-                fmt_num(m),
-                fmt_num(v_c.norm_squared()),
-                tex_matrix(&i_c),
-                fmt_num(t_koenig)
+                tex::num(m),
+                tex::num(v_c.norm_squared()),
+                tex::matrix3(&i_c),
+                tex::num(t_koenig)
             ),
             why: "König's formula with the body inertia matrix, against the trace form and against the defining integral of the kinetic energy over the body.",
             what: "$\\frac12 m v_c^Tv_c + \\frac12\\omega^TI_c\\omega$ against the trace form and quadrature of $\\frac12\\int_B v^Tv\\,dm$",

@@ -1,5 +1,5 @@
 //! The generators behind the homework items: each turns an [`Item`] (statement and
-//! numeric instance) into a verified [`Derivation`].
+//! numeric instance) into a verified [`Page`].
 
 mod body_inertia;
 mod euler_matrix;
@@ -11,11 +11,11 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 
 use super::{HomeworkError, Item, quadrature};
-use crate::derivation::{Comparison, Derivation};
+use crate::page::{Comparison, Page};
 use crate::rigid_body::{Body, Primitive};
 
 /// A generator: from a homework item to its verified derivation.
-pub type Generator = fn(&Item) -> Result<Derivation, HomeworkError>;
+pub type Generator = fn(&Item) -> Result<Page, HomeworkError>;
 
 /// Every generator, by name.
 pub const ALL: &[(&str, Generator)] = &[
@@ -51,13 +51,13 @@ struct Checked<'a> {
     tolerance: f64,
 }
 
-fn checked(item: &Item, d: &mut Derivation, c: Checked<'_>) -> Result<(), HomeworkError> {
+fn checked(item: &Item, d: &mut Page, c: Checked<'_>) -> Result<(), HomeworkError> {
     d.checked_step(
         c.equation,
         c.why,
         Comparison::new(c.what, c.left, c.right, c.scale, c.tolerance),
     )
-    .map_err(|source| HomeworkError::Derivation {
+    .map_err(|source| HomeworkError::Page {
         path: item.path.clone(),
         source,
     })

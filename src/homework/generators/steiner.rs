@@ -8,7 +8,7 @@ use super::{
     ALGEBRA_TOL, Checked, QUAD_TOL, TubeInstance, checked, inertia_by_quadrature, inertia_scale,
     tube_body, vector,
 };
-use crate::derivation::{Derivation, fmt_num, tex_matrix, tex_vector};
+use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item};
 use crate::rigid_body::{steiner, steiner_skew};
 
@@ -23,7 +23,7 @@ struct Instance {
     shift: [f64; 3],
 }
 
-pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
+pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
     let p: Instance = item.instance()?;
     let body = tube_body(
         item,
@@ -36,7 +36,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     )?;
     let shift = vector(item, "shift", p.shift)?;
     let m = p.mass;
-    let mut d = Derivation::new(&item.id, &item.title, &item.statement);
+    let mut d = item.new_page();
 
     d.section("The skew-symmetric form", None);
     d.step(
@@ -72,7 +72,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         "Numeric instance",
         Some(&format!(
             "A hollow cylinder (axis along $x$) of mass $m = {}$, length $h = {}$, radii $a = {}$ and $b = {}$, with its centre of mass at $r = {}$ in the new frame.",
-            fmt_num(m), fmt_num(p.h), fmt_num(p.a), fmt_num(p.b), tex_vector(&shift)
+            tex::num(m), tex::num(p.h), tex::num(p.a), tex::num(p.b), tex::vector3(&shift)
         )),
     );
     let i_c = body.inertia_matrix();
@@ -85,8 +85,8 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "I_c = {}, \\qquad I_c + m(r^Tr\\,E - r\\,r^T) = {}",
-                tex_matrix(&i_c),
-                tex_matrix(&first)
+                tex::matrix3(&i_c),
+                tex::matrix3(&first)
             ),
             why: "Both forms of the theorem give the same matrix.",
             what: "$I_c + m(r^Tr E - r r^T)$ against $I_c + m S^T(r)S(r)$",
@@ -103,7 +103,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "I = \\int_B \\left((r+p)^T(r+p)\\,E - (r+p)(r+p)^T\\right)\\,dm = {}",
-                tex_matrix(&quad)
+                tex::matrix3(&quad)
             ),
             why: "Integrating the definition of the inertia matrix directly over the displaced body confirms the theorem.",
             what: "the Steiner formula against quadrature over the shifted body",
@@ -123,10 +123,10 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "I'_{{zz}} = I_{{zz}} + m\\left(\\frac{{h}}{{2}}\\right)^2 = {} + {} \\cdot {}^2 = {}",
-                fmt_num(i_c[(2, 2)]),
-                fmt_num(m),
-                fmt_num(p.h / 2.0),
-                fmt_num(by_formula)
+                tex::num(i_c[(2, 2)]),
+                tex::num(m),
+                tex::num(p.h / 2.0),
+                tex::num(by_formula)
             ),
             why: "The axis translation to the centre of an end face, against the full Steiner matrix and against direct integration.",
             what: "$I_{zz} + m(h/2)^2$ against the Steiner matrix and quadrature about the end face",

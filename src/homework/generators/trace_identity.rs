@@ -4,7 +4,7 @@ use nalgebra::Matrix3;
 use serde::Deserialize;
 
 use super::{Checked, QUAD_TOL, TubeInstance, checked, inertia_scale, tube_body, vector};
-use crate::derivation::{Derivation, fmt_num, tex_matrix, tex_vector};
+use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item, quadrature};
 use crate::rigid_body::{rotational_energy_trace, skew};
 
@@ -20,7 +20,7 @@ struct Instance {
     point: [f64; 3],
 }
 
-pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
+pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
     let p: Instance = item.instance()?;
     let body = tube_body(
         item,
@@ -33,7 +33,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
     )?;
     let omega = vector(item, "omega", p.omega)?;
     let point = vector(item, "point", p.point)?;
-    let mut d = Derivation::new(&item.id, &item.title, &item.statement);
+    let mut d = item.new_page();
 
     d.section("From the trace to the quadratic form", None);
     d.step(
@@ -61,7 +61,7 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         "Numeric instance",
         Some(&format!(
             "A hollow cylinder (axis along $x$) of mass $m = {}$, length $h = {}$, outer radius $a = {}$ and inner radius $b = {}$, spinning with $\\omega = {}$.",
-            fmt_num(p.mass), fmt_num(p.h), fmt_num(p.a), fmt_num(p.b), tex_vector(&omega)
+            tex::num(p.mass), tex::num(p.h), tex::num(p.a), tex::num(p.b), tex::vector3(&omega)
         )),
     );
     let s_r = skew(&point);
@@ -73,8 +73,8 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "r = {}: \\quad S^T(r)S(r) = {} = r^T r\\,E - r\\,r^T",
-                tex_vector(&point),
-                tex_matrix(&sts)
+                tex::vector3(&point),
+                tex::matrix3(&sts)
             ),
             why: "The identity of the third step at a sample point.",
             what: "$S^T(r)S(r)$ against $r^Tr\\,E - r\\,r^T$",
@@ -95,8 +95,8 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "J_c = {}, \\qquad \\tfrac12\\,\\mathrm{{tr}}\\{{S(\\omega) J_c S^T(\\omega)\\}} = {}",
-                tex_matrix(&j),
-                fmt_num(trace_form)
+                tex::matrix3(&j),
+                tex::num(trace_form)
             ),
             why: "The trace form of the energy evaluated with the tube's Euler matrix.",
             what: "the trace form against $\\frac12\\omega^T I_c \\omega$",
@@ -113,8 +113,8 @@ pub fn generate(item: &Item) -> Result<Derivation, HomeworkError> {
         Checked {
             equation: format!(
                 "I_c = {}, \\qquad \\tfrac12\\,\\omega^T I_c\\,\\omega = {}",
-                tex_matrix(&i_c),
-                fmt_num(quad_form)
+                tex::matrix3(&i_c),
+                tex::num(quad_form)
             ),
             why: "The quadratic form with the body inertia matrix gives the same number, and so does the defining integral of the rotational energy.",
             what: "$\\frac12\\omega^T I_c\\omega$ against quadrature of $\\frac12\\int_B \\|\\omega\\times r\\|^2 dm$",

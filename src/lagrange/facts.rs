@@ -9,13 +9,13 @@ use std::f64::consts::PI;
 
 use nalgebra::DMatrix;
 
-use super::model::DynamicModel;
+use super::model::SymbolicData;
 use super::verify::joint_dependencies;
 use crate::robot::JointKind;
 use crate::symbolic::{Expr, Point};
 
 /// Joint variables (1-based) that M depends on.
-pub fn inertia_dependencies(d: &DynamicModel) -> BTreeSet<u32> {
+pub fn inertia_dependencies(d: &SymbolicData) -> BTreeSet<u32> {
     d.m.iter().flat_map(joint_dependencies).collect()
 }
 
@@ -30,7 +30,7 @@ pub struct Symbol3 {
 
 /// The non-zero Christoffel symbols c_kij with i ≤ j, split into centrifugal (i = j)
 /// and Coriolis (i ≠ j) ones.
-pub fn nonzero_christoffel(d: &DynamicModel) -> (Vec<Symbol3>, Vec<Symbol3>) {
+pub fn nonzero_christoffel(d: &SymbolicData) -> (Vec<Symbol3>, Vec<Symbol3>) {
     let mut centrifugal = Vec::new();
     let mut coriolis = Vec::new();
     for k in 0..d.n {
@@ -102,43 +102,6 @@ pub fn affine_trig(e: &Expr, base: &Point, i: usize) -> Option<(f64, f64, f64)> 
     Some((a, b, c))
 }
 
-/// An angle in LaTeX, exact when it is a multiple of π/12, else in radians.
-pub fn angle_tex(x: f64) -> String {
-    let mut x = x;
-    while x > PI + 1e-12 {
-        x -= 2.0 * PI;
-    }
-    while x <= -PI + 1e-12 {
-        x += 2.0 * PI;
-    }
-    let k = x / (PI / 12.0);
-    if (k - k.round()).abs() < 1e-9 {
-        let k = k.round() as i64;
-        if k == 0 {
-            return "0".to_owned();
-        }
-        let g = gcd(k.unsigned_abs(), 12) as i64;
-        let (num, den) = (k / g, 12 / g);
-        let sign = if num < 0 { "-" } else { "" };
-        let num = num.abs();
-        let top = if num == 1 {
-            "\\pi".to_owned()
-        } else {
-            format!("{num}\\pi")
-        };
-        return if den == 1 {
-            format!("{sign}{top}")
-        } else {
-            format!("{sign}\\frac{{{top}}}{{{den}}}")
-        };
-    }
-    crate::derivation::fmt_num(x)
-}
-
-fn gcd(a: u64, b: u64) -> u64 {
-    if b == 0 { a } else { gcd(b, a % b) }
-}
-
 /// The zeros in (−π, π] of `A + B cos q + C sin q`.
 pub fn trig_zeros(a: f64, b: f64, c: f64) -> Vec<f64> {
     let r = b.hypot(c);
@@ -196,6 +159,6 @@ pub fn inertia_extremes(m: &DMatrix<Expr>, base: &Point, i: usize) -> Option<(f6
 }
 
 /// Whether joint `i` (0-based) is revolute.
-pub fn is_revolute(d: &DynamicModel, i: usize) -> bool {
+pub fn is_revolute(d: &SymbolicData, i: usize) -> bool {
     d.kinds[i] == JointKind::Revolute
 }

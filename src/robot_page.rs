@@ -1,84 +1,17 @@
-//! The derivation as a page: plain data (sections of steps) for the templates.
+//! The page that teaches a robot's derived model: the setup, the link energies, M(q),
+//! U and g, the Christoffel symbols, the factorizations and the answers to Q1–Q5, each
+//! step shown with the checks of [`crate::lagrange::verify`] that cover it.
 
 use std::collections::BTreeMap;
 
 use nalgebra::{DMatrix, Vector3};
 
-use super::Derived;
-use super::facts;
-use super::model::DynamicModel;
-use super::verify::CheckRecord;
-use crate::derivation::{Check, Derivation, fmt_num, tex_pmatrix};
+use crate::lagrange::{Derived, SymbolicData, facts};
+use crate::page::{CheckId, Display, LagrangeCheck, Page, Prose, tex};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
 use crate::symbolic::Expr;
 
-/// Longest right-hand side (in LaTeX characters) kept on one line.
-const LINE: usize = 130;
-
-/// Splits a long LaTeX sum at top-level `+`/`-` signs into lines of at most [`LINE`]
-/// characters, as an `aligned` block.
-pub fn equation(lhs: &str, rhs: &str) -> String {
-    if rhs.len() <= LINE {
-        return format!("{lhs} = {rhs}");
-    }
-    let mut parts: Vec<String> = Vec::new();
-    let mut depth = 0i32;
-    let mut cur = String::new();
-    let bytes: Vec<char> = rhs.chars().collect();
-    let mut k = 0;
-    while k < bytes.len() {
-        let ch = bytes[k];
-        match ch {
-            '{' | '(' | '[' => depth += 1,
-            '}' | ')' | ']' => depth -= 1,
-            _ => {}
-        }
-        // `\left(` and `\right)` count through their brackets above.
-        if depth == 0
-            && ch == ' '
-            && k + 2 < bytes.len()
-            && (bytes[k + 1] == '+' || bytes[k + 1] == '-')
-            && bytes[k + 2] == ' '
-        {
-            parts.push(std::mem::take(&mut cur));
-            cur.push(bytes[k + 1]);
-            cur.push(' ');
-            k += 3;
-            continue;
-        }
-        cur.push(ch);
-        k += 1;
-    }
-    parts.push(cur);
-    let mut lines: Vec<String> = Vec::new();
-    for p in parts {
-        match lines.last_mut() {
-            Some(last) if last.len() + p.len() < LINE => {
-                last.push(' ');
-                last.push_str(&p);
-            }
-            _ => lines.push(p),
-        }
-    }
-    if lines.len() == 1 {
-        return format!("{lhs} = {rhs}");
-    }
-    let body: Vec<String> = lines
-        .iter()
-        .enumerate()
-        .map(|(i, l)| {
-            if i == 0 {
-                format!("{lhs} = {{}} & {l}")
-            } else {
-                format!("& \\quad {l}")
-            }
-        })
-        .collect();
-    format!(
-        "\\begin{{aligned}} {} \\end{{aligned}}",
-        body.join(" \\\\ ")
-    )
-}
+use tex::equation;
 
 /// Longest expression (in LaTeX characters) printed in full; a longer one is replaced
 /// by its term count (the JSON output always has everything).
@@ -90,10 +23,7 @@ const MAX_LISTED: usize = 40;
 fn tex(e: &Expr) -> String {
     let t = e.to_latex();
     if t.len() > MAX_PRINT {
-        format!(
-            "\text{{(a polynomial of {} terms, too long to print: see }}\texttt{{--format json}}\text{{)}}",
-            e.n_terms()
-        )
+        tex::too_long(e.n_terms())
     } else {
         t
     }
@@ -101,11 +31,11 @@ fn tex(e: &Expr) -> String {
 
 /// A matrix of expressions as a `pmatrix`.
 fn matrix(m: &DMatrix<Expr>) -> String {
-    tex_pmatrix(m.nrows(), m.ncols(), |r, c| tex(&m[(r, c)]))
+    tex::pmatrix(m.nrows(), m.ncols(), |r, c| tex(&m[(r, c)]))
 }
 
 fn column(v: &[Expr]) -> String {
-    tex_pmatrix(v.len(), 1, |r, _| tex(&v[r]))
+    tex::pmatrix(v.len(), 1, |r, _| tex(&v[r]))
 }
 
 fn vec3(v: &Vector3<Expr>) -> Vec<Expr> {
@@ -119,18 +49,7 @@ fn total_len(m: &DMatrix<Expr>) -> usize {
 fn param_tex(p: &Param) -> String {
     match p {
         Param::Number { text, .. } => text.clone(),
-        Param::Pi { num, den } => {
-            let top = match num.abs() {
-                1 => "\\pi".to_owned(),
-                k => format!("{k}\\pi"),
-            };
-            let sign = if *num < 0 { "-" } else { "" };
-            if *den == 1 {
-                format!("{sign}{top}")
-            } else {
-                format!("{sign}\\frac{{{top}}}{{{den}}}")
-            }
-        }
+        Param::Pi { num, den } => tex::pi_multiple(*num, *den),
         Param::Symbol { name, negated } => {
             let t = Expr::try_param(name)
                 .map(|e| e.to_latex())
@@ -151,39 +70,77 @@ fn with_var(p: &Param, var: &str) -> String {
     }
 }
 
-struct Checks<'a> {
-    records: BTreeMap<&'static str, &'a CheckRecord>,
+/// The steps of the page that show checks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Place {
+    KineticEnergy,
+    InertiaMatrix,
+    Gravity,
+    Christoffel,
+    VelocityTerms,
+    Factorization,
+    MDot,
+    Skew,
+    AltNotSkew,
+    AltC,
+    NonConservative,
+    Q1,
+    MNN,
+    Q2,
 }
 
-impl Checks<'_> {
-    fn get(&self, key: &str) -> Option<Check> {
-        self.records.get(key).map(|r| {
-            let what = if r.exact {
-                r.what.clone()
-            } else {
-                format!("{} at {} random points", r.what, r.points)
-            };
-            Check {
-                what,
-                rel_error: r.max_rel_error,
-                tolerance: r.tolerance,
-                exact: r.exact,
-            }
-        })
+/// Where each check of the derivation is shown: where the quantity it covers is
+/// printed (a check of a whole matrix once, beside the matrix). The `match` is
+/// exhaustive, so a new check must be given a place.
+fn place(c: LagrangeCheck) -> Place {
+    use LagrangeCheck as L;
+    match c {
+        L::KineticEnergy => Place::KineticEnergy,
+        L::MSymmetric | L::NumericM => Place::InertiaMatrix,
+        L::NumericG => Place::Gravity,
+        L::ChristoffelSymmetric | L::NumericChristoffel => Place::Christoffel,
+        L::NumericC => Place::VelocityTerms,
+        L::CEqualsSQd => Place::Factorization,
+        L::MDot | L::NumericMDot => Place::MDot,
+        L::Skew => Place::Skew,
+        L::AltNotSkew => Place::AltNotSkew,
+        L::AltCEqualsSQd => Place::AltC,
+        L::NumericU => Place::NonConservative,
+        L::MIndependentOfQ1 => Place::Q1,
+        L::MNNConstant => Place::MNN,
+        L::CiiiZero => Place::Q2,
     }
 }
 
-/// Lays out a derived model as a [`Derivation`] (see the module doc of
-/// [`crate::derive`] for what it contains).
-pub fn derivation(model: &Model, derived: &Derived) -> Derivation {
-    let d = &derived.model;
+struct Checks {
+    ids: Vec<LagrangeCheck>,
+}
+
+impl Checks {
+    /// The checks shown at `p`, in the order they were made.
+    fn at(&self, p: Place) -> Vec<CheckId> {
+        self.ids
+            .iter()
+            .filter(|c| place(**c) == p)
+            .map(|c| CheckId::Lagrange(*c))
+            .collect()
+    }
+}
+
+/// The page of a derived model (see the module doc for what it contains). Every
+/// check of the verification is shown on the step of the quantity it covers.
+pub fn page(model: &Model, derived: &Derived) -> Page {
+    let d = &derived.data;
     let n = d.n;
     let checks = Checks {
-        records: derived
+        ids: derived
             .verification
             .checks
             .iter()
-            .map(|c| (c.key, c))
+            .filter_map(|c| match c.id {
+                CheckId::Lagrange(l) => Some(l),
+                CheckId::Local(_) => None,
+            })
             .collect(),
     };
     let kinds: Vec<&str> = d
@@ -194,7 +151,10 @@ pub fn derivation(model: &Model, derived: &Derived) -> Derivation {
             JointKind::Prismatic => "P",
         })
         .collect();
-    let title = format!("Dynamic model: {} ({})", model.name, kinds.concat());
+    // The robot's name comes from the user's file: plain text, escaped per format.
+    let title = Prose::trusted("Dynamic model: ")
+        .then(Prose::plain(&model.name))
+        .then(Prose::trusted(&format!(" ({})", kinds.concat())));
     let symbols: Vec<String> = model
         .symbols()
         .iter()
@@ -212,7 +172,12 @@ pub fn derivation(model: &Model, derived: &Derived) -> Derivation {
             format!(" Its parameters are {}.", symbols.join(", "))
         }
     );
-    let mut p = Derivation::new(&format!("derive-{}", model.name), &title, &statement);
+    let mut p = Page::new(
+        &format!("derive-{}", model.name),
+        title,
+        Prose::trusted(&statement),
+    );
+    p.checks = derived.verification.checks.clone();
 
     setup(&mut p, model, d);
     links(&mut p, d);
@@ -223,15 +188,33 @@ pub fn derivation(model: &Model, derived: &Derived) -> Derivation {
     full_model(&mut p, model, d, &checks);
     structure(&mut p, model, d, &checks);
 
+    // Every check has a place; should a branch above not print the step of its place,
+    // the check is still shown rather than silently dropped.
+    let shown: Vec<CheckId> = p.shown_checks().collect();
+    let unshown: Vec<CheckId> = p
+        .checks
+        .iter()
+        .map(|c| c.id)
+        .filter(|id| !shown.contains(id))
+        .collect();
+    if !unshown.is_empty() {
+        p.section("Further checks", None);
+        p.step_checked_by(
+            "M(q)\\ddot q + c(q,\\dot q) + g(q) = u",
+            "Identities of the model verified for this robot whose quantities are not printed above.",
+            unshown,
+        );
+    }
+
     let v = &derived.verification;
-    p.note = Some(format!(
+    p.note = Some(Prose::trusted(&format!(
         "Exact checks compare normal forms of the symbolic algebra; numeric checks evaluate the formulas at {} random configurations and velocities with random parameter values (seed {}) and compare them with the numeric algorithms.",
         v.points, v.seed
-    ));
+    )));
     p
 }
 
-fn setup(p: &mut Derivation, model: &Model, d: &DynamicModel) {
+fn setup(p: &mut Page, model: &Model, d: &SymbolicData) {
     let n = d.n;
     let conv = match model.convention {
         DhConvention::Standard => "standard",
@@ -281,7 +264,7 @@ fn setup(p: &mut Derivation, model: &Model, d: &DynamicModel) {
         .gravity
         .iter()
         .map(|g| {
-            super::chain::Resolver::new(model, false)
+            crate::lagrange::chain::Resolver::new(model, false)
                 .scalar("gravity", g)
                 .unwrap_or_else(|_| Expr::zero())
         })
@@ -296,7 +279,7 @@ fn setup(p: &mut Derivation, model: &Model, d: &DynamicModel) {
     );
 }
 
-fn links(p: &mut Derivation, d: &DynamicModel) {
+fn links(p: &mut Page, d: &SymbolicData) {
     p.section(
         "Kinetic energy of each link",
         Some("For each link, the position of its centre of mass follows from the product of the homogeneous transforms $^0A_1 \\cdots {}^{i-1}A_i$ applied to its constant position in $RF_i$; its velocity is $v_{ci} = J_{Li}(q)\\dot q$ and its angular velocity $\\omega_i = J_{Ai}(q)\\dot q$. The König theorem then gives $T_i = \\frac12 m_i v_{ci}^T v_{ci} + \\frac12 \\omega_i^T I_{ci}\\,\\omega_i$, with $\\omega_i$ and $I_{ci}$ in the same frame (the link frame, where $I_{ci}$ is constant)."),
@@ -334,49 +317,45 @@ fn links(p: &mut Derivation, d: &DynamicModel) {
     }
 }
 
-fn inertia(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
+fn inertia(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     let n = d.n;
     p.section(
         "The inertia matrix",
         Some("Adding the link energies gives a quadratic form in the velocities, $T = \\frac12 \\dot q^T M(q)\\dot q = \\frac12 \\sum_{i,j} m_{ij}(q)\\dot q_i \\dot q_j$; its coefficients are $m_{kj} = \\partial^2 T / \\partial \\dot q_k \\partial \\dot q_j$."),
     );
-    p.step_with(
+    p.step_checked_by(
         equation("T", &tex(&d.t)),
         "The total kinetic energy.",
-        checks.get("T"),
+        checks.at(Place::KineticEnergy),
     );
-    let mut first = true;
     for k in 0..n {
         for j in k..n {
-            let check = if first { checks.get("numeric-M") } else { None };
-            first = false;
-            p.step_with(
+            p.step(
                 equation(&format!("m_{{{}{}}}", k + 1, j + 1), &tex(&d.m[(k, j)])),
                 if k == j {
                     format!("Inertia seen at joint {} when it accelerates.", k + 1)
                 } else {
                     format!("Inertia seen at joint {} when joint {} accelerates (and, by symmetry, the other way round).", k + 1, j + 1)
                 },
-                check,
             );
         }
     }
     if total_len(&d.m) < 600 {
-        p.step_with(
+        p.step_checked_by(
             format!("M(q) = {}", matrix(&d.m)),
             "The robot inertia matrix: symmetric and positive definite for every $q$.",
-            checks.get("M-symmetric"),
+            checks.at(Place::InertiaMatrix),
         );
-    } else if let Some(c) = checks.get("M-symmetric") {
-        p.step_with(
+    } else {
+        p.step_checked_by(
             "M(q) = M^T(q) \\succ 0",
             "The robot inertia matrix is symmetric and positive definite for every $q$.",
-            Some(c),
+            checks.at(Place::InertiaMatrix),
         );
     }
 }
 
-fn gravity(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
+fn gravity(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     let n = d.n;
     p.section(
         "Potential energy and gravity terms",
@@ -389,27 +368,28 @@ fn gravity(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
     let g: Vec<Expr> = d.g.iter().cloned().collect();
     let short: usize = g.iter().map(|e| tex(e).len()).sum();
     if short < 300 {
-        p.step_with(
+        p.step_checked_by(
             format!("g(q) = {}", column(&g)),
             "Gradient of $U$.",
-            checks.get("numeric-g"),
+            checks.at(Place::Gravity),
         );
     } else {
+        // The check covers the whole vector: shown once, under its last entry.
         for k in 0..n {
-            p.step_with(
+            p.step_checked_by(
                 equation(&format!("g_{}", k + 1), &tex(&d.g[k])),
                 format!("$g_{} = \\partial U / \\partial q_{}$.", k + 1, k + 1),
-                if k == 0 {
-                    checks.get("numeric-g")
+                if k + 1 == n {
+                    checks.at(Place::Gravity)
                 } else {
-                    None
+                    Vec::new()
                 },
             );
         }
     }
 }
 
-fn christoffel(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
+fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     let n = d.n;
     p.section(
         "Christoffel symbols and the velocity terms",
@@ -417,19 +397,20 @@ fn christoffel(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
     );
     for k in 0..n {
         let ck = &d.christoffel[k];
-        let check = match k {
-            0 => checks.get("numeric-C"),
-            1 => checks.get("C-symmetric"),
-            _ => None,
+        // The checks cover every C_k: shown once, beside the last one.
+        let check = if k + 1 == n {
+            checks.at(Place::Christoffel)
+        } else {
+            Vec::new()
         };
         if ck.iter().all(Expr::is_zero) {
-            p.step_with(
+            p.step_checked_by(
                 format!("C_{} = 0", k + 1),
                 format!("No velocity term acts on joint {}.", k + 1),
                 check,
             );
         } else if total_len(ck) < 500 {
-            p.step_with(
+            p.step_checked_by(
                 format!("C_{} = {}", k + 1, matrix(ck)),
                 format!("Christoffel matrix of joint {}; it is symmetric.", k + 1),
                 check,
@@ -445,17 +426,17 @@ fn christoffel(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
                 .map(|&(i, j)| format!("c_{{{},{}{}}} = {}", k + 1, i + 1, j + 1, tex(&ck[(i, j)])))
                 .collect();
             if nonzero.len() > MAX_LISTED {
-                entries.push(format!("\text{{and {} more}}", nonzero.len() - MAX_LISTED));
+                entries.push(tex::text(&format!("and {} more", nonzero.len() - MAX_LISTED)));
             }
-            p.step_with(
-                format!("\\begin{{aligned}} {} \\end{{aligned}}", entries.join(" \\\\ ")),
+            p.step_checked_by(
+                Display::aligned(entries),
                 format!("The non-zero Christoffel symbols $c_{{{},ij}}$, $i \\le j$ (the others follow by symmetry).", k + 1),
                 check,
             );
         }
     }
     for k in 0..n {
-        p.step_with(
+        p.step_checked_by(
             equation(&format!("c_{}", k + 1), &tex(&d.c[k])),
             format!(
                 "Centrifugal and Coriolis terms at joint {}: $c_{} = \\dot q^T C_{} \\dot q$.",
@@ -463,67 +444,64 @@ fn christoffel(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
                 k + 1,
                 k + 1
             ),
-            if k == 0 {
-                checks.get("numeric-c")
+            if k + 1 == n {
+                checks.at(Place::VelocityTerms)
             } else {
-                None
+                Vec::new()
             },
         );
     }
 }
 
-fn factorization(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
+fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     p.section(
         "Factorizations of c",
         Some("The velocity terms can be written $c(q,\\dot q) = S(q,\\dot q)\\dot q$. With the Christoffel symbols, $s_{kj} = \\sum_i c_{kij}\\dot q_i$, and then $\\dot M - 2S$ is skew-symmetric."),
     );
     let short = total_len(&d.s) + total_len(&d.mdot) < 700;
     if short {
-        p.step_with(
+        p.step_checked_by(
             format!("S(q,\\dot q) = {}", matrix(&d.s)),
             "The factorization from the Christoffel symbols.",
-            checks.get("c-Sqd"),
+            checks.at(Place::Factorization),
         );
-        p.step_with(format!("\\dot M(q) = {}", matrix(&d.mdot)), "The time derivative of the inertia matrix, $\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i$.", checks.get("Mdot"));
-        p.step_with(
+        p.step_checked_by(format!("\\dot M(q) = {}", matrix(&d.mdot)), "The time derivative of the inertia matrix, $\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i$.", checks.at(Place::MDot));
+        p.step_checked_by(
             format!("\\dot M - 2S = {}", matrix(&(&d.mdot - &d.s * Expr::int(2)))),
             "Entry by entry, $\\dot m_{kj} - 2 s_{kj} = \\sum_i \\left(\\frac{\\partial m_{ij}}{\\partial q_k} - \\frac{\\partial m_{ki}}{\\partial q_j}\\right)\\dot q_i$, which changes sign when $k$ and $j$ are swapped.",
-            checks.get("skew"),
+            checks.at(Place::Skew),
         );
     } else {
-        for c in ["c-Sqd", "Mdot", "skew"] {
-            if let Some(ch) = checks.get(c) {
-                p.step_with(
-                    "\\dot M - 2S = -(\\dot M - 2S)^T, \\qquad c = S\\dot q",
-                    "The factorization from the Christoffel symbols (entries too long to print).",
-                    Some(ch),
-                );
-            }
-        }
+        let mut all = checks.at(Place::Factorization);
+        all.extend(checks.at(Place::MDot));
+        all.extend(checks.at(Place::Skew));
+        p.step_checked_by(
+            "\\dot M - 2S = -(\\dot M - 2S)^T, \\qquad c = S\\dot q",
+            "The factorization from the Christoffel symbols (entries too long to print).",
+            all,
+        );
     }
     match &d.s_alt {
         Some(s_alt) => {
             let n_alt = &d.mdot - s_alt * Expr::int(2);
             if total_len(s_alt) + total_len(&n_alt) < 700 {
-                p.step_with(
+                p.step_checked_by(
                     format!("S'(q,\\dot q) = {}, \\qquad \\dot M - 2S' = {}", matrix(s_alt), matrix(&n_alt)),
                     "Another factorization, read off the scalar form $c_k = \\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} - \\frac12\\frac{\\partial m_{ij}}{\\partial q_k}\\right)\\dot q_i\\dot q_j$ before the indices are symmetrized: it gives the same $c = S'\\dot q$, but $\\dot M - 2S'$ is not skew-symmetric. The factorization is not unique, and only the Christoffel one has the structural property.",
-                    checks.get("Salt-skew"),
+                    checks.at(Place::AltNotSkew),
                 );
             } else {
-                p.step_with(
+                p.step_checked_by(
                     "c = S'\\dot q, \\qquad \\dot M - 2S' \\ne -(\\dot M - 2S')^T",
                     "Another factorization, from the scalar form before symmetrizing the indices, also reproduces $c$ but breaks the skew-symmetry (entries too long to print).",
-                    checks.get("Salt-skew"),
+                    checks.at(Place::AltNotSkew),
                 );
             }
-            if let Some(ch) = checks.get("Salt-c") {
-                p.step_with(
-                    "c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q",
-                    "Both factorizations reproduce the same velocity terms.",
-                    Some(ch),
-                );
-            }
+            p.step_checked_by(
+                "c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q",
+                "Both factorizations reproduce the same velocity terms.",
+                checks.at(Place::AltC),
+            );
         }
         None => p.step(
             "S = s_{11}(q,\\dot q) = c_1 / \\dot q_1",
@@ -532,7 +510,7 @@ fn factorization(p: &mut Derivation, d: &DynamicModel, checks: &Checks<'_>) {
     }
 }
 
-fn full_model(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Checks<'_>) {
+fn full_model(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     let n = d.n;
     p.section(
         "The dynamic model",
@@ -542,29 +520,6 @@ fn full_model(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Chec
     let us: Vec<String> = (1..=n).map(|i| format!("u_{i}")).collect();
     let c: Vec<Expr> = d.c.iter().cloned().collect();
     let g: Vec<Expr> = d.g.iter().cloned().collect();
-    if total_len(&d.m) + c.iter().chain(&g).map(|e| tex(e).len()).sum::<usize>() < 700 {
-        let g_part = if g.iter().all(Expr::is_zero) {
-            String::new()
-        } else {
-            format!(" + {}", column(&g))
-        };
-        p.step(
-            format!(
-                "{} \\begin{{pmatrix}} {} \\end{{pmatrix}} + {}{} = \\begin{{pmatrix}} {} \\end{{pmatrix}}",
-                matrix(&d.m),
-                qdd.join(" \\\\ "),
-                column(&c),
-                g_part,
-                us.join(" \\\\ ")
-            ),
-            "The model in matrix form.",
-        );
-    } else {
-        p.step(
-            "M(q)\\ddot q + c(q,\\dot q) + g(q) = u",
-            "The model, with the entries derived above.",
-        );
-    }
     let mut nc_steps = Vec::new();
     for k in 0..n {
         let i = k + 1;
@@ -588,11 +543,43 @@ fn full_model(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Chec
             nc_steps.push(format!("u_{i} = {}", terms.join(" ")));
         }
     }
+    // Without friction, motors or a tip force there is no step for u: its check (the
+    // non-conservative terms vanish, numerically too) goes with the model itself.
+    let model_checks = if nc_steps.is_empty() {
+        checks.at(Place::NonConservative)
+    } else {
+        Vec::new()
+    };
+    if total_len(&d.m) + c.iter().chain(&g).map(|e| tex(e).len()).sum::<usize>() < 700 {
+        let g_part = if g.iter().all(Expr::is_zero) {
+            String::new()
+        } else {
+            format!(" + {}", column(&g))
+        };
+        p.step_checked_by(
+            format!(
+                "{} \\begin{{pmatrix}} {} \\end{{pmatrix}} + {}{} = \\begin{{pmatrix}} {} \\end{{pmatrix}}",
+                matrix(&d.m),
+                qdd.join(" \\\\ "),
+                column(&c),
+                g_part,
+                us.join(" \\\\ ")
+            ),
+            "The model in matrix form.",
+            model_checks.clone(),
+        );
+    } else {
+        p.step_checked_by(
+            "M(q)\\ddot q + c(q,\\dot q) + g(q) = u",
+            "The model, with the entries derived above.",
+            model_checks,
+        );
+    }
     if !nc_steps.is_empty() {
-        p.step_with(
-            format!("\\begin{{aligned}} {} \\end{{aligned}}", nc_steps.join(" \\\\ ")),
+        p.step_checked_by(
+            Display::aligned(nc_steps),
             "The non-conservative forces: a motor torque $\\tau_m$ reaches the link multiplied by the reduction ratio $n_r$, viscous friction on the link side ($b_l$) and on the motor side ($b_m$, moved to the link side with the factor $n_r^2$) opposes the motion, and a force $F$ at the tip acts through the transpose of the tip Jacobian, $J^T F$.",
-            checks.get("numeric-u"),
+            checks.at(Place::NonConservative),
         );
     }
     if n == 1 && d.n_r[0].is_some() {
@@ -611,7 +598,7 @@ fn wrap(e: &Expr) -> String {
 }
 
 /// The one-joint model with a motor, in q = θ and in q = θ_m = n_r θ.
-fn pendulum_forms(p: &mut Derivation, _model: &Model, d: &DynamicModel) {
+fn pendulum_forms(p: &mut Page, _model: &Model, d: &SymbolicData) {
     let theta = |s: String| {
         s.replace("\\ddot q_1", "\\ddot\\theta")
             .replace("\\dot q_1", "\\dot\\theta")
@@ -663,7 +650,7 @@ fn pendulum_forms(p: &mut Derivation, _model: &Model, d: &DynamicModel) {
     );
 }
 
-fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Checks<'_>) {
+fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     let n = d.n;
     p.section(
         "Structural properties",
@@ -672,7 +659,7 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
     // Q1
     let deps = facts::inertia_dependencies(d);
     let dep_tex: Vec<String> = deps.iter().map(|i| format!("q_{i}")).collect();
-    p.step_with(
+    p.step_checked_by(
         if dep_tex.is_empty() {
             "\\frac{\\partial M}{\\partial q} = 0".to_owned()
         } else {
@@ -686,12 +673,12 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
                 format!("The inertia matrix depends only on {}.", dep_tex.iter().map(|s| format!("${s}$")).collect::<Vec<_>>().join(", "))
             }
         ),
-        checks.get("M-q1"),
+        checks.at(Place::Q1),
     );
-    p.step_with(
+    p.step_checked_by(
         format!("m_{{{n}{n}}} = {}", tex(&d.m[(n - 1, n - 1)])),
         format!("The last diagonal element is constant: when only joint {n} moves, the last link moves about (or along) a fixed axis of its predecessor, whatever the configuration."),
-        checks.get("mNN"),
+        checks.at(Place::MNN),
     );
     // Q2
     let (centrifugal, coriolis) = facts::nonzero_christoffel(d);
@@ -702,7 +689,7 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
             .join(", \\quad ")
     };
     let q2_eq = match (centrifugal.is_empty(), coriolis.is_empty()) {
-        (true, true) => "c(q,\\dot q) = 0".to_owned(),
+        (true, true) => Display::line("c(q,\\dot q) = 0"),
         _ => {
             let mut parts = Vec::new();
             if !centrifugal.is_empty() {
@@ -712,16 +699,13 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
                 parts.push(format!("\\text{{Coriolis: }} {}", list(&coriolis)));
             }
             if parts.iter().map(String::len).sum::<usize>() > 400 {
-                format!(
+                Display::line(format!(
                     "\\#\\{{c_{{kii}} \\ne 0\\}} = {}, \\qquad \\#\\{{c_{{kij}} \\ne 0,\\ i < j\\}} = {}",
                     centrifugal.len(),
                     coriolis.len()
-                )
+                ))
             } else {
-                format!(
-                    "\\begin{{aligned}} {} \\end{{aligned}}",
-                    parts.join(" \\\\ ")
-                )
+                Display::aligned(parts)
             }
         }
     };
@@ -736,7 +720,7 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
             coriolis.len()
         )
     };
-    p.step_with(q2_eq, why, checks.get("ciii"));
+    p.step_checked_by(q2_eq, why, checks.at(Place::Q2));
     // Q3
     let values = model.symbol_values(&BTreeMap::new()).unwrap_or_default();
     let all: Vec<&Expr> = d.m.iter().collect();
@@ -752,7 +736,7 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
                     continue;
                 }
                 lines.push(format!("m_{{{}{}}} = {}", k + 1, j + 1, tex(e)));
-                let dep = super::verify::joint_dependencies(e);
+                let dep = crate::lagrange::verify::joint_dependencies(e);
                 if dep.is_empty() {
                     words.push(format!("$m_{{{}{}}}$ is a non-zero constant: the coupling between joints {} and {} is always present", k + 1, j + 1, k + 1, j + 1));
                 } else if dep.len() == 1 && facts::is_revolute(d, dep[0] as usize - 1) {
@@ -765,7 +749,7 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
                             } else {
                                 let z: Vec<String> = zs
                                     .iter()
-                                    .map(|z| format!("$q_{} = {}$", i + 1, facts::angle_tex(*z)))
+                                    .map(|z| format!("$q_{} = {}$", i + 1, tex::angle(*z)))
                                     .collect();
                                 words.push(format!("$m_{{{}{}}}$ vanishes only at {} (with the file's values), where the coupling disappears", k + 1, j + 1, z.join(" and ")));
                             }
@@ -787,7 +771,13 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
             }
         }
         p.step(
-            if lines.is_empty() { "M(q) = \\mathrm{diag}(m_{11}, \\dots, m_{NN})".to_owned() } else if lines.iter().map(String::len).sum::<usize>() > 500 { "u = M(q)\\ddot q \\quad (\\dot q = 0,\\ g = 0)".to_owned() } else { format!("\\begin{{aligned}} {} \\end{{aligned}}", lines.join(" \\\\ ")) },
+            if lines.is_empty() {
+                Display::line("M(q) = \\mathrm{diag}(m_{11}, \\dots, m_{NN})")
+            } else if lines.iter().map(String::len).sum::<usize>() > 500 {
+                Display::line("u = M(q)\\ddot q \\quad (\\dot q = 0,\\ g = 0)")
+            } else {
+                Display::aligned(lines)
+            },
             format!(
                 "Q3. At rest and without gravity, $u = M(q)\\ddot q$: a force at one joint accelerates the others through the off-diagonal entries of $M$ (for two joints, $\\ddot q_2 = -m_{{21}}u_1/\\det M$ when only $u_1$ acts). {}.",
                 words.join("; ")
@@ -814,7 +804,7 @@ fn structure(p: &mut Derivation, model: &Model, d: &DynamicModel, checks: &Check
                 p.step(
                     format!(
                         "\\lambda_{{\\max}}(M) \\text{{ is largest at }} q_{} = {} \\ ({}) \\text{{ and smallest at }} q_{} = {} \\ ({})",
-                        i + 1, facts::angle_tex(amax), fmt_num(vmax), i + 1, facts::angle_tex(amin), fmt_num(vmin)
+                        i + 1, tex::angle(amax), tex::num(vmax), i + 1, tex::angle(amin), tex::num(vmin)
                     ),
                     format!(
                         "Q5. $M$ depends on the single angle $q_{}$. Measuring the inertia of a configuration by the largest eigenvalue of $M$ (the largest kinetic energy for a unit joint velocity), with the robot file's values it is maximal and minimal at the configurations shown.",

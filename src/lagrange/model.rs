@@ -25,7 +25,7 @@ pub struct LinkTerms {
 
 /// Everything the derivation states, as exact values.
 #[derive(Debug, Clone)]
-pub struct DynamicModel {
+pub struct SymbolicData {
     pub n: usize,
     pub kinds: Vec<JointKind>,
     pub links: Vec<LinkTerms>,
@@ -68,7 +68,7 @@ fn dot(a: &Vector3<Expr>, b: &Vector3<Expr>) -> Expr {
 }
 
 /// Derives the model of `robot` (built by [`super::chain::symbolic_robot`]).
-pub fn derive(robot: &SymbolicRobot) -> DynamicModel {
+pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
     let chain = &robot.chain;
     let n = chain.joints.len();
     let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
@@ -167,7 +167,7 @@ pub fn derive(robot: &SymbolicRobot) -> DynamicModel {
         None => (None, None),
     };
 
-    DynamicModel {
+    SymbolicData {
         n,
         kinds: chain.joints.iter().map(|j| j.kind).collect(),
         links,

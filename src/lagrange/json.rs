@@ -20,7 +20,7 @@ fn matrix(m: &nalgebra::DMatrix<Expr>) -> Value {
 /// The JSON document of `dynbook derive --format json`: keys `M`, `c`, `g`, `C` (list of
 /// C_k), `S`, `T`, `robot`, `dof`, and `checks` (the verification).
 pub fn to_json(name: &str, d: &Derived) -> Value {
-    let m = &d.model;
+    let m = &d.data;
     json!({
         "robot": name,
         "dof": m.n,

@@ -1,24 +1,21 @@
-//! Worked symbolic derivation of the Lagrangian dynamic model of a serial chain, in
-//! the course notes' way, exact and verified.
+//! The exact Lagrangian model of a serial chain, derived the course notes' way and
+//! verified; data only (the page that teaches it is [`crate::robot_page`]).
 //!
-//! [`derive_robot`] turns a robot file into a [`DynamicModel`] of exact values
-//! (kinetic energy by König, M(q) from T, U and g, the Christoffel matrices C_k, c, the
-//! factorization S and another one S', Ṁ), checks it ([`verify`]: exact identities, then
-//! agreement with the numeric algorithms at random points) and lays it out as a
-//! [`Derivation`](crate::derivation::Derivation) for the templates. A failed check is an
-//! error, never a page.
+//! [`derive`] turns a robot file into [`SymbolicData`] of exact values (kinetic energy
+//! by König, M(q) from T, U and g, the Christoffel matrices C_k, c, the factorization S
+//! and another one S', Ṁ) and checks it ([`verify`]: exact identities, then agreement
+//! with the numeric algorithms at random points). A failed check is an error, never a
+//! result.
 
-mod chain;
+pub(crate) mod chain;
 pub mod facts;
 pub mod json;
 mod model;
-mod page;
 pub mod verify;
 
 pub use chain::{SymbolicRobot, symbolic_robot};
-pub use model::{DynamicModel, LinkTerms, derive};
-pub use page::derivation;
-pub use verify::{CheckRecord, Verification};
+pub use model::{LinkTerms, SymbolicData, symbolic_data};
+pub use verify::Verification;
 
 use crate::robot::{Model, ModelError};
 
@@ -66,14 +63,14 @@ impl Default for DeriveOptions {
 #[derive(Debug, Clone)]
 pub struct Derived {
     pub robot: SymbolicRobot,
-    pub model: DynamicModel,
+    pub data: SymbolicData,
     pub verification: Verification,
 }
 
-/// Derives and verifies the model of `model`.
-pub fn derive_robot(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError> {
+/// Derives the exact model of the robot `model` and verifies it.
+pub fn derive(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError> {
     let robot = symbolic_robot(model, opts.numeric)?;
-    let d = derive(&robot);
+    let d = symbolic_data(&robot);
     let mut checks = verify::exact_checks(&d, &model.source)?;
     checks.extend(verify::numeric_checks(
         model,
@@ -82,10 +79,10 @@ pub fn derive_robot(model: &Model, opts: DeriveOptions) -> Result<Derived, Deriv
         opts.points,
         opts.seed,
     )?);
-    let max_rel_error = checks.iter().map(|c| c.max_rel_error).fold(0.0, f64::max);
+    let max_rel_error = checks.iter().map(|c| c.max_rel_err()).fold(0.0, f64::max);
     Ok(Derived {
         robot,
-        model: d,
+        data: d,
         verification: Verification {
             checks,
             points: opts.points,

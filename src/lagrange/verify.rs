@@ -7,9 +7,11 @@ use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
+use serde::ser::SerializeStruct;
 
 use super::DeriveError;
-use super::model::DynamicModel;
+use super::model::SymbolicData;
+use crate::page::{Check, CheckId, LagrangeCheck as L, Outcome};
 use crate::dynamics::{self, Data, NumericModel};
 use crate::robot::{Model, Param};
 use crate::symbolic::{Expr, Point, Symbol, is_skew_symmetric, is_symmetric};
@@ -21,45 +23,60 @@ use crate::symbolic::{Expr, Point, Symbol, is_skew_symmetric, is_symmetric};
 /// margin and still catches any wrong coefficient, sign or index.
 pub const NUMERIC_TOL: f64 = 1e-9;
 
-/// One check that passed.
-#[derive(Debug, Clone, Serialize, PartialEq)]
-pub struct CheckRecord {
-    /// A short stable key (`"M-symmetric"`, `"numeric-M"`, ...) that places the check on
-    /// the step it verifies.
-    pub key: &'static str,
-    pub what: String,
-    /// `true`: an exact equality of normal forms; `false`: numeric, see `max_rel_error`.
-    pub exact: bool,
-    pub max_rel_error: f64,
-    pub tolerance: f64,
-    /// Number of random points (0 for exact checks).
-    pub points: usize,
-}
-
-/// All checks of one derivation.
+/// All checks of one derivation, in the order they were made.
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct Verification {
-    pub checks: Vec<CheckRecord>,
+    #[serde(serialize_with = "serialize_checks")]
+    pub checks: Vec<Check>,
     pub points: usize,
     pub seed: u64,
     pub max_rel_error: f64,
 }
 
-fn exact(
-    key: &'static str,
-    what: &str,
-    holds: bool,
-    file: &str,
-) -> Result<CheckRecord, DeriveError> {
+/// The JSON form of a check record, stable since the first `derive --format json`:
+/// `{key, what, exact, max_rel_error, tolerance, points}`.
+struct JsonCheck<'a>(&'a Check);
+
+impl Serialize for JsonCheck<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let c = self.0;
+        let key = match c.id {
+            CheckId::Lagrange(k) => k.key(),
+            CheckId::Local(_) => "local",
+        };
+        let (exact, err, tol, points) = match c.outcome {
+            Outcome::Exact => (true, 0.0, 0.0, 0),
+            Outcome::Numeric {
+                points,
+                max_rel_err,
+                tol,
+            } => (false, max_rel_err, tol, points),
+        };
+        let mut st = s.serialize_struct("Check", 6)?;
+        st.serialize_field("key", key)?;
+        st.serialize_field("what", &c.what.source())?;
+        st.serialize_field("exact", &exact)?;
+        st.serialize_field("max_rel_error", &err)?;
+        st.serialize_field("tolerance", &tol)?;
+        st.serialize_field("points", &points)?;
+        st.end()
+    }
+}
+
+fn serialize_checks<S: serde::Serializer>(checks: &[Check], s: S) -> Result<S::Ok, S::Error> {
+    s.collect_seq(checks.iter().map(JsonCheck))
+}
+
+impl Verification {
+    /// The record of check `id`, if it was made.
+    pub fn get(&self, id: L) -> Option<&Check> {
+        self.checks.iter().find(|c| c.id == CheckId::Lagrange(id))
+    }
+}
+
+fn exact(key: L, what: &str, holds: bool, file: &str) -> Result<Check, DeriveError> {
     if holds {
-        Ok(CheckRecord {
-            key,
-            what: what.to_owned(),
-            exact: true,
-            max_rel_error: 0.0,
-            tolerance: 0.0,
-            points: 0,
-        })
+        Ok(Check::exact(CheckId::Lagrange(key), what))
     } else {
         Err(DeriveError::CheckFailed {
             file: file.to_owned(),
@@ -70,7 +87,7 @@ fn exact(
 }
 
 /// The exact identities every Lagrangian model satisfies.
-pub fn exact_checks(d: &DynamicModel, file: &str) -> Result<Vec<CheckRecord>, DeriveError> {
+pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveError> {
     let n = d.n;
     let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
     let half = Expr::ratio(1, 2);
@@ -79,32 +96,32 @@ pub fn exact_checks(d: &DynamicModel, file: &str) -> Result<Vec<CheckRecord>, De
         + d.rotor_kinetic.iter().cloned().sum::<Expr>();
     let mut out = vec![
         exact(
-            "T",
+            L::KineticEnergy,
             "$T = \\frac12 \\dot q^T M(q) \\dot q$",
             quad == d.t && sum_t == d.t,
             file,
         )?,
-        exact("M-symmetric", "$M(q) = M^T(q)$", is_symmetric(&d.m), file)?,
+        exact(L::MSymmetric, "$M(q) = M^T(q)$", is_symmetric(&d.m), file)?,
         exact(
-            "M-q1",
+            L::MIndependentOfQ1,
             "$M$ does not depend on $q_1$",
             d.m.iter().all(|e| !e.depends_on_q(1)),
             file,
         )?,
         exact(
-            "mNN",
+            L::MNNConstant,
             &format!("$m_{{{n}{n}}}$ does not depend on $q$"),
             (1..=n as u32).all(|i| !d.m[(n - 1, n - 1)].depends_on_q(i)),
             file,
         )?,
         exact(
-            "C-symmetric",
+            L::ChristoffelSymmetric,
             "$C_k = C_k^T$ for every $k$",
             d.christoffel.iter().all(is_symmetric),
             file,
         )?,
         exact(
-            "ciii",
+            L::CiiiZero,
             "$c_{iii} = 0$ for every $i$",
             (0..n).all(|i| d.christoffel[i][(i, i)].is_zero()),
             file,
@@ -112,14 +129,14 @@ pub fn exact_checks(d: &DynamicModel, file: &str) -> Result<Vec<CheckRecord>, De
     ];
     let s_qd = &d.s * &qd;
     out.push(exact(
-        "c-Sqd",
+        L::CEqualsSQd,
         "$c(q,\\dot q) = S(q,\\dot q)\\,\\dot q$",
         s_qd == d.c,
         file,
     )?);
     let n_mat = &d.mdot - &d.s * Expr::int(2);
     out.push(exact(
-        "skew",
+        L::Skew,
         "$\\dot M - 2S$ is skew-symmetric",
         is_skew_symmetric(&n_mat),
         file,
@@ -127,20 +144,20 @@ pub fn exact_checks(d: &DynamicModel, file: &str) -> Result<Vec<CheckRecord>, De
     let time_dot =
         d.m.map(|e| e.time_derivative().unwrap_or_else(|_| Expr::zero()));
     out.push(exact(
-        "Mdot",
+        L::MDot,
         "$\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i = \\frac{d}{dt} M(q)$",
         time_dot == d.mdot,
         file,
     )?);
     if let Some(s_alt) = &d.s_alt {
         out.push(exact(
-            "Salt-c",
+            L::AltCEqualsSQd,
             "$c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q$",
             (s_alt * &qd) == d.c,
             file,
         )?);
         out.push(exact(
-            "Salt-skew",
+            L::AltNotSkew,
             "$\\dot M - 2S'$ is not skew-symmetric",
             !is_skew_symmetric(&(&d.mdot - s_alt * Expr::int(2))),
             file,
@@ -217,21 +234,21 @@ fn entries(m: &DMatrix<Expr>) -> Vec<&Expr> {
 /// `points` random configurations and velocities.
 pub fn numeric_checks(
     model: &Model,
-    d: &DynamicModel,
+    d: &SymbolicData,
     numeric: bool,
     points: usize,
     seed: u64,
-) -> Result<Vec<CheckRecord>, DeriveError> {
+) -> Result<Vec<Check>, DeriveError> {
     let file = model.source.as_str();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let n = d.n;
     let keys = [
-        "numeric-M",
-        "numeric-g",
-        "numeric-C",
-        "numeric-c",
-        "numeric-Mdot",
-        "numeric-u",
+        L::NumericM,
+        L::NumericG,
+        L::NumericChristoffel,
+        L::NumericC,
+        L::NumericMDot,
+        L::NumericU,
     ];
     let names = [
         "$M(q)$ against the composite-rigid-body algorithm",
@@ -303,13 +320,14 @@ pub fn numeric_checks(
         .iter()
         .zip(keys)
         .zip(worst)
-        .map(|((what, key), e)| CheckRecord {
-            key,
-            what: (*what).to_owned(),
-            exact: false,
-            max_rel_error: e,
-            tolerance: NUMERIC_TOL,
-            points,
+        .map(|((what, key), e)| Check {
+            id: CheckId::Lagrange(key),
+            what: crate::page::Prose::trusted(what),
+            outcome: Outcome::Numeric {
+                points,
+                max_rel_err: e,
+                tol: NUMERIC_TOL,
+            },
         })
         .collect())
 }
