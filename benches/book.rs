@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dynbook::homework::Catalog;
-use dynbook::render::Format;
+use dynbook::page::Format;
 
 #[path = "../tests/common/workbook.rs"]
 mod workbook;

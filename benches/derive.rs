@@ -3,9 +3,10 @@
 //! symbolic inertial parameters.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynbook::derive::{DeriveOptions, derivation, derive_robot};
-use dynbook::render::{Format, render};
+use dynbook::lagrange::{DeriveOptions, derive};
+use dynbook::page::{Format, render};
 use dynbook::robot::Model;
+use dynbook::robot_page;
 
 fn bench_derive(c: &mut Criterion) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
@@ -13,13 +14,13 @@ fn bench_derive(c: &mut Criterion) {
     group.sample_size(10);
     for name in ["rr_planar", "rrr_planar", "anthropomorphic", "puma560"] {
         let model = Model::load(dir.join(format!("{name}.toml"))).unwrap();
-        let d = derive_robot(&model, DeriveOptions::default()).unwrap();
-        let terms: usize = d.model.m.iter().map(|e| e.n_terms()).sum();
+        let d = derive(&model, DeriveOptions::default()).unwrap();
+        let terms: usize = d.data.m.iter().map(|e| e.n_terms()).sum();
         eprintln!("{name}: M has {terms} terms");
         group.bench_function(format!("{name} model + checks + page"), |b| {
             b.iter(|| {
-                let d = derive_robot(&model, DeriveOptions::default()).unwrap();
-                render(&derivation(&model, &d), Format::Md, true).unwrap()
+                let d = derive(&model, DeriveOptions::default()).unwrap();
+                render(&robot_page::page(&model, &d), Format::Md, true).unwrap()
             })
         });
     }

@@ -39,7 +39,11 @@ pub fn format(x: f64, style: Style) -> String {
         Style::RoundTrip => round_trip(x),
         Style::Fixed6 => {
             let t = format!("{x:.6}");
-            if t == "-0.000000" { "0.000000".to_owned() } else { t }
+            if t == "-0.000000" {
+                "0.000000".to_owned()
+            } else {
+                t
+            }
         }
     }
 }

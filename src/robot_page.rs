@@ -85,7 +85,7 @@ enum Place {
     AltC,
     NonConservative,
     Q1,
-    MNN,
+    LastDiagonal,
     Q2,
 }
 
@@ -107,7 +107,7 @@ fn place(c: LagrangeCheck) -> Place {
         L::AltCEqualsSQd => Place::AltC,
         L::NumericU => Place::NonConservative,
         L::MIndependentOfQ1 => Place::Q1,
-        L::MNNConstant => Place::MNN,
+        L::MNNConstant => Place::LastDiagonal,
         L::CiiiZero => Place::Q2,
     }
 }
@@ -426,7 +426,10 @@ fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
                 .map(|&(i, j)| format!("c_{{{},{}{}}} = {}", k + 1, i + 1, j + 1, tex(&ck[(i, j)])))
                 .collect();
             if nonzero.len() > MAX_LISTED {
-                entries.push(tex::text(&format!("and {} more", nonzero.len() - MAX_LISTED)));
+                entries.push(tex::text(&format!(
+                    "and {} more",
+                    nonzero.len() - MAX_LISTED
+                )));
             }
             p.step_checked_by(
                 Display::aligned(entries),
@@ -678,7 +681,7 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     p.step_checked_by(
         format!("m_{{{n}{n}}} = {}", tex(&d.m[(n - 1, n - 1)])),
         format!("The last diagonal element is constant: when only joint {n} moves, the last link moves about (or along) a fixed axis of its predecessor, whatever the configuration."),
-        checks.at(Place::MNN),
+        checks.at(Place::LastDiagonal),
     );
     // Q2
     let (centrifugal, coriolis) = facts::nonzero_christoffel(d);

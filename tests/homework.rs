@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use dynbook::derivation::Comparison;
 use dynbook::homework::{Catalog, Item, quadrature};
-use dynbook::render::{Format, render};
+use dynbook::page::{CheckId, Comparison, Outcome};
+use dynbook::page::{Format, render};
 use dynbook::rigid_body::{Body, Primitive};
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
@@ -47,11 +47,17 @@ proptest! {
             item("body-inertia", &format!("[instance.parallelepiped]\nmass = {m}\na = {a}\nb = {b}\nc = {c}\n[instance.cylinder]\nmass = {m}\nh = {c}\na = {b}\nb = {bi}\n")),
         ];
         for it in &items {
-            let d = it.derive();
+            let d = it.page();
             prop_assert!(d.is_ok(), "{}: {:?}", it.id, d.err());
             let d = d.unwrap();
-            prop_assert!(d.checks().count() >= 2, "{}", it.id);
-            prop_assert!(d.checks().all(|c| c.rel_error <= c.tolerance));
+            prop_assert!(d.checks.len() >= 2, "{}", it.id);
+            let within = d.checks.iter().all(|c| match c.outcome {
+                Outcome::Numeric { max_rel_err, tol, .. } => max_rel_err <= tol,
+                Outcome::Exact => true,
+            });
+            prop_assert!(within);
+            // Every check made is shown on a step.
+            prop_assert_eq!(d.shown_checks().count(), d.checks.len());
         }
     }
 }
@@ -75,8 +81,8 @@ fn a_wrong_inertia_factor_is_caught() {
     wrong[(0, 0)] = m * (b * b + c * c) / 6.0;
     let ok = Comparison::new("I_c", right.as_slice(), quad.as_slice(), scale, 1e-12);
     let bad = Comparison::new("I_c", wrong.as_slice(), quad.as_slice(), scale, 1e-12);
-    assert!(ok.run("t").is_ok());
-    assert!(bad.run("t").is_err());
+    assert!(ok.run("t", CheckId::Local(0)).is_ok());
+    assert!(bad.run("t", CheckId::Local(0)).is_err());
 }
 
 /// König with the rotational term halved is caught by the quadrature of ½∫vᵀv dm.
@@ -99,12 +105,12 @@ fn a_wrong_koenig_term_is_caught() {
     let wrong = 0.5 * 1.5 * v.norm_squared() + 0.25 * w.dot(&(i_c * w));
     assert!(
         Comparison::new("T", &[right], &[t_quad], scale, 1e-12)
-            .run("t")
+            .run("t", CheckId::Local(0))
             .is_ok()
     );
     assert!(
         Comparison::new("T", &[wrong], &[t_quad], scale, 1e-12)
-            .run("t")
+            .run("t", CheckId::Local(0))
             .is_err()
     );
 }
@@ -156,7 +162,7 @@ fn every_item_compiles_with_pdflatex() {
     let catalog = Catalog::embedded().unwrap();
     let dir = tempfile::tempdir().unwrap();
     for it in catalog.items() {
-        let tex = render(&it.derive().unwrap(), Format::Tex, true).unwrap();
+        let tex = render(&it.page().unwrap(), Format::Tex, true).unwrap();
         let file = dir.path().join(format!("{}.tex", it.id));
         std::fs::write(&file, tex).unwrap();
         let o = std::process::Command::new("pdflatex")

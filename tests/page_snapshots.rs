@@ -52,7 +52,8 @@ fn assert_same(name: &str, got: &str) {
 fn split_checks(page: &str) -> (Vec<&str>, Vec<&str>, Vec<&str>) {
     let (mut layout, mut checks, mut summary) = (Vec::new(), Vec::new(), Vec::new());
     for line in page.lines() {
-        if line.starts_with("> ✔") || line.starts_with("\\emph{Checked numerically:}")
+        if line.starts_with("> ✔")
+            || line.starts_with("\\emph{Checked numerically:}")
             || line.starts_with("\\emph{Verified exactly:}")
         {
             checks.push(line);
@@ -77,15 +78,26 @@ fn pr_robot_page_keeps_its_layout_and_every_check() {
         // Markdown separates a check from the next step by a blank line: moved checks
         // move their blank lines too, so blank lines are not part of the layout compared.
         let strip = |v: Vec<&str>| -> Vec<String> {
-            v.into_iter().filter(|l| !l.is_empty()).map(str::to_owned).collect()
+            v.into_iter()
+                .filter(|l| !l.is_empty())
+                .map(str::to_owned)
+                .collect()
         };
-        assert_eq!(strip(got_layout), strip(want_layout), "{format}: layout changed");
+        assert_eq!(
+            strip(got_layout),
+            strip(want_layout),
+            "{format}: layout changed"
+        );
         for c in &want_checks {
-            assert!(got_checks.contains(c), "{format}: check no longer shown: {c}");
+            assert!(
+                got_checks.contains(c),
+                "{format}: check no longer shown: {c}"
+            );
         }
         assert_eq!(got_checks.len(), want_checks.len() + 2, "{format}");
-        assert!(got_checks.iter().any(|c| c.contains("the numeric $\\dot M$")
-            || c.contains("the numeric \\(\\dot M\\)")));
+        assert!(got_checks.iter().any(
+            |c| c.contains("the numeric $\\dot M$") || c.contains("the numeric \\(\\dot M\\)")
+        ));
         // The summary counts exactly the checks shown.
         assert_eq!(got_summary.len(), 1);
         assert!(

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use dynbook::lagrange::{DeriveOptions, derive, json::to_json};
 use dynbook::page::{Format, render};
-use dynbook::robot_page;
 use dynbook::robot::Model;
+use dynbook::robot_page;
 
 use super::Outcome;
 

@@ -12,8 +12,8 @@ use super::{
     Block, Entry, Exercise, ExerciseError, Expected, KeySlot, Kind, NUMBER_REL_TOL, SYMBOLIC_TOL,
     Sheet,
 };
-use crate::lagrange::{DeriveOptions, SymbolicData, derive, facts};
 use crate::dynamics::{Data, NumericModel};
+use crate::lagrange::{DeriveOptions, SymbolicData, derive, facts};
 use crate::rigid_body::{Body, Primitive, koenig_kinetic_energy, steiner};
 use crate::robot::Model;
 use crate::symbolic::{Expr, Symbol, is_skew_symmetric};

@@ -11,8 +11,8 @@ use serde::ser::SerializeStruct;
 
 use super::DeriveError;
 use super::model::SymbolicData;
-use crate::page::{Check, CheckId, LagrangeCheck as L, Outcome};
 use crate::dynamics::{self, Data, NumericModel};
+use crate::page::{Check, CheckId, LagrangeCheck as L, Outcome};
 use crate::robot::{Model, Param};
 use crate::symbolic::{Expr, Point, Symbol, is_skew_symmetric, is_symmetric};
 

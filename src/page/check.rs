@@ -251,7 +251,10 @@ mod tests {
         )
         .unwrap();
         assert_eq!(p.checks.len(), 1);
-        assert_eq!(p.shown_checks().collect::<Vec<_>>(), vec![CheckId::Local(0)]);
+        assert_eq!(
+            p.shown_checks().collect::<Vec<_>>(),
+            vec![CheckId::Local(0)]
+        );
     }
 
     #[test]

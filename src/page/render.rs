@@ -88,12 +88,10 @@ fn tera() -> &'static Tera {
 /// Renders one of the embedded templates with `ctx` (also used by other producers'
 /// layouts, e.g. the LaTeX preamble of exercise sheets).
 pub fn render_template(name: &str, ctx: &Context) -> Result<String, RenderError> {
-    tera()
-        .render(name, ctx)
-        .map_err(|e| RenderError::Template {
-            template: name.to_owned(),
-            message: error_chain(&e),
-        })
+    tera().render(name, ctx).map_err(|e| RenderError::Template {
+        template: name.to_owned(),
+        message: error_chain(&e),
+    })
 }
 
 /// The LaTeX preamble shared by every `.tex` output, up to `\begin{document}`;
@@ -237,11 +235,10 @@ fn view(page: &Page, format: Format, standalone: bool) -> Result<PageView, Rende
                         steps.push(sv);
                         continue;
                     }
-                    let run = BlockView::Steps {
+                    BlockView::Steps {
                         steps: vec![sv],
                         before: number - 1,
-                    };
-                    run
+                    }
                 }
                 Block::Answer { slot } => BlockView::Answer {
                     label: format.prose(&slot.label),
@@ -369,9 +366,15 @@ mod tests {
     fn markdown_and_latex_layouts() {
         let p = sample();
         let md = render(&p, Format::Md, true).unwrap();
-        assert!(md.starts_with("# A &lt;b&gt;title&lt;/b&gt; &amp; 50%\n"), "{md}");
+        assert!(
+            md.starts_with("# A &lt;b&gt;title&lt;/b&gt; &amp; 50%\n"),
+            "{md}"
+        );
         assert!(md.contains("**Step 2.** Checked."), "{md}");
-        assert!(md.contains("> ✔ Checked numerically: one against one"), "{md}");
+        assert!(
+            md.contains("> ✔ Checked numerically: one against one"),
+            "{md}"
+        );
         let tex = render(&p, Format::Tex, true).unwrap();
         assert!(tex.contains("\\title{A <b>title</b> \\& 50\\%}"), "{tex}");
         assert!(tex.contains("\\emph{Checked numerically:}"), "{tex}");

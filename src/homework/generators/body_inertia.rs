@@ -7,8 +7,8 @@ use super::{
     BoxInstance, Checked, QUAD_TOL, TubeInstance, box_body, checked, inertia_by_quadrature,
     inertia_scale, tube_body,
 };
-use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item};
+use crate::page::{Page, tex};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -6,8 +6,8 @@ use serde::Deserialize;
 use super::{
     BoxInstance, Checked, QUAD_TOL, box_body, checked, euler_by_quadrature, inertia_scale,
 };
-use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item, quadrature};
+use crate::page::{Page, tex};
 use crate::rigid_body::{euler_from_inertia, inertia_from_euler};
 
 #[derive(Debug, Deserialize)]
@@ -98,7 +98,10 @@ pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
         item,
         &mut d,
         Checked {
-            equation: format!("I_c = \\mathrm{{tr}}(J_c)\\,E - J_c = {}", tex::matrix3(&i_c)),
+            equation: format!(
+                "I_c = \\mathrm{{tr}}(J_c)\\,E - J_c = {}",
+                tex::matrix3(&i_c)
+            ),
             why: "Applying the map of the previous section gives the inertia matrix of the course notes' table, $I_{xx} = \\frac{1}{12}m(b^2+c^2)$ and its two companions.",
             what: "$\\mathrm{tr}(J_c)E - J_c$ against the table of body inertia matrices",
             left: i_c.as_slice(),

@@ -3,8 +3,8 @@
 use serde::Deserialize;
 
 use super::{BoxInstance, Checked, QUAD_TOL, box_body, checked, inertia_scale, vector};
-use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item, quadrature};
+use crate::page::{Page, tex};
 use crate::rigid_body::{koenig_kinetic_energy, rotational_energy_trace};
 
 #[derive(Debug, Deserialize)]

@@ -8,8 +8,8 @@ use super::{
     ALGEBRA_TOL, Checked, QUAD_TOL, TubeInstance, checked, inertia_by_quadrature, inertia_scale,
     tube_body, vector,
 };
-use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item};
+use crate::page::{Page, tex};
 use crate::rigid_body::{steiner, steiner_skew};
 
 #[derive(Debug, Deserialize)]

@@ -4,8 +4,8 @@ use nalgebra::Matrix3;
 use serde::Deserialize;
 
 use super::{Checked, QUAD_TOL, TubeInstance, checked, inertia_scale, tube_body, vector};
-use crate::page::{Page, tex};
 use crate::homework::{HomeworkError, Item, quadrature};
+use crate::page::{Page, tex};
 use crate::rigid_body::{rotational_energy_trace, skew};
 
 #[derive(Debug, Deserialize)]

@@ -7,9 +7,11 @@ mod derive_strategies;
 
 use std::collections::BTreeMap;
 
-use dynbook::derive::{DeriveOptions, derive_robot, verify};
 use dynbook::dynamics::{self, Data, NumericModel};
+use dynbook::lagrange::{DeriveOptions, derive, verify};
+use dynbook::page::{CheckId, Outcome};
 use dynbook::robot::Model;
+use dynbook::robot_page;
 use dynbook::symbolic::{Expr, Point, is_skew_symmetric, is_symmetric, parse};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
@@ -44,9 +46,9 @@ proptest! {
         model in derive_strategies::symbolic_robot(1..=4),
         seed in any::<u64>(),
     ) {
-        let derived = derive_robot(&model, DeriveOptions { points: 2, seed, ..Default::default() });
+        let derived = derive(&model, DeriveOptions { points: 2, seed, ..Default::default() });
         prop_assert!(derived.is_ok(), "{:?}", derived.err());
-        let d = derived.unwrap().model;
+        let d = derived.unwrap().data;
         let n = d.n;
         prop_assert!(is_symmetric(&d.m));
         prop_assert!(d.christoffel.iter().all(is_symmetric));
@@ -121,9 +123,9 @@ proptest! {
 /// The PR robot comes out exactly as in the course notes.
 #[test]
 fn pr_robot_matches_the_course_notes() {
-    let d = derive_robot(&load("pr.toml"), DeriveOptions::default())
+    let d = derive(&load("pr.toml"), DeriveOptions::default())
         .unwrap()
-        .model;
+        .data;
     assert_eq!(d.m[(0, 0)], expr("m1 + m2"));
     assert_eq!(d.m[(0, 1)], expr("-m2*d_c2*sin(q2)"));
     assert_eq!(d.m[(1, 0)], expr("-m2*d_c2*sin(q2)"));
@@ -144,9 +146,9 @@ fn pr_robot_matches_the_course_notes() {
 /// The planar 2R arm: the textbook form, and LaTeX no longer than it.
 #[test]
 fn planar_2r_matches_the_textbook() {
-    let d = derive_robot(&load("rr_planar.toml"), DeriveOptions::default())
+    let d = derive(&load("rr_planar.toml"), DeriveOptions::default())
         .unwrap()
-        .model;
+        .data;
     let m11 = "I_c1zz + m1*d_c1^2 + I_c2zz + m2*(l1^2 + d_c2^2 + 2*l1*d_c2*cos(q2))";
     let m12 = "I_c2zz + m2*(d_c2^2 + l1*d_c2*cos(q2))";
     let m22 = "I_c2zz + m2*d_c2^2";
@@ -174,9 +176,9 @@ fn planar_2r_matches_the_textbook() {
 /// The planar 3R arm: the textbook m_11 and no longer LaTeX than it.
 #[test]
 fn planar_3r_is_as_short_as_the_textbook() {
-    let d = derive_robot(&load("rrr_planar.toml"), DeriveOptions::default())
+    let d = derive(&load("rrr_planar.toml"), DeriveOptions::default())
         .unwrap()
-        .model;
+        .data;
     let m11 = "I_c1zz + I_c2zz + I_c3zz + m1*d_c1^2 + m2*(l1^2 + d_c2^2 + 2*l1*d_c2*cos(q2)) \
                + m3*(l1^2 + l2^2 + d_c3^2 + 2*l1*l2*cos(q2) + 2*l1*d_c3*cos(q2+q3) + 2*l2*d_c3*cos(q3))";
     assert_eq!(d.m[(0, 0)], expr(m11));
@@ -193,9 +195,9 @@ fn planar_3r_is_as_short_as_the_textbook() {
 /// m g0 d sin θ, friction b_l + b_m n_r², and the tip force l cos θ F_x.
 #[test]
 fn pendulum_matches_the_course_notes() {
-    let d = derive_robot(&load("pendulum.toml"), DeriveOptions::default())
+    let d = derive(&load("pendulum.toml"), DeriveOptions::default())
         .unwrap()
-        .model;
+        .data;
     assert_eq!(d.m[(0, 0)], expr("I_l + m*d^2 + I_m*n_r^2"));
     assert_eq!(d.g[0], expr("m*g0*d*sin(q1)"));
     assert!(d.c[0].is_zero());
@@ -209,9 +211,7 @@ fn pendulum_matches_the_course_notes() {
 #[test]
 fn a_corrupted_step_is_caught() {
     let model = load("rr_planar.toml");
-    let good = derive_robot(&model, DeriveOptions::default())
-        .unwrap()
-        .model;
+    let good = derive(&model, DeriveOptions::default()).unwrap().data;
     assert!(verify::exact_checks(&good, "rr").is_ok());
     assert!(verify::numeric_checks(&model, &good, false, 3, 7).is_ok());
 
@@ -244,10 +244,8 @@ fn a_corrupted_step_is_caught() {
 #[test]
 fn numeric_mode_substitutes_exact_values() {
     let model = load("rr_planar.toml");
-    let sym = derive_robot(&model, DeriveOptions::default())
-        .unwrap()
-        .model;
-    let num = derive_robot(
+    let sym = derive(&model, DeriveOptions::default()).unwrap().data;
+    let num = derive(
         &model,
         DeriveOptions {
             numeric: true,
@@ -255,7 +253,7 @@ fn numeric_mode_substitutes_exact_values() {
         },
     )
     .unwrap()
-    .model;
+    .data;
     let mut e = sym.m[(0, 0)].clone();
     for (name, p) in &model.values {
         let v = Expr::from_decimal_str(&p.to_string()).unwrap();
@@ -284,7 +282,7 @@ fn every_shipped_robot_derives() {
         "puma560.toml",
         "panda.toml",
     ] {
-        let d = derive_robot(
+        let d = derive(
             &load(f),
             DeriveOptions {
                 points: 2,
@@ -292,13 +290,32 @@ fn every_shipped_robot_derives() {
             },
         )
         .unwrap_or_else(|e| panic!("{f}: {e}"));
-        assert!(d.verification.checks.iter().any(|c| c.exact), "{f}");
         assert!(
             d.verification
                 .checks
                 .iter()
-                .any(|c| !c.exact && c.points == 2),
+                .any(|c| c.outcome == Outcome::Exact),
             "{f}"
+        );
+        assert!(
+            d.verification
+                .checks
+                .iter()
+                .any(|c| matches!(c.outcome, Outcome::Numeric { points: 2, .. })),
+            "{f}"
+        );
+        // Every check of the derivation is shown on the robot page, none twice.
+        let page = robot_page::page(&load(f), &d);
+        let mut shown: Vec<CheckId> = page.shown_checks().collect();
+        shown.sort();
+        let mut made: Vec<CheckId> = d.verification.checks.iter().map(|c| c.id).collect();
+        made.sort();
+        assert_eq!(shown, made, "{f}");
+        assert!(
+            page.sections
+                .iter()
+                .all(|s| s.title.source() != "Further checks"),
+            "{f}: a check fell back to the catch-all step"
         );
     }
 }
