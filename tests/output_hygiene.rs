@@ -71,7 +71,10 @@ fn robot_pages_are_clean() {
     for r in robots() {
         for format in ["md", "tex"] {
             let path = format!("robots/{r}");
-            let text = dynbook(root, &["derive", &path, "--format", format, "--points", "1"]);
+            let text = dynbook(
+                root,
+                &["derive", &path, "--format", format, "--points", "1"],
+            );
             found.extend(problems(&format!("{r}.{format}"), &text));
         }
     }
@@ -97,7 +100,10 @@ fn homework_and_exercise_pages_are_clean() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("sheet");
     let out_s = out.to_string_lossy().into_owned();
-    dynbook(root, &["exercise", "--seed", "3", "--count", "9", "--out", &out_s]);
+    dynbook(
+        root,
+        &["exercise", "--seed", "3", "--count", "9", "--out", &out_s],
+    );
     for f in std::fs::read_dir(&out).unwrap() {
         let p = f.unwrap().path();
         let text = std::fs::read_to_string(&p).unwrap();

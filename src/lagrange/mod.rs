@@ -11,6 +11,7 @@ pub(crate) mod chain;
 pub mod facts;
 pub mod json;
 mod model;
+pub mod sample;
 pub mod verify;
 
 pub use chain::{SymbolicRobot, symbolic_robot};

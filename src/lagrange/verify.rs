@@ -1,19 +1,17 @@
 //! Checks run before anything is printed: exact identities in the normal form, and
 //! agreement with the numeric algorithms at random points with random parameter values.
 
-use std::collections::BTreeMap;
-
 use nalgebra::{DMatrix, DVector};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use serde::ser::SerializeStruct;
 
-use super::DeriveError;
 use super::model::SymbolicData;
+use super::{DeriveError, sample};
 use crate::dynamics::{self, Data, NumericModel};
 use crate::page::{Check, CheckId, LagrangeCheck as L, Outcome};
-use crate::robot::{Model, Param};
+use crate::robot::Model;
 use crate::symbolic::{Expr, Point, Symbol, is_skew_symmetric, is_symmetric};
 
 /// Relative tolerance of the numeric agreement. Errors are measured relative to
@@ -166,31 +164,6 @@ pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveEr
     Ok(out)
 }
 
-/// Random parameter values for the numeric comparison: each symbol's `[values]` entry
-/// scaled by a factor in [0.5, 1.5] (or a value in [0.5, 1.5] when it has none);
-/// constants given as multiples of π are kept. The identities hold for every value, so
-/// the values need not be physical.
-fn random_values(model: &Model, rng: &mut ChaCha8Rng, perturb: bool) -> BTreeMap<String, f64> {
-    let mut values = BTreeMap::new();
-    for name in model.symbols() {
-        let base = model.values.get(&name);
-        let v = match base {
-            Some(Param::Pi { .. }) => base.and_then(Param::constant).unwrap_or(0.0),
-            Some(p) => {
-                let v = p.constant().unwrap_or(1.0);
-                if perturb {
-                    v * rng.random_range(0.5..1.5)
-                } else {
-                    v
-                }
-            }
-            None => rng.random_range(0.5..1.5),
-        };
-        values.insert(name, v);
-    }
-    values
-}
-
 fn compare(
     what: &str,
     file: &str,
@@ -200,17 +173,13 @@ fn compare(
 ) -> Result<f64, DeriveError> {
     let mut worst: f64 = 0.0;
     for (e, &x) in sym.iter().zip(num) {
-        let eval = |e: &Expr| {
-            e.eval(point).map_err(|err| DeriveError::CheckFailed {
+        let (v, err) =
+            super::sample::compare_at(e, x, point).map_err(|err| DeriveError::CheckFailed {
                 file: file.to_owned(),
                 what: what.to_owned(),
                 detail: err.to_string(),
-            })
-        };
-        let v = eval(e)?;
-        let scale = 1.0 + e.eval_magnitude(point).unwrap_or(v.abs());
-        let err = (v - x).abs() / scale;
-        if err.is_nan() || err > NUMERIC_TOL {
+            })?;
+        if err > NUMERIC_TOL {
             return Err(DeriveError::CheckFailed {
                 file: file.to_owned(),
                 what: what.to_owned(),
@@ -260,15 +229,9 @@ pub fn numeric_checks(
     ];
     let mut worst = [0.0f64; 6];
     for _ in 0..points {
-        let values = random_values(model, &mut rng, !numeric);
+        let (values, q, qd, point) = sample::random_point(model, &mut rng, !numeric);
         let nm = NumericModel::from_model(model, &values)?;
         let mut data = Data::new(&nm);
-        let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
-        let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
-        let mut point = Point::new(&q, &qd, &vec![0.0; n]);
-        for (k, v) in &values {
-            point = point.with_param(k, *v);
-        }
         let m = dynamics::crba(&nm, &mut data, &q).clone();
         worst[0] = worst[0].max(compare(
             names[0],
