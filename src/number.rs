@@ -1,4 +1,4 @@
-//! The one number formatter: every number dynbook prints goes through [`format`] with a
+//! The one number formatter: every number dynbook prints goes through [`format()`] with a
 //! named [`Style`], so the same value prints the same way wherever it appears.
 
 /// How a number is printed.

@@ -1,7 +1,7 @@
 //! The exact Lagrangian model of a serial chain, derived the course notes' way and
 //! verified; data only (the page that teaches it is [`crate::robot_page`]).
 //!
-//! [`derive`] turns a robot file into [`SymbolicData`] of exact values (kinetic energy
+//! [`derive()`] turns a robot file into [`SymbolicData`] of exact values (kinetic energy
 //! by König, M(q) from T, U and g, the Christoffel matrices C_k, c, the factorization S
 //! and another one S', Ṁ) and checks it ([`verify`]: exact identities, then agreement
 //! with the numeric algorithms at random points). A failed check is an error, never a

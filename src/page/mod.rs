@@ -3,7 +3,7 @@
 //! Producers (the robot derivation, homework items, exercise sheets) build a [`Page`]
 //! of plain data — prose, display math, tables, numbered steps, answer slots — together
 //! with the [`Check`] records of what was verified before the page was built. They never
-//! write Markdown or LaTeX layout themselves: [`render`] lays a page out through the
+//! write Markdown or LaTeX layout themselves: [`render()`] lays a page out through the
 //! tera templates in `templates/`, and [`tex`] is the only code that writes LaTeX
 //! structure (matrices, aligned blocks, numbers, multiples of π, placeholders).
 //!
