@@ -87,6 +87,10 @@ enum Place {
     Q1,
     LastDiagonal,
     Q2,
+    EulerLagrange,
+    VectorForm,
+    AltEnergy,
+    Energy,
 }
 
 /// Where each check of the derivation is shown: where the quantity it covers is
@@ -104,6 +108,10 @@ fn place(c: LagrangeCheck) -> Place {
         L::MDot | L::NumericMDot => Place::MDot,
         L::Skew => Place::Skew,
         L::AltNotSkew => Place::AltNotSkew,
+        L::EulerLagrange => Place::EulerLagrange,
+        L::VectorCEqualsSQd => Place::VectorForm,
+        L::AltEnergy => Place::AltEnergy,
+        L::EnergyRate => Place::Energy,
         L::AltCEqualsSQd => Place::AltC,
         L::NumericU => Place::NonConservative,
         L::MIndependentOfQ1 => Place::Q1,
@@ -183,9 +191,11 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
     links(&mut p, d);
     inertia(&mut p, d, &checks);
     gravity(&mut p, d, &checks);
+    euler_lagrange(&mut p, d, &checks);
     christoffel(&mut p, d, &checks);
     factorization(&mut p, d, &checks);
     full_model(&mut p, model, d, &checks);
+    energy(&mut p, &checks);
     structure(&mut p, model, d, &checks);
 
     // Every check has a place; should a branch above not print the step of its place,
@@ -410,6 +420,24 @@ fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
                 check,
             );
         } else if total_len(ck) < 500 {
+            // The notes' construction: the Jacobian of the k-th column of M, its
+            // transpose and the derivative of M along q_k, when they fit on a line.
+            let dmk = DMatrix::from_fn(n, n, |i, j| d.dm[j][(i, k)].clone());
+            if n <= 3 && 2 * total_len(&dmk) + total_len(&d.dm[k]) < 500 {
+                p.step(
+                    format!(
+                        "\\frac{{\\partial M_{k1}}}{{\\partial q}} = {a}, \\qquad \\left(\\frac{{\\partial M_{k1}}}{{\\partial q}}\\right)^T = {at}, \\qquad \\frac{{\\partial M}}{{\\partial q_{k1}}} = {b}",
+                        k1 = k + 1,
+                        a = matrix(&dmk),
+                        at = matrix(&dmk.transpose()),
+                        b = matrix(&d.dm[k])
+                    ),
+                    format!(
+                        "Column $j$ of $\\partial M_{k1}/\\partial q$ is the derivative of the {k1}-th column of $M$ with respect to $q_j$; $\\partial M/\\partial q_{k1}$ differentiates every entry of $M$ with respect to $q_{k1}$.",
+                        k1 = k + 1
+                    ),
+                );
+            }
             p.step_checked_by(
                 format!("C_{} = {}", k + 1, matrix(ck)),
                 format!("Christoffel matrix of joint {}; it is symmetric.", k + 1),
@@ -456,6 +484,103 @@ fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     }
 }
 
+/// Lagrange's equations applied term by term, in the course notes' scalar form.
+fn euler_lagrange(p: &mut Page, d: &SymbolicData, checks: &Checks) {
+    let n = d.n;
+    p.section(
+        "The Euler–Lagrange equations",
+        Some("With the Lagrangian $L = T - U$, the motion of each joint obeys $\\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} - \\frac{\\partial L}{\\partial q_k} = u_k$, $k = 1, \\dots, N$, where $u_k$ is the non-conservative generalized force (active or dissipative) that does work on the coordinate $q_k$."),
+    );
+    p.step(
+        "L(q,\\dot q) = T(q,\\dot q) - U(q) = \\frac12 \\sum_{i,j} m_{ij}(q)\\,\\dot q_i \\dot q_j - U(q)",
+        "The Lagrangian, with the kinetic energy written through the elements of $M$.",
+    );
+    p.step(
+        "\\frac{\\partial L}{\\partial \\dot q_k} = \\sum_j m_{kj}\\dot q_j \\quad\\Rightarrow\\quad \\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} = \\sum_j m_{kj}\\ddot q_j + \\sum_{i,j} \\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i \\dot q_j, \\qquad \\frac{\\partial L}{\\partial q_k} = \\frac12 \\sum_{i,j}\\frac{\\partial m_{ij}}{\\partial q_k}\\dot q_i\\dot q_j - \\frac{\\partial U}{\\partial q_k}",
+        "$U$ does not depend on the velocities, and $M$ is symmetric; the time derivative acts on $m_{kj}(q(t))$ through the chain rule. The result is linear in the accelerations, quadratic in the velocities and nonlinear in the configuration.",
+    );
+    let short = n <= 3
+        && d.euler_lagrange.iter().all(|el| {
+            tex(&el.dl_dqd).len() + tex(&el.ddt_dl_dqd).len() + tex(&el.dl_dq).len() < 900
+        });
+    if short {
+        for (k, el) in d.euler_lagrange.iter().enumerate() {
+            let k1 = k + 1;
+            p.step(
+                equation(
+                    &format!("\\frac{{\\partial L}}{{\\partial \\dot q_{k1}}}"),
+                    &tex(&el.dl_dqd),
+                ),
+                format!("Joint {k1}: the generalized momentum, the derivative of $T$ with respect to $\\dot q_{k1}$."),
+            );
+            p.step(
+                equation(
+                    &format!("\\frac{{d}}{{dt}}\\frac{{\\partial L}}{{\\partial \\dot q_{k1}}}"),
+                    &tex(&el.ddt_dl_dqd),
+                ),
+                format!("Its time derivative along the motion: every $q_i$ inside it varies with $\\dot q_i$, every $\\dot q_i$ with $\\ddot q_i$."),
+            );
+            p.step(
+                equation(
+                    &format!("\\frac{{\\partial L}}{{\\partial q_{k1}}}"),
+                    &tex(&el.dl_dq),
+                ),
+                format!(
+                    "The derivative of $L = T - U$ with respect to $q_{k1}$ at constant velocities."
+                ),
+            );
+        }
+    }
+    p.step(
+        "\\sum_j m_{kj}\\ddot q_j + \\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} - \\frac12\\frac{\\partial m_{ij}}{\\partial q_k}\\right)\\dot q_i\\dot q_j + \\frac{\\partial U}{\\partial q_k} = u_k",
+        "Subtracting the two gives the $k$-th dynamic equation.",
+    );
+    p.step(
+        "\\sum_{i,j}\\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i\\dot q_j = \\frac12\\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j}\\right)\\dot q_i\\dot q_j \\quad\\Rightarrow\\quad \\sum_{i,j} c_{kij}\\,\\dot q_i\\dot q_j, \\quad c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)",
+        "The indices $i$ and $j$ of the double sum are mute: renaming one as the other does not change the sum, so it equals the average of the two orderings. With the $-\\frac12\\partial m_{ij}/\\partial q_k$ term this gives the Christoffel symbols of the first kind, symmetric in $i$ and $j$.",
+    );
+    let mut rows = Vec::new();
+    if short {
+        for (k, el) in d.euler_lagrange.iter().enumerate() {
+            let lhs = &el.ddt_dl_dqd - &el.dl_dq;
+            rows.push(format!("{} &= u_{}", tex(&lhs), k + 1));
+        }
+    }
+    if rows.is_empty() || rows.iter().map(String::len).sum::<usize>() > 900 {
+        p.step_checked_by(
+            "\\underbrace{\\sum_j m_{kj}(q)\\ddot q_j}_{\\text{inertial}} + \\underbrace{\\sum_{i,j} c_{kij}(q)\\dot q_i\\dot q_j}_{\\text{centrifugal and Coriolis}} + \\underbrace{\\frac{\\partial U}{\\partial q_k}}_{g_k(q)} = u_k, \\qquad k = 1, \\dots, N",
+            "The $k$-th equation in the notes' interpretation. For this robot the expansions of each term are long; the exact check below confirms that the equations computed directly from $T$ and $U$ equal the model assembled from $M$, the Christoffel symbols and $g$ in the next sections.",
+            checks.at(Place::EulerLagrange),
+        );
+    } else {
+        p.step_checked_by(
+            Display::aligned(rows),
+            "The equations of this robot, $\\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} - \\frac{\\partial L}{\\partial q_k} = u_k$; grouped as inertial, centrifugal and Coriolis, and gravity terms they are $\\sum_j m_{kj}\\ddot q_j + c_k + g_k = u_k$, with the entries of the next sections.",
+            checks.at(Place::EulerLagrange),
+        );
+    }
+}
+
+/// The energy balance: Ė = q̇ᵀ u, derived from the model.
+fn energy(p: &mut Page, checks: &Checks) {
+    p.section(
+        "Energy",
+        Some("The total energy $E = T + U = \\frac12 \\dot q^T M(q)\\dot q + U(q)$ changes only through the work of the non-conservative forces."),
+    );
+    p.step_checked_by(
+        "\\dot E = \\dot q^T M(q)\\ddot q + \\frac12 \\dot q^T \\dot M(q)\\dot q + \\frac{\\partial U}{\\partial q}\\dot q",
+        "Differentiating $E$ along the motion, using the symmetry of $M$.",
+        checks.at(Place::Energy),
+    );
+    p.step(
+        Display::aligned(vec![
+            "\\dot E &= \\dot q^T\\left(u - S(q,\\dot q)\\dot q - g(q)\\right) + \\frac12 \\dot q^T \\dot M \\dot q + \\dot q^T g(q)".to_owned(),
+            "&= \\dot q^T u + \\frac12 \\dot q^T\\left(\\dot M - 2S\\right)\\dot q = \\dot q^T u".to_owned(),
+        ]),
+        "Substituting $M\\ddot q = u - S\\dot q - g$ from the model. Any factorization $c = S\\dot q$ can be used here, because the quadratic form $\\dot q^T(\\dot M - 2S)\\dot q$ vanishes for all of them. With $u = 0$ the energy is constant; in general its rate equals the power of the non-conservative forces.",
+    );
+}
+
 fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     p.section(
         "Factorizations of c",
@@ -484,6 +609,16 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
             all,
         );
     }
+    let sv_text = if total_len(&d.s_vector) < 700 {
+        format!(" = {}", matrix(&d.s_vector))
+    } else {
+        String::new()
+    };
+    p.step_checked_by(
+        format!("S_v(q,\\dot q) = \\sum_i \\left(\\frac{{\\partial M_i}}{{\\partial q}} - \\frac12\\left(\\frac{{\\partial M_i}}{{\\partial q}}\\right)^T\\right)\\dot q_i{sv_text}"),
+        "The vector-format derivation of the notes' appendix writes $M = \\sum_i M_i e_i^T$ (its columns times the unit vectors), so that $\\frac{d}{dt}(M\\dot q) = M\\ddot q + \\sum_i \\frac{\\partial M_i}{\\partial q}\\dot q\\,\\dot q_i$ and $(\\partial L/\\partial q)^T = \\frac12\\sum_i (\\partial M_i/\\partial q)^T\\dot q_i\\,\\dot q - (\\partial U/\\partial q)^T$; collecting $\\dot q$ on the right gives this $S_v$, again with $c = S_v\\dot q$. Taking instead each row as $s_k^T = \\dot q^T C_k$ gives the Christoffel $S$ above.",
+        checks.at(Place::VectorForm),
+    );
     match &d.s_alt {
         Some(s_alt) => {
             let n_alt = &d.mdot - s_alt * Expr::int(2);
@@ -504,6 +639,11 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
                 "c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q",
                 "Both factorizations reproduce the same velocity terms.",
                 checks.at(Place::AltC),
+            );
+            p.step_checked_by(
+                "\\dot q^T\\left(\\dot M - 2S'\\right)\\dot q = 0",
+                "Yet the energy balance below still holds with $S'$: the quadratic form is taken with the same $\\dot q$ that appears inside $\\dot M$ and $S'$, a weaker property than skew-symmetry, which asks $x^T(\\dot M - 2S)x = 0$ for every $x$.",
+                checks.at(Place::AltEnergy),
             );
         }
         None => p.step(

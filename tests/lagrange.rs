@@ -239,6 +239,50 @@ fn a_corrupted_step_is_caught() {
     assert!(verify::numeric_checks(&model, &bad, false, 3, 7).is_err());
 }
 
+/// The Euler–Lagrange, vector-format, energy and S' energy steps are each caught by their
+/// own check when their formula is wrong.
+#[test]
+fn each_new_step_is_caught() {
+    let model = load("rr_planar.toml");
+    let good = derive(&model, DeriveOptions::default()).unwrap().data;
+    let fails_with = |bad: &dynbook::lagrange::SymbolicData, what: &str| {
+        let err = verify::exact_checks(bad, "rr").unwrap_err().to_string();
+        assert!(
+            err.contains(what),
+            "expected a failure of {what}, got {err}"
+        );
+    };
+    let qd = |i| Expr::qd(i);
+
+    // ∂L/∂q_2 with a wrong velocity term.
+    let mut bad = good.clone();
+    bad.euler_lagrange[1].dl_dq = &bad.euler_lagrange[1].dl_dq + qd(1) * qd(2);
+    fails_with(&bad, "\\partial L");
+
+    // d/dt(∂L/∂q̇_1) with the q̈ term of the other joint dropped.
+    let mut bad = good.clone();
+    let el = &bad.euler_lagrange[0];
+    bad.euler_lagrange[0].ddt_dl_dqd = &el.ddt_dl_dqd - &good.m[(0, 1)] * Expr::qdd(2);
+    fails_with(&bad, "\\partial L");
+
+    // The appendix's S_v with one entry doubled.
+    let mut bad = good.clone();
+    bad.s_vector[(0, 1)] = &bad.s_vector[(0, 1)] * Expr::int(2);
+    fails_with(&bad, "S_v");
+
+    // A potential energy whose gradient is not g: the energy balance fails.
+    let mut bad = good.clone();
+    bad.u = &bad.u + Expr::param("m2") * Expr::param("l1") * expr("cos(q1)");
+    fails_with(&bad, "\\dot E");
+
+    // S' plus a matrix with a non-zero quadratic form breaks q̇ᵀ(Ṁ − 2S')q̇ = 0.
+    let mut bad = good.clone();
+    let mut s_alt = bad.s_alt.clone().unwrap();
+    s_alt[(0, 0)] = &s_alt[(0, 0)] + qd(1);
+    bad.s_alt = Some(s_alt);
+    fails_with(&bad, "2S')\\dot q = 0");
+}
+
 /// `--numeric` substitutes the file's values exactly: the result has no parameters left
 /// and equals the symbolic result with the values substituted.
 #[test]

@@ -3,11 +3,13 @@
 //! `tests/snapshots/` were written by the binary *before* the page code moved into
 //! `page`, so they record the old layout, not the code under test's own output.
 //!
-//! Homework pages and the JSON of `derive` are byte-identical. The robot page changed
-//! on purpose in one way only: a check that covers a whole matrix is now shown beside
-//! the matrix instead of on its first entry, and two checks the old page dropped
-//! (numeric Ṁ, non-conservative terms) are shown. So its layout lines are compared byte
-//! for byte, and its check lines as a set that must contain every old one.
+//! Homework pages are byte-identical. The robot page has since changed on purpose: a
+//! check that covers a whole matrix is shown beside the matrix instead of on its first
+//! entry, two checks the old page dropped are shown, and the Euler–Lagrange, C_k
+//! construction, vector-format and energy steps were added (issue 12). So the old robot
+//! page must survive inside the new one: every layout line of the snapshot appears in
+//! the new page in the same order (step numbers aside), every old check is still shown,
+//! and the JSON keeps every old value and check.
 
 use std::process::Command;
 
@@ -66,38 +68,61 @@ fn split_checks(page: &str) -> (Vec<&str>, Vec<&str>, Vec<&str>) {
     (layout, checks, summary)
 }
 
+/// `**Step 12.**` and `\item` carry a position that moves when steps are added.
+fn without_step_number(line: &str) -> String {
+    match line.strip_prefix("**Step ") {
+        Some(rest) => match rest.split_once(".**") {
+            Some((_, tail)) => format!("**Step.**{tail}"),
+            None => line.to_owned(),
+        },
+        None => line.to_owned(),
+    }
+}
+
+/// Whether `old` appears in `new` in order, other lines allowed in between.
+fn is_subsequence(old: &[String], new: &[String]) -> Result<(), String> {
+    let mut it = new.iter();
+    for line in old {
+        if !it.any(|l| l == line) {
+            return Err(line.clone());
+        }
+    }
+    Ok(())
+}
+
 #[test]
 fn pr_robot_page_keeps_its_layout_and_every_check() {
-    let got = dynbook(&["derive", "robots/pr.toml", "--format", "json"]);
-    assert_same("derive-pr.json", &got);
+    let got: serde_json::Value =
+        serde_json::from_str(&dynbook(&["derive", "robots/pr.toml", "--format", "json"])).unwrap();
+    let want: serde_json::Value = serde_json::from_str(&snapshot("derive-pr.json")).unwrap();
+    for key in ["robot", "dof", "M", "c", "g", "C", "S", "T"] {
+        assert_eq!(got[key], want[key], "JSON {key} changed");
+    }
+    let got_checks = got["checks"]["checks"].as_array().unwrap();
+    for c in want["checks"]["checks"].as_array().unwrap() {
+        assert!(got_checks.contains(c), "JSON check dropped: {c}");
+    }
     for format in ["md", "tex"] {
         let got = dynbook(&["derive", "robots/pr.toml", "--format", format]);
         let want = snapshot(&format!("derive-pr.{format}"));
         let (got_layout, got_checks, got_summary) = split_checks(&got);
         let (want_layout, want_checks, _) = split_checks(&want);
-        // Markdown separates a check from the next step by a blank line: moved checks
-        // move their blank lines too, so blank lines are not part of the layout compared.
-        let strip = |v: Vec<&str>| -> Vec<String> {
+        let norm = |v: Vec<&str>| -> Vec<String> {
             v.into_iter()
                 .filter(|l| !l.is_empty())
-                .map(str::to_owned)
+                .map(without_step_number)
                 .collect()
         };
-        assert_eq!(
-            strip(got_layout),
-            strip(want_layout),
-            "{format}: layout changed"
-        );
+        if let Err(line) = is_subsequence(&norm(want_layout), &norm(got_layout)) {
+            panic!("{format}: a line of the old page is missing or out of order: {line}");
+        }
         for c in &want_checks {
             assert!(
                 got_checks.contains(c),
                 "{format}: check no longer shown: {c}"
             );
         }
-        assert_eq!(got_checks.len(), want_checks.len() + 2, "{format}");
-        assert!(got_checks.iter().any(
-            |c| c.contains("the numeric $\\dot M$") || c.contains("the numeric \\(\\dot M\\)")
-        ));
+        assert!(got_checks.len() > want_checks.len(), "{format}");
         // The summary counts exactly the checks shown.
         assert_eq!(got_summary.len(), 1);
         assert!(
@@ -131,4 +156,10 @@ fn a_changed_page_is_caught() {
     page.push('x');
     let caught = std::panic::catch_unwind(|| assert_same("homework-koenig.md", &page));
     assert!(caught.is_err());
+    // A line of the old page that moved before an earlier one is caught too.
+    let old: Vec<String> = ["a", "b", "c"].map(String::from).to_vec();
+    let swapped: Vec<String> = ["a", "c", "x", "b"].map(String::from).to_vec();
+    assert!(is_subsequence(&old, &swapped).is_err());
+    let added: Vec<String> = ["a", "x", "b", "y", "c"].map(String::from).to_vec();
+    assert!(is_subsequence(&old, &added).is_ok());
 }

@@ -23,6 +23,18 @@ pub struct LinkTerms {
     pub kinetic: Expr,
 }
 
+/// The terms of the k-th Euler–Lagrange equation, d/dt(∂L/∂q̇_k) − ∂L/∂q_k = u_k, with
+/// L = T − U (course notes, "Applying Euler–Lagrange equations").
+#[derive(Debug, Clone)]
+pub struct EulerLagrangeTerms {
+    /// ∂L/∂q̇_k = Σ_j m_kj q̇_j.
+    pub dl_dqd: Expr,
+    /// d/dt(∂L/∂q̇_k) = Σ_j m_kj q̈_j + Σ_{i,j} ∂m_kj/∂q_i q̇_i q̇_j.
+    pub ddt_dl_dqd: Expr,
+    /// ∂L/∂q_k = ½ Σ_{i,j} ∂m_ij/∂q_k q̇_i q̇_j − ∂U/∂q_k.
+    pub dl_dq: Expr,
+}
+
 /// Everything the derivation states, as exact values.
 #[derive(Debug, Clone)]
 pub struct SymbolicData {
@@ -52,6 +64,12 @@ pub struct SymbolicData {
     pub s_alt: Option<DMatrix<Expr>>,
     /// Ṁ = Σ_i ∂M/∂q_i q̇_i.
     pub mdot: DMatrix<Expr>,
+    /// The Euler–Lagrange equations applied to L = T − U, one entry per joint, computed
+    /// directly from T and U (not from M, C_k and g).
+    pub euler_lagrange: Vec<EulerLagrangeTerms>,
+    /// The factorization of the course notes' vector-format derivation (appendix):
+    /// S_v = Σ_i (∂M_i/∂q − ½ (∂M_i/∂q)ᵀ) q̇_i, with M_i the i-th column of M.
+    pub s_vector: DMatrix<Expr>,
     /// Viscous friction coefficient on the link side per joint: b_l + b_m n_r².
     pub damping: Vec<Option<Expr>>,
     /// Reduction ratio per joint with a motor.
@@ -147,6 +165,26 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         mdot += d * qd[i].clone();
     }
     let s_alt = alternative_factorization(&dm, &qd, &s, &mdot);
+    let euler_lagrange = (0..n)
+        .map(|k| {
+            let dl_dqd = dt[k].clone();
+            // T is polynomial in q, q̇ and the trigonometric functions of q: its time
+            // derivative always exists.
+            let ddt_dl_dqd = dl_dqd.time_derivative().unwrap_or_else(|_| Expr::zero());
+            let dl_dq = t.diff_q(k as u32 + 1) - &g[k];
+            EulerLagrangeTerms {
+                dl_dqd,
+                ddt_dl_dqd,
+                dl_dq,
+            }
+        })
+        .collect();
+    // (∂M_i/∂q)_{kj} = ∂m_ki/∂q_j, so (S_v)_{kj} = Σ_i (∂m_ki/∂q_j − ½ ∂m_ji/∂q_k) q̇_i.
+    let s_vector = DMatrix::from_fn(n, n, |k, j| {
+        (0..n)
+            .map(|i| (&dm[j][(k, i)] - &half * &dm[k][(j, i)]) * &qd[i])
+            .sum::<Expr>()
+    });
 
     let n_r = chain
         .motors
@@ -182,6 +220,8 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         s,
         s_alt,
         mdot,
+        euler_lagrange,
+        s_vector,
         damping,
         n_r,
         tip_torque,

@@ -147,7 +147,50 @@ pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveEr
         time_dot == d.mdot,
         file,
     )?);
+    // The Euler–Lagrange equations computed from T and U directly give the model
+    // assembled from M, the Christoffel symbols and g: two computations of one thing.
+    let qdd = DVector::from_fn(n, |i, _| Expr::qdd(i as u32 + 1));
+    let m_qdd = &d.m * &qdd;
+    out.push(exact(
+        L::EulerLagrange,
+        "$\\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} - \\frac{\\partial L}{\\partial q_k} = \\sum_j m_{kj}\\ddot q_j + c_k + g_k$ for every $k$",
+        (0..n).all(|k| {
+            let el = &d.euler_lagrange[k];
+            &el.ddt_dl_dqd - &el.dl_dq == &m_qdd[k] + &d.c[k] + &d.g[k]
+        }),
+        file,
+    )?);
+    out.push(exact(
+        L::VectorCEqualsSQd,
+        "$c(q,\\dot q) = S_v(q,\\dot q)\\,\\dot q$",
+        (&d.s_vector * &qd) == d.c,
+        file,
+    )?);
+    // Ė along the motion: d/dt(T + U) with the q̈ of the model left symbolic.
+    let e_dot = (&d.t + &d.u)
+        .time_derivative()
+        .unwrap_or_else(|_| Expr::zero());
+    let qd_t = qd.transpose();
+    let m_term = (&qd_t * &m_qdd)[(0, 0)].clone();
+    let mdot_term = (&qd_t * &d.mdot * &qd)[(0, 0)].clone() * Expr::ratio(1, 2);
+    let g_term = (&qd_t * &d.g)[(0, 0)].clone();
+    let skew_form = (&qd_t * &n_mat * &qd)[(0, 0)].clone();
+    out.push(exact(
+        L::EnergyRate,
+        "$\\dot E = \\dot q^T M\\ddot q + \\frac12 \\dot q^T \\dot M \\dot q + \\dot q^T g$ and $\\dot q^T(\\dot M - 2S)\\dot q = 0$",
+        e_dot == m_term + mdot_term + g_term && skew_form.is_zero(),
+        file,
+    )?);
     if let Some(s_alt) = &d.s_alt {
+        // Checked first: with c = S'q̇ (checked next) it follows from the energy identity
+        // above, so only this order lets a wrong S' be caught by this check itself.
+        let n_alt = &d.mdot - s_alt * Expr::int(2);
+        out.push(exact(
+            L::AltEnergy,
+            "$\\dot q^T(\\dot M - 2S')\\dot q = 0$",
+            (&qd_t * &n_alt * &qd)[(0, 0)].is_zero(),
+            file,
+        )?);
         out.push(exact(
             L::AltCEqualsSQd,
             "$c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q$",

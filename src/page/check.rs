@@ -32,6 +32,14 @@ pub enum LagrangeCheck {
     AltCEqualsSQd,
     /// Ṁ − 2S' is not skew-symmetric.
     AltNotSkew,
+    /// d/dt(∂L/∂q̇_k) − ∂L/∂q_k = Σ_j m_kj q̈_j + c_k + g_k for every k.
+    EulerLagrange,
+    /// c = S_v q̇ for the vector-format factorization of the appendix.
+    VectorCEqualsSQd,
+    /// q̇ᵀ(Ṁ − 2S')q̇ = 0 although Ṁ − 2S' is not skew-symmetric.
+    AltEnergy,
+    /// Ė = q̇ᵀ M q̈ + ½ q̇ᵀ Ṁ q̇ + q̇ᵀ g, and q̇ᵀ(Ṁ − 2S)q̇ = 0, so Ė = q̇ᵀ u.
+    EnergyRate,
     /// M against CRBA.
     NumericM,
     /// g against the Newton–Euler gravity pass.
@@ -61,6 +69,10 @@ impl LagrangeCheck {
             LagrangeCheck::MDot => "Mdot",
             LagrangeCheck::AltCEqualsSQd => "Salt-c",
             LagrangeCheck::AltNotSkew => "Salt-skew",
+            LagrangeCheck::EulerLagrange => "euler-lagrange",
+            LagrangeCheck::VectorCEqualsSQd => "Svec-c",
+            LagrangeCheck::AltEnergy => "Salt-energy",
+            LagrangeCheck::EnergyRate => "energy-rate",
             LagrangeCheck::NumericM => "numeric-M",
             LagrangeCheck::NumericG => "numeric-g",
             LagrangeCheck::NumericChristoffel => "numeric-C",
@@ -287,6 +299,10 @@ mod tests {
             LagrangeCheck::MDot,
             LagrangeCheck::AltCEqualsSQd,
             LagrangeCheck::AltNotSkew,
+            LagrangeCheck::EulerLagrange,
+            LagrangeCheck::VectorCEqualsSQd,
+            LagrangeCheck::AltEnergy,
+            LagrangeCheck::EnergyRate,
             LagrangeCheck::NumericM,
             LagrangeCheck::NumericG,
             LagrangeCheck::NumericChristoffel,
