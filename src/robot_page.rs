@@ -518,7 +518,7 @@ fn euler_lagrange(p: &mut Page, d: &SymbolicData, checks: &Checks) {
                     &format!("\\frac{{d}}{{dt}}\\frac{{\\partial L}}{{\\partial \\dot q_{k1}}}"),
                     &tex(&el.ddt_dl_dqd),
                 ),
-                format!("Its time derivative along the motion: every $q_i$ inside it varies with $\\dot q_i$, every $\\dot q_i$ with $\\ddot q_i$."),
+                "Its time derivative along the motion: every $q_i$ inside it varies with $\\dot q_i$, every $\\dot q_i$ with $\\ddot q_i$.",
             );
             p.step(
                 equation(
