@@ -88,6 +88,7 @@ enum Place {
     LastDiagonal,
     Q2,
     EulerLagrange,
+    JacobianForm,
     VectorForm,
     AltEnergy,
     Energy,
@@ -109,6 +110,7 @@ fn place(c: LagrangeCheck) -> Place {
         L::Skew => Place::Skew,
         L::AltNotSkew => Place::AltNotSkew,
         L::EulerLagrange => Place::EulerLagrange,
+        L::JacobianForm => Place::JacobianForm,
         L::VectorCEqualsSQd => Place::VectorForm,
         L::AltEnergy => Place::AltEnergy,
         L::EnergyRate => Place::Energy,
@@ -300,6 +302,21 @@ fn links(p: &mut Page, d: &SymbolicData) {
             format!("r_{{0,c{i}}} = {}", column(&vec3(&l.r_c))),
             format!("Position of the centre of mass of link {i}."),
         );
+        let jl = tex::pmatrix(3, d.n, |r, c| tex(&l.j_l[(r, c)]));
+        let ja = tex::pmatrix(3, d.n, |r, c| tex(&l.j_a[(r, c)]));
+        if d.n <= 3 && jl.len() + ja.len() < 600 {
+            p.step(
+                format!("J_{{L{i}}}(q) = {jl}, \\qquad J_{{A{i}}}(q) = {ja}"),
+                format!(
+                    "The partial Jacobians of link {i}: column $j$ is the velocity of the centre of mass (and the angular velocity) when only joint $j$ moves at unit speed{}.",
+                    if i < d.n {
+                        format!(", so the columns of the joints after {i} are zero")
+                    } else {
+                        String::new()
+                    }
+                ),
+            );
+        }
         p.step(
             format!(
                 "v_{{c{i}}} = J_{{L{i}}}\\dot q = {}, \\qquad \\omega_{i} = J_{{A{i}}}\\dot q = {}",
@@ -310,6 +327,14 @@ fn links(p: &mut Page, d: &SymbolicData) {
                 "Linear and angular velocity of link {i}: only the joints up to {i} contribute."
             ),
         );
+        let local = column(&vec3(&l.omega_local));
+        let inertia = tex::pmatrix(3, 3, |r, c| tex(&l.inertia[(r, c)]));
+        if local.len() + inertia.len() < 600 {
+            p.step(
+                format!("{{}}^{i}\\omega_{i} = {{}}^0R_{i}^T\\,\\omega_{i} = {local}, \\qquad {{}}^{i}I_{{c{i}}} = {inertia}"),
+                format!("The angular velocity expressed in the frame of link {i}, where its inertia matrix about the centre of mass is constant."),
+            );
+        }
         p.step(
             equation(&format!("T_{i}"), &tex(&l.kinetic)),
             format!(
@@ -337,6 +362,11 @@ fn inertia(p: &mut Page, d: &SymbolicData, checks: &Checks) {
         equation("T", &tex(&d.t)),
         "The total kinetic energy.",
         checks.at(Place::KineticEnergy),
+    );
+    p.step_checked_by(
+        "T = \\frac12 \\dot q^T \\left(\\sum_{i=1}^N m_i J_{Li}^T(q) J_{Li}(q) + J_{Ai}^T(q)\\,{}^0R_i(q)\\,{}^iI_{ci}\\,{}^0R_i^T(q)\\,J_{Ai}(q)\\right)\\dot q",
+        "Substituting the velocities into König's formula for each link: the matrix in parentheses is $M(q)$, built from the Jacobians above (plus $I_m n_r^2$ on the diagonal for each rotor).",
+        checks.at(Place::JacobianForm),
     );
     for k in 0..n {
         for j in k..n {

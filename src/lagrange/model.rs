@@ -1,7 +1,7 @@
 //! The exact Lagrangian model: kinetic energy by König, M(q), g(q), Christoffel
 //! symbols, c, S, Ṁ, and the non-conservative terms.
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix3xX, Vector3};
 
 use super::chain::SymbolicRobot;
 use crate::dynamics::{com_jacobians, potential_energy};
@@ -21,6 +21,14 @@ pub struct LinkTerms {
     pub omega_local: Vector3<Expr>,
     /// T_i = ½ m_i v_ciᵀ v_ci + ½ ^iω_iᵀ I_ci ^iω_i.
     pub kinetic: Expr,
+    /// The partial Jacobians J_Li(q), J_Ai(q) (3 × N, zero columns past joint i).
+    pub j_l: Matrix3xX<Expr>,
+    pub j_a: Matrix3xX<Expr>,
+    /// ^0R_i(q), the orientation of the link frame.
+    pub rotation: Matrix3<Expr>,
+    /// m_i and the constant ^iI_ci in the link frame.
+    pub mass: Expr,
+    pub inertia: Matrix3<Expr>,
 }
 
 /// The terms of the k-th Euler–Lagrange equation, d/dt(∂L/∂q̇_k) − ∂L/∂q_k = u_k, with
@@ -111,6 +119,11 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
             omega,
             omega_local,
             kinetic,
+            j_l: jac.linear[i].clone(),
+            j_a: jac.angular[i].clone(),
+            rotation: r.clone(),
+            mass: link.mass.clone(),
+            inertia: link.inertia.clone(),
         });
     }
     let mut rotor_kinetic = Vec::with_capacity(n);

@@ -147,6 +147,26 @@ pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveEr
         time_dot == d.mdot,
         file,
     )?);
+    // M assembled from the partial Jacobians against M from ∂²T/∂q̇∂q̇.
+    let mut m_jac = DMatrix::from_element(n, n, Expr::zero());
+    for l in &d.links {
+        let jl = DMatrix::from_iterator(3, n, l.j_l.iter().cloned());
+        let ja = DMatrix::from_iterator(3, n, l.j_a.iter().cloned());
+        let r = DMatrix::from_iterator(3, 3, l.rotation.iter().cloned());
+        let i_c = DMatrix::from_iterator(3, 3, l.inertia.iter().cloned());
+        m_jac += jl.transpose() * &jl * l.mass.clone();
+        m_jac += ja.transpose() * &r * i_c * r.transpose() * &ja;
+    }
+    for (k, rotor) in d.rotor_kinetic.iter().enumerate() {
+        // ½ I_m n_r² q̇_k² adds I_m n_r² on the diagonal.
+        m_jac[(k, k)] += rotor.diff_qd(k as u32 + 1).diff_qd(k as u32 + 1);
+    }
+    out.push(exact(
+        L::JacobianForm,
+        "$M = \\sum_i m_i J_{Li}^T J_{Li} + J_{Ai}^T\\,{}^0R_i\\,{}^iI_{ci}\\,{}^0R_i^T J_{Ai}$",
+        m_jac == d.m,
+        file,
+    )?);
     // The Euler–Lagrange equations computed from T and U directly give the model
     // assembled from M, the Christoffel symbols and g: two computations of one thing.
     let qdd = DVector::from_fn(n, |i, _| Expr::qdd(i as u32 + 1));

@@ -40,6 +40,8 @@ pub enum LagrangeCheck {
     AltEnergy,
     /// Ė = q̇ᵀ M q̈ + ½ q̇ᵀ Ṁ q̇ + q̇ᵀ g, and q̇ᵀ(Ṁ − 2S)q̇ = 0, so Ė = q̇ᵀ u.
     EnergyRate,
+    /// M = Σ_i m_i J_Liᵀ J_Li + J_Aiᵀ ^0R_i ^iI_ci ^0R_iᵀ J_Ai (+ the rotors).
+    JacobianForm,
     /// M against CRBA.
     NumericM,
     /// g against the Newton–Euler gravity pass.
@@ -73,6 +75,7 @@ impl LagrangeCheck {
             LagrangeCheck::VectorCEqualsSQd => "Svec-c",
             LagrangeCheck::AltEnergy => "Salt-energy",
             LagrangeCheck::EnergyRate => "energy-rate",
+            LagrangeCheck::JacobianForm => "M-jacobians",
             LagrangeCheck::NumericM => "numeric-M",
             LagrangeCheck::NumericG => "numeric-g",
             LagrangeCheck::NumericChristoffel => "numeric-C",
@@ -303,6 +306,7 @@ mod tests {
             LagrangeCheck::VectorCEqualsSQd,
             LagrangeCheck::AltEnergy,
             LagrangeCheck::EnergyRate,
+            LagrangeCheck::JacobianForm,
             LagrangeCheck::NumericM,
             LagrangeCheck::NumericG,
             LagrangeCheck::NumericChristoffel,
