@@ -899,63 +899,65 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     let all: Vec<&Expr> = d.m.iter().collect();
     let base = facts::point_for(&values, &all, n);
     if n >= 2 {
+        let couplings = facts::couplings(d, &values);
         let mut lines = Vec::new();
         let mut words = Vec::new();
-        for k in 0..n {
-            for j in (k + 1)..n {
-                let e = &d.m[(k, j)];
-                if e.is_zero() {
-                    words.push(format!("$m_{{{}{}}} = 0$: at rest, a force at joint {} alone does not accelerate joint {} through the inertia coupling", k + 1, j + 1, j + 1, k + 1));
-                    continue;
-                }
-                lines.push(format!("m_{{{}{}}} = {}", k + 1, j + 1, tex(e)));
-                let dep = crate::lagrange::verify::joint_dependencies(e);
-                if dep.is_empty() {
-                    words.push(format!("$m_{{{}{}}}$ is a non-zero constant: the coupling between joints {} and {} is always present", k + 1, j + 1, k + 1, j + 1));
-                } else if dep.len() == 1 && facts::is_revolute(d, dep[0] as usize - 1) {
-                    let i = dep[0] as usize - 1;
-                    match facts::affine_trig(e, &base, i) {
-                        Some((a, b, c)) => {
-                            let zs = facts::trig_zeros(a, b, c);
-                            if zs.is_empty() {
-                                words.push(format!("$m_{{{}{}}}$ never vanishes with the file's values: the coupling is always present", k + 1, j + 1));
-                            } else {
-                                let z: Vec<String> = zs
-                                    .iter()
-                                    .map(|z| format!("$q_{} = {}$", i + 1, tex::angle(*z)))
-                                    .collect();
-                                words.push(format!("$m_{{{}{}}}$ vanishes only at {} (with the file's values), where the coupling disappears", k + 1, j + 1, z.join(" and ")));
-                            }
-                        }
-                        None => words.push(format!(
-                            "$m_{{{}{}}}$ varies with $q_{}$",
-                            k + 1,
-                            j + 1,
-                            i + 1
-                        )),
-                    }
-                } else {
-                    words.push(format!(
-                        "$m_{{{}{}}}$ depends on several joint variables",
-                        k + 1,
-                        j + 1
-                    ));
+        for cp in &couplings {
+            let (i, j) = (cp.from + 1, cp.to + 1);
+            let entry = format!("(M^{{-1}})_{{{j}{i}}}");
+            let cof = cp.cofactor.as_ref().map(tex);
+            if let Some(t) = &cof {
+                if n >= 3 && !matches!(cp.kind, facts::CouplingKind::Never) {
+                    lines.push(format!("\\operatorname{{adj}}(M)_{{{j}{i}}} = {t}"));
                 }
             }
+            words.push(match &cp.kind {
+                facts::CouplingKind::Never => format!("${entry} = 0$ identically: a force at joint {i} alone never accelerates joint {j} (nor the other way round)"),
+                facts::CouplingKind::Always => format!("${entry} \\ne 0$ for every configuration (with the file's values): joints {i} and {j} always accelerate each other"),
+                facts::CouplingKind::VanishesAt { joint, angles } => {
+                    let z: Vec<String> = angles
+                        .iter()
+                        .map(|z| format!("$q_{} = {}$", joint + 1, tex::angle(*z)))
+                        .collect();
+                    format!("${entry}$ vanishes only at {} (with the file's values, confirmed on the numeric $M^{{-1}}$): only there does a force at joint {i} leave joint {j} at rest", z.join(" and "))
+                }
+                facts::CouplingKind::Varies { joints } => {
+                    let js: Vec<String> = joints.iter().map(|k| format!("$q_{k}$")).collect();
+                    format!("${entry}$ depends on {}: the joints are coupled except on the configurations where it vanishes", js.join(", "))
+                }
+                facts::CouplingKind::Numeric { points, min_rel } => format!(
+                    "${entry}$ is non-zero at all {points} configurations tested with the file's values (smallest $|{entry}|$ relative to the largest entry of $M^{{-1}}$: ${}$)",
+                    tex::num(*min_rel)
+                ),
+            });
         }
-        p.step(
-            if lines.is_empty() {
-                Display::line("M(q) = \\mathrm{diag}(m_{11}, \\dots, m_{NN})")
-            } else if lines.iter().map(String::len).sum::<usize>() > 500 {
-                Display::line("u = M(q)\\ddot q \\quad (\\dot q = 0,\\ g = 0)")
-            } else {
-                Display::aligned(lines)
-            },
+        let why = if n == 2 {
             format!(
-                "Q3. At rest and without gravity, $u = M(q)\\ddot q$: a force at one joint accelerates the others through the off-diagonal entries of $M$ (for two joints, $\\ddot q_2 = -m_{{21}}u_1/\\det M$ when only $u_1$ acts). {}.",
+                "Q3. At rest and without gravity, $u = M(q)\\ddot q$, so $\\ddot q = M^{{-1}}u$: a force $u_1$ alone accelerates joint 2 by $\\ddot q_2 = (M^{{-1}})_{{21}}u_1 = -m_{{21}}u_1/\\det M$. {}.",
                 words.join("; ")
-            ),
-        );
+            )
+        } else {
+            format!(
+                "Q3. At rest and without gravity, $\\ddot q = M^{{-1}}(q)\\,u$: a force at joint $i$ alone accelerates joint $j$ by $(M^{{-1}})_{{ji}}u_i$, with $(M^{{-1}})_{{ji}} = \\operatorname{{adj}}(M)_{{ji}}/\\det M$. With three or more joints this entry, not $m_{{ji}}$, decides the coupling: $m_{{ji}} = 0$ does not stop joint $j$, which is still pushed through the other joints. {}.",
+                words.join("; ")
+            )
+        };
+        let math = if n == 2 {
+            Display::line(format!(
+                "\\ddot q = M^{{-1}}u, \\qquad (M^{{-1}})_{{21}} = -\\frac{{m_{{21}}}}{{\\det M}} = \\frac{{{}}}{{\\det M}}",
+                tex(&-d.m[(1, 0)].clone())
+            ))
+        } else if couplings
+            .iter()
+            .all(|c| c.kind == facts::CouplingKind::Never)
+        {
+            Display::line("M^{-1}(q) = \\mathrm{diag}\\left(\\frac{1}{m_{11}}, \\dots, \\frac{1}{m_{NN}}\\right)")
+        } else if lines.is_empty() || lines.iter().map(String::len).sum::<usize>() > 600 {
+            Display::line("\\ddot q = M^{-1}(q)\\,u = \\frac{\\operatorname{adj} M(q)}{\\det M(q)}\\,u \\quad (\\dot q = 0,\\ g = 0)")
+        } else {
+            Display::aligned(lines)
+        };
+        p.step(math, why);
     }
     // Q4
     p.step(

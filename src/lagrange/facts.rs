@@ -162,3 +162,190 @@ pub fn inertia_extremes(m: &DMatrix<Expr>, base: &Point, i: usize) -> Option<(f6
 pub fn is_revolute(d: &SymbolicData, i: usize) -> bool {
     d.kinds[i] == JointKind::Revolute
 }
+
+/// The determinant of a small square matrix of expressions, by Laplace expansion along
+/// the first row (N ≤ 4; `None` beyond, where it is too costly to be worth printing).
+pub fn determinant(m: &DMatrix<Expr>) -> Option<Expr> {
+    let n = m.nrows();
+    if n > 4 || n != m.ncols() {
+        return None;
+    }
+    Some(det(m))
+}
+
+fn det(m: &DMatrix<Expr>) -> Expr {
+    let n = m.nrows();
+    match n {
+        0 => Expr::one(),
+        1 => m[(0, 0)].clone(),
+        _ => {
+            let mut sum = Expr::zero();
+            for j in 0..n {
+                if m[(0, j)].is_zero() {
+                    continue;
+                }
+                let minor = minor(m, 0, j);
+                let term = &m[(0, j)] * det(&minor);
+                if j % 2 == 0 {
+                    sum += term;
+                } else {
+                    sum -= term;
+                }
+            }
+            sum
+        }
+    }
+}
+
+/// `m` without row `r` and column `c`. (Built entry by entry: nalgebra's in-place
+/// `remove_row` is meant for `Copy` scalars, not for heap-owning expressions.)
+fn minor(m: &DMatrix<Expr>, r: usize, c: usize) -> DMatrix<Expr> {
+    let n = m.nrows();
+    DMatrix::from_fn(n - 1, n - 1, |i, j| {
+        let i = if i < r { i } else { i + 1 };
+        let j = if j < c { j } else { j + 1 };
+        m[(i, j)].clone()
+    })
+}
+
+/// The adjugate adj(M), with M⁻¹ = adj(M) / det M (N ≤ 4, else `None`).
+pub fn adjugate(m: &DMatrix<Expr>) -> Option<DMatrix<Expr>> {
+    let n = m.nrows();
+    if n > 4 || n != m.ncols() {
+        return None;
+    }
+    if n == 1 {
+        return Some(DMatrix::from_element(1, 1, Expr::one()));
+    }
+    Some(DMatrix::from_fn(n, n, |r, c| {
+        // adj(M)_{rc} = (−1)^{r+c} · minor of M without row c and column r.
+        let d = det(&minor(m, c, r));
+        if (r + c) % 2 == 0 { d } else { -d }
+    }))
+}
+
+/// How a force at one joint reaches another through the inertia (course notes' Q3).
+#[derive(Debug, Clone, PartialEq)]
+pub enum CouplingKind {
+    /// (M⁻¹)_{ji} is identically zero.
+    Never,
+    /// (M⁻¹)_{ji} never vanishes: a constant, or a function of one angle without zeros
+    /// (with the file's values).
+    Always,
+    /// (M⁻¹)_{ji} depends on the single revolute joint `joint` (0-based) and vanishes
+    /// exactly at `angles` (with the file's values), each confirmed on the numeric M⁻¹.
+    VanishesAt { joint: usize, angles: Vec<f64> },
+    /// (M⁻¹)_{ji} depends on the joints listed (1-based): generically non-zero.
+    Varies { joints: Vec<u32> },
+    /// Too large for the exact adjugate: at `points` random configurations with the
+    /// file's values, the smallest |(M⁻¹)_{ji}| relative to the largest entry of M⁻¹.
+    Numeric { points: usize, min_rel: f64 },
+}
+
+/// One pair of joints for Q3: does a force at joint `from` accelerate joint `to`
+/// (0-based) at rest and without gravity, where q̈ = M⁻¹ u?
+#[derive(Debug, Clone)]
+pub struct Coupling {
+    pub from: usize,
+    pub to: usize,
+    /// adj(M)_{to,from}: (M⁻¹)_{to,from} = this / det M; `None` past N = 4.
+    pub cofactor: Option<Expr>,
+    pub kind: CouplingKind,
+}
+
+/// The numeric M⁻¹ of `m` at `p`.
+fn numeric_inverse(m: &DMatrix<Expr>, p: &Point) -> Option<DMatrix<f64>> {
+    let n = m.nrows();
+    let mut num = DMatrix::zeros(n, n);
+    for r in 0..n {
+        for c in 0..n {
+            num[(r, c)] = m[(r, c)].eval(p).ok()?;
+        }
+    }
+    num.try_inverse()
+}
+
+/// Q3 for every pair i < j (M is symmetric, so the answer is the same both ways): the
+/// coupling decided by the entries of M⁻¹ — not by m_ij, which for N ≥ 3 can vanish
+/// while the joints still accelerate each other through the others.
+pub fn couplings(d: &SymbolicData, values: &BTreeMap<String, f64>) -> Vec<Coupling> {
+    let n = d.n;
+    let all: Vec<&Expr> = d.m.iter().collect();
+    let base = point_for(values, &all, n);
+    let adj = adjugate(&d.m);
+    let mut out = Vec::new();
+    for i in 0..n {
+        for j in (i + 1)..n {
+            let (cofactor, kind) = match &adj {
+                Some(adj) => {
+                    let e = adj[(j, i)].clone();
+                    let kind = exact_coupling(d, &e, &base, i, j);
+                    (Some(e), kind)
+                }
+                None => (None, numeric_coupling(&d.m, &base, i, j)),
+            };
+            out.push(Coupling {
+                from: i,
+                to: j,
+                cofactor,
+                kind,
+            });
+        }
+    }
+    out
+}
+
+fn exact_coupling(d: &SymbolicData, e: &Expr, base: &Point, i: usize, j: usize) -> CouplingKind {
+    if e.is_zero() {
+        return CouplingKind::Never;
+    }
+    let dep = joint_dependencies(e);
+    if dep.is_empty() {
+        return CouplingKind::Always;
+    }
+    if dep.len() == 1 && is_revolute(d, dep[0] as usize - 1) {
+        let k = dep[0] as usize - 1;
+        if let Some((a, b, c)) = affine_trig(e, base, k) {
+            let angles: Vec<f64> = trig_zeros(a, b, c)
+                .into_iter()
+                .filter(|&x| {
+                    // Confirm on the numeric inverse: the entry must vanish relative to
+                    // the size of M⁻¹ there.
+                    let mut p = base.clone();
+                    p.q[k] = x;
+                    // Both sides are a few dozen floating-point operations: 1e-9 of
+                    // the largest entry separates a true zero from rounding.
+                    numeric_inverse(&d.m, &p).is_some_and(|inv| {
+                        let scale = inv.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+                        scale > 0.0 && inv[(j, i)].abs() <= 1e-9 * scale
+                    })
+                })
+                .collect();
+            return if angles.is_empty() {
+                CouplingKind::Always
+            } else {
+                CouplingKind::VanishesAt { joint: k, angles }
+            };
+        }
+    }
+    CouplingKind::Varies { joints: dep }
+}
+
+fn numeric_coupling(m: &DMatrix<Expr>, base: &Point, i: usize, j: usize) -> CouplingKind {
+    let points = 20;
+    let mut min_rel = f64::INFINITY;
+    for s in 0..points {
+        let mut p = base.clone();
+        for (k, q) in p.q.iter_mut().enumerate() {
+            // A deterministic spread of configurations over (−π, π].
+            *q = -PI + 2.0 * PI * (((s * 7 + k * 3) % points) as f64 + 0.5) / points as f64;
+        }
+        if let Some(inv) = numeric_inverse(m, &p) {
+            let scale = inv.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            if scale > 0.0 {
+                min_rel = min_rel.min(inv[(j, i)].abs() / scale);
+            }
+        }
+    }
+    CouplingKind::Numeric { points, min_rel }
+}
