@@ -101,7 +101,7 @@ fn place(c: LagrangeCheck) -> Place {
     use LagrangeCheck as L;
     match c {
         L::KineticEnergy => Place::KineticEnergy,
-        L::MSymmetric | L::NumericM => Place::InertiaMatrix,
+        L::MSymmetric | L::NumericM | L::PositiveDefinite => Place::InertiaMatrix,
         L::NumericG => Place::Gravity,
         L::ChristoffelSymmetric | L::NumericChristoffel => Place::Christoffel,
         L::NumericC => Place::VelocityTerms,
@@ -383,13 +383,13 @@ fn inertia(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     if total_len(&d.m) < 600 {
         p.step_checked_by(
             format!("M(q) = {}", matrix(&d.m)),
-            "The robot inertia matrix: symmetric and positive definite for every $q$.",
+            "The robot inertia matrix: symmetric for every $q$ (an exact identity) and positive definite, as it must be since $T > 0$ for $\\dot q \\ne 0$ (checked numerically at the verification points).",
             checks.at(Place::InertiaMatrix),
         );
     } else {
         p.step_checked_by(
             "M(q) = M^T(q) \\succ 0",
-            "The robot inertia matrix is symmetric and positive definite for every $q$.",
+            "The robot inertia matrix is symmetric for every $q$ (an exact identity) and positive definite, as it must be since $T > 0$ for $\\dot q \\ne 0$ (checked numerically at the verification points).",
             checks.at(Place::InertiaMatrix),
         );
     }
@@ -951,9 +951,13 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
             .iter()
             .all(|c| c.kind == facts::CouplingKind::Never)
         {
-            Display::line("M^{-1}(q) = \\mathrm{diag}\\left(\\frac{1}{m_{11}}, \\dots, \\frac{1}{m_{NN}}\\right)")
+            Display::line(
+                "M^{-1}(q) = \\mathrm{diag}\\left(\\frac{1}{m_{11}}, \\dots, \\frac{1}{m_{NN}}\\right)",
+            )
         } else if lines.is_empty() || lines.iter().map(String::len).sum::<usize>() > 600 {
-            Display::line("\\ddot q = M^{-1}(q)\\,u = \\frac{\\operatorname{adj} M(q)}{\\det M(q)}\\,u \\quad (\\dot q = 0,\\ g = 0)")
+            Display::line(
+                "\\ddot q = M^{-1}(q)\\,u = \\frac{\\operatorname{adj} M(q)}{\\det M(q)}\\,u \\quad (\\dot q = 0,\\ g = 0)",
+            )
         } else {
             Display::aligned(lines)
         };

@@ -8,7 +8,7 @@ mod derive_strategies;
 use std::collections::BTreeMap;
 
 use dynbook::dynamics::{self, Data, NumericModel};
-use dynbook::lagrange::{DeriveOptions, derive, verify};
+use dynbook::lagrange::{DeriveOptions, derive, facts, verify};
 use dynbook::page::{CheckId, Outcome};
 use dynbook::robot::Model;
 use dynbook::robot_page;
@@ -362,4 +362,102 @@ fn every_shipped_robot_derives() {
             "{f}: a check fell back to the catch-all step"
         );
     }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(16))]
+
+    /// Q3 is decided by M⁻¹: on random robots with N ≤ 4 (file values as in the page),
+    /// "never" means the numeric (M⁻¹)_ji vanishes at random configurations, "always"
+    /// and "varies" that it does not vanish there, and every reported zero angle makes
+    /// the numeric entry vanish.
+    #[test]
+    fn q3_agrees_with_the_numeric_inverse(model in derive_strategies::symbolic_robot(2..=4)) {
+        let d = derive(&model, DeriveOptions { points: 1, ..Default::default() }).unwrap().data;
+        let values = model.symbol_values(&BTreeMap::new()).unwrap_or_default();
+        let all: Vec<&Expr> = d.m.iter().collect();
+        let base = facts::point_for(&values, &all, d.n);
+        let inverse_at = |q: &[f64]| -> DMatrix<f64> {
+            let mut p = base.clone();
+            p.q = q.to_vec();
+            let m = DMatrix::from_fn(d.n, d.n, |r, c| d.m[(r, c)].eval(&p).unwrap());
+            m.try_inverse().expect("M is invertible")
+        };
+        let configs: Vec<Vec<f64>> = (0..6)
+            .map(|s| (0..d.n).map(|k| -2.9 + 1.1 * s as f64 + 0.37 * k as f64).collect())
+            .collect();
+        for cp in facts::couplings(&d, &values) {
+            let (i, j) = (cp.from, cp.to);
+            for q in &configs {
+                let inv = inverse_at(q);
+                let scale = inv.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+                // Rounding of a 4×4 inverse of O(1) entries: far below 1e-9 of its size.
+                let zero = inv[(j, i)].abs() <= 1e-9 * scale;
+                match &cp.kind {
+                    facts::CouplingKind::Never => prop_assert!(zero, "({j},{i}) = {}", inv[(j, i)]),
+                    facts::CouplingKind::Always => prop_assert!(!zero),
+                    _ => {}
+                }
+            }
+            if let facts::CouplingKind::VanishesAt { joint, angles } = &cp.kind {
+                for a in angles {
+                    let mut q = configs[1].clone();
+                    q[*joint] = *a;
+                    let inv = inverse_at(&q);
+                    let scale = inv.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+                    prop_assert!(inv[(j, i)].abs() <= 1e-8 * scale);
+                }
+            }
+        }
+    }
+}
+
+/// For N ≥ 3 a zero m_ij does not decouple joints: on the planar RRR the old answer
+/// (m_23 = 0 at some q_3 removes the coupling) is false, since (M⁻¹)_32 is not zero there.
+#[test]
+fn q3_does_not_read_the_coupling_off_m() {
+    let model = load("rrr_planar.toml");
+    let d = derive(&model, DeriveOptions::default()).unwrap().data;
+    let values = model.symbol_values(&BTreeMap::new()).unwrap_or_default();
+    let cp = facts::couplings(&d, &values);
+    let c32 = cp.iter().find(|c| (c.from, c.to) == (1, 2)).unwrap();
+    assert!(
+        !matches!(c32.kind, facts::CouplingKind::Never),
+        "{:?}",
+        c32.kind
+    );
+    // And the page no longer claims that a zero of m_23 removes the coupling.
+    let page = dynbook::page::render(
+        &robot_page::page(&model, &derive(&model, DeriveOptions::default()).unwrap()),
+        dynbook::page::Format::Md,
+        true,
+    )
+    .unwrap();
+    assert!(!page.contains("$m_{23}$ vanishes only at"), "old Q3 answer");
+    assert!(page.contains("(M^{-1})_{32}"));
+}
+
+/// A point mass on the axis of a revolute joint (no inertia about it) makes M singular:
+/// an error naming the configuration, not a page claiming M ≻ 0.
+#[test]
+fn a_singular_inertia_matrix_is_an_error() {
+    let text = r#"name = "mass on the axis"
+gravity = [0, 0, 0]
+
+[[joints]]
+name = "q1"
+kind = "revolute"
+
+[[links]]
+name = "bead"
+mass = 1
+com = [0, 0, 0]
+inertia = { shape = "point" }
+"#;
+    let model = Model::from_toml_str(text, "bead.toml").unwrap();
+    let err = derive(&model, DeriveOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("singular"), "{err}");
+    assert!(err.contains("q = "), "{err}");
 }

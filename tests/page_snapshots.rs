@@ -79,6 +79,21 @@ fn without_step_number(line: &str) -> String {
     }
 }
 
+/// Old lines reworded on purpose, each with the reason.
+const REWORDED: &[&str] = &[
+    // Issue 12: "positive definite for every q" is now worded as what was verified.
+    "The robot inertia matrix: symmetric and positive definite for every $q$.",
+    "The robot inertia matrix: symmetric and positive definite for every \\(q\\).",
+    // Issue 12: Q3 is decided from M⁻¹, not from m_12.
+    "Q3. At rest",
+    "\\ddot q_2 = -m_{21}u_1",
+    "m_{12} = -m_2 d_{c2} s_2",
+    "where the coupling disappears",
+    // Issue 12: Q5 asks about entries of like units, not λ_max of a mixed-unit M.
+    "Q5.",
+    "\\lambda_{\\max}(M)",
+];
+
 /// Whether `old` appears in `new` in order, other lines allowed in between.
 fn is_subsequence(old: &[String], new: &[String]) -> Result<(), String> {
     let mut it = new.iter();
@@ -109,7 +124,7 @@ fn pr_robot_page_keeps_its_layout_and_every_check() {
         let (want_layout, want_checks, _) = split_checks(&want);
         let norm = |v: Vec<&str>| -> Vec<String> {
             v.into_iter()
-                .filter(|l| !l.is_empty())
+                .filter(|l| !l.is_empty() && !REWORDED.iter().any(|r| l.contains(r)))
                 .map(without_step_number)
                 .collect()
         };

@@ -44,6 +44,7 @@ impl Serialize for JsonCheck<'_> {
         };
         let (exact, err, tol, points) = match c.outcome {
             Outcome::Exact => (true, 0.0, 0.0, 0),
+            Outcome::Positive { points, .. } => (false, 0.0, 0.0, points),
             Outcome::Numeric {
                 points,
                 max_rel_err,
@@ -291,11 +292,30 @@ pub fn numeric_checks(
         "non-conservative terms against the numeric friction and tip force",
     ];
     let mut worst = [0.0f64; 6];
+    let mut min_ratio = f64::INFINITY;
     for _ in 0..points {
         let (values, q, qd, point) = sample::random_point(model, &mut rng, !numeric);
         let nm = NumericModel::from_model(model, &values)?;
         let mut data = Data::new(&nm);
         let m = dynamics::crba(&nm, &mut data, &q).clone();
+        // Positive definiteness where it was computed: λ_min/λ_max of the numeric M.
+        // Below 1e-12 the matrix is singular to working precision (e.g. a point mass on
+        // the axis of a revolute joint): an error naming the configuration.
+        let eig = m.clone().symmetric_eigenvalues();
+        let (lo, hi) = eig.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| {
+            (lo.min(x), hi.max(x.abs()))
+        });
+        let ratio = if hi > 0.0 { lo / hi } else { f64::NAN };
+        if !(ratio > 1e-12) {
+            return Err(DeriveError::CheckFailed {
+                file: file.to_owned(),
+                what: "M(q) positive definite".to_owned(),
+                detail: format!(
+                    "M is singular or not positive definite at q = {q:?} (smallest/largest eigenvalue {ratio:.2e}): check for a link whose mass lies on the axis of its joint with zero inertia about it"
+                ),
+            });
+        }
+        min_ratio = min_ratio.min(ratio);
         worst[0] = worst[0].max(compare(
             names[0],
             file,
@@ -342,7 +362,7 @@ pub fn numeric_checks(
         let refs: Vec<&Expr> = sym_nc.iter().collect();
         worst[5] = worst[5].max(compare(names[5], file, &refs, &num_nc, &point)?);
     }
-    Ok(names
+    let mut out: Vec<Check> = names
         .iter()
         .zip(keys)
         .zip(worst)
@@ -355,7 +375,18 @@ pub fn numeric_checks(
                 tol: NUMERIC_TOL,
             },
         })
-        .collect())
+        .collect();
+    out.push(Check {
+        id: CheckId::Lagrange(L::PositiveDefinite),
+        what: crate::page::Prose::trusted(
+            "$M(q)$ positive definite: $\\lambda_{\\min}/\\lambda_{\\max}$ of the numeric $M$",
+        ),
+        outcome: Outcome::Positive {
+            points,
+            min: min_ratio,
+        },
+    });
+    Ok(out)
 }
 
 /// Which joint variables an expression depends on (1-based indices).

@@ -42,6 +42,8 @@ pub enum LagrangeCheck {
     EnergyRate,
     /// M = Σ_i m_i J_Liᵀ J_Li + J_Aiᵀ ^0R_i ^iI_ci ^0R_iᵀ J_Ai (+ the rotors).
     JacobianForm,
+    /// M is positive definite at the verification points (λ_min/λ_max > 0).
+    PositiveDefinite,
     /// M against CRBA.
     NumericM,
     /// g against the Newton–Euler gravity pass.
@@ -76,6 +78,7 @@ impl LagrangeCheck {
             LagrangeCheck::AltEnergy => "Salt-energy",
             LagrangeCheck::EnergyRate => "energy-rate",
             LagrangeCheck::JacobianForm => "M-jacobians",
+            LagrangeCheck::PositiveDefinite => "M-positive-definite",
             LagrangeCheck::NumericM => "numeric-M",
             LagrangeCheck::NumericG => "numeric-g",
             LagrangeCheck::NumericChristoffel => "numeric-C",
@@ -108,6 +111,9 @@ pub enum Outcome {
         max_rel_err: f64,
         tol: f64,
     },
+    /// A quantity that must be positive, evaluated numerically at `points` points: its
+    /// smallest value found (dimensionless).
+    Positive { points: usize, min: f64 },
 }
 
 /// The record of one check that passed.
@@ -134,6 +140,7 @@ impl Check {
         match self.outcome {
             Outcome::Exact => 0.0,
             Outcome::Numeric { max_rel_err, .. } => max_rel_err,
+            Outcome::Positive { .. } => 0.0,
         }
     }
 }
@@ -307,6 +314,7 @@ mod tests {
             LagrangeCheck::AltEnergy,
             LagrangeCheck::EnergyRate,
             LagrangeCheck::JacobianForm,
+            LagrangeCheck::PositiveDefinite,
             LagrangeCheck::NumericM,
             LagrangeCheck::NumericG,
             LagrangeCheck::NumericChristoffel,

@@ -108,6 +108,8 @@ struct CheckView {
     what: String,
     rel_error: String,
     tolerance: String,
+    /// What was found, for checks that are not a comparison (shown instead of the error).
+    found: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -171,6 +173,14 @@ fn check_view(format: Format, c: &Check) -> CheckView {
             what,
             rel_error: String::new(),
             tolerance: String::new(),
+            found: None,
+        },
+        Outcome::Positive { points, min } => CheckView {
+            exact: false,
+            what: format!("{what} at {points} random points"),
+            rel_error: String::new(),
+            tolerance: String::new(),
+            found: Some(tex::num(min)),
         },
         Outcome::Numeric {
             points,
@@ -185,6 +195,7 @@ fn check_view(format: Format, c: &Check) -> CheckView {
             },
             rel_error: tex::sci(max_rel_err),
             tolerance: tex::sci(tol),
+            found: None,
         },
     }
 }
