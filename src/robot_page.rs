@@ -906,10 +906,11 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
             let (i, j) = (cp.from + 1, cp.to + 1);
             let entry = format!("(M^{{-1}})_{{{j}{i}}}");
             let cof = cp.cofactor.as_ref().map(tex);
-            if let Some(t) = &cof {
-                if n >= 3 && !matches!(cp.kind, facts::CouplingKind::Never) {
-                    lines.push(format!("\\operatorname{{adj}}(M)_{{{j}{i}}} = {t}"));
-                }
+            if let Some(t) = &cof
+                && n >= 3
+                && !matches!(cp.kind, facts::CouplingKind::Never)
+            {
+                lines.push(format!("\\operatorname{{adj}}(M)_{{{j}{i}}} = {t}"));
             }
             words.push(match &cp.kind {
                 facts::CouplingKind::Never => format!("${entry} = 0$ identically: a force at joint {i} alone never accelerates joint {j} (nor the other way round)"),

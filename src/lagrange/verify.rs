@@ -306,7 +306,7 @@ pub fn numeric_checks(
             (lo.min(x), hi.max(x.abs()))
         });
         let ratio = if hi > 0.0 { lo / hi } else { f64::NAN };
-        if !(ratio > 1e-12) {
+        if ratio.is_nan() || ratio <= 1e-12 {
             return Err(DeriveError::CheckFailed {
                 file: file.to_owned(),
                 what: "M(q) positive definite".to_owned(),
