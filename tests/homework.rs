@@ -54,6 +54,7 @@ proptest! {
             let within = d.checks.iter().all(|c| match c.outcome {
                 Outcome::Numeric { max_rel_err, tol, .. } => max_rel_err <= tol,
                 Outcome::Exact => true,
+                Outcome::Positive { min, .. } => min > 0.0,
             });
             prop_assert!(within);
             // Every check made is shown on a step.
