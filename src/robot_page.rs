@@ -760,6 +760,11 @@ fn full_model(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     }
 }
 
+/// Whether `e` depends on no joint variable.
+fn joint_deps_empty(e: &Expr) -> bool {
+    crate::lagrange::verify::joint_dependencies(e).is_empty()
+}
+
 /// Wraps a sum in parentheses for a product.
 fn wrap(e: &Expr) -> String {
     let t = tex(e);
@@ -974,29 +979,121 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
         },
     );
     // Q5
-    if deps.len() == 1 {
-        let i = *deps.iter().next().unwrap_or(&1) as usize - 1;
-        let extremes = facts::is_revolute(d, i)
-            .then(|| facts::inertia_extremes(&d.m, &base, i))
-            .flatten();
-        {
-            if let Some((amax, vmax, amin, vmin)) = extremes {
-                p.step(
-                    format!(
-                        "\\lambda_{{\\max}}(M) \\text{{ is largest at }} q_{} = {} \\ ({}) \\text{{ and smallest at }} q_{} = {} \\ ({})",
-                        i + 1, tex::angle(amax), tex::num(vmax), i + 1, tex::angle(amin), tex::num(vmin)
-                    ),
-                    format!(
-                        "Q5. $M$ depends on the single angle $q_{}$. Measuring the inertia of a configuration by the largest eigenvalue of $M$ (the largest kinetic energy for a unit joint velocity), with the robot file's values it is maximal and minimal at the configurations shown.",
-                        i + 1
-                    ),
-                );
-            }
+    let config = |joints: &[usize], angles: &[f64]| -> String {
+        joints
+            .iter()
+            .zip(angles)
+            .map(|(j, a)| format!("q_{} = {}", j + 1, tex::angle(*a)))
+            .collect::<Vec<_>>()
+            .join(",\\ ")
+    };
+    // At most four configurations are named; a flat extremum (a curve of maximisers)
+    // is summarised by how many grid points tie.
+    let configs = |joints: &[usize], list: &[Vec<f64>]| -> String {
+        let mut named: Vec<String> = list.iter().take(4).map(|a| config(joints, a)).collect();
+        if list.len() > 4 {
+            named.push(format!("{} \\text{{ more}}", list.len() - 4));
         }
-    } else if !deps.is_empty() {
-        p.step(
-            format!("M = M({})", dep_tex.join(", ")),
-            "Q5. $M$ depends on more than one joint variable, so the configuration of maximum inertia is a search over several variables; it is not reported here.",
+        named.join(" \\text{ and } ")
+    };
+    let mixed = d.kinds.iter().any(|k| *k != d.kinds[0]);
+    let mut rows = Vec::new();
+    let mut notes = Vec::new();
+    let extreme_row = |label: String,
+                       e: &Expr,
+                       abs: bool,
+                       rows: &mut Vec<String>,
+                       notes: &mut Vec<String>| {
+        let deps: Vec<usize> = crate::lagrange::verify::joint_dependencies(e)
+            .into_iter()
+            .map(|j| j as usize - 1)
+            .collect();
+        let revolute = deps.iter().all(|&j| facts::is_revolute(d, j));
+        match (revolute, facts::entry_extremes(e, &base, &deps, abs)) {
+            (true, Some(x)) => rows.push(format!(
+                "{label}: \\ \\max = {} \\text{{ at }} {}, \\quad \\min = {} \\text{{ at }} {}",
+                tex::num(x.max),
+                configs(&x.joints, &x.argmax),
+                tex::num(x.min),
+                configs(&x.joints, &x.argmin)
+            )),
+            (false, _) => notes.push(format!(
+                "${label}$ depends on the extension of a prismatic joint ({}), a length without bound, so it has no largest value",
+                deps.iter()
+                    .filter(|&&j| !facts::is_revolute(d, j))
+                    .map(|j| format!("$q_{}$", j + 1))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )),
+            (true, None) => notes.push(format!(
+                "${label}$ depends on {}: a search over {} angles, not reported here",
+                deps.iter().map(|j| format!("$q_{}$", j + 1)).collect::<Vec<_>>().join(", "),
+                deps.len()
+            )),
+        }
+    };
+    let varying: Vec<usize> = (0..n)
+        .filter(|&k| !joint_deps_empty(&d.m[(k, k)]))
+        .collect();
+    for &k in &varying {
+        extreme_row(
+            format!("m_{{{}{}}}", k + 1, k + 1),
+            &d.m[(k, k)],
+            false,
+            &mut rows,
+            &mut notes,
         );
     }
+    if varying.is_empty() && !deps.is_empty() {
+        // Only the couplings vary: where are they strongest?
+        for k in 0..n {
+            for j in (k + 1)..n {
+                if !joint_deps_empty(&d.m[(k, j)]) {
+                    extreme_row(
+                        format!("|m_{{{}{}}}|", k + 1, j + 1),
+                        &d.m[(k, j)],
+                        true,
+                        &mut rows,
+                        &mut notes,
+                    );
+                }
+            }
+        }
+    }
+    let units = if mixed {
+        " $M$ mixes units (entries of a prismatic joint are masses, of a revolute joint moments of inertia, and the couplings neither), so its eigenvalues or norm would compare unlike quantities: the question is asked of each entry, each of one unit."
+    } else {
+        " Each entry is the inertia seen at one joint, so it answers the question for that joint."
+    };
+    let why = if deps.is_empty() {
+        "Q5. $M$ is constant: every configuration has the same inertia.".to_owned()
+    } else if varying.is_empty() {
+        format!(
+            "Q5. Every diagonal entry of $M$ is constant: the inertia seen at each joint does not depend on the configuration, only the couplings do, and they are strongest where their magnitude is largest (with the file's values).{units}{}",
+            if notes.is_empty() {
+                String::new()
+            } else {
+                format!(" {}.", notes.join("; "))
+            }
+        )
+    } else {
+        format!(
+            "Q5. The inertia seen at a joint, $m_{{kk}}(q)$, varies with the configuration; with the file's values it is largest and smallest where shown (every maximiser and minimiser on a grid of step $\\pi/720$ for one joint, $\\pi/60$ for two).{units}{}",
+            if notes.is_empty() {
+                String::new()
+            } else {
+                format!(" {}.", notes.join("; "))
+            }
+        )
+    };
+    let math = if rows.is_empty() {
+        if deps.is_empty() {
+            Display::line("\\frac{\\partial M}{\\partial q} = 0")
+        } else {
+            Display::line(format!("M = M({})", dep_tex.join(", ")))
+        }
+    } else {
+        Display::aligned(rows)
+    };
+    p.step(math, why);
 }

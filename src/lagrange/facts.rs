@@ -349,3 +349,90 @@ fn numeric_coupling(m: &DMatrix<Expr>, base: &Point, i: usize, j: usize) -> Coup
     }
     CouplingKind::Numeric { points, min_rel }
 }
+
+/// Where an entry of M (or its magnitude) is largest and smallest over the joints it
+/// depends on (course notes' Q5), with the file's values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Extremes {
+    /// The joints (0-based) the entry depends on: one or two revolute joints.
+    pub joints: Vec<usize>,
+    pub max: f64,
+    /// Every maximiser found, one configuration of `joints` per cluster of the grid.
+    pub argmax: Vec<Vec<f64>>,
+    pub min: f64,
+    pub argmin: Vec<Vec<f64>>,
+}
+
+/// Grid steps per joint: π/720 for one joint, π/120 for two (both hit every multiple of
+/// π/12 exactly, so textbook maximisers such as q_2 = π/2 are found as such).
+const STEPS_1: usize = 1440;
+const STEPS_2: usize = 120;
+
+/// The extremes of `f(e)` over the revolute joints `joints` (one or two, 0-based), the
+/// other variables at `base`; `abs` takes the magnitude (for couplings). `None` for more
+/// than two joints or where `e` cannot be evaluated.
+pub fn entry_extremes(e: &Expr, base: &Point, joints: &[usize], abs: bool) -> Option<Extremes> {
+    let steps = match joints.len() {
+        1 => STEPS_1,
+        2 => STEPS_2,
+        _ => return None,
+    };
+    let angle = |s: usize| -PI + 2.0 * PI * (s as f64 + 1.0) / steps as f64;
+    let dims = joints.len();
+    let total = steps.pow(dims as u32);
+    let mut values = Vec::with_capacity(total);
+    for idx in 0..total {
+        let mut p = base.clone();
+        let mut rest = idx;
+        for &j in joints {
+            p.q[j] = angle(rest % steps);
+            rest /= steps;
+        }
+        let v = e.eval(&p).ok()?;
+        values.push(if abs { v.abs() } else { v });
+    }
+    let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+    // Values within 1e-9 of the range are ties (rounding of the evaluation only).
+    let tol = 1e-9 * (1.0 + max.abs().max(min.abs()));
+    let clusters = |target: f64| -> Vec<Vec<f64>> {
+        let hits: Vec<usize> = (0..total)
+            .filter(|&k| (values[k] - target).abs() <= tol)
+            .collect();
+        // Grid indices per joint of each hit; hits within two grid steps (on the torus)
+        // belong to one cluster, represented by its first hit.
+        let coords = |k: usize| -> Vec<usize> {
+            let mut rest = k;
+            (0..dims)
+                .map(|_| {
+                    let c = rest % steps;
+                    rest /= steps;
+                    c
+                })
+                .collect()
+        };
+        let near = |a: &[usize], b: &[usize]| {
+            a.iter().zip(b).all(|(x, y)| {
+                let d = x.abs_diff(*y);
+                d.min(steps - d) <= 2
+            })
+        };
+        let mut reps: Vec<Vec<usize>> = Vec::new();
+        for k in hits {
+            let c = coords(k);
+            if !reps.iter().any(|r| near(r, &c)) {
+                reps.push(c);
+            }
+        }
+        reps.into_iter()
+            .map(|c| c.into_iter().map(angle).collect())
+            .collect()
+    };
+    Some(Extremes {
+        joints: joints.to_vec(),
+        max,
+        argmax: clusters(max),
+        min,
+        argmin: clusters(min),
+    })
+}
