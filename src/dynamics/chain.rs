@@ -5,6 +5,7 @@
 use nalgebra::{DMatrix, Matrix3, Matrix3xX, Vector3};
 
 use super::{JointGeometry, NumericModel};
+use crate::rigid_body::rotate_inertia;
 use crate::robot::{DhConvention, JointKind};
 use crate::scalar::Scalar;
 
@@ -228,7 +229,7 @@ pub fn inertia_matrix_definition<S: Scalar>(chain: &ChainValues<S>) -> DMatrix<S
     for i in 0..n {
         let link = &chain.links[i];
         let r = &jac.kinematics.rotations[i + 1];
-        let i0 = r.clone() * link.inertia.clone() * r.transpose();
+        let i0 = rotate_inertia(r, &link.inertia);
         let jl = &jac.linear[i];
         let ja = &jac.angular[i];
         let lin = jl.transpose() * jl;

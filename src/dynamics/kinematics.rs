@@ -4,6 +4,7 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 use super::spatial::{Motion, SpatialInertia};
 use super::{Data, JointGeometry, NumericJoint, NumericModel};
+use crate::rigid_body::rotate_inertia;
 use crate::robot::{DhConvention, JointKind};
 
 /// The transform `^{i-1}T_i(q_i)` of one joint as (rotation, translation).
@@ -98,7 +99,7 @@ pub(crate) fn body_inertias(model: &NumericModel, data: &mut Data) {
     for i in 0..model.dof() {
         let l = &model.links[i];
         let r = &data.rotation[i];
-        let i_c = r * l.inertia * r.transpose();
+        let i_c = rotate_inertia(r, &l.inertia);
         data.body[i] = SpatialInertia::from_body(l.mass, &data.com[i], &i_c);
     }
 }

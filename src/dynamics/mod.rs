@@ -15,23 +15,47 @@
 // form of a positivity check (NaN must fail it).
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-mod algorithms;
+// One algorithm per file; each doc comment gives the equation, the argument sizes and a
+// reference. The fast `f64` kernels work in base-frame spatial coordinates (Featherstone
+// 2008, ch. 5–6) with fixed-size 3D storage and write into a preallocated [`Data`]; none
+// allocates.
 mod chain;
+mod christoffel;
+mod coriolis;
+mod crba;
 mod data;
+mod energy;
+mod factorization;
+mod forces;
+mod forward;
+mod gravity;
+mod inertia_partials;
 mod kinematics;
-mod model;
+mod rnea;
 pub mod properties;
 pub mod spatial;
 
-pub use algorithms::{
-    NotPositiveDefinite, christoffel, coriolis_vector, crba, factorization_matrix,
-    forward_dynamics, friction_force, gravitational_energy, gravity, inertia_matrix_derivative,
-    inertia_matrix_partials, kinetic_energy, rnea, tip_force,
-};
+pub use christoffel::christoffel;
+pub use coriolis::coriolis_vector;
+pub use crba::crba;
+pub use energy::{gravitational_energy, kinetic_energy};
+pub use factorization::factorization_matrix;
+pub use forces::{friction_force, tip_force};
+pub use forward::{NotPositiveDefinite, forward_dynamics};
+pub use gravity::gravity;
+pub use inertia_partials::{inertia_matrix_derivative, inertia_matrix_partials};
+pub use rnea::rnea;
 pub use chain::{
     ChainValues, ComJacobians, JointValues, Kinematics, LinkValues, chain_values, com_jacobians,
     dh_transform, forward_kinematics, inertia_matrix_definition, potential_energy,
 };
 pub use data::Data;
 pub use kinematics::{joint_transform, kinematics};
-pub use model::{JointGeometry, NumericJoint, NumericLink, NumericModel, NumericTip};
+// The numeric model is built (and validated) by `robot`; re-exported here so the
+// algorithms and their callers name it next to [`Data`].
+pub use crate::robot::{JointGeometry, NumericJoint, NumericLink, NumericModel, NumericTip};
+
+/// Panics unless the slice `v` named `name` has `n` entries (a caller bug, not user input).
+pub(super) fn check_len(name: &str, v: &[f64], n: usize) {
+    assert_eq!(v.len(), n, "{name} must have {n} entries (got {})", v.len());
+}

@@ -3,6 +3,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::rigid_body::steiner;
+
 /// A spatial motion vector `(ω, v_O)`: angular velocity and the velocity of the body point
 /// that coincides with the base origin.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -102,15 +104,14 @@ impl Default for SpatialInertia {
 
 impl SpatialInertia {
     /// The inertia of a body with mass `m`, CoM `c` and inertia `i_c` about its CoM
-    /// (all in base coordinates).
+    /// (all in base coordinates); `I_O` by [`steiner`].
     #[inline]
     pub fn from_body(m: f64, c: &Vector3<f64>, i_c: &Matrix3<f64>) -> SpatialInertia {
-        let cc = c.dot(c);
-        let mut i_o = *i_c - (c * c.transpose()) * m;
-        i_o[(0, 0)] += m * cc;
-        i_o[(1, 1)] += m * cc;
-        i_o[(2, 2)] += m * cc;
-        SpatialInertia { m, h: c * m, i_o }
+        SpatialInertia {
+            m,
+            h: c * m,
+            i_o: steiner(i_c, m, c),
+        }
     }
 
     /// Momentum `I m`: `(I_O ω + h × v, m v − h × ω)`.

@@ -14,7 +14,10 @@ use super::{
 };
 use crate::derive::{DeriveOptions, DynamicModel, derive_robot, facts};
 use crate::dynamics::{Data, NumericModel};
-use crate::rigid_body::{Body, Primitive, koenig_kinetic_energy, steiner};
+use crate::rigid_body::{
+    Axis, Body, Primitive, cuboid_inertia, hollow_cylinder_inertia, koenig_kinetic_energy,
+    solid_cylinder_inertia, sphere_inertia, steiner,
+};
 use crate::robot::Model;
 use crate::symbolic::{Expr, Symbol, is_skew_symmetric};
 
@@ -292,23 +295,17 @@ fn random_body(rng: &mut ChaCha8Rng) -> (Body, [Expr; 3], String) {
     let mut dim = |lo: i64, hi: i64| 5 * rng.random_range(lo..=hi);
     let m = hundredths_expr(mass_k);
     let e = |k: i64| hundredths_expr(k);
-    let twelfth = Expr::ratio(1, 12);
     let (prim, diag, text) = match shape {
         0 => {
             let (a, b, c) = (dim(2, 20), dim(2, 20), dim(2, 20));
             let (ea, eb, ec) = (e(a), e(b), e(c));
-            let sq = |x: &Expr| x.pow(2);
             (
                 Primitive::Parallelepiped {
                     a: a as f64 / 100.0,
                     b: b as f64 / 100.0,
                     c: c as f64 / 100.0,
                 },
-                [
-                    &m * &twelfth * (sq(&eb) + sq(&ec)),
-                    &m * &twelfth * (sq(&ea) + sq(&ec)),
-                    &m * &twelfth * (sq(&ea) + sq(&eb)),
-                ],
+                diagonal(cuboid_inertia(m.clone(), [ea, eb, ec])),
                 format!(
                     "a homogeneous solid parallelepiped with sides $a = {}$ m along $x$, $b = {}$ m along $y$, $c = {}$ m along $z$",
                     decimal_text(a),
@@ -320,13 +317,12 @@ fn random_body(rng: &mut ChaCha8Rng) -> (Body, [Expr; 3], String) {
         1 => {
             let (h, r) = (dim(2, 20), dim(1, 8));
             let (eh, er) = (e(h), e(r));
-            let side = &m * &twelfth * (Expr::int(3) * er.pow(2) + eh.pow(2));
             (
                 Primitive::SolidCylinder {
                     h: h as f64 / 100.0,
                     r: r as f64 / 100.0,
                 },
-                [&m * Expr::ratio(1, 2) * er.pow(2), side.clone(), side],
+                diagonal(solid_cylinder_inertia(m.clone(), er, eh, Axis::X)),
                 format!(
                     "a homogeneous solid cylinder with its axis along $x$, length $h = {}$ m and radius $r = {}$ m",
                     decimal_text(h),
@@ -339,15 +335,13 @@ fn random_body(rng: &mut ChaCha8Rng) -> (Body, [Expr; 3], String) {
             let a = dim(2, 8);
             let b = dim(1, a / 5 - 1);
             let (eh, ea, eb) = (e(h), e(a), e(b));
-            let s2 = ea.pow(2) + eb.pow(2);
-            let side = &m * &twelfth * (Expr::int(3) * &s2 + eh.pow(2));
             (
                 Primitive::HollowCylinder {
                     h: h as f64 / 100.0,
                     a: a as f64 / 100.0,
                     b: b as f64 / 100.0,
                 },
-                [&m * Expr::ratio(1, 2) * s2, side.clone(), side],
+                diagonal(hollow_cylinder_inertia(m.clone(), ea, eb, eh, Axis::X)),
                 format!(
                     "a homogeneous hollow cylinder with its axis along $x$, length $h = {}$ m, outer radius $a = {}$ m and inner radius $b = {}$ m",
                     decimal_text(h),
@@ -358,12 +352,12 @@ fn random_body(rng: &mut ChaCha8Rng) -> (Body, [Expr; 3], String) {
         }
         _ => {
             let r = dim(1, 10);
-            let v = &m * Expr::ratio(2, 5) * e(r).pow(2);
+            let i = sphere_inertia(m.clone(), e(r));
             (
                 Primitive::SolidSphere {
                     r: r as f64 / 100.0,
                 },
-                [v.clone(), v.clone(), v],
+                diagonal(i),
                 format!(
                     "a homogeneous solid sphere of radius $r = {}$ m",
                     decimal_text(r)
@@ -377,6 +371,11 @@ fn random_body(rng: &mut ChaCha8Rng) -> (Body, [Expr; 3], String) {
     };
     let text = format!("{text} and mass $m = {}$ kg", decimal_text(mass_k));
     (body, diag, text)
+}
+
+/// The diagonal of a (diagonal) inertia matrix in the body frame.
+fn diagonal(i: Matrix3<Expr>) -> [Expr; 3] {
+    [0, 1, 2].map(|k| i[(k, k)].clone())
 }
 
 fn nice_vector(rng: &mut ChaCha8Rng, lo: i64, hi: i64) -> ([i64; 3], Vector3<Expr>) {

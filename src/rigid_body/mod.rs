@@ -16,13 +16,21 @@
 //! velocity v_c and angular velocity ω is (König theorem)
 //! T = ½ m v_cᵀ v_c + ½ ωᵀ I_c ω, with ½ ωᵀ I_c ω = ½ tr{S(ω) J_c Sᵀ(ω)}.
 //!
-//! The algebraic maps are generic over [`Scalar`](crate::scalar::Scalar) so
-//! the same code gives numbers (`f64`) and exact symbolic derivations; the body
-//! primitives and the validation of user input are numeric (`f64`).
+//! The algebraic maps and the closed-form inertia of the primitives
+//! ([`rod_inertia`], [`cuboid_inertia`], [`solid_cylinder_inertia`],
+//! [`hollow_cylinder_inertia`], [`sphere_inertia`], each with its symmetry
+//! [`Axis`]) are generic over [`Scalar`](crate::scalar::Scalar) so the same code
+//! gives numbers (`f64`) and exact symbolic derivations; the sampled [`Body`] and
+//! the validation of user input are numeric (`f64`).
+//!
+//! This module is the single source of body inertia: robot files, the URDF
+//! import, the numeric dynamics and the exercise generator call these functions,
+//! and [`validate_inertia`] is the one acceptance test of a user-given matrix.
 
 mod energy;
 mod inertia;
 mod primitive;
+mod shapes;
 mod validate;
 
 pub use energy::{koenig_kinetic_energy, rotational_energy_trace};
@@ -30,6 +38,10 @@ pub use inertia::{
     euler_from_inertia, inertia_from_euler, rotate_inertia, skew, steiner, steiner_skew,
 };
 pub use primitive::{Body, Primitive, RigidBodyError};
+pub use shapes::{
+    Axis, cuboid_inertia, hollow_cylinder_inertia, rod_inertia, solid_cylinder_inertia,
+    sphere_inertia,
+};
 pub use validate::{
     InertiaError, PD_REL_TOL, SYMMETRY_REL_TOL, TRIANGLE_REL_TOL, principal_moments,
     validate_inertia,

@@ -4,12 +4,13 @@
 //!
 //! A [`Model`] keeps every parameter as written ([`Param`]), so the symbolic derivation
 //! can use it exactly; [`Model::numeric`] resolves it to a
-//! [`NumericModel`](crate::dynamics::NumericModel) for the numeric algorithms.
+//! [`NumericModel`] for the numeric algorithms of [`dynamics`](crate::dynamics).
 
 // `!(x > 0.0)` is the NaN-safe form of a positivity check (NaN must fail it).
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 mod error;
+mod numeric;
 mod param;
 mod shapes;
 mod toml_format;
@@ -22,10 +23,11 @@ use std::path::Path;
 use nalgebra::{Matrix3, Vector3};
 
 pub use error::ModelError;
+pub use numeric::{JointGeometry, NumericJoint, NumericLink, NumericModel, NumericTip};
 pub use param::Param;
-pub use shapes::{Axis, inertia_tensor};
+pub use crate::rigid_body::Axis;
+pub use shapes::inertia_tensor;
 
-use crate::dynamics::NumericModel;
 
 /// Kind of a joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -316,7 +318,7 @@ impl Model {
     /// the physics (mass > 0, finite numbers, physical inertia).
     pub fn numeric(&self, overrides: &BTreeMap<String, f64>) -> Result<NumericModel, ModelError> {
         let values = self.symbol_values(overrides)?;
-        let model = crate::dynamics::NumericModel::from_model(self, &values)?;
+        let model = NumericModel::from_model(self, &values)?;
         validate::validate_numeric(self, &model)?;
         Ok(model)
     }

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 use toml::Value;
 
-use super::shapes::Axis;
+use super::Axis;
 use super::{
     DhConvention, DhRow, Friction, InertiaSpec, Joint, JointFrame, JointKind, Link, Model,
     ModelError, Motor, Param, TipForce,

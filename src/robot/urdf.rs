@@ -12,6 +12,7 @@ use super::{
     DhConvention, InertiaSpec, Joint, JointFrame, JointKind, Link, LoadOptions, Model, ModelError,
     Param, Placement,
 };
+use crate::rigid_body::{rotate_inertia, steiner};
 
 #[derive(Clone, Copy)]
 struct Pose {
@@ -69,9 +70,7 @@ impl Body {
             / m;
         let mut i = Matrix3::zeros();
         for (mi, ci, ii) in &self.parts {
-            let r = ci - c;
-            // Steiner: I = I_c + m (rᵀr E − r rᵀ).
-            i += ii + (Matrix3::identity() * r.dot(&r) - r * r.transpose()) * *mi;
+            i += steiner(ii, *mi, &(ci - c));
         }
         (m, c, i)
     }
@@ -238,7 +237,7 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
             bodies[body].parts.push((
                 inertial.mass.value,
                 full.p,
-                full.r * i_local * full.r.transpose(),
+                rotate_inertia(&full.r, &i_local),
             ));
         }
         for &k in children.get(name).map(|c| c.as_slice()).unwrap_or(&[]) {

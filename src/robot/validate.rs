@@ -2,10 +2,8 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::SymmetricEigen;
-
-use super::{InertiaSpec, Model, ModelError};
-use crate::dynamics::NumericModel;
+use super::{InertiaSpec, Model, ModelError, NumericModel};
+use crate::rigid_body::validate_inertia;
 
 /// Structure checks, then (when every symbol has a value) the numeric checks, so a bad
 /// number in a file is reported when the file is loaded.
@@ -35,9 +33,6 @@ pub(crate) fn validate_model(model: &Model) -> Result<(), ModelError> {
     Ok(())
 }
 
-/// Relative tolerance for the inertia checks: a few ulps of the largest moment.
-const INERTIA_RTOL: f64 = 1e-12;
-
 /// Checks masses, inertias, motors and friction of a resolved model.
 pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), ModelError> {
     let file = &model.source;
@@ -57,48 +52,27 @@ pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), 
                 "CoM and inertia must be finite numbers",
             ));
         }
-        match &link.inertia {
-            InertiaSpec::Components(_) => {
-                let eig = SymmetricEigen::new(l.inertia).eigenvalues;
-                let scale = eig.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-                let tol = INERTIA_RTOL * scale;
-                if eig.iter().any(|&e| e <= tol) {
-                    return Err(ModelError::invalid(
-                        file,
-                        item,
-                        format!(
-                            "inertia must be positive definite (principal moments {:.6e}, {:.6e}, {:.6e})",
-                            eig[0], eig[1], eig[2]
-                        ),
-                    ));
-                }
-                for k in 0..3 {
-                    let (a, b, c) = (eig[k], eig[(k + 1) % 3], eig[(k + 2) % 3]);
-                    if a + b < c - tol {
-                        return Err(ModelError::invalid(
-                            file,
-                            item,
-                            format!(
-                                "inertia violates the triangle inequality: principal moments {a:.6e} + {b:.6e} < {c:.6e}"
-                            ),
-                        ));
-                    }
-                }
+        let dimensions = match &link.inertia {
+            InertiaSpec::Components(_) => vec![],
+            spec => super::shapes::params(spec),
+        };
+        for (name, p) in dimensions {
+            let v = p
+                .resolve(&num.values)
+                .expect("resolved when the numeric model was built");
+            if !(v > 0.0) {
+                return Err(ModelError::invalid(
+                    file,
+                    format!("{item}: inertia {name}"),
+                    format!("must be > 0 (got {v})"),
+                ));
             }
-            spec => {
-                for (name, p) in super::shapes::params(spec) {
-                    let v = p
-                        .resolve(&num.values)
-                        .expect("resolved when the numeric model was built");
-                    if !(v > 0.0) {
-                        return Err(ModelError::invalid(
-                            file,
-                            format!("{item}: inertia {name}"),
-                            format!("must be > 0 (got {v})"),
-                        ));
-                    }
-                }
-            }
+        }
+        // A point mass and a thin rod are idealisations with a (semi-)definite zero
+        // moment; every other inertia must pass the one physical test of `rigid_body`.
+        if !matches!(link.inertia, InertiaSpec::Point | InertiaSpec::Rod { .. }) {
+            validate_inertia(&l.inertia)
+                .map_err(|e| ModelError::invalid(file, item.as_str(), e.to_string()))?;
         }
     }
     for (i, j) in num.joints.iter().enumerate() {

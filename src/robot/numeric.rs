@@ -1,10 +1,14 @@
 //! The numeric model: every parameter of a [`Model`] resolved to `f64`.
+//!
+//! It lives in `robot` (not `dynamics`) so the pipeline reads one way, rigid_body →
+//! robot → dynamics: a robot resolves and validates itself, and the numeric algorithms
+//! of [`dynamics`](crate::dynamics) consume the result (re-exported there).
 
 use std::collections::BTreeMap;
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::robot::{DhConvention, JointFrame, JointKind, Model, ModelError, Param, inertia_tensor};
+use super::{DhConvention, JointFrame, JointKind, Model, ModelError, Param, inertia_tensor};
 
 /// The fixed geometry of a joint.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,7 +90,7 @@ pub struct NumericTip {
 }
 
 /// A robot model with all parameters resolved to `f64`; fixed while configurations vary
-/// (the per-configuration storage is [`Data`](super::Data)).
+/// (the per-configuration storage is [`Data`](crate::dynamics::Data)).
 #[derive(Debug, Clone, PartialEq)]
 pub struct NumericModel {
     pub name: String,
@@ -105,7 +109,7 @@ impl NumericModel {
         self.joints.len()
     }
 
-    /// True when every joint is a DH row (so [`chain_values`](super::chain_values) applies).
+    /// True when every joint is a DH row (so [`chain_values`](crate::dynamics::chain_values) applies).
     pub fn is_dh(&self) -> bool {
         self.joints
             .iter()
@@ -217,7 +221,7 @@ impl NumericModel {
 
 /// `(sin, cos)` of an angle, exact for multiples of π/2 written as `pi/2` (so `cos(pi/2)`
 /// is exactly 0, as on the symbolic side).
-pub(crate) fn exact_sin_cos(p: &Param, value: f64) -> (f64, f64) {
+fn exact_sin_cos(p: &Param, value: f64) -> (f64, f64) {
     if let Param::Pi { num, den } = p {
         let quarter_turns = if 2 % den == 0 {
             Some(num * (2 / den))
