@@ -6,11 +6,7 @@ use std::fmt;
 use nalgebra::{Matrix3, Vector3};
 use thiserror::Error;
 
-use super::inertia::euler_from_inertia;
-use super::shapes::{
-    Axis, cuboid_inertia, hollow_cylinder_inertia, rod_inertia, solid_cylinder_inertia,
-    sphere_inertia,
-};
+use super::inertia::inertia_from_euler;
 
 /// A homogeneous solid shape, in the body frame of the course notes' table
 /// ("Examples of body inertia matrices"): origin at the CoM, axes along the
@@ -194,34 +190,49 @@ impl Body {
         Ok(Body { mass, shape })
     }
 
-    /// The body inertia matrix about the CoM in the body frame (3×3), from the
-    /// closed-form table of [`shapes`](super::shapes) with the symmetry axis x:
-    /// the parallelepiped gives diag(m(b²+c²), m(a²+c²), m(a²+b²))/12, the hollow
-    /// cylinder diag(m(a²+b²)/2, m(3(a²+b²)+h²)/12, m(3(a²+b²)+h²)/12) (solid:
-    /// b = 0), the sphere (2/5) m r² E and the thin rod diag(0, m l²/12, m l²/12),
-    /// only positive semi-definite (see [`Primitive::ThinRod`]).
+    /// The Euler matrix J_c = ∫_B r rᵀ dm in closed form (3×3, diagonal in the
+    /// body frame; the off-diagonal products ∫xy dm etc. vanish by symmetry).
     ///
-    /// Reference: course notes, "Examples of body inertia matrices" (homework #1).
-    pub fn inertia_matrix(&self) -> Matrix3<f64> {
-        let m = self.mass;
-        match self.shape {
-            Primitive::Parallelepiped { a, b, c } => cuboid_inertia(m, [a, b, c]),
-            Primitive::HollowCylinder { h, a, b } => hollow_cylinder_inertia(m, a, b, h, Axis::X),
-            Primitive::SolidCylinder { h, r } => solid_cylinder_inertia(m, r, h, Axis::X),
-            Primitive::SolidSphere { r } => sphere_inertia(m, r),
-            Primitive::ThinRod { l } => rod_inertia(m, l, Axis::X),
-        }
-    }
-
-    /// The Euler matrix J_c = ∫_B r rᵀ dm (3×3, diagonal in the body frame; the
-    /// products ∫xy dm etc. vanish by symmetry), J_c = ½ tr(I_c) E − I_c from
-    /// [`Body::inertia_matrix`]. Entry by entry: parallelepiped ∫x² dm = m a²/12;
-    /// hollow cylinder (axis x) ∫x² dm = m h²/12, ∫y² dm = ∫z² dm = m (a² + b²)/4;
-    /// sphere m r²/5; thin rod ∫x² dm = m l²/12, the rest 0.
+    /// With dm = (m/V) dV:
+    /// - parallelepiped: ∫x² dm = m a²/12, ∫y² dm = m b²/12, ∫z² dm = m c²/12;
+    /// - hollow cylinder (axis x): ∫x² dm = m h²/12,
+    ///   ∫y² dm = ∫z² dm = m (a² + b²)/4; solid cylinder: b = 0;
+    /// - sphere: ∫x² dm = ∫y² dm = ∫z² dm = m r²/5;
+    /// - thin rod (along x): ∫x² dm = m l²/12, the rest 0.
+    ///
+    /// This is the definition route of homework #1 (J_c first, then I_c); the
+    /// closed-form inertia table that robots and exercises use is
+    /// [`shapes`](super::shapes), and the test suite checks that the two agree.
     ///
     /// Reference: course notes, "Kinetic energy of a rigid body" (homework #1).
     pub fn euler_matrix(&self) -> Matrix3<f64> {
-        euler_from_inertia(&self.inertia_matrix())
+        let m = self.mass;
+        let d = match self.shape {
+            Primitive::Parallelepiped { a, b, c } => {
+                Vector3::new(m * a * a / 12.0, m * b * b / 12.0, m * c * c / 12.0)
+            }
+            Primitive::HollowCylinder { h, a, b } => {
+                let radial = m * (a * a + b * b) / 4.0;
+                Vector3::new(m * h * h / 12.0, radial, radial)
+            }
+            Primitive::SolidCylinder { h, r } => {
+                let radial = m * r * r / 4.0;
+                Vector3::new(m * h * h / 12.0, radial, radial)
+            }
+            Primitive::SolidSphere { r } => Vector3::repeat(m * r * r / 5.0),
+            Primitive::ThinRod { l } => Vector3::new(m * l * l / 12.0, 0.0, 0.0),
+        };
+        Matrix3::from_diagonal(&d)
+    }
+
+    /// The body inertia matrix about the CoM, I_c = tr(J_c) E − J_c, in the body
+    /// frame (3×3). It matches the course notes' table, e.g. the parallelepiped
+    /// gives diag(m(b²+c²), m(a²+c²), m(a²+b²))/12 and the hollow cylinder
+    /// diag(m(a²+b²)/2, m(3(a²+b²)+h²)/12, m(3(a²+b²)+h²)/12); the sphere
+    /// gives (2/5) m r² E. For the thin rod it is diag(0, m l²/12, m l²/12),
+    /// only positive semi-definite (see [`Primitive::ThinRod`]).
+    pub fn inertia_matrix(&self) -> Matrix3<f64> {
+        inertia_from_euler(&self.euler_matrix())
     }
 
     /// Volume of the body (0 for the thin rod).
