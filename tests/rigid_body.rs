@@ -8,9 +8,10 @@
 mod rigid_strategies;
 
 use dynbook::rigid_body::{
-    Body, InertiaError, Primitive, RigidBodyError, euler_from_inertia, inertia_from_euler,
-    koenig_kinetic_energy, principal_moments, rotate_inertia, rotational_energy_trace, skew,
-    steiner, steiner_skew, validate_inertia,
+    Axis, Body, InertiaError, Primitive, RigidBodyError, cuboid_inertia, euler_from_inertia,
+    hollow_cylinder_inertia, inertia_from_euler, koenig_kinetic_energy, principal_moments,
+    rod_inertia, rotate_inertia, rotational_energy_trace, skew, solid_cylinder_inertia,
+    sphere_inertia, steiner, steiner_skew, validate_inertia,
 };
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
@@ -782,4 +783,75 @@ proptest! {
         prop_assume!(rq != Vector3::zeros());
         prop_assert_ne!(flipped, steiner_skew(&iq, Q::int(m), &rq));
     }
+}
+
+// ------------------------------------------- closed-form table (generic, with axis)
+
+/// The generic closed-form inertia of `body`'s shape with its symmetry axis along
+/// `axis` (the table robots and exercises use).
+fn table_about(body: &Body, axis: Axis) -> Matrix3<f64> {
+    let m = body.mass;
+    match body.shape {
+        Primitive::Parallelepiped { a, b, c } => cuboid_inertia(m, [a, b, c]),
+        Primitive::HollowCylinder { h, a, b } => hollow_cylinder_inertia(m, a, b, h, axis),
+        Primitive::SolidCylinder { h, r } => solid_cylinder_inertia(m, r, h, axis),
+        Primitive::SolidSphere { r } => sphere_inertia(m, r),
+        Primitive::ThinRod { l } => rod_inertia(m, l, axis),
+    }
+}
+
+/// The permutation taking the x axis onto `axis` (a cyclic shift of the axes).
+fn axis_permutation(axis: Axis) -> Matrix3<f64> {
+    let k = axis.index();
+    Matrix3::from_fn(|r, c| if r == (c + k) % 3 { 1.0 } else { 0.0 })
+}
+
+proptest! {
+    #![proptest_config(config(64))]
+
+    /// The closed-form table agrees with the J_c route of [`Body`] (an independent
+    /// computation through the Euler matrix), and moving the symmetry axis from x to
+    /// y or z permutes the matrix: I_axis = P I_x Pᵀ (exact, P a permutation).
+    #[test]
+    fn closed_form_table_matches_body(body in body()) {
+        let table = table_about(&body, Axis::X);
+        let r = close(&table, &body.inertia_matrix(), EXACT_REL_TOL, 0.0);
+        prop_assert!(r.is_ok(), "{}: {:?}", body.describe(), r);
+        if !matches!(body.shape, Primitive::Parallelepiped { .. }) {
+            for axis in [Axis::Y, Axis::Z] {
+                let p = axis_permutation(axis);
+                prop_assert_eq!(table_about(&body, axis), p * table * p.transpose());
+            }
+        }
+    }
+
+    /// A table that swaps the axial and transverse moments of the cylinder is caught
+    /// by the same comparison.
+    #[test]
+    fn wrong_table_is_caught(body in solid_body()) {
+        if let Primitive::SolidCylinder { h, r } = body.shape {
+            let right = solid_cylinder_inertia(body.mass, r, h, Axis::X);
+            let wrong = solid_cylinder_inertia(body.mass, r, h, Axis::Y);
+            // Equal only when 3r² + h² = 6r², i.e. h = √3 r.
+            prop_assume!((h - 3f64.sqrt() * r).abs() > 1e-3 * h);
+            prop_assert!(close(&right, &body.inertia_matrix(), EXACT_REL_TOL, 0.0).is_ok());
+            prop_assert!(close(&wrong, &body.inertia_matrix(), EXACT_REL_TOL, 0.0).is_err());
+        }
+    }
+}
+
+/// The generic table in exact arithmetic: a 1 kg box with sides 1, 2, 3 has
+/// I = diag(13, 10, 5)/12 exactly, and a rod of length 2 about z has diag(1, 1, 0)/3.
+#[test]
+fn closed_form_table_is_exact_symbolically() {
+    use dynbook::symbolic::Expr;
+    let i = cuboid_inertia(Expr::int(1), [Expr::int(1), Expr::int(2), Expr::int(3)]);
+    assert_eq!(i[(0, 0)], Expr::ratio(13, 12));
+    assert_eq!(i[(1, 1)], Expr::ratio(10, 12));
+    assert_eq!(i[(2, 2)], Expr::ratio(5, 12));
+    assert_eq!(i[(0, 1)], Expr::int(0));
+    let rod = rod_inertia(Expr::int(1), Expr::int(2), Axis::Z);
+    assert_eq!(rod[(0, 0)], Expr::ratio(1, 3));
+    assert_eq!(rod[(1, 1)], Expr::ratio(1, 3));
+    assert_eq!(rod[(2, 2)], Expr::int(0));
 }

@@ -400,3 +400,171 @@ fn urdf_models_pass_check() {
         assert!(r.passed(), "{}: {:e}", r.name, r.worst);
     }
 }
+
+// ---------------------------------------------------------------- one inertia validator
+
+/// A one-link URDF whose moving link has mass 1 and the inertia entries of `i` at its
+/// CoM (no offset or rotation, so the import keeps the entries bit for bit).
+fn one_link_urdf(i: &nalgebra::Matrix3<f64>) -> String {
+    format!(
+        r#"<robot name="one">
+  <link name="base"/>
+  <link name="arm">
+    <inertial>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <mass value="1"/>
+      <inertia ixx="{:?}" ixy="{:?}" ixz="{:?}" iyy="{:?}" iyz="{:?}" izz="{:?}"/>
+    </inertial>
+  </link>
+  <joint name="j1" type="continuous">
+    <parent link="base"/>
+    <child link="arm"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+</robot>"#,
+        i[(0, 0)],
+        i[(0, 1)],
+        i[(0, 2)],
+        i[(1, 1)],
+        i[(1, 2)],
+        i[(2, 2)]
+    )
+}
+
+/// The same matrix as the six components of a TOML robot file.
+fn one_link_toml(i: &nalgebra::Matrix3<f64>) -> String {
+    one_link(
+        "1",
+        &format!(
+            "{{ xx = {:?}, yy = {:?}, zz = {:?}, xy = {:?}, xz = {:?}, yz = {:?} }}",
+            i[(0, 0)],
+            i[(1, 1)],
+            i[(2, 2)],
+            i[(0, 1)],
+            i[(0, 2)],
+            i[(1, 2)]
+        ),
+    )
+}
+
+/// The verdict of each entry point on `i`: `Ok(())` or the error message.
+fn verdicts(i: &nalgebra::Matrix3<f64>) -> [Result<(), String>; 3] {
+    let library = dynbook::rigid_body::validate_inertia(i).map_err(|e| e.to_string());
+    let toml = Model::from_toml_str(&one_link_toml(i), "x.toml")
+        .map(|_| ())
+        .map_err(|e| e.to_string());
+    let urdf = Model::from_urdf_str(&one_link_urdf(i), "x.urdf", &LoadOptions::default())
+        .map(|_| ())
+        .map_err(|e| e.to_string());
+    [library, toml, urdf]
+}
+
+/// Asserts that the TOML and URDF loaders accept `i` exactly when
+/// `rigid_body::validate_inertia` does, and reject it with the library's rule.
+fn same_verdict(i: &nalgebra::Matrix3<f64>) -> Result<(), TestCaseError> {
+    let [library, toml, urdf] = verdicts(i);
+    match &library {
+        Ok(()) => {
+            prop_assert!(toml.is_ok(), "{i}: library accepts, TOML says {toml:?}");
+            prop_assert!(urdf.is_ok(), "{i}: library accepts, URDF says {urdf:?}");
+        }
+        Err(rule) => {
+            let toml = toml.clone().unwrap_err();
+            let urdf = urdf.clone().unwrap_err();
+            prop_assert_eq!(&toml, &format!("x.toml: link 1: {rule}"));
+            prop_assert_eq!(&urdf, &format!("x.urdf: link 1: {rule}"));
+        }
+    }
+    Ok(())
+}
+
+/// A symmetric matrix `R diag(a, b, c) Rᵀ` whose principal moments sit on either side
+/// of each boundary of the physical set: one moment negative, zero or tiny (positive
+/// definiteness), and the largest moment above, at or below `a + b` by relative
+/// amounts from 1e-2 down to 1e-14 (the triangle inequality), including the band
+/// 1e-12..1e-6 where the two validators of earlier versions disagreed.
+fn boundary_inertia() -> impl Strategy<Value = nalgebra::Matrix3<f64>> {
+    let offset = prop_oneof![
+        Just(0.0),
+        (-14i32..-1).prop_map(|k| 10f64.powi(k)),
+        (-14i32..-1).prop_map(|k| -(10f64.powi(k))),
+    ];
+    let small = prop_oneof![Just(None), (-16i32..0).prop_map(Some), Just(Some(99))];
+    (
+        0.1..1.0f64,
+        0.1..1.0f64,
+        offset,
+        small,
+        proptest::array::uniform3(-1.0..1.0f64),
+        -3.1..3.1f64,
+    )
+        .prop_filter_map(
+            "rotation axis too short",
+            |(a, b, offset, small, axis, angle)| {
+                let axis = nalgebra::Vector3::from(axis);
+                if axis.norm() < 0.1 {
+                    return None;
+                }
+                let (first, second, third) = match small {
+                    // A tiny, zero (k = 99 → 0) or negative moment 10^k relative.
+                    Some(99) => (0.0, a, a),
+                    Some(k) if k % 2 == 0 => (-(10f64.powi(k)) * a, a, b.max(a)),
+                    Some(k) => (10f64.powi(k) * a, a, a),
+                    None => (a, b, (a + b) * (1.0 + offset)),
+                };
+                let r = nalgebra::Rotation3::from_axis_angle(
+                    &nalgebra::Unit::new_normalize(axis),
+                    angle,
+                );
+                let d = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(
+                    first, second, third,
+                ));
+                let m = r.matrix() * d * r.matrix().transpose();
+                // The files hold one value per product, so the matrix is symmetric.
+                Some((m + m.transpose()) * 0.5)
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0D1B_0010),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// One validator: the library, a TOML robot and a URDF robot accept or reject the
+    /// same matrix, with the same rule.
+    #[test]
+    fn inertia_verdict_is_the_same_everywhere(i in boundary_inertia()) {
+        same_verdict(&i)?;
+    }
+}
+
+/// Matrices in the band where the old robot validator (tolerance 1e-12 of the largest
+/// moment on the triangle inequality) and the rigid-body one (1e-6 of the trace)
+/// disagreed, plus one clearly on each side; and the check above catches a loader
+/// that applies its own rule.
+#[test]
+fn inertia_boundary_cases_agree() {
+    let diag = |a: f64, b: f64, c: f64| {
+        nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(a, b, c))
+    };
+    // 1e-8 of the trace above the triangle boundary: accepted everywhere now.
+    let rounded = diag(1.0, 1.0, 2.0 * (1.0 + 1e-8));
+    assert!(dynbook::rigid_body::validate_inertia(&rounded).is_ok());
+    same_verdict(&rounded).unwrap();
+    // Clearly broken: rejected everywhere with the triangle rule.
+    let broken = diag(1.0, 1.0, 3.0);
+    same_verdict(&broken).unwrap();
+    assert!(verdicts(&broken)[1].as_ref().unwrap_err().contains("triangle inequality"));
+    // A loader with its own stricter rule (the old 1e-12 triangle check) is caught.
+    let old_rule = |i: &nalgebra::Matrix3<f64>| {
+        let e = i.symmetric_eigenvalues();
+        let tol = 1e-12 * e.amax();
+        (0..3).all(|k| e[k] + e[(k + 1) % 3] >= e[(k + 2) % 3] - tol)
+    };
+    let library = dynbook::rigid_body::validate_inertia(&rounded).is_ok();
+    assert_ne!(old_rule(&rounded), library);
+}
