@@ -177,7 +177,7 @@ fn bad_inputs_give_one_line_errors_and_exit_2() {
     );
     assert_bad(
         &["simulate", p, "--q0", "abc"],
-        &["--q0", "'abc' is not a number"],
+        &["--q0", "`abc` is not a number"],
     );
     assert_bad(&["simulate", p, "--q0", "nan"], &["--q0", "finite"]);
     assert_bad(

@@ -516,9 +516,8 @@ fn boundary_inertia() -> impl Strategy<Value = nalgebra::Matrix3<f64>> {
                     &nalgebra::Unit::new_normalize(axis),
                     angle,
                 );
-                let d = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(
-                    first, second, third,
-                ));
+                let d =
+                    nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(first, second, third));
                 let m = r.matrix() * d * r.matrix().transpose();
                 // The files hold one value per product, so the matrix is symmetric.
                 Some((m + m.transpose()) * 0.5)
@@ -548,9 +547,8 @@ proptest! {
 /// that applies its own rule.
 #[test]
 fn inertia_boundary_cases_agree() {
-    let diag = |a: f64, b: f64, c: f64| {
-        nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(a, b, c))
-    };
+    let diag =
+        |a: f64, b: f64, c: f64| nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(a, b, c));
     // 1e-8 of the trace above the triangle boundary: accepted everywhere now.
     let rounded = diag(1.0, 1.0, 2.0 * (1.0 + 1e-8));
     assert!(dynbook::rigid_body::validate_inertia(&rounded).is_ok());
@@ -558,7 +556,12 @@ fn inertia_boundary_cases_agree() {
     // Clearly broken: rejected everywhere with the triangle rule.
     let broken = diag(1.0, 1.0, 3.0);
     same_verdict(&broken).unwrap();
-    assert!(verdicts(&broken)[1].as_ref().unwrap_err().contains("triangle inequality"));
+    assert!(
+        verdicts(&broken)[1]
+            .as_ref()
+            .unwrap_err()
+            .contains("triangle inequality")
+    );
     // A loader with its own stricter rule (the old 1e-12 triangle check) is caught.
     let old_rule = |i: &nalgebra::Matrix3<f64>| {
         let e = i.symmetric_eigenvalues();

@@ -57,21 +57,9 @@ pub struct RobotOptions {
     pub gravity: Option<String>,
 }
 
-/// Parses a comma-separated list of finite numbers.
+/// Parses a comma-separated list of finite numbers (the library's one list parser).
 pub(super) fn parse_numbers(flag: &str, text: &str) -> anyhow::Result<Vec<f64>> {
-    if text.trim().is_empty() {
-        bail!("--{flag}: no values given");
-    }
-    text.split(',')
-        .map(|s| {
-            let s = s.trim();
-            match s.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                Ok(_) => bail!("--{flag}: `{s}` is not a finite number"),
-                Err(_) => bail!("--{flag}: `{s}` is not a number"),
-            }
-        })
-        .collect()
+    dynbook::sim::parse_numbers(text).map_err(|e| anyhow::anyhow!("--{flag}: {e}"))
 }
 
 fn parse_vector(flag: &str, text: &str, n: usize) -> anyhow::Result<Vec<f64>> {

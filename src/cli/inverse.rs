@@ -10,7 +10,7 @@ use dynbook::sim::{
 };
 
 use super::Outcome;
-use super::simulate::{load_plant, parse_integrator, parse_vector};
+use super::simulate::{flag_form, load_plant, parse_integrator, parse_vector};
 
 /// The desired motion q_d(t).
 #[derive(Debug, clap::Args)]
@@ -55,7 +55,7 @@ impl MotionArgs {
                     Some(_) => parse_vector("--q1", self.q1.as_deref(), n, 0.0)?,
                     None => q0.iter().map(|q| q + 1.0).collect(),
                 };
-                Ok(Desired::quintic(q0, q1, self.t)?)
+                Ok(Desired::quintic(q0, q1, self.t).map_err(flag_form)?)
             }
             "sine" => {
                 let amplitude = parse_vector("--amplitude", self.amplitude.as_deref(), n, 0.5)?;
@@ -65,7 +65,7 @@ impl MotionArgs {
                         self.t
                     );
                 }
-                Ok(Desired::sine(q0, amplitude, self.frequency)?)
+                Ok(Desired::sine(q0, amplitude, self.frequency).map_err(flag_form)?)
             }
             other => anyhow::bail!("--trajectory: expected quintic or sine (got {other})"),
         }
@@ -119,7 +119,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let desired = args.motion.desired(n)?;
     let integrator = parse_integrator(&args.integrator)?;
     let duration = args.motion.duration();
-    let series = inverse_dynamics(plant.as_mut(), &desired, duration, args.dt)?;
+    let series =
+        inverse_dynamics(plant.as_mut(), &desired, duration, args.dt).map_err(flag_form)?;
     let names: Vec<String> = (1..=n).map(|i| format!("u{i}")).collect();
     let u = series.select(&names, "u_d")?;
     let (q0, qd0) = desired.initial_state();
@@ -129,7 +130,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         &qd0,
         &Torque::Table(&u),
         &SimOptions::new(duration, args.dt, integrator),
-    )?;
+    )
+    .map_err(flag_form)?;
     let err = tracking_error(&traj, &desired);
     let svg = match &args.plot {
         Some(_) => Some(render_svg(

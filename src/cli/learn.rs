@@ -10,7 +10,7 @@ use dynbook::sim::{LearningOptions, LearningReport, format_number, learn};
 
 use super::Outcome;
 use super::inverse::MotionArgs;
-use super::simulate::{load_plant, parse_integrator, parse_vector};
+use super::simulate::{flag_form, load_plant, parse_integrator, parse_vector};
 
 /// Iterative learning of the nominal torques (course notes): u_k(t) -> u_d(t).
 ///
@@ -78,9 +78,6 @@ fn parse_gains(option: &str, text: &str) -> anyhow::Result<(f64, f64)> {
     let v = parse_vector(option, Some(text), 2, 0.0).map_err(|_| {
         anyhow::anyhow!("{option}: expected two finite numbers KP,KD ≥ 0 (got {text})")
     })?;
-    if v[0] < 0.0 || v[1] < 0.0 {
-        anyhow::bail!("{option}: the gains must be ≥ 0 (got {text})");
-    }
     Ok((v[0], v[1]))
 }
 
@@ -112,40 +109,17 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         Some("none") => None,
         Some(text) => Some(parse_gains("--feedback", text)?),
     };
-    if args.trials == 0 {
-        anyhow::bail!("--trials: at least one trial is needed (got 0)");
-    }
-    if !(args.tc > 0.0 && args.tc.is_finite()) {
-        anyhow::bail!(
-            "--tc: the sampling time must be a finite number > 0 (s) (got {})",
-            args.tc
-        );
-    }
-    if !(args.dt > 0.0 && args.dt.is_finite()) {
-        anyhow::bail!(
-            "--dt: the step must be a finite number > 0 (s) (got {})",
-            args.dt
-        );
-    }
-    if args.dt > args.tc {
-        anyhow::bail!(
-            "--dt: the simulation step must not exceed the sampling time T_c = {} s (got {})",
-            args.tc,
-            args.dt
-        );
-    }
-    let options = LearningOptions {
-        trials: args.trials,
-        duration: args.motion.duration(),
-        sample_time: args.tc,
-        substeps: (args.tc / args.dt).round().max(1.0) as usize,
+    let options = LearningOptions::new(
+        args.trials,
+        args.motion.duration(),
+        args.tc,
+        args.dt,
         integrator,
         gains,
-        lead: 1,
-        smoothing: true,
         feedback,
-    };
-    let report = learn(plant.as_mut(), &desired, &options)?;
+    )
+    .map_err(flag_form)?;
+    let report = learn(plant.as_mut(), &desired, &options).map_err(flag_form)?;
     let csv = learning_csv(&report);
     if let Some(path) = &args.plot {
         let svg = render_svg(

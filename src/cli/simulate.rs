@@ -5,7 +5,10 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use dynbook::sim::figures;
 use dynbook::sim::plot::render_svg;
-use dynbook::sim::{Integrator, Plant, RobotPlant, SimOptions, TimeSeries, Torque, simulate};
+use dynbook::sim::{
+    Integrator, Plant, RobotPlant, SimError, SimOptions, TimeSeries, Torque, parse_numbers,
+    simulate,
+};
 
 use super::Outcome;
 use super::eval::{RobotOptions, load_robot};
@@ -77,8 +80,8 @@ pub(super) fn load_plant(robot: &str, options: &RobotOptions) -> anyhow::Result<
     Ok(Box::new(RobotPlant::new(model)))
 }
 
-/// Parses a comma-separated vector of `n` finite numbers given to `option`; `None` gives
-/// `default` for every entry.
+/// Parses a comma-separated vector of `n` finite numbers given to `option` (the library's
+/// one list parser); `None` gives `default` for every entry.
 pub(super) fn parse_vector(
     option: &str,
     text: Option<&str>,
@@ -88,20 +91,7 @@ pub(super) fn parse_vector(
     let Some(text) = text else {
         return Ok(vec![default; n]);
     };
-    let mut v = Vec::with_capacity(n);
-    for field in text.split(',') {
-        let x: f64 = field
-            .trim()
-            .parse()
-            .map_err(|_| anyhow::anyhow!("{option}: '{}' is not a number", field.trim()))?;
-        if !x.is_finite() {
-            anyhow::bail!(
-                "{option}: every value must be a finite number (got {})",
-                field.trim()
-            );
-        }
-        v.push(x);
-    }
+    let v = parse_numbers(text).map_err(|e| anyhow::anyhow!("{option}: {e}"))?;
     if v.len() != n {
         anyhow::bail!(
             "{option}: expected {n} comma-separated values, one per joint (got {})",
@@ -111,9 +101,14 @@ pub(super) fn parse_vector(
     Ok(v)
 }
 
+/// A library error with its field in the command-line form (`dt` → `--dt`).
+pub(super) fn flag_form(e: SimError) -> SimError {
+    e.with_field_form(|field| format!("--{field}"))
+}
+
 /// Parses `--integrator`.
 pub(super) fn parse_integrator(text: &str) -> anyhow::Result<Integrator> {
-    Ok(text.parse::<Integrator>()?)
+    Ok(text.parse::<Integrator>().map_err(flag_form)?)
 }
 
 /// Reads a torque table (columns t,u1..uN, in any order among other columns).
@@ -156,7 +151,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         _ => Torque::Zero,
     };
     let options = SimOptions::new(duration, args.dt, integrator);
-    let traj = simulate(plant.as_mut(), &q0, &qd0, &torque, &options)?;
+    let traj = simulate(plant.as_mut(), &q0, &qd0, &torque, &options).map_err(flag_form)?;
     let csv = traj.to_csv();
     let svg = match &args.plot {
         Some(_) => Some(render_svg(

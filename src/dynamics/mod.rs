@@ -31,26 +31,26 @@ mod forward;
 mod gravity;
 mod inertia_partials;
 mod kinematics;
-mod rnea;
 pub mod properties;
+mod rnea;
 pub mod spatial;
 
+pub use chain::{
+    ChainValues, ComJacobians, JointValues, Kinematics, LinkValues, chain_values, com_jacobians,
+    dh_transform, forward_kinematics, inertia_matrix_definition, potential_energy,
+};
 pub use christoffel::christoffel;
 pub use coriolis::coriolis_vector;
 pub use crba::crba;
+pub use data::Data;
 pub use energy::{gravitational_energy, kinetic_energy};
 pub use factorization::factorization_matrix;
 pub use forces::{friction_force, tip_force};
 pub use forward::{NotPositiveDefinite, forward_dynamics};
 pub use gravity::gravity;
 pub use inertia_partials::{inertia_matrix_derivative, inertia_matrix_partials};
-pub use rnea::rnea;
-pub use chain::{
-    ChainValues, ComJacobians, JointValues, Kinematics, LinkValues, chain_values, com_jacobians,
-    dh_transform, forward_kinematics, inertia_matrix_definition, potential_energy,
-};
-pub use data::Data;
 pub use kinematics::{joint_transform, kinematics};
+pub use rnea::rnea;
 // The numeric model is built (and validated) by `robot`; re-exported here so the
 // algorithms and their callers name it next to [`Data`].
 pub use crate::robot::{JointGeometry, NumericJoint, NumericLink, NumericModel, NumericTip};

@@ -22,12 +22,11 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
 
+pub use crate::rigid_body::Axis;
 pub use error::ModelError;
 pub use numeric::{JointGeometry, NumericJoint, NumericLink, NumericModel, NumericTip};
 pub use param::Param;
-pub use crate::rigid_body::Axis;
 pub use shapes::inertia_tensor;
-
 
 /// Kind of a joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

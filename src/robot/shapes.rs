@@ -4,9 +4,7 @@
 use nalgebra::Matrix3;
 
 use super::{InertiaSpec, Param};
-use crate::rigid_body::{
-    cuboid_inertia, rod_inertia, solid_cylinder_inertia, sphere_inertia,
-};
+use crate::rigid_body::{cuboid_inertia, rod_inertia, solid_cylinder_inertia, sphere_inertia};
 use crate::scalar::Scalar;
 
 /// The named parameters of an inertia specification (for visiting and validation).
@@ -41,17 +39,7 @@ pub fn inertia_tensor<S: Scalar>(
     match spec {
         InertiaSpec::Components(c) => {
             let [xx, yy, zz, xy, xz, yz] = [0, 1, 2, 3, 4, 5].map(|k| value(&c[k]));
-            Matrix3::new(
-                xx,
-                xy.clone(),
-                xz.clone(),
-                xy,
-                yy,
-                yz.clone(),
-                xz,
-                yz,
-                zz,
-            )
+            Matrix3::new(xx, xy.clone(), xz.clone(), xy, yy, yz.clone(), xz, yz, zz)
         }
         InertiaSpec::Point => Matrix3::zeros(),
         InertiaSpec::Rod { length, axis } => rod_inertia(mass, value(length), *axis),

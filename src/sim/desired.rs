@@ -22,13 +22,13 @@ pub enum Desired {
 }
 
 impl Desired {
-    /// A quintic after checking sizes and values (`--q0`, `--q1`, `--t`).
+    /// A quintic after checking sizes and values (fields `q0`, `q1`, `t`).
     pub fn quintic(start: Vec<f64>, goal: Vec<f64>, duration: f64) -> Result<Desired, SimError> {
-        check_vector("--q1", &goal, start.len())?;
-        check_vector("--q0", &start, start.len())?;
+        check_vector("q1", &goal, start.len())?;
+        check_vector("q0", &start, start.len())?;
         if !(duration > 0.0 && duration.is_finite()) {
             return Err(SimError::option(
-                "--t",
+                "t",
                 "the duration must be a finite number > 0",
                 duration,
             ));
@@ -40,17 +40,17 @@ impl Desired {
         })
     }
 
-    /// A sine after checking sizes and values (`--q0`, `--amplitude`, `--frequency`).
+    /// A sine after checking sizes and values (fields `q0`, `amplitude`, `frequency`).
     pub fn sine(
         center: Vec<f64>,
         amplitude: Vec<f64>,
         frequency: f64,
     ) -> Result<Desired, SimError> {
-        check_vector("--q0", &center, center.len())?;
-        check_vector("--amplitude", &amplitude, center.len())?;
+        check_vector("q0", &center, center.len())?;
+        check_vector("amplitude", &amplitude, center.len())?;
         if !(frequency > 0.0 && frequency.is_finite()) {
             return Err(SimError::option(
-                "--frequency",
+                "frequency",
                 "the frequency must be a finite number > 0 (Hz)",
                 frequency,
             ));

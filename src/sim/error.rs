@@ -1,10 +1,12 @@
 //! Errors of the simulation module.
 
-/// A simulation, trajectory or file error; every message names the option or file and
-/// the rule that was broken.
+/// A simulation, trajectory or file error; every message names the field or file and
+/// the rule that was broken. Fields are named as in the library (`dt`, `q0`); the CLI
+/// shows them as flags (`--dt`) and the book as directive keys (`dt=`), see
+/// [`SimError::with_field_form`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
-    /// A numeric option outside its domain (`--dt`, `--t`, a gain, a vector length, ...).
+    /// A field outside its domain (`dt`, `t`, a gain, a vector length, ...).
     #[error("{option}: {rule} (got {value})")]
     InvalidOption {
         option: String,
@@ -23,7 +25,7 @@ pub enum SimError {
     Plant { t: f64, message: String },
     /// The state left the finite numbers (the motion diverged).
     #[error(
-        "the simulation diverged at t = {t} s (a state entry is not finite; try a smaller --dt)"
+        "the simulation diverged at t = {t} s (a state entry is not finite; try a smaller step dt)"
     )]
     Diverged { t: f64 },
     /// Drawing a chart failed.
@@ -32,6 +34,24 @@ pub enum SimError {
 }
 
 impl SimError {
+    /// The same error with the field name of [`SimError::InvalidOption`] written by
+    /// `form` (e.g. `|f| format!("--{f}")` for the CLI, `|f| format!("{f}=")` for the
+    /// book); other errors are unchanged.
+    pub fn with_field_form(self, form: impl Fn(&str) -> String) -> SimError {
+        match self {
+            SimError::InvalidOption {
+                option,
+                rule,
+                value,
+            } => SimError::InvalidOption {
+                option: form(&option),
+                rule,
+                value,
+            },
+            other => other,
+        }
+    }
+
     pub(crate) fn option(option: &str, rule: &str, value: impl std::fmt::Display) -> SimError {
         SimError::InvalidOption {
             option: option.to_owned(),

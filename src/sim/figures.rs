@@ -5,7 +5,8 @@ use super::analytic::{Pendulum, PlanarRR};
 use super::plot::{Chart, Curve, render_svg};
 use super::{
     Desired, Integrator, LearningOptions, LearningReport, Plant, SimError, SimOptions, TimeSeries,
-    Torque, Trajectory, Trial, format_number, inverse_dynamics, learn, simulate, tracking_error,
+    Torque, Trajectory, Trial, format_number, inverse_dynamics, learn, parse_numbers, simulate,
+    tracking_error,
 };
 
 /// The energy figure: T, U, E over time, and E(t) − E(0) against the work of the
@@ -109,9 +110,8 @@ pub fn builtin_plant(name: &str) -> Option<Box<dyn Plant>> {
 }
 
 fn vector(key: &str, text: &str, n: usize) -> Result<Vec<f64>, SimError> {
-    let v: Result<Vec<f64>, _> = text.split(',').map(|x| x.trim().parse::<f64>()).collect();
-    let v = v.map_err(|_| SimError::option(key, "expected comma-separated numbers", text))?;
-    if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+    let v = parse_numbers(text).map_err(|e| SimError::option(key, &e.to_string(), text))?;
+    if v.len() != n {
         return Err(SimError::option(
             key,
             &format!("expected {n} finite values, one per joint"),
@@ -136,6 +136,16 @@ fn number(key: &str, text: &str) -> Result<f64, SimError> {
 /// * `learn`: the keys of `inverse` plus `trials` (10), `gains` (`100,20`), `tc` (1e-2);
 ///   the learning curves.
 pub fn book_directive(
+    kind: &str,
+    robot: &str,
+    plant: &mut dyn Plant,
+    args: &[&str],
+) -> Result<String, SimError> {
+    // Library errors name fields (`dt`); the book shows them as directive keys (`dt=`).
+    directive(kind, robot, plant, args).map_err(|e| e.with_field_form(|f| format!("{f}=")))
+}
+
+fn directive(
     kind: &str,
     robot: &str,
     plant: &mut dyn Plant,
@@ -238,27 +248,23 @@ pub fn book_directive(
             let gains = vector("gains", &get("gains", "100,20"), 2)?;
             let tc = number("tc", &get("tc", "1e-2"))?;
             let trials = number("trials", &get("trials", "10"))?;
-            if !((1.0..=1000.0).contains(&trials) && trials.fract() == 0.0) {
+            if !(trials >= 1.0 && trials.fract() == 0.0) {
                 return Err(SimError::option(
                     "trials",
-                    "expected a whole number in 1..=1000",
+                    "expected a whole number",
                     trials,
                 ));
             }
-            if !(tc > 0.0 && dt > 0.0 && dt <= tc) {
-                return Err(SimError::option("dt", "expected 0 < dt ≤ tc", dt));
-            }
-            let options = LearningOptions {
-                trials: trials as usize,
+            let gains = (gains[0], gains[1]);
+            let options = LearningOptions::new(
+                trials.min(usize::MAX as f64) as usize,
                 duration,
-                sample_time: tc,
-                substeps: (tc / dt).round().max(1.0) as usize,
+                tc,
+                dt,
                 integrator,
-                gains: (gains[0], gains[1]),
-                lead: 1,
-                smoothing: true,
-                feedback: Some((gains[0], gains[1])),
-            };
+                gains,
+                Some(gains),
+            )?;
             let report = learn(plant, &desired, &options)?;
             let (first, last) = (report.trials[0], report.trials[report.trials.len() - 1]);
             let caption = format!(

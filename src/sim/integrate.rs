@@ -36,7 +36,7 @@ impl FromStr for Integrator {
             "rk4" => Ok(Integrator::Rk4),
             "semi-implicit-euler" => Ok(Integrator::SemiImplicitEuler),
             _ => Err(SimError::option(
-                "--integrator",
+                "integrator",
                 "expected rk4 or semi-implicit-euler",
                 s,
             )),
@@ -89,18 +89,18 @@ impl SimOptions {
 
 /// The number of steps n and the step `h = T / n` for a horizon `duration` and a requested
 /// step `dt`: `n = ⌈T/dt⌉` (with a relative tolerance of 1e-9, so `5 / 1e-3` gives 5000
-/// steps), hence `h ≤ dt`. Errors name `--t` and `--dt`.
+/// steps), hence `h ≤ dt`. Errors name the fields `t` and `dt`.
 pub fn step_count(duration: f64, dt: f64) -> Result<(usize, f64), SimError> {
     if !(duration > 0.0 && duration.is_finite()) {
         return Err(SimError::option(
-            "--t",
+            "t",
             "the duration must be a finite number > 0 (s)",
             duration,
         ));
     }
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(SimError::option(
-            "--dt",
+            "dt",
             "the step must be a finite number > 0 (s)",
             dt,
         ));
@@ -108,8 +108,8 @@ pub fn step_count(duration: f64, dt: f64) -> Result<(usize, f64), SimError> {
     let ratio = duration / dt;
     if ratio > 1e8 {
         return Err(SimError::option(
-            "--dt",
-            "at most 1e8 steps (--t / --dt) are allowed",
+            "dt",
+            "at most 1e8 steps (t / dt) are allowed",
             dt,
         ));
     }
@@ -385,8 +385,8 @@ pub fn simulate<P: Plant + ?Sized>(
     options: &SimOptions,
 ) -> Result<Trajectory, SimError> {
     let n = plant.dof();
-    check_vector("--q0", q0, n)?;
-    check_vector("--qd0", qd0, n)?;
+    check_vector("q0", q0, n)?;
+    check_vector("qd0", qd0, n)?;
     if let Torque::Table(table)
     | Torque::Tracking {
         feedforward: table, ..
@@ -394,7 +394,7 @@ pub fn simulate<P: Plant + ?Sized>(
         && table.width() != n
     {
         return Err(SimError::option(
-            "--torque",
+            "torque",
             &format!("the torque table must have {n} columns u1..u{n}"),
             format!("{} columns", table.width()),
         ));
@@ -405,14 +405,14 @@ pub fn simulate<P: Plant + ?Sized>(
     {
         if desired.dof() != n {
             return Err(SimError::option(
-                "--trajectory",
+                "trajectory",
                 &format!("expected {n} joints"),
                 desired.dof(),
             ));
         }
         if !(kp.is_finite() && kd.is_finite()) {
             return Err(SimError::option(
-                "--gains",
+                "gains",
                 "the gains must be finite",
                 format!("{kp},{kd}"),
             ));

@@ -17,7 +17,7 @@ pub fn inverse_dynamics<P: Plant + ?Sized>(
     let n = plant.dof();
     if desired.dof() != n {
         return Err(SimError::option(
-            "--q0",
+            "q0",
             &format!("expected {n} comma-separated values, one per joint"),
             format!("{} values", desired.dof()),
         ));

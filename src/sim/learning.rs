@@ -34,6 +34,80 @@ pub struct LearningOptions {
     pub feedback: Option<(f64, f64)>,
 }
 
+/// The most trials [`LearningOptions::new`] accepts (each trial is a full simulation).
+pub const MAX_TRIALS: usize = 1000;
+
+impl LearningOptions {
+    /// The options of the CLI and of the book, validated in one place: `trials` in
+    /// 1..=[`MAX_TRIALS`], the sampling time `sample_time` (field `tc`) and the step
+    /// `dt` finite and > 0 with `dt ≤ tc` (`substeps = round(tc / dt)`), the learning
+    /// `gains` and the optional `feedback` gains finite and ≥ 0; `lead = 1` and
+    /// smoothing on. Errors name the field (`trials`, `tc`, `dt`, `gains`, `feedback`).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        trials: usize,
+        duration: f64,
+        sample_time: f64,
+        dt: f64,
+        integrator: Integrator,
+        gains: (f64, f64),
+        feedback: Option<(f64, f64)>,
+    ) -> Result<LearningOptions, SimError> {
+        if !(1..=MAX_TRIALS).contains(&trials) {
+            return Err(SimError::option(
+                "trials",
+                &format!("expected a whole number of trials in 1..={MAX_TRIALS}"),
+                trials,
+            ));
+        }
+        if !(sample_time > 0.0 && sample_time.is_finite()) {
+            return Err(SimError::option(
+                "tc",
+                "the sampling time must be a finite number > 0 (s)",
+                sample_time,
+            ));
+        }
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(SimError::option(
+                "dt",
+                "the step must be a finite number > 0 (s)",
+                dt,
+            ));
+        }
+        if dt > sample_time {
+            return Err(SimError::option(
+                "dt",
+                &format!(
+                    "the simulation step must not exceed the sampling time T_c = {sample_time} s"
+                ),
+                dt,
+            ));
+        }
+        for (field, g) in [("gains", Some(gains)), ("feedback", feedback)] {
+            if let Some((kp, kd)) = g
+                && !(kp >= 0.0 && kd >= 0.0 && kp.is_finite() && kd.is_finite())
+            {
+                return Err(SimError::option(
+                    field,
+                    "the gains KP,KD must be finite numbers ≥ 0",
+                    format!("{kp},{kd}"),
+                ));
+            }
+        }
+        Ok(LearningOptions {
+            trials,
+            duration,
+            sample_time,
+            substeps: (sample_time / dt).round().max(1.0) as usize,
+            integrator,
+            gains,
+            lead: 1,
+            smoothing: true,
+            feedback,
+        })
+    }
+}
+
 /// The outcome of one trial k.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trial {
@@ -85,7 +159,7 @@ pub fn learn<P: Plant + ?Sized>(
     let n = plant.dof();
     if options.trials == 0 {
         return Err(SimError::option(
-            "--trials",
+            "trials",
             "at least one trial is needed",
             0,
         ));
@@ -93,14 +167,14 @@ pub fn learn<P: Plant + ?Sized>(
     let (kp, kd) = options.gains;
     if !(kp.is_finite() && kd.is_finite()) {
         return Err(SimError::option(
-            "--gains",
+            "gains",
             "the gains must be finite",
             format!("{kp},{kd}"),
         ));
     }
     if options.substeps == 0 {
         return Err(SimError::option(
-            "--substeps",
+            "substeps",
             "at least one simulation step per sample",
             0,
         ));

@@ -14,6 +14,7 @@
 //! * [`Desired`] motions (quintic rest-to-rest, sine), [`inverse_dynamics`] along them.
 //! * [`learn`]: iterative learning control with a PD-type update
 //!   `u_{k+1} = u_k + K_P e_k + K_D ė_k`.
+//! * [`parse_numbers`]: the one parser of comma-separated number lists (CLI and book).
 //! * [`TimeSeries`]: sampled signals with linear interpolation and deterministic CSV.
 //! * [`plot`]: deterministic SVG line charts (plotters).
 
@@ -24,6 +25,7 @@ pub mod figures;
 mod integrate;
 mod inverse;
 mod learning;
+mod parse;
 mod plant;
 pub mod plot;
 mod robot_plant;
@@ -33,7 +35,8 @@ pub use desired::Desired;
 pub use error::SimError;
 pub use integrate::{Integrator, SimOptions, Stepper, Torque, Trajectory, simulate, step_count};
 pub use inverse::{TrackingError, inverse_dynamics, tracking_error};
-pub use learning::{LearningOptions, LearningReport, Trial, learn};
+pub use learning::{LearningOptions, LearningReport, MAX_TRIALS, Trial, learn};
+pub use parse::{NumberListError, parse_numbers};
 pub use plant::{Energy, Plant};
 pub use robot_plant::RobotPlant;
 pub use series::{TimeSeries, format_number};
