@@ -9,8 +9,9 @@ mod robot_strategies;
 use dynbook::sim::analytic::{Pendulum, PlanarRR};
 use dynbook::sim::plot::{Chart, Curve, render_svg};
 use dynbook::sim::{
-    Desired, Energy, Integrator, LearningOptions, Plant, RobotPlant, SimError, SimOptions,
-    TimeSeries, Torque, inverse_dynamics, learn, simulate, step_count, tracking_error,
+    Desired, Energy, Integrator, LearningOptions, MAX_TRIALS, Plant, RobotPlant, SimError,
+    SimOptions, TimeSeries, Torque, inverse_dynamics, learn, parse_numbers, simulate, step_count,
+    tracking_error,
 };
 use proptest::prelude::*;
 
@@ -614,15 +615,19 @@ fn csv_round_trips_exactly_and_bad_files_are_rejected() {
 
 #[test]
 fn bad_options_are_rejected_with_the_option_and_rule() {
-    for (t, dt, option) in [
-        (1.0, 0.0, "--dt"),
-        (1.0, -1e-3, "--dt"),
-        (1.0, f64::NAN, "--dt"),
-        (0.0, 1e-3, "--t"),
-        (f64::INFINITY, 1e-3, "--t"),
+    // The library names fields (`dt: ...`); only the CLI writes flags (`--dt`).
+    for (t, dt, field) in [
+        (1.0, 0.0, "dt: "),
+        (1.0, -1e-3, "dt: "),
+        (1.0, f64::NAN, "dt: "),
+        (0.0, 1e-3, "t: "),
+        (f64::INFINITY, 1e-3, "t: "),
     ] {
         let err = step_count(t, dt).unwrap_err().to_string();
-        assert!(err.starts_with(option) && err.contains("> 0"), "{err}");
+        assert!(
+            err.starts_with(field) && err.contains("> 0") && !err.contains("--"),
+            "{err}"
+        );
     }
     let mut p = PlanarRR::course_values();
     let err = simulate(
@@ -635,7 +640,7 @@ fn bad_options_are_rejected_with_the_option_and_rule() {
     .unwrap_err();
     assert!(
         err.to_string()
-            .starts_with("--q0: expected 2 comma-separated values"),
+            .starts_with("q0: expected 2 comma-separated values"),
         "{err}"
     );
     assert!(
@@ -744,7 +749,73 @@ fn book_directives_render_deterministic_inline_figures() {
         &["dt=0"],
     )
     .unwrap_err();
-    assert!(err.to_string().contains("--dt"), "{err}");
+    // The book writes the field as its directive key.
+    assert!(err.to_string().starts_with("dt=: "), "{err}");
+    assert!(!err.to_string().contains("--"), "{err}");
+}
+
+/// One constructor validates the learning options of the CLI and of the book: negative
+/// gains, zero or too many trials and a step above the sampling time are rejected, by
+/// field name, and a valid set gets `substeps = round(tc / dt)`.
+#[test]
+fn learning_options_are_validated_in_one_place() {
+    let new = |trials, tc, dt, gains, feedback| {
+        LearningOptions::new(trials, 2.0, tc, dt, Integrator::Rk4, gains, feedback)
+    };
+    let ok = new(10, 1e-2, 1e-3, (100.0, 20.0), None).unwrap();
+    assert_eq!((ok.substeps, ok.lead, ok.smoothing), (10, 1, true));
+    for (err, field) in [
+        (new(0, 1e-2, 1e-3, (1.0, 1.0), None), "trials: "),
+        (
+            new(MAX_TRIALS + 1, 1e-2, 1e-3, (1.0, 1.0), None),
+            "trials: ",
+        ),
+        (new(5, 0.0, 1e-3, (1.0, 1.0), None), "tc: "),
+        (new(5, 1e-2, f64::NAN, (1.0, 1.0), None), "dt: "),
+        (new(5, 1e-3, 1e-2, (1.0, 1.0), None), "dt: "),
+        (new(5, 1e-2, 1e-3, (-1.0, 1.0), None), "gains: "),
+        (
+            new(5, 1e-2, 1e-3, (1.0, 1.0), Some((1.0, -1.0))),
+            "feedback: ",
+        ),
+    ] {
+        let err = err.unwrap_err().to_string();
+        assert!(err.starts_with(field) && !err.contains("--"), "{err}");
+    }
+    // The book goes through the same constructor: negative gains are rejected there too.
+    let err = dynbook::sim::figures::book_directive(
+        "learn",
+        "builtin:pendulum",
+        dynbook::sim::figures::builtin_plant("builtin:pendulum")
+            .unwrap()
+            .as_mut(),
+        &["gains=-1,2", "trials=2"],
+    )
+    .unwrap_err();
+    assert!(err.to_string().starts_with("gains=: "), "{err}");
+}
+
+/// The one comma-list parser names the bad entry; the book adds its key.
+#[test]
+fn comma_lists_have_one_parser() {
+    assert_eq!(parse_numbers("0.5, -1"), Ok(vec![0.5, -1.0]));
+    assert_eq!(
+        parse_numbers("1,x").unwrap_err().to_string(),
+        "`x` is not a number"
+    );
+    let err = dynbook::sim::figures::book_directive(
+        "simulate",
+        "builtin:rr-planar",
+        dynbook::sim::figures::builtin_plant("builtin:rr-planar")
+            .unwrap()
+            .as_mut(),
+        &["q0=1,x"],
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().starts_with("q0=: `x` is not a number"),
+        "{err}"
+    );
 }
 
 // ---------------------------------------------------------------- robot models
