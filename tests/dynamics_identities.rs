@@ -15,9 +15,11 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use robot_strategies::{robot, robot_and_state, robot_with};
 
+/// 256 cases on a fixed seed (reproducible runs; failures are still persisted).
 fn config() -> ProptestConfig {
     ProptestConfig {
         cases: 256,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0D1B_0003),
         ..ProptestConfig::default()
     }
 }
@@ -44,6 +46,8 @@ fn scale(ms: &[DMatrix<f64>]) -> f64 {
     ms.iter().map(|m| m.amax()).fold(1e-300, f64::max)
 }
 
+// -------- crba.rs: M(q) by composite inertias against the definition
+
 proptest! {
     #![proptest_config(config())]
 
@@ -58,6 +62,12 @@ proptest! {
         let err = properties::relative_difference(&m, &m_def);
         prop_assert!(err < TOLERANCE, "relative difference {err:e}");
     }
+}
+
+// -------- rnea.rs, coriolis.rs, gravity.rs: u = M q̈ + c + g term by term
+
+proptest! {
+    #![proptest_config(config())]
 
     /// RNEA equals M q̈ + c + g with M by the definition, c = q̇ᵀ C_k q̇ from the
     /// Christoffel symbols and g by central differences of the potential energy.
@@ -89,6 +99,12 @@ proptest! {
         let g_fast = gravity(&model, &mut data, &q).clone();
         prop_assert!((&g_fast - &g).amax() <= 1e-7 * (g.amax() + 1e-300) + 1e-12);
     }
+}
+
+// -------- inertia_partials.rs, christoffel.rs: exact ∂M/∂q against finite differences
+
+proptest! {
+    #![proptest_config(config())]
 
     /// Exact ∂M/∂q_k and Christoffel symbols against central differences of M.
     #[test]
@@ -110,6 +126,12 @@ proptest! {
             }
         }
     }
+}
+
+// -------- forward.rs: forward dynamics inverts RNEA
+
+proptest! {
+    #![proptest_config(config())]
 
     /// Forward dynamics inverts inverse dynamics: q̈ = FD(q, q̇, RNEA(q, q̇, q̈)).
     #[test]
@@ -126,6 +148,12 @@ proptest! {
         let err = (&back - dv(&qdd)).amax() / (dv(&qdd).amax() + 1e-300);
         prop_assert!(err < 1e-13 * cond.max(1.0) + 1e-12, "error {err:e}, cond {cond:e}");
     }
+}
+
+// -------- properties.rs (with factorization.rs and energy.rs): the structural properties
+
+proptest! {
+    #![proptest_config(config())]
 
     /// Every structural property of `dynbook check` holds.
     #[test]
@@ -135,6 +163,8 @@ proptest! {
         }
     }
 }
+
+// -------- chain.rs (generic definitions)
 
 /// Generic definition at f64 (ChainValues) agrees with the fast potential energy.
 #[test]
