@@ -3,11 +3,11 @@
 use std::path::PathBuf;
 
 use anyhow::Context as _;
-use dynbook::sim::figures;
 use dynbook::sim::plot::render_svg;
 use dynbook::sim::{
     Desired, SimOptions, Torque, format_number, inverse_dynamics, simulate, tracking_error,
 };
+use dynbook::sim::{defaults, figures};
 
 use super::Outcome;
 use super::simulate::{flag_form, load_plant, parse_integrator, parse_vector};
@@ -31,7 +31,7 @@ pub struct MotionArgs {
     #[arg(
         long,
         value_name = "HZ",
-        default_value_t = 0.5,
+        default_value_t = defaults::SINE_FREQUENCY,
         allow_hyphen_values = true
     )]
     frequency: f64,
@@ -39,7 +39,7 @@ pub struct MotionArgs {
     #[arg(
         long,
         value_name = "SECONDS",
-        default_value_t = 2.0,
+        default_value_t = defaults::MOTION_DURATION,
         allow_hyphen_values = true
     )]
     t: f64,
@@ -58,7 +58,12 @@ impl MotionArgs {
                 Ok(Desired::quintic(q0, q1, self.t).map_err(flag_form)?)
             }
             "sine" => {
-                let amplitude = parse_vector("--amplitude", self.amplitude.as_deref(), n, 0.5)?;
+                let amplitude = parse_vector(
+                    "--amplitude",
+                    self.amplitude.as_deref(),
+                    n,
+                    defaults::SINE_AMPLITUDE,
+                )?;
                 if !(self.t > 0.0 && self.t.is_finite()) {
                     anyhow::bail!(
                         "--t: the duration must be a finite number > 0 (s) (got {})",
@@ -98,7 +103,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "SECONDS",
-        default_value_t = 1e-3,
+        default_value_t = defaults::DT,
         allow_hyphen_values = true
     )]
     dt: f64,

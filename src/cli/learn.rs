@@ -4,9 +4,9 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::Context as _;
-use dynbook::sim::figures;
 use dynbook::sim::plot::render_svg;
 use dynbook::sim::{LearningOptions, LearningReport, format_number, learn};
+use dynbook::sim::{defaults, figures};
 
 use super::Outcome;
 use super::inverse::MotionArgs;
@@ -33,13 +33,13 @@ pub struct Args {
     #[command(flatten)]
     motion: MotionArgs,
     /// Number of trials K.
-    #[arg(long, value_name = "K", default_value_t = 10)]
+    #[arg(long, value_name = "K", default_value_t = defaults::TRIALS)]
     trials: usize,
     /// Learning gains KP,KD of the update (≥ 0).
     #[arg(
         long,
         value_name = "KP,KD",
-        default_value = "100,20",
+        default_value = defaults::LEARNING_GAINS,
         allow_hyphen_values = true
     )]
     gains: String,
@@ -51,7 +51,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "SECONDS",
-        default_value_t = 1e-2,
+        default_value_t = defaults::SAMPLE_TIME,
         allow_hyphen_values = true
     )]
     tc: f64,
@@ -59,7 +59,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "SECONDS",
-        default_value_t = 1e-3,
+        default_value_t = defaults::DT,
         allow_hyphen_values = true
     )]
     dt: f64,

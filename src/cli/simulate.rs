@@ -3,12 +3,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use dynbook::sim::figures;
 use dynbook::sim::plot::render_svg;
 use dynbook::sim::{
     Integrator, Plant, RobotPlant, SimError, SimOptions, TimeSeries, Torque, parse_numbers,
     simulate,
 };
+use dynbook::sim::{defaults, figures};
 
 use super::Outcome;
 use super::eval::{RobotOptions, load_robot};
@@ -51,7 +51,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "SECONDS",
-        default_value_t = 1e-3,
+        default_value_t = defaults::DT,
         allow_hyphen_values = true
     )]
     dt: f64,
@@ -134,7 +134,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let duration = match (args.t, &table) {
         (Some(t), _) => t,
         (None, Some(table)) => table.end(),
-        (None, None) => 5.0,
+        (None, None) => defaults::SIMULATE_DURATION,
     };
     if let (Some(table), Some(t)) = (&table, args.t)
         && t > table.end() * (1.0 + 1e-12)

@@ -2,6 +2,7 @@
 //! book directive that inlines them as SVG.
 
 use super::analytic::{Pendulum, PlanarRR};
+use super::defaults;
 use super::plot::{Chart, Curve, render_svg};
 use super::{
     Desired, Integrator, LearningOptions, LearningReport, Plant, SimError, SimOptions, TimeSeries,
@@ -163,8 +164,12 @@ fn directive(
     let get = |k: &str, d: &str| kv.get(k).copied().unwrap_or(d).to_owned();
     let zeros = vec!["0"; n].join(",");
     let q0 = vector("q0", &get("q0", &zeros), n)?;
-    let duration = number("t", &get("t", if kind == "simulate" { "5" } else { "2" }))?;
-    let dt = number("dt", &get("dt", "1e-3"))?;
+    let duration = match kind {
+        "simulate" => defaults::SIMULATE_DURATION,
+        _ => defaults::MOTION_DURATION,
+    };
+    let duration = number("t", &get("t", &format_number(duration)))?;
+    let dt = number("dt", &get("dt", &format_number(defaults::DT)))?;
     let integrator: Integrator = get("integrator", "rk4").parse()?;
     let desired = || -> Result<Desired, SimError> {
         match get("trajectory", "quintic").as_str() {
@@ -178,8 +183,18 @@ fn directive(
             }
             "sine" => Desired::sine(
                 q0.clone(),
-                vector("amplitude", &get("amplitude", &vec!["0.5"; n].join(",")), n)?,
-                number("frequency", &get("frequency", "0.5"))?,
+                vector(
+                    "amplitude",
+                    &get(
+                        "amplitude",
+                        &vec![format_number(defaults::SINE_AMPLITUDE); n].join(","),
+                    ),
+                    n,
+                )?,
+                number(
+                    "frequency",
+                    &get("frequency", &format_number(defaults::SINE_FREQUENCY)),
+                )?,
             ),
             other => Err(SimError::option(
                 "trajectory",
@@ -245,9 +260,9 @@ fn directive(
         }
         "learn" => {
             let desired = desired()?;
-            let gains = vector("gains", &get("gains", "100,20"), 2)?;
-            let tc = number("tc", &get("tc", "1e-2"))?;
-            let trials = number("trials", &get("trials", "10"))?;
+            let gains = vector("gains", &get("gains", defaults::LEARNING_GAINS), 2)?;
+            let tc = number("tc", &get("tc", &format_number(defaults::SAMPLE_TIME)))?;
+            let trials = number("trials", &get("trials", &defaults::TRIALS.to_string()))?;
             if !(trials >= 1.0 && trials.fract() == 0.0) {
                 return Err(SimError::option(
                     "trials",

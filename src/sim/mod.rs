@@ -19,6 +19,7 @@
 //! * [`plot`]: deterministic SVG line charts (plotters).
 
 pub mod analytic;
+pub mod defaults;
 mod desired;
 mod error;
 pub mod figures;
