@@ -201,8 +201,9 @@ impl Body {
     /// - thin rod (along x): ∫x² dm = m l²/12, the rest 0.
     ///
     /// This is the definition route of homework #1 (J_c first, then I_c); the
-    /// closed-form inertia table that robots and exercises use is
-    /// [`shapes`](super::shapes), and the test suite checks that the two agree.
+    /// closed-form inertia table that robots and exercises use is the generic one
+    /// ([`cuboid_inertia`](super::cuboid_inertia), [`hollow_cylinder_inertia`](super::hollow_cylinder_inertia),
+    /// ...), and the test suite checks that the two agree.
     ///
     /// Reference: course notes, "Kinetic energy of a rigid body" (homework #1).
     pub fn euler_matrix(&self) -> Matrix3<f64> {
