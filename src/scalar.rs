@@ -27,10 +27,20 @@ pub trait Scalar:
     ///
     /// `q` must be non-zero.
     fn from_ratio(p: i64, q: i64) -> Self;
+
+    /// `self / q` for a non-zero integer `q`: `self · (1/q)` exactly where the type
+    /// allows, and a true division for `f64` (one rounding, as `x / 12.0` in a formula).
+    fn div_int(self, q: i64) -> Self {
+        self * Self::from_ratio(1, q)
+    }
 }
 
 impl Scalar for f64 {
     fn from_ratio(p: i64, q: i64) -> Self {
         p as f64 / q as f64
+    }
+
+    fn div_int(self, q: i64) -> Self {
+        self / q as f64
     }
 }

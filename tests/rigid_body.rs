@@ -809,18 +809,22 @@ fn axis_permutation(axis: Axis) -> Matrix3<f64> {
 proptest! {
     #![proptest_config(config(64))]
 
-    /// The closed-form table agrees with the J_c route of [`Body`] (an independent
-    /// computation through the Euler matrix), and moving the symmetry axis from x to
-    /// y or z permutes the matrix: I_axis = P I_x Pᵀ (exact, P a permutation).
+    /// [`Body`] reads the generic table (axis x) bit for bit, so robots, exercises and
+    /// bodies share one source; the table itself is checked independently against
+    /// the slides' values (`table_inertia` above) and quadrature. Moving the symmetry
+    /// axis from x to y or z permutes the matrix, I_axis = P I_x Pᵀ (P a cyclic
+    /// permutation; equal up to the order of the trace sum, EXACT_REL_TOL).
     #[test]
     fn closed_form_table_matches_body(body in body()) {
         let table = table_about(&body, Axis::X);
-        let r = close(&table, &body.inertia_matrix(), EXACT_REL_TOL, 0.0);
+        prop_assert_eq!(table, body.inertia_matrix());
+        let r = close(&table, &table_inertia(&body), EXACT_REL_TOL, 0.0);
         prop_assert!(r.is_ok(), "{}: {:?}", body.describe(), r);
         if !matches!(body.shape, Primitive::Parallelepiped { .. }) {
             for axis in [Axis::Y, Axis::Z] {
                 let p = axis_permutation(axis);
-                prop_assert_eq!(table_about(&body, axis), p * table * p.transpose());
+                let r = close(&table_about(&body, axis), &(p * table * p.transpose()), EXACT_REL_TOL, 0.0);
+                prop_assert!(r.is_ok(), "{}: {:?}", body.describe(), r);
             }
         }
     }

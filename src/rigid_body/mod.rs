@@ -19,9 +19,10 @@
 //! The algebraic maps and the closed-form inertia of the primitives
 //! ([`rod_inertia`], [`cuboid_inertia`], [`solid_cylinder_inertia`],
 //! [`hollow_cylinder_inertia`], [`sphere_inertia`], each with its symmetry
-//! [`Axis`]) are generic over [`Scalar`](crate::scalar::Scalar) so the same code
-//! gives numbers (`f64`) and exact symbolic derivations; the sampled [`Body`] and
-//! the validation of user input are numeric (`f64`).
+//! [`Axis`], derived from the Euler matrices [`rod_euler`], ... by
+//! I_c = tr(J_c) E − J_c) are generic over [`Scalar`](crate::scalar::Scalar) so the same code
+//! gives numbers (`f64`) and exact symbolic derivations; the sampled [`Body`] (which
+//! reads the same table) and the validation of user input are numeric (`f64`).
 //!
 //! This module is the single source of body inertia: robot files, the URDF
 //! import, the numeric dynamics and the exercise generator call these functions,
@@ -39,8 +40,8 @@ pub use inertia::{
 };
 pub use primitive::{Body, Primitive, RigidBodyError};
 pub use shapes::{
-    Axis, cuboid_inertia, hollow_cylinder_inertia, rod_inertia, solid_cylinder_inertia,
-    sphere_inertia,
+    Axis, cuboid_euler, cuboid_inertia, hollow_cylinder_euler, hollow_cylinder_inertia, rod_euler,
+    rod_inertia, solid_cylinder_euler, solid_cylinder_inertia, sphere_euler, sphere_inertia,
 };
 pub use validate::{
     InertiaError, PD_REL_TOL, SYMMETRY_REL_TOL, TRIANGLE_REL_TOL, principal_moments,

@@ -7,6 +7,9 @@ use nalgebra::{Matrix3, Vector3};
 use thiserror::Error;
 
 use super::inertia::inertia_from_euler;
+use super::shapes::{
+    Axis, cuboid_euler, hollow_cylinder_euler, rod_euler, solid_cylinder_euler, sphere_euler,
+};
 
 /// A homogeneous solid shape, in the body frame of the course notes' table
 /// ("Examples of body inertia matrices"): origin at the CoM, axes along the
@@ -200,30 +203,20 @@ impl Body {
     /// - sphere: ∫x² dm = ∫y² dm = ∫z² dm = m r²/5;
     /// - thin rod (along x): ∫x² dm = m l²/12, the rest 0.
     ///
-    /// This is the definition route of homework #1 (J_c first, then I_c); the
-    /// closed-form inertia table that robots and exercises use is the generic one
-    /// ([`cuboid_inertia`](super::cuboid_inertia), [`hollow_cylinder_inertia`](super::hollow_cylinder_inertia),
-    /// ...), and the test suite checks that the two agree.
+    /// The entries come from the generic table ([`cuboid_euler`](super::cuboid_euler),
+    /// [`hollow_cylinder_euler`](super::hollow_cylinder_euler), ... with the axis x),
+    /// the one robots and exercises use.
     ///
     /// Reference: course notes, "Kinetic energy of a rigid body" (homework #1).
     pub fn euler_matrix(&self) -> Matrix3<f64> {
         let m = self.mass;
-        let d = match self.shape {
-            Primitive::Parallelepiped { a, b, c } => {
-                Vector3::new(m * a * a / 12.0, m * b * b / 12.0, m * c * c / 12.0)
-            }
-            Primitive::HollowCylinder { h, a, b } => {
-                let radial = m * (a * a + b * b) / 4.0;
-                Vector3::new(m * h * h / 12.0, radial, radial)
-            }
-            Primitive::SolidCylinder { h, r } => {
-                let radial = m * r * r / 4.0;
-                Vector3::new(m * h * h / 12.0, radial, radial)
-            }
-            Primitive::SolidSphere { r } => Vector3::repeat(m * r * r / 5.0),
-            Primitive::ThinRod { l } => Vector3::new(m * l * l / 12.0, 0.0, 0.0),
-        };
-        Matrix3::from_diagonal(&d)
+        match self.shape {
+            Primitive::Parallelepiped { a, b, c } => cuboid_euler(m, [a, b, c]),
+            Primitive::HollowCylinder { h, a, b } => hollow_cylinder_euler(m, a, b, h, Axis::X),
+            Primitive::SolidCylinder { h, r } => solid_cylinder_euler(m, r, h, Axis::X),
+            Primitive::SolidSphere { r } => sphere_euler(m, r),
+            Primitive::ThinRod { l } => rod_euler(m, l, Axis::X),
+        }
     }
 
     /// The body inertia matrix about the CoM, I_c = tr(J_c) E − J_c, in the body
