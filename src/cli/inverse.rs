@@ -3,14 +3,14 @@
 use std::path::PathBuf;
 
 use anyhow::Context as _;
-use dynbook::sim::figures;
 use dynbook::sim::plot::render_svg;
 use dynbook::sim::{
     Desired, SimOptions, Torque, format_number, inverse_dynamics, simulate, tracking_error,
 };
+use dynbook::sim::{defaults, figures};
 
 use super::Outcome;
-use super::simulate::{load_plant, parse_integrator, parse_vector};
+use super::simulate::{flag_form, load_plant, parse_integrator, parse_vector};
 
 /// The desired motion q_d(t).
 #[derive(Debug, clap::Args)]
@@ -31,7 +31,7 @@ pub struct MotionArgs {
     #[arg(
         long,
         value_name = "HZ",
-        default_value_t = 0.5,
+        default_value_t = defaults::SINE_FREQUENCY,
         allow_hyphen_values = true
     )]
     frequency: f64,
@@ -39,7 +39,7 @@ pub struct MotionArgs {
     #[arg(
         long,
         value_name = "SECONDS",
-        default_value_t = 2.0,
+        default_value_t = defaults::MOTION_DURATION,
         allow_hyphen_values = true
     )]
     t: f64,
@@ -55,17 +55,22 @@ impl MotionArgs {
                     Some(_) => parse_vector("--q1", self.q1.as_deref(), n, 0.0)?,
                     None => q0.iter().map(|q| q + 1.0).collect(),
                 };
-                Ok(Desired::quintic(q0, q1, self.t)?)
+                Ok(Desired::quintic(q0, q1, self.t).map_err(flag_form)?)
             }
             "sine" => {
-                let amplitude = parse_vector("--amplitude", self.amplitude.as_deref(), n, 0.5)?;
+                let amplitude = parse_vector(
+                    "--amplitude",
+                    self.amplitude.as_deref(),
+                    n,
+                    defaults::SINE_AMPLITUDE,
+                )?;
                 if !(self.t > 0.0 && self.t.is_finite()) {
                     anyhow::bail!(
                         "--t: the duration must be a finite number > 0 (s) (got {})",
                         self.t
                     );
                 }
-                Ok(Desired::sine(q0, amplitude, self.frequency)?)
+                Ok(Desired::sine(q0, amplitude, self.frequency).map_err(flag_form)?)
             }
             other => anyhow::bail!("--trajectory: expected quintic or sine (got {other})"),
         }
@@ -98,7 +103,7 @@ pub struct Args {
     #[arg(
         long,
         value_name = "SECONDS",
-        default_value_t = 1e-3,
+        default_value_t = defaults::DT,
         allow_hyphen_values = true
     )]
     dt: f64,
@@ -119,7 +124,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let desired = args.motion.desired(n)?;
     let integrator = parse_integrator(&args.integrator)?;
     let duration = args.motion.duration();
-    let series = inverse_dynamics(plant.as_mut(), &desired, duration, args.dt)?;
+    let series =
+        inverse_dynamics(plant.as_mut(), &desired, duration, args.dt).map_err(flag_form)?;
     let names: Vec<String> = (1..=n).map(|i| format!("u{i}")).collect();
     let u = series.select(&names, "u_d")?;
     let (q0, qd0) = desired.initial_state();
@@ -129,7 +135,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         &qd0,
         &Torque::Table(&u),
         &SimOptions::new(duration, args.dt, integrator),
-    )?;
+    )
+    .map_err(flag_form)?;
     let err = tracking_error(&traj, &desired);
     let svg = match &args.plot {
         Some(_) => Some(render_svg(

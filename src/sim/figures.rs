@@ -2,10 +2,12 @@
 //! book directive that inlines them as SVG.
 
 use super::analytic::{Pendulum, PlanarRR};
+use super::defaults;
 use super::plot::{Chart, Curve, render_svg};
 use super::{
     Desired, Integrator, LearningOptions, LearningReport, Plant, SimError, SimOptions, TimeSeries,
-    Torque, Trajectory, Trial, format_number, inverse_dynamics, learn, simulate, tracking_error,
+    Torque, Trajectory, Trial, format_number, inverse_dynamics, learn, parse_numbers, simulate,
+    tracking_error,
 };
 
 /// The energy figure: T, U, E over time, and E(t) − E(0) against the work of the
@@ -109,9 +111,8 @@ pub fn builtin_plant(name: &str) -> Option<Box<dyn Plant>> {
 }
 
 fn vector(key: &str, text: &str, n: usize) -> Result<Vec<f64>, SimError> {
-    let v: Result<Vec<f64>, _> = text.split(',').map(|x| x.trim().parse::<f64>()).collect();
-    let v = v.map_err(|_| SimError::option(key, "expected comma-separated numbers", text))?;
-    if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+    let v = parse_numbers(text).map_err(|e| SimError::option(key, &e.to_string(), text))?;
+    if v.len() != n {
         return Err(SimError::option(
             key,
             &format!("expected {n} finite values, one per joint"),
@@ -141,6 +142,16 @@ pub fn book_directive(
     plant: &mut dyn Plant,
     args: &[&str],
 ) -> Result<String, SimError> {
+    // Library errors name fields (`dt`); the book shows them as directive keys (`dt=`).
+    directive(kind, robot, plant, args).map_err(|e| e.with_field_form(|f| format!("{f}=")))
+}
+
+fn directive(
+    kind: &str,
+    robot: &str,
+    plant: &mut dyn Plant,
+    args: &[&str],
+) -> Result<String, SimError> {
     let n = plant.dof();
     let name = robot.trim_start_matches("builtin:");
     let mut kv = std::collections::BTreeMap::new();
@@ -153,8 +164,12 @@ pub fn book_directive(
     let get = |k: &str, d: &str| kv.get(k).copied().unwrap_or(d).to_owned();
     let zeros = vec!["0"; n].join(",");
     let q0 = vector("q0", &get("q0", &zeros), n)?;
-    let duration = number("t", &get("t", if kind == "simulate" { "5" } else { "2" }))?;
-    let dt = number("dt", &get("dt", "1e-3"))?;
+    let duration = match kind {
+        "simulate" => defaults::SIMULATE_DURATION,
+        _ => defaults::MOTION_DURATION,
+    };
+    let duration = number("t", &get("t", &format_number(duration)))?;
+    let dt = number("dt", &get("dt", &format_number(defaults::DT)))?;
     let integrator: Integrator = get("integrator", "rk4").parse()?;
     let desired = || -> Result<Desired, SimError> {
         match get("trajectory", "quintic").as_str() {
@@ -168,8 +183,18 @@ pub fn book_directive(
             }
             "sine" => Desired::sine(
                 q0.clone(),
-                vector("amplitude", &get("amplitude", &vec!["0.5"; n].join(",")), n)?,
-                number("frequency", &get("frequency", "0.5"))?,
+                vector(
+                    "amplitude",
+                    &get(
+                        "amplitude",
+                        &vec![format_number(defaults::SINE_AMPLITUDE); n].join(","),
+                    ),
+                    n,
+                )?,
+                number(
+                    "frequency",
+                    &get("frequency", &format_number(defaults::SINE_FREQUENCY)),
+                )?,
             ),
             other => Err(SimError::option(
                 "trajectory",
@@ -235,30 +260,26 @@ pub fn book_directive(
         }
         "learn" => {
             let desired = desired()?;
-            let gains = vector("gains", &get("gains", "100,20"), 2)?;
-            let tc = number("tc", &get("tc", "1e-2"))?;
-            let trials = number("trials", &get("trials", "10"))?;
-            if !((1.0..=1000.0).contains(&trials) && trials.fract() == 0.0) {
+            let gains = vector("gains", &get("gains", defaults::LEARNING_GAINS), 2)?;
+            let tc = number("tc", &get("tc", &format_number(defaults::SAMPLE_TIME)))?;
+            let trials = number("trials", &get("trials", &defaults::TRIALS.to_string()))?;
+            if !(trials >= 1.0 && trials.fract() == 0.0) {
                 return Err(SimError::option(
                     "trials",
-                    "expected a whole number in 1..=1000",
+                    "expected a whole number",
                     trials,
                 ));
             }
-            if !(tc > 0.0 && dt > 0.0 && dt <= tc) {
-                return Err(SimError::option("dt", "expected 0 < dt ≤ tc", dt));
-            }
-            let options = LearningOptions {
-                trials: trials as usize,
+            let gains = (gains[0], gains[1]);
+            let options = LearningOptions::new(
+                trials.min(usize::MAX as f64) as usize,
                 duration,
-                sample_time: tc,
-                substeps: (tc / dt).round().max(1.0) as usize,
+                tc,
+                dt,
                 integrator,
-                gains: (gains[0], gains[1]),
-                lead: 1,
-                smoothing: true,
-                feedback: Some((gains[0], gains[1])),
-            };
+                gains,
+                Some(gains),
+            )?;
             let report = learn(plant, &desired, &options)?;
             let (first, last) = (report.trials[0], report.trials[report.trials.len() - 1]);
             let caption = format!(
