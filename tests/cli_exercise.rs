@@ -253,3 +253,62 @@ fn grade_scores_answers_and_reports_bad_files() {
         assert!(err(&o).contains(needle), "{}", err(&o));
     }
 }
+
+/// The files of a sheet that must not change when the exercise code is restructured
+/// (issue 10). The snapshots in `tests/snapshots/exercise-seed<N>-*` were written by the
+/// binary *before* the exercise kinds moved behind a trait, so they record the old
+/// output, not the code under test's own. `moodle.xml` is left out on purpose: its
+/// question text changed (Markdown through pulldown-cmark).
+const SNAPSHOT_FILES: [&str; 5] = [
+    "sheet.md",
+    "sheet.tex",
+    "solutions.md",
+    "solutions.tex",
+    "key.json",
+];
+
+fn snapshot_differs(name: &str, got: &str) -> Option<String> {
+    let path = format!("{}/tests/snapshots/{name}", env!("CARGO_MANIFEST_DIR"));
+    let want = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    if got == want {
+        return None;
+    }
+    let line = got
+        .lines()
+        .zip(want.lines())
+        .position(|(a, b)| a != b)
+        .unwrap_or(got.lines().count().min(want.lines().count()));
+    Some(format!(
+        "{name} differs from its snapshot at line {}:\n got: {:?}\nwant: {:?}",
+        line + 1,
+        got.lines().nth(line),
+        want.lines().nth(line)
+    ))
+}
+
+#[test]
+fn sheets_and_keys_are_byte_identical_to_the_snapshots() {
+    // Seed 7 with 9 exercises has every kind once; seed 11 with 18 has every kind twice.
+    for (seed, count) in [("7", "9"), ("11", "18")] {
+        let d = tempfile::tempdir().unwrap();
+        let o = exercise(d.path(), seed, &["--count", count]);
+        assert!(o.status.success(), "{}", err(&o));
+        for f in SNAPSHOT_FILES {
+            let got = std::fs::read_to_string(d.path().join(f)).unwrap();
+            if let Some(diff) = snapshot_differs(&format!("exercise-seed{seed}-{f}"), &got) {
+                panic!("{diff}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_changed_sheet_is_caught_by_the_snapshot_comparison() {
+    // The comparison itself must be able to fail: one changed character is reported.
+    let name = "exercise-seed7-key.json";
+    let path = format!("{}/tests/snapshots/{name}", env!("CARGO_MANIFEST_DIR"));
+    let mut text = std::fs::read_to_string(path).unwrap();
+    assert!(snapshot_differs(name, &text).is_none());
+    text = text.replacen("\"e1-", "\"e2-", 1);
+    assert!(snapshot_differs(name, &text).unwrap().contains("line"));
+}
