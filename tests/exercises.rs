@@ -6,7 +6,9 @@ use std::collections::BTreeMap;
 
 use dynbook::dynamics::{self, Data, NumericModel};
 use dynbook::exercise::grade::{Answer, Verdict, read_answers};
-use dynbook::exercise::{Expected, Key, KeySlot, Kind, Sheet, generate, grade, render, verify};
+use dynbook::exercise::{
+    Expected, Key, KeySlot, Kind, Sheet, Subject, generate, grade, render, verify,
+};
 use dynbook::symbolic::{Expr, Point, parse};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
@@ -85,7 +87,7 @@ fn reverify(sheet: &Sheet) -> usize {
     let mut checked = 0;
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     for ex in &sheet.exercises {
-        if let Some(body) = &ex.body
+        if let Some(body) = ex.subject.body()
             && ex.kind == Kind::PrimitiveInertia
         {
             let key = entries(&ex.slots[0]);
@@ -99,7 +101,9 @@ fn reverify(sheet: &Sheet) -> usize {
             );
             checked += 1;
         }
-        let Some(model) = &ex.robot else { continue };
+        let Some(model) = ex.subject.robot() else {
+            continue;
+        };
         let n = model.dof();
         for _ in 0..3 {
             let values: BTreeMap<String, f64> = model
@@ -162,7 +166,14 @@ fn every_key_entry_agrees_with_the_numeric_algorithms() {
 fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
     let s = generate(5, 3, &[Kind::NumericInstance]).unwrap();
     for ex in &s.exercises {
-        let model = ex.robot.as_ref().unwrap();
+        let Subject::NumericInstance {
+            robot: model,
+            q,
+            qd,
+        } = &ex.subject
+        else {
+            panic!("{}: not a numeric instance", ex.id)
+        };
         let values: BTreeMap<String, f64> = model
             .values
             .iter()
@@ -170,10 +181,9 @@ fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
             .collect();
         let nm = NumericModel::from_model(model, &values).unwrap();
         let mut data = Data::new(&nm);
-        let (q, qd) = ex.at.clone().unwrap();
-        let m = dynamics::crba(&nm, &mut data, &q).clone();
-        let c = dynamics::coriolis_vector(&nm, &mut data, &q, &qd).clone();
-        let g = dynamics::gravity(&nm, &mut data, &q).clone();
+        let m = dynamics::crba(&nm, &mut data, q).clone();
+        let c = dynamics::coriolis_vector(&nm, &mut data, q, qd).clone();
+        let g = dynamics::gravity(&nm, &mut data, q).clone();
         for slot in &ex.slots {
             let Expected::Number { value, .. } = slot.expected else {
                 panic!()
@@ -186,7 +196,8 @@ fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
             let want = match &name[..1] {
                 "m" => m[(idx[0], idx[1])],
                 "c" => c[idx[0]],
-                _ => g[idx[0]],
+                "g" => g[idx[0]],
+                other => panic!("{}: unexpected slot group {other}", slot.id),
             };
             // The key is printed with 6 decimals; the slot tolerance is 0.1 %.
             assert!(
@@ -202,7 +213,7 @@ fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
 fn a_deliberately_wrong_key_is_caught_by_the_verification() {
     let s = generate(2, 1, &[Kind::InertiaMatrix]).unwrap();
     let ex = &s.exercises[0];
-    let model = ex.robot.as_ref().unwrap();
+    let model = ex.subject.robot().unwrap();
     let mut key = entries(&ex.slots[0]);
     assert!(verify::check_robot(model, verify::Quantity::M, &key, 1).is_ok());
     key[0][0] = &key[0][0] * Expr::ratio(21, 20);

@@ -168,7 +168,9 @@ pub fn read_answers(file: &str, text: &str) -> Result<BTreeMap<String, Answer>, 
             serde_json::Value::String(s) => Ok(s.clone()),
             serde_json::Value::Number(n) => Ok(n.to_string()),
             serde_json::Value::Bool(b) => Ok(if *b { "yes" } else { "no" }.to_owned()),
-            _ => Err(malformed(
+            serde_json::Value::Null
+            | serde_json::Value::Array(_)
+            | serde_json::Value::Object(_) => Err(malformed(
                 id,
                 "expected an expression string, a number or an array of them".into(),
             )),
@@ -322,7 +324,7 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
     let one = |a: &Answer| match a {
         Answer::One(s) => Some(s.clone()),
         Answer::Rows(r) if r.len() == 1 && r[0].len() == 1 => Some(r[0][0].clone()),
-        _ => None,
+        Answer::Rows(_) => None,
     };
     let entries = match &slot.expected {
         Expected::Expr { text, .. } => match one(answer) {
@@ -346,7 +348,7 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
                     Some(r[0].iter().map(|x| vec![x.clone()]).collect())
                 }
                 Answer::One(s) if *rows == 1 && *cols == 1 => Some(vec![vec![s.clone()]]),
-                _ => None,
+                Answer::Rows(_) | Answer::One(_) => None,
             };
             match got {
                 None => vec![entry(

@@ -15,6 +15,7 @@
 
 mod generate;
 pub mod grade;
+pub mod kinds;
 pub mod render;
 mod robot;
 pub mod verify;
@@ -23,6 +24,7 @@ use serde::{Deserialize, Serialize};
 
 pub use generate::generate;
 pub use grade::{GradeError, Report, SlotResult, grade};
+pub use kinds::ExerciseKind;
 
 /// Identifier of the key format written to `key.json`.
 pub const KEY_FORMAT: &str = "dynbook-exercise-key/1";
@@ -38,7 +40,10 @@ pub const SYMBOLIC_TOL: f64 = 1e-6;
 /// calculator, so three significant digits are asked for.
 pub const NUMBER_REL_TOL: f64 = 1e-3;
 
-/// The kinds of exercises.
+/// The kinds of exercises: the registry of the built-in kinds. What a kind is (its id,
+/// title, and how a variant is drawn and verified) lives in its own file under
+/// `kinds/`, behind [`ExerciseKind`]; [`Kind::definition`] is the one place that maps a
+/// variant to it. Serialized (in `key.json`) as its id.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Kind {
     PrimitiveInertia,
@@ -50,6 +55,9 @@ pub enum Kind {
     Factorization,
     Structure,
     NumericInstance,
+    /// The worked example of the "add an exercise kind" recipe (unit tests only).
+    #[cfg(test)]
+    Demo,
 }
 
 impl Kind {
@@ -66,39 +74,55 @@ impl Kind {
         Kind::NumericInstance,
     ];
 
+    /// The definition of the kind (exhaustive: a new variant does not compile until its
+    /// file is registered here).
+    pub fn definition(self) -> &'static dyn ExerciseKind {
+        match self {
+            Kind::PrimitiveInertia => &kinds::primitive_inertia::PrimitiveInertia,
+            Kind::Steiner => &kinds::steiner::Steiner,
+            Kind::Koenig => &kinds::koenig::Koenig,
+            Kind::InertiaMatrix => &kinds::inertia_matrix::InertiaMatrix,
+            Kind::Christoffel => &kinds::christoffel::Christoffel,
+            Kind::Gravity => &kinds::gravity::Gravity,
+            Kind::Factorization => &kinds::factorization::Factorization,
+            Kind::Structure => &kinds::structure::Structure,
+            Kind::NumericInstance => &kinds::numeric_instance::NumericInstance,
+            #[cfg(test)]
+            Kind::Demo => &kinds::demo::Demo,
+        }
+    }
+
     /// The id used on the command line and in `key.json`.
     pub fn id(self) -> &'static str {
-        match self {
-            Kind::PrimitiveInertia => "primitive-inertia",
-            Kind::Steiner => "steiner",
-            Kind::Koenig => "koenig",
-            Kind::InertiaMatrix => "inertia-matrix",
-            Kind::Christoffel => "christoffel",
-            Kind::Gravity => "gravity",
-            Kind::Factorization => "factorization",
-            Kind::Structure => "structure",
-            Kind::NumericInstance => "numeric-instance",
-        }
+        self.definition().id()
     }
 
     /// One line describing the kind.
     pub fn description(self) -> &'static str {
-        match self {
-            Kind::PrimitiveInertia => "inertia matrix I_c of a homogeneous primitive body",
-            Kind::Steiner => "Steiner: inertia matrix about a point shifted from the CoM",
-            Kind::Koenig => "König: kinetic energy of a body given v_c and omega",
-            Kind::InertiaMatrix => "M(q) of a random 2-3 DoF robot (planar or spatial)",
-            Kind::Christoffel => "Christoffel matrices C_k and c(q, qd) of a random robot",
-            Kind::Gravity => "gravity vector g(q) for a given gravity direction",
-            Kind::Factorization => "is a given S a factorization? is Mdot - 2S skew?",
-            Kind::Structure => "the course notes' questions Q1-Q3 for a random robot",
-            Kind::NumericInstance => "evaluate M, c, g at given q, qd with numeric parameters",
-        }
+        self.definition().description()
     }
 
     /// The kind with id `id`.
     pub fn from_id(id: &str) -> Option<Kind> {
         Kind::ALL.into_iter().find(|k| k.id() == id)
+    }
+}
+
+impl Serialize for Kind {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.id())
+    }
+}
+
+impl<'de> Deserialize<'de> for Kind {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let id = String::deserialize(d)?;
+        Kind::from_id(&id).ok_or_else(|| {
+            serde::de::Error::custom(format!(
+                "unknown exercise kind '{id}' (known: {})",
+                Kind::ALL.map(Kind::id).join(", ")
+            ))
+        })
     }
 }
 
@@ -181,8 +205,8 @@ pub struct Entry {
 pub struct KeySlot {
     /// Stable id, e.g. `e3-M` (a TOML bare key).
     pub id: String,
-    /// Kind id of the exercise it belongs to.
-    pub kind: String,
+    /// Kind of the exercise it belongs to (its id in `key.json`).
+    pub kind: Kind,
     /// What is asked, in plain text.
     pub prompt: String,
     #[serde(flatten)]
@@ -204,6 +228,39 @@ pub struct Key {
     pub slots: Vec<KeySlot>,
 }
 
+/// What an exercise is about.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Subject {
+    /// A rigid body (the rigid-body kinds).
+    Body(crate::rigid_body::Body),
+    /// A robot (its `[values]` are the sheet's values).
+    Robot(crate::robot::Model),
+    /// A robot evaluated at the configuration `q` and velocity `qd` of the statement.
+    NumericInstance {
+        robot: crate::robot::Model,
+        q: Vec<f64>,
+        qd: Vec<f64>,
+    },
+}
+
+impl Subject {
+    /// The robot of a robot exercise.
+    pub fn robot(&self) -> Option<&crate::robot::Model> {
+        match self {
+            Subject::Body(_) => None,
+            Subject::Robot(robot) | Subject::NumericInstance { robot, .. } => Some(robot),
+        }
+    }
+
+    /// The body of a rigid-body exercise.
+    pub fn body(&self) -> Option<&crate::rigid_body::Body> {
+        match self {
+            Subject::Body(body) => Some(body),
+            Subject::Robot(_) | Subject::NumericInstance { .. } => None,
+        }
+    }
+}
+
 /// One exercise: statement, worked solution and answer slots.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Exercise {
@@ -214,12 +271,7 @@ pub struct Exercise {
     pub statement: Vec<Block>,
     pub solution: Vec<Block>,
     pub slots: Vec<KeySlot>,
-    /// The robot of a robot exercise (its `[values]` are the sheet's values).
-    pub robot: Option<crate::robot::Model>,
-    /// The body of a rigid-body exercise.
-    pub body: Option<crate::rigid_body::Body>,
-    /// The configuration and velocity `(q, q̇)` of a numeric instance.
-    pub at: Option<(Vec<f64>, Vec<f64>)>,
+    pub subject: Subject,
 }
 
 /// A generated, verified sheet.

@@ -1,0 +1,154 @@
+//! Is a proposed S(q, q̇) a factorization c = S q̇, and is Ṁ − 2S skew-symmetric?
+
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::robot::draw_symbolic_robot;
+use super::{Ctx, Draw, ExerciseKind, Variant, column, entry_lines};
+use crate::dynamics::{Data, NumericModel};
+use crate::exercise::verify::{self, Quantity};
+use crate::exercise::{Block, ExerciseError, Subject};
+use crate::symbolic::{Expr, is_skew_symmetric};
+
+/// The kind `factorization`.
+pub struct Factorization;
+
+/// The matrix the student proposes.
+#[derive(Debug, Clone, Copy)]
+enum Proposal {
+    /// S from the Christoffel symbols (valid, Ṁ − 2S skew).
+    Christoffel,
+    /// Another valid factorization S' (Ṁ − 2S' not skew), when the derivation has one.
+    Alternative,
+    /// The transpose Sᵀ of the Christoffel factorization.
+    Transpose,
+}
+
+/// The proposals, in the order of the index drawn.
+const PROPOSALS: [Proposal; 3] = [
+    Proposal::Christoffel,
+    Proposal::Alternative,
+    Proposal::Transpose,
+];
+
+const CHRISTOFFEL_ORIGIN: &str =
+    "the factorization from the Christoffel symbols, $s_{kj} = \\dot q^T c_{kj}$";
+
+impl ExerciseKind for Factorization {
+    fn id(&self) -> &'static str {
+        "factorization"
+    }
+
+    fn title(&self) -> &'static str {
+        "Is this a factorization?"
+    }
+
+    fn description(&self) -> &'static str {
+        "is a given S a factorization? is Mdot - 2S skew?"
+    }
+
+    fn draw(&self, ctx: &Ctx, rng: &mut ChaCha8Rng) -> Result<Draw, ExerciseError> {
+        let r = draw_symbolic_robot(ctx, rng)?;
+        let (d, n, id, model) = (&r.d, r.n, ctx.id, &r.model);
+        if d.c.iter().all(Expr::is_zero) {
+            return Ok(Draw::Degenerate("c(q, qd) is zero".into()));
+        }
+        let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
+        // Drawn as an i32 index, as before the kinds moved into files (same seed, same sheet).
+        let proposal = PROPOSALS[rng.random_range(0..3i32) as usize];
+        let (s, origin): (DMatrix<Expr>, &str) = match (proposal, &d.s_alt) {
+            (Proposal::Alternative, Some(alt)) => (
+                alt.clone(),
+                "another factorization $S'$ (valid, but $\\dot M - 2S'$ is not skew-symmetric)",
+            ),
+            (Proposal::Alternative, None) | (Proposal::Christoffel, _) => {
+                (d.s.clone(), CHRISTOFFEL_ORIGIN)
+            }
+            (Proposal::Transpose, _) => {
+                if d.s.transpose() == d.s {
+                    return Ok(Draw::Degenerate(
+                        "S is symmetric: its transpose is no new case".into(),
+                    ));
+                }
+                (
+                    d.s.transpose(),
+                    "the transpose $S^T$ of the Christoffel factorization",
+                )
+            }
+        };
+        let valid = &s * &qd == d.c;
+        let skew = is_skew_symmetric(&(&d.mdot - &s * Expr::int(2)));
+        // Independent check: S q̇ against the numeric Coriolis vector, Ṁ − 2S against
+        // the numeric Ṁ, at random points.
+        let mut vrng = ChaCha8Rng::seed_from_u64(r.seed);
+        let (mut num_valid, mut num_skew) = (true, true);
+        for _ in 0..verify::POINTS {
+            let (values, q, qdv, point) = verify::random_point(model, &mut vrng, false);
+            let nm = NumericModel::from_model(model, &values)
+                .map_err(|e| ctx.verification("S", e.to_string()))?;
+            let mut data = Data::new(&nm);
+            let c = verify::numeric(&nm, &mut data, Quantity::Coriolis, &q, &qdv);
+            let mdot = verify::numeric(&nm, &mut data, Quantity::MDot, &q, &qdv);
+            let sn = s.map(|e| e.eval(&point).unwrap_or(f64::NAN));
+            let scale = 1.0
+                + s.iter()
+                    .map(|e| e.eval_magnitude(&point).unwrap_or(0.0))
+                    .fold(0.0, f64::max)
+                    * (1.0 + qdv.iter().map(|x| x.abs()).sum::<f64>());
+            let sq = &sn * DVector::from_column_slice(&qdv);
+            if (0..n).any(|i| (sq[i] - c[(i, 0)]).abs() > verify::VERIFY_TOL * scale) {
+                num_valid = false;
+            }
+            let nmat = &mdot - &sn * 2.0;
+            if (&nmat + nmat.transpose()).abs().max() > verify::VERIFY_TOL * scale * 4.0 {
+                num_skew = false;
+            }
+        }
+        if valid != num_valid || skew != num_skew {
+            return Err(ctx.verification(
+                "S",
+                format!(
+                    "exact (valid {valid}, skew {skew}) and numeric (valid {num_valid}, skew {num_skew}) disagree"
+                ),
+            ));
+        }
+        let mut statement = r.statement;
+        statement.push(Block::Text("Its inertia matrix is".to_owned()));
+        statement.extend(entry_lines("m", &d.m, true));
+        statement.push(Block::Text(
+            "and a student proposes the matrix $S(q,\\dot q)$ with entries".to_owned(),
+        ));
+        statement.extend(entry_lines("s", &s, false));
+        statement.push(Block::Text(format!(
+            "(a) Is $S$ a valid factorization, i.e. $c(q,\\dot q) = S(q,\\dot q)\\,\\dot q$? (slot `{id}-valid`, yes/no) (b) Is $\\dot M - 2S$ skew-symmetric? (slot `{id}-skew`, yes/no)"
+        )));
+        let mut solution = vec![Block::Text(format!("The matrix is {origin}."))];
+        solution.extend(entry_lines("c", &column(&d.c), false));
+        solution.push(Block::Text(format!(
+            "(a) {}: $S\\dot q$ {} $c$. (b) {}.",
+            if valid { "yes" } else { "no" },
+            if valid { "equals" } else { "differs from" },
+            if skew {
+                "yes, $\\dot M - 2S$ is skew-symmetric"
+            } else {
+                "no, $\\dot M - 2S$ is not skew-symmetric"
+            }
+        )));
+        let slots = vec![
+            ctx.choice_slot(
+                "valid",
+                "is S a valid factorization (c = S qd)? yes/no",
+                valid,
+                n,
+            ),
+            ctx.choice_slot("skew", "is Mdot - 2S skew-symmetric? yes/no", skew, n),
+        ];
+        Ok(Draw::Variant(Variant {
+            statement,
+            solution,
+            slots,
+            subject: Subject::Robot(r.model),
+        }))
+    }
+}

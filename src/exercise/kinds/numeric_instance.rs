@@ -1,0 +1,115 @@
+//! M, c and g of a random robot with numeric parameters, evaluated at a given (q, q̇).
+
+use std::collections::BTreeMap;
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+
+use super::robot::draw_robot;
+use super::{Ctx, Draw, ExerciseKind, Variant, column, entry_sub, number_text};
+use crate::dynamics::{Data, NumericModel};
+use crate::exercise::robot::{decimal_text, describe};
+use crate::exercise::verify::{self, Quantity};
+use crate::exercise::{Block, ExerciseError, Subject};
+use crate::symbolic::Expr;
+
+/// The kind `numeric-instance`.
+pub struct NumericInstance;
+
+impl ExerciseKind for NumericInstance {
+    fn id(&self) -> &'static str {
+        "numeric-instance"
+    }
+
+    fn title(&self) -> &'static str {
+        "A numeric instance"
+    }
+
+    fn description(&self) -> &'static str {
+        "evaluate M, c, g at given q, qd with numeric parameters"
+    }
+
+    fn draw(&self, ctx: &Ctx, rng: &mut ChaCha8Rng) -> Result<Draw, ExerciseError> {
+        let (model, d) = draw_robot(ctx, rng, true)?;
+        let (n, id) = (d.n, ctx.id);
+        if d.m.iter().all(Expr::is_constant) || d.c.iter().all(Expr::is_zero) {
+            return Ok(Draw::Degenerate("M is constant or c is zero".into()));
+        }
+        let kq: Vec<i64> = (0..n).map(|_| 10 * rng.random_range(-15..=15)).collect();
+        let kqd: Vec<i64> = (0..n).map(|_| 10 * rng.random_range(-10..=10)).collect();
+        let q: Vec<f64> = kq.iter().map(|k| *k as f64 / 100.0).collect();
+        let qd: Vec<f64> = kqd.iter().map(|k| *k as f64 / 100.0).collect();
+        let point = crate::symbolic::Point::new(&q, &qd, &vec![0.0; n]);
+        let values: BTreeMap<String, f64> = model
+            .values
+            .iter()
+            .filter_map(|(k, v)| v.constant().map(|x| (k.clone(), x)))
+            .collect();
+        let nm = NumericModel::from_model(&model, &values)
+            .map_err(|e| ctx.verification("model", e.to_string()))?;
+        let mut data = Data::new(&nm);
+        let mut slots = Vec::new();
+        let mut solution = Vec::new();
+        let groups = [
+            ("m", Quantity::M, d.m.clone(), true),
+            ("c", Quantity::Coriolis, column(&d.c), false),
+            ("g", Quantity::G, column(&d.g), false),
+        ];
+        for (name, what, m, sym) in groups {
+            let num = verify::numeric(&nm, &mut data, what, &q, &qd);
+            for r in 0..m.nrows() {
+                for c in 0..m.ncols() {
+                    if sym && c < r {
+                        continue;
+                    }
+                    let sub = entry_sub(&m, r, c);
+                    let slot_name = format!("{name}{sub}");
+                    let slot_id = ctx.slot_id(&slot_name);
+                    let v = m[(r, c)]
+                        .eval(&point)
+                        .map_err(|e| ctx.verification(&slot_id, e.to_string()))?;
+                    let scale = 1.0 + m[(r, c)].eval_magnitude(&point).unwrap_or(v.abs());
+                    if (v - num[(r, c)]).abs() > verify::VERIFY_TOL * scale {
+                        return Err(ctx.verification(
+                            &slot_id,
+                            format!("exact {v} vs numeric {}", num[(r, c)]),
+                        ));
+                    }
+                    solution.push(Block::Math(format!(
+                        "{name}_{{{sub}}} = {} \\approx {}",
+                        m[(r, c)].to_latex(),
+                        number_text(v)
+                    )));
+                    slots.push(ctx.number_slot(
+                        &slot_name,
+                        &format!("{name}_{sub} at the given q, qd"),
+                        v,
+                        None,
+                    ));
+                }
+            }
+        }
+        let mut statement = describe(&model, true);
+        let list = |k: &[i64]| {
+            k.iter()
+                .map(|x| decimal_text(*x))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        statement.push(Block::Text(format!(
+            "With $g_0 = 9.81$ m/s², evaluate at $q = ({})$ (rad or m) and $\\dot q = ({})$ the entries $m_{{ij}}$ ($i \\le j$) of $M(q)$, the vector $c(q,\\dot q)$ and $g(q)$ (slots `{id}-m11`, `{id}-m12`, …, `{id}-c1`, …, `{id}-g1`, …; 0.1 % tolerance).",
+            list(&kq),
+            list(&kqd)
+        )));
+        Ok(Draw::Variant(Variant {
+            statement,
+            solution,
+            slots,
+            subject: Subject::NumericInstance {
+                robot: model,
+                q,
+                qd,
+            },
+        }))
+    }
+}

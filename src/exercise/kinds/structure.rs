@@ -1,0 +1,136 @@
+//! The course notes' structural questions Q1–Q3 for a random robot: which joints M(q)
+//! depends on, whether Coriolis terms are present, whether joint 1 couples to joint 2.
+
+use std::collections::BTreeSet;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::robot::draw_symbolic_robot;
+use super::{Ctx, Draw, ExerciseKind, Variant, entry_lines};
+use crate::derive::facts;
+use crate::dynamics::{Data, NumericModel};
+use crate::exercise::verify::{self, Quantity};
+use crate::exercise::{Block, ExerciseError, Subject};
+
+/// The kind `structure`.
+pub struct Structure;
+
+impl ExerciseKind for Structure {
+    fn id(&self) -> &'static str {
+        "structure"
+    }
+
+    fn title(&self) -> &'static str {
+        "Structure of the model (Q1–Q3)"
+    }
+
+    fn description(&self) -> &'static str {
+        "the course notes' questions Q1-Q3 for a random robot"
+    }
+
+    fn draw(&self, ctx: &Ctx, rng: &mut ChaCha8Rng) -> Result<Draw, ExerciseError> {
+        let r = draw_symbolic_robot(ctx, rng)?;
+        let (d, n, id, model) = (&r.d, r.n, ctx.id, &r.model);
+        let deps: Vec<u32> = facts::inertia_dependencies(d).into_iter().collect();
+        let (_, coriolis) = facts::nonzero_christoffel(d);
+        let coupled = !d.m[(0, 1)].is_zero();
+        // Independent numeric check: perturb each q_i in the CRBA, evaluate the
+        // numeric Christoffel symbols c_kij (i ≠ j) and m_12.
+        let mut vrng = ChaCha8Rng::seed_from_u64(r.seed);
+        let (mut num_deps, mut num_cor, mut num_coupled) = (BTreeSet::new(), false, false);
+        for _ in 0..verify::POINTS {
+            let (values, q, _, _) = verify::random_point(model, &mut vrng, false);
+            let nm = NumericModel::from_model(model, &values)
+                .map_err(|e| ctx.verification("Q1", e.to_string()))?;
+            let mut data = Data::new(&nm);
+            let m0 = verify::numeric(&nm, &mut data, Quantity::M, &q, &[]);
+            let scale = 1.0 + m0.abs().max();
+            for i in 0..n {
+                let mut q2 = q.clone();
+                q2[i] += 0.7;
+                let m1 = verify::numeric(&nm, &mut data, Quantity::M, &q2, &[]);
+                if (&m1 - &m0).abs().max() > 1e-9 * scale {
+                    num_deps.insert(i as u32 + 1);
+                }
+            }
+            for k in 0..n {
+                let ck = verify::numeric(&nm, &mut data, Quantity::C(k), &q, &[]);
+                for i in 0..n {
+                    for j in 0..n {
+                        if i != j && ck[(i, j)].abs() > 1e-9 * scale {
+                            num_cor = true;
+                        }
+                    }
+                }
+            }
+            num_coupled |= m0[(0, 1)].abs() > 1e-9 * scale;
+        }
+        let num_deps: Vec<u32> = num_deps.into_iter().collect();
+        if num_deps != deps || num_cor == coriolis.is_empty() || num_coupled != coupled {
+            return Err(ctx.verification(
+                "Q1-Q3",
+                "exact facts and the numeric algorithms disagree".into(),
+            ));
+        }
+        let mut statement = r.statement;
+        statement.push(Block::Text(format!(
+            "Without computing the whole model: (Q1) which joint variables does $M(q)$ depend on? (slot `{id}-Q1`, e.g. `q2, q3` or `none`) (Q2) are Coriolis terms ($c_{{kij}} \\neq 0$ with $i \\neq j$) present? (slot `{id}-Q2`, yes/no) (Q3) starting from rest, does a force $u_1$ at joint 1 alone accelerate joint 2 at a generic configuration, i.e. is $m_{{12}} \\neq 0$? (slot `{id}-Q3`, yes/no)"
+        )));
+        let mut solution = entry_lines("m", &d.m, true);
+        solution.push(Block::Text(format!(
+            "(Q1) {}; $q_1$ never appears, a general property (the base rotation does not change the inertia seen by the chain). (Q2) {}. (Q3) {}.",
+            if deps.is_empty() {
+                "none".to_owned()
+            } else {
+                deps.iter()
+                    .map(|i| format!("$q_{i}$"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            },
+            if coriolis.is_empty() {
+                "no".to_owned()
+            } else {
+                format!(
+                    "yes: {}",
+                    coriolis
+                        .iter()
+                        .map(|s| format!("$c_{{{}{}{}}}$", s.k, s.i, s.j))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            },
+            if coupled {
+                "yes, $m_{12} \\neq 0$ couples the joints"
+            } else {
+                "no, $m_{12} = 0$"
+            }
+        )));
+        let slots = vec![
+            ctx.joints_slot(
+                "Q1",
+                "joint variables M(q) depends on (e.g. q2, q3 or none)",
+                deps,
+                n,
+            ),
+            ctx.choice_slot(
+                "Q2",
+                "are Coriolis terms present? yes/no",
+                !coriolis.is_empty(),
+                n,
+            ),
+            ctx.choice_slot(
+                "Q3",
+                "does u_1 alone accelerate joint 2 (m_12 != 0)? yes/no",
+                coupled,
+                n,
+            ),
+        ];
+        Ok(Draw::Variant(Variant {
+            statement,
+            solution,
+            slots,
+            subject: Subject::Robot(r.model),
+        }))
+    }
+}
