@@ -1,6 +1,7 @@
 //! `dynbook exercise` and `dynbook grade` from the command line: the six files,
-//! byte-identical per seed, LaTeX that compiles, a well-formed Moodle quiz with one
-//! question per numeric slot, grading and its errors (exit 2, one line).
+//! byte-identical per seed, LaTeX that compiles, a Moodle quiz (parsed as XML) with one
+//! question per numeric slot whose text is HTML without Markdown, grading and its
+//! errors (exit 2, one line).
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -33,66 +34,142 @@ fn exercise(dir: &Path, seed: &str, extra: &[&str]) -> Output {
     dynbook(&args)
 }
 
-/// A minimal XML well-formedness check: declaration, balanced and properly nested tags,
-/// entity references only from the predefined five, no raw `<` or `&` in text.
-fn well_formed(xml: &str) -> Result<usize, String> {
-    let body = xml
-        .strip_prefix("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n")
-        .ok_or("missing declaration")?;
-    let mut stack: Vec<String> = Vec::new();
-    let mut rest = body;
-    let mut elements = 0;
-    while let Some(i) = rest.find(['<', '&']) {
-        let text = &rest[..i];
-        if text.contains('>') {
-            return Err(format!("raw '>' in text near {text:?}"));
+/// The HTML elements a Moodle question text may use.
+const HTML_ELEMENTS: [&str; 11] = [
+    "div", "p", "b", "code", "table", "thead", "tbody", "tr", "th", "td", "br",
+];
+
+/// Checks one Moodle question text (the HTML, already unescaped from the XML): it is
+/// well-formed XHTML (parsed by a real XML parser inside a `<div>`), uses only
+/// [`HTML_ELEMENTS`], carries no Markdown syntax (backticks, `**`, pipe-table rows or
+/// rules) and no `$` math, and writes math as `\(..\)`. Returns the number of tables.
+fn check_question_html(html: &str) -> Result<usize, String> {
+    let wrapped = format!("<div>{html}</div>");
+    let doc = roxmltree::Document::parse(&wrapped).map_err(|e| format!("not XHTML: {e}"))?;
+    let mut tables = 0;
+    for node in doc.descendants().filter(|n| n.is_element()) {
+        let name = node.tag_name().name();
+        if !HTML_ELEMENTS.contains(&name) {
+            return Err(format!("unexpected element <{name}>"));
         }
-        rest = &rest[i..];
-        if rest.starts_with('&') {
-            let end = rest.find(';').ok_or("unterminated entity")?;
-            let name = &rest[1..end];
-            if !["amp", "lt", "gt", "quot", "apos"].contains(&name) {
-                return Err(format!("unknown entity &{name};"));
-            }
-            rest = &rest[end + 1..];
-            continue;
-        }
-        let end = rest.find('>').ok_or("unterminated tag")?;
-        let tag = &rest[1..end];
-        if tag.contains('<') {
-            return Err(format!("'<' inside tag {tag:?}"));
-        }
-        if let Some(name) = tag.strip_prefix('/') {
-            let open = stack.pop().ok_or(format!("unbalanced </{name}>"))?;
-            if open != name {
-                return Err(format!("<{open}> closed by </{name}>"));
-            }
-        } else if !tag.ends_with('/') {
-            let name = tag.split_whitespace().next().unwrap_or("").to_owned();
-            // Attribute values must be quoted in pairs.
-            if tag.matches('"').count() % 2 != 0 {
-                return Err(format!("unbalanced quotes in <{tag}>"));
-            }
-            stack.push(name);
-            elements += 1;
-        }
-        rest = &rest[end + 1..];
+        tables += usize::from(name == "table");
     }
-    if rest.trim().is_empty() && stack.is_empty() {
-        Ok(elements)
-    } else {
-        Err(format!("unclosed {stack:?}"))
+    let text: String = doc
+        .descendants()
+        .filter(|n| n.is_text())
+        .filter_map(|n| n.text())
+        .collect();
+    for (needle, what) in [
+        ("`", "a backtick"),
+        ("**", "Markdown bold"),
+        ("$", "$-math"),
+        ("|---", "a pipe-table rule"),
+    ] {
+        if text.contains(needle) {
+            return Err(format!("{what} survives: {text:?}"));
+        }
+    }
+    if text.lines().any(|l| l.trim_start().starts_with('|')) {
+        return Err(format!("a pipe-table row survives: {text:?}"));
+    }
+    if !text.contains("\\(") {
+        return Err(format!("no \\(..\\) math: {text:?}"));
+    }
+    Ok(tables)
+}
+
+/// Every numerical question of a Moodle quiz (parsed by a real XML parser): its name,
+/// question text (HTML) and answer.
+fn moodle_questions(xml: &str) -> Vec<(String, String, f64)> {
+    let doc = roxmltree::Document::parse(xml).unwrap_or_else(|e| panic!("moodle.xml: {e}"));
+    let quiz = doc.root_element();
+    assert_eq!(quiz.tag_name().name(), "quiz");
+    let text_of = |n: roxmltree::Node, tag: &str| -> String {
+        let child = n
+            .children()
+            .find(|c| c.has_tag_name(tag))
+            .unwrap_or_else(|| panic!("no <{tag}>"));
+        let t = child
+            .children()
+            .find(|c| c.has_tag_name("text"))
+            .unwrap_or(child);
+        t.text().unwrap_or("").to_owned()
+    };
+    quiz.children()
+        .filter(|q| q.has_tag_name("question") && q.attribute("type") == Some("numerical"))
+        .map(|q| {
+            assert_eq!(
+                q.children()
+                    .find(|c| c.has_tag_name("questiontext"))
+                    .and_then(|c| c.attribute("format")),
+                Some("html")
+            );
+            let answer = text_of(q, "answer").parse().expect("numeric answer");
+            (text_of(q, "name"), text_of(q, "questiontext"), answer)
+        })
+        .collect()
+}
+
+#[test]
+fn question_html_checker_catches_markdown_and_broken_html() {
+    let good =
+        "<p>Give \\(T\\) (slot <code>e1-T</code>).</p><table><tr><td>\\(1\\)</td></tr></table>";
+    assert_eq!(check_question_html(good), Ok(1));
+    for bad in [
+        "<p>Give \\(T\\) (slot `e1-T`).</p>",
+        "<p>\\(i\\)</p><p>| $i$ | joint |\n|---|---|</p>",
+        "<p>\\(T\\)<br/>\n| 1 | R |</p>",
+        "<p>**Key.** \\(T\\)</p>",
+        "<p>Give $T$.</p>",
+        "<p>Give \\(T\\)<p></p>",
+        "<p>Give \\(T\\)</p><script>x</script>",
+    ] {
+        assert!(check_question_html(bad).is_err(), "{bad}");
     }
 }
 
 #[test]
-fn well_formedness_checker_catches_broken_xml() {
-    let decl = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-    assert!(well_formed(&format!("{decl}<a><b>x</b></a>\n")).is_ok());
-    assert!(well_formed(&format!("{decl}<a><b>x</a></b>\n")).is_err());
-    assert!(well_formed(&format!("{decl}<a>x & y</a>\n")).is_err());
-    assert!(well_formed(&format!("{decl}<a>x < y</a>\n")).is_err());
-    assert!(well_formed(&format!("{decl}<a>\n")).is_err());
+fn moodle_questions_are_html_without_markdown() {
+    // Koenig and numeric instances are the kinds with numeric slots; several seeds.
+    let mut tables = 0;
+    for seed in ["3", "7", "8"] {
+        let d = tempfile::tempdir().unwrap();
+        let o = exercise(
+            d.path(),
+            seed,
+            &["--kinds", "koenig,numeric-instance", "--count", "4"],
+        );
+        assert!(o.status.success(), "{}", err(&o));
+        let xml = std::fs::read_to_string(d.path().join("moodle.xml")).unwrap();
+        let key: Value =
+            serde_json::from_str(&std::fs::read_to_string(d.path().join("key.json")).unwrap())
+                .unwrap();
+        let numeric: Vec<&Value> = key["slots"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|s| s["type"] == "number")
+            .collect();
+        let questions = moodle_questions(&xml);
+        assert_eq!(questions.len(), numeric.len());
+        for ((name, html, answer), slot) in questions.iter().zip(&numeric) {
+            assert_eq!(name, slot["id"].as_str().unwrap());
+            // serde_json's default float parsing may be off by one ulp from Rust's
+            // shortest round-trip text; 1e-12 relative is far below the 0.1 % tolerance.
+            let want = slot["value"].as_f64().unwrap();
+            assert!(
+                (answer - want).abs() <= 1e-12 * want.abs(),
+                "{name}: {answer} vs {want}"
+            );
+            let t = check_question_html(html).unwrap_or_else(|e| panic!("{name}: {e}"));
+            // A numeric instance states its robot in a DH table.
+            if slot["kind"] == "numeric-instance" {
+                assert_eq!(t, 1, "{name}: {html}");
+            }
+            tables += t;
+        }
+    }
+    assert!(tables > 0);
 }
 
 #[test]
@@ -128,11 +205,7 @@ fn exercise_writes_six_identical_files_per_seed_and_they_are_valid() {
         }
     }
     let xml = std::fs::read_to_string(a.path().join("moodle.xml")).unwrap();
-    well_formed(&xml).unwrap();
-    assert_eq!(
-        xml.matches("<question type=\"numerical\">").count(),
-        numeric
-    );
+    assert_eq!(moodle_questions(&xml).len(), numeric);
     assert_eq!(xml.matches("<tolerance>").count(), numeric);
     if std::env::var_os("DYNBOOK_SKIP_LATEX").is_none() {
         for f in ["sheet.tex", "solutions.tex"] {

@@ -385,3 +385,34 @@ proptest! {
         prop_assert_eq!(v, Verdict::Wrong, "{} accepted for {}", perturbed, text);
     }
 }
+
+// ------------------------------------------------------------------ key format
+
+#[test]
+fn keys_written_before_the_kinds_were_typed_still_read_and_grade() {
+    // The snapshot key was written by the binary before `KeySlot.kind` became an enum.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/snapshots/exercise-seed11-key.json"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let key: Key = serde_json::from_str(&text).unwrap();
+    assert_eq!(key.slots.len(), 46);
+    // Every kind occurs, each slot reads as the kind the generator gives it today.
+    for kind in Kind::ALL {
+        assert!(key.slots.iter().any(|s| s.kind == kind), "{}", kind.id());
+    }
+    let fresh = generate(11, 18, &[]).unwrap().key();
+    let kinds = |k: &Key| -> Vec<(String, Kind)> {
+        k.slots.iter().map(|s| (s.id.clone(), s.kind)).collect()
+    };
+    assert!(kinds(&key) == kinds(&fresh));
+    let report = grade(&key, &answers_from_key(&key), "answers.json").unwrap();
+    assert_eq!(report.score, report.max_score);
+    // An unknown kind is an error that names it and the known ones.
+    let bad = text.replacen("\"kind\": \"steiner\"", "\"kind\": \"stiener\"", 1);
+    assert_ne!(bad, text);
+    let e = serde_json::from_str::<Key>(&bad).unwrap_err().to_string();
+    assert!(e.contains("unknown exercise kind 'stiener'"), "{e}");
+    assert!(e.contains("numeric-instance"), "{e}");
+}

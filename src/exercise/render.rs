@@ -170,7 +170,7 @@ fn ascii_tex(s: &str) -> String {
 fn code_to_tex(b: &Block) -> Block {
     match b {
         Block::Text(t) => Block::Text(t.replace('`', "")),
-        other => other.clone(),
+        Block::Math(_) | Block::Table(..) => b.clone(),
     }
 }
 
@@ -248,28 +248,34 @@ fn format_number(v: f64) -> String {
     format!("{v}")
 }
 
-/// Markdown of a statement as simple HTML paragraphs with `\(..\)` and `\[..\]` math.
+/// Markdown of a statement as HTML for Moodle, through pulldown-cmark with tables and
+/// math enabled: code spans become `<code>`, pipe tables `<table>`, and `$..$` / `$$..$$`
+/// math is written `\(..\)` / `\[..\]` for Moodle's MathJax filter (HTML-escaped like
+/// any text, so a `<` in a formula stays text).
 fn md_to_moodle_html(md: &str) -> String {
+    use pulldown_cmark::{Event, Options, Parser, html};
+    let parser =
+        Parser::new_ext(md, Options::ENABLE_TABLES | Options::ENABLE_MATH).map(|e| match e {
+            Event::InlineMath(m) => Event::Text(format!("\\({m}\\)").into()),
+            Event::DisplayMath(m) => Event::Text(format!("\\[{}\\]", m.trim()).into()),
+            other => other,
+        });
     let mut out = String::new();
-    for para in md.split("\n\n").filter(|p| !p.trim().is_empty()) {
-        let p = para.trim();
-        if let Some(m) = p.strip_prefix("$$").and_then(|s| s.strip_suffix("$$")) {
-            out.push_str(&format!("<p>\\[{}\\]</p>", m.trim()));
-            continue;
-        }
-        let mut text = String::new();
-        let mut open = false;
-        for c in p.chars() {
-            if c == '$' {
-                text.push_str(if open { "\\)" } else { "\\(" });
-                open = !open;
-            } else if c == '\n' {
-                text.push_str("<br/>");
-            } else {
-                text.push(c);
-            }
-        }
-        out.push_str(&format!("<p>{text}</p>"));
-    }
+    html::push_html(&mut out, parser);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::md_to_moodle_html;
+
+    #[test]
+    fn moodle_html_has_tables_code_and_mathjax_math() {
+        let md = "Give $a < b$ (slot `e1-x`).\n\n| $i$ | joint |\n|---|---|\n| $1$ | R |\n\n$$\nm_{11} = a \\\\ b\n$$\n\n";
+        let html = md_to_moodle_html(md);
+        assert_eq!(
+            html,
+            "<p>Give \\(a &lt; b\\) (slot <code>e1-x</code>).</p>\n<table><thead><tr><th>\\(i\\)</th><th>joint</th></tr></thead><tbody>\n<tr><td>\\(1\\)</td><td>R</td></tr>\n</tbody></table>\n<p>\\[m_{11} = a \\\\ b\\]</p>\n"
+        );
+    }
 }
