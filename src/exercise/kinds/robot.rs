@@ -5,7 +5,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::{Ctx, params_of};
-use crate::derive::{DeriveOptions, DynamicModel, derive_robot};
+use crate::lagrange::{DeriveOptions, SymbolicData, derive};
 use crate::exercise::robot::{describe, random_robot};
 use crate::exercise::{Block, ExerciseError};
 use crate::robot::Model;
@@ -17,12 +17,12 @@ pub fn draw_robot(
     ctx: &Ctx,
     rng: &mut ChaCha8Rng,
     numeric: bool,
-) -> Result<(Model, DynamicModel), ExerciseError> {
+) -> Result<(Model, SymbolicData), ExerciseError> {
     let n = rng.random_range(2..=3);
     let spatial = rng.random_bool(0.5);
     let model = random_robot(rng, n, spatial, ctx.id);
     let verify_seed: u64 = rng.random();
-    let derived = derive_robot(
+    let derived = derive(
         &model,
         DeriveOptions {
             numeric,
@@ -34,13 +34,13 @@ pub fn draw_robot(
         exercise: ctx.id.to_owned(),
         source,
     })?;
-    Ok((model, derived.model))
+    Ok((model, derived.data))
 }
 
 /// A drawn robot with what the symbolic robot kinds need.
 pub struct RobotDraw {
     pub model: Model,
-    pub d: DynamicModel,
+    pub d: SymbolicData,
     /// Number of joints.
     pub n: usize,
     /// Seed of the numeric re-verification of the key.

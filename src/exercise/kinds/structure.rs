@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::robot::draw_symbolic_robot;
 use super::{Ctx, Draw, ExerciseKind, Variant, entry_lines};
-use crate::derive::facts;
+use crate::lagrange::facts;
 use crate::dynamics::{Data, NumericModel};
 use crate::exercise::verify::{self, Quantity};
 use crate::exercise::{Block, ExerciseError, Subject};
