@@ -22,7 +22,13 @@ const PR: &str = include_str!("../robots/pr.toml");
 
 /// LaTeX commands that read or write files, run programs or define macros.
 const DANGEROUS: &[&str] = &[
-    "\\input", "\\include", "\\openout", "\\write", "\\immediate", "\\def", "\\catcode",
+    "\\input",
+    "\\include",
+    "\\openout",
+    "\\write",
+    "\\immediate",
+    "\\def",
+    "\\catcode",
     "\\csname",
 ];
 
@@ -41,7 +47,10 @@ fn a_robot_name_cannot_inject_latex_or_html() {
         assert!(!title.contains(bad), "{bad} in {title}");
     }
     assert!(title.contains("100\\%"), "{title}");
-    assert!(title.contains("\\{"), "an unbalanced brace is escaped: {title}");
+    assert!(
+        title.contains("\\{"),
+        "an unbalanced brace is escaped: {title}"
+    );
     let md = ok(run(tmp.path(), &["derive", "evil.toml"]));
     let heading = md.lines().next().unwrap();
     assert!(!heading.contains("<script"), "{heading}");
@@ -69,16 +78,29 @@ fn a_homework_statement_cannot_inject_latex_or_html() {
     let dir = tmp.path().to_string_lossy().into_owned();
     let tex = ok(run(
         tmp.path(),
-        &["homework", "evil", "--format", "tex", "--homework-dir", &dir],
+        &[
+            "homework",
+            "evil",
+            "--format",
+            "tex",
+            "--homework-dir",
+            &dir,
+        ],
     ));
     for bad in DANGEROUS {
         assert!(!tex.contains(bad), "{bad} reached the LaTeX");
     }
     // Safe math is kept as math.
     assert!(tex.contains("\\(T = \\frac12 m v_c^Tv_c\\)"), "{tex}");
-    let md = ok(run(tmp.path(), &["homework", "evil", "--homework-dir", &dir]));
+    let md = ok(run(
+        tmp.path(),
+        &["homework", "evil", "--homework-dir", &dir],
+    ));
     assert!(!md.contains("<img"), "raw HTML reached the Markdown");
-    assert!(!md.contains("<b>"), "raw HTML in the title reached the Markdown");
+    assert!(
+        !md.contains("<b>"),
+        "raw HTML in the title reached the Markdown"
+    );
     assert!(md.contains("$T = \\frac12 m v_c^Tv_c$"));
     assert!(!md.contains("$\\input"), "unsafe math stays text");
 }

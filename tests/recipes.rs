@@ -31,8 +31,15 @@ fn recipe_add_a_homework_item() {
     let list = run(tmp.path(), &["homework", "--list", "--homework-dir", &dir]);
     assert!(list.status.success());
     assert!(String::from_utf8_lossy(&list.stdout).contains("steiner-heavy"));
-    let page = run(tmp.path(), &["homework", "steiner-heavy", "--homework-dir", &dir]);
-    assert!(page.status.success(), "{}", String::from_utf8_lossy(&page.stderr));
+    let page = run(
+        tmp.path(),
+        &["homework", "steiner-heavy", "--homework-dir", &dir],
+    );
+    assert!(
+        page.status.success(),
+        "{}",
+        String::from_utf8_lossy(&page.stderr)
+    );
     let text = String::from_utf8(page.stdout).unwrap();
     assert!(text.starts_with("# Homework 3 (variant):"), "{text}");
     assert!(text.contains("Checked numerically"));
@@ -85,7 +92,10 @@ inertia = { shape = "point" }
     // The pendulum's textbook model: m_11 = m l² for a point mass at distance l from
     // the axis, and g_1 = m g_0 l cos q_1 with gravity along −y_0.
     assert!(md.contains("m_{11} = m l^2"), "{md}");
-    assert!(md.contains("g(q) = \\begin{pmatrix} m g_0 l c_1 \\end{pmatrix}"), "{md}");
+    assert!(
+        md.contains("g(q) = \\begin{pmatrix} m g_0 l c_1 \\end{pmatrix}"),
+        "{md}"
+    );
     let o = run(tmp.path(), &["book"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let html = std::fs::read_to_string(book.join("build/models/tip_mass.html")).unwrap();

@@ -53,12 +53,13 @@ fn draw_exercise(
     let mut last = String::new();
     for _ in 0..MAX_TRIES {
         match def.draw(&ctx, rng)? {
-            Draw::Variant(Variant {
-                statement,
-                solution,
-                slots,
-                subject,
-            }) => {
+            Draw::Variant(variant) => {
+                let Variant {
+                    statement,
+                    solution,
+                    slots,
+                    subject,
+                } = *variant;
                 let fingerprint = format!("{kind:?}{statement:?}");
                 if seen.insert(fingerprint) {
                     return Ok(Exercise {

@@ -104,21 +104,14 @@ pub fn markdown(sheet: &Sheet, solutions: bool) -> String {
 fn key_md(e: &Expected) -> String {
     match e {
         Expected::Expr { latex, .. } => format!("${latex}$"),
-        Expected::Matrix { entries, .. } => {
-            let rows: Vec<String> = entries
-                .iter()
-                .map(|r| {
-                    r.iter()
-                        .map(|e| e.latex.clone())
-                        .collect::<Vec<_>>()
-                        .join(" & ")
-                })
-                .collect();
-            format!(
-                "$\\begin{{pmatrix}} {} \\end{{pmatrix}}$",
-                rows.join(" \\\\ ")
-            )
-        }
+        Expected::Matrix {
+            rows,
+            cols,
+            entries,
+        } => format!(
+            "${}$",
+            crate::page::tex::pmatrix(*rows, *cols, |r, c| entries[r][c].latex.clone())
+        ),
         Expected::Number { latex, text, .. } => {
             if latex == text {
                 format!("${latex}$")

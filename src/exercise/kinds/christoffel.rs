@@ -54,11 +54,11 @@ impl ExerciseKind for Christoffel {
         ctx.check(&r.model, &slot, &c, Quantity::Coriolis, r.seed)?;
         solution.extend(entry_lines("c", &c, false));
         slots.push(slot);
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement,
             solution,
             slots,
             subject: Subject::Robot(r.model),
-        }))
+        })))
     }
 }

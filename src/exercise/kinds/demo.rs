@@ -43,7 +43,7 @@ impl ExerciseKind for Demo {
         if (0.5 * m * v * v - tv).abs() > 1e-12 * tv.abs() {
             return Err(ctx.verification(&slot.id, format!("{tv} is not m v^2 / 2")));
         }
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement: vec![Block::Text(format!(
                 "A point mass $m = {}$ kg moves with speed $v = {}$ m/s. Give its kinetic energy $T$ (slot `{}`, in J).",
                 decimal_text(km),
@@ -60,7 +60,7 @@ impl ExerciseKind for Demo {
                 mass: m,
                 shape: Primitive::SolidSphere { r: 0.0 },
             }),
-        }))
+        })))
     }
 }
 

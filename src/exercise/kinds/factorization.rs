@@ -144,11 +144,11 @@ impl ExerciseKind for Factorization {
             ),
             ctx.choice_slot("skew", "is Mdot - 2S skew-symmetric? yes/no", skew, n),
         ];
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement,
             solution,
             slots,
             subject: Subject::Robot(r.model),
-        }))
+        })))
     }
 }

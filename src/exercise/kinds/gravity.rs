@@ -40,11 +40,11 @@ impl ExerciseKind for Gravity {
         )));
         let mut solution = vec![Block::Math(format!("U = {}", d.u.to_latex()))];
         solution.extend(entry_lines("g", &g, false));
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement,
             solution,
             slots: vec![slot],
             subject: Subject::Robot(r.model),
-        }))
+        })))
     }
 }

@@ -44,11 +44,11 @@ impl ExerciseKind for InertiaMatrix {
             Block::Text("From $T = \\frac12 \\dot q^T M(q) \\dot q$:".to_owned()),
         ];
         solution.extend(entry_lines("m", &d.m, true));
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement,
             solution,
             slots: vec![slot],
             subject: Subject::Robot(r.model),
-        }))
+        })))
     }
 }

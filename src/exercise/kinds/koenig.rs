@@ -41,7 +41,7 @@ impl ExerciseKind for Koenig {
         let f = |k: &[i64; 3]| Vector3::new(k[0] as f64, k[1] as f64, k[2] as f64) / 100.0;
         verify::check_kinetic(&b.body, &f(&kv), &f(&kw), tv)
             .map_err(|d| ctx.verification(&slot.id, d))?;
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement: vec![Block::Text(format!(
                 "Consider {}. Its centre of mass moves with $v_c = {}$ m/s and it rotates with $\\omega = {}$ rad/s, both in the body frame. Give its kinetic energy $T$ (slot `{}`, in J, 0.1 % tolerance).",
                 b.text,
@@ -63,6 +63,6 @@ impl ExerciseKind for Koenig {
             ],
             slots: vec![slot],
             subject: Subject::Body(b.body),
-        }))
+        })))
     }
 }

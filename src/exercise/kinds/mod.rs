@@ -49,8 +49,8 @@ pub trait ExerciseKind: Sync {
 /// The outcome of one draw.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Draw {
-    /// A verified variant.
-    Variant(Variant),
+    /// A verified variant (boxed: it holds a whole robot model).
+    Variant(Box<Variant>),
     /// A degenerate variant (the reason); the caller draws again.
     Degenerate(String),
 }
@@ -257,20 +257,9 @@ pub fn column(v: &DVector<Expr>) -> DMatrix<Expr> {
     DMatrix::from_fn(v.len(), 1, |r, _| v[r].clone())
 }
 
-/// LaTeX `pmatrix` of `m`.
+/// LaTeX `pmatrix` of `m` (written by [`crate::page::tex::pmatrix`]).
 pub fn pmatrix(m: &DMatrix<Expr>) -> String {
-    let rows: Vec<String> = (0..m.nrows())
-        .map(|r| {
-            (0..m.ncols())
-                .map(|c| m[(r, c)].to_latex())
-                .collect::<Vec<_>>()
-                .join(" & ")
-        })
-        .collect();
-    format!(
-        "\\begin{{pmatrix}} {} \\end{{pmatrix}}",
-        rows.join(" \\\\ ")
-    )
+    crate::page::tex::pmatrix(m.nrows(), m.ncols(), |r, c| m[(r, c)].to_latex())
 }
 
 /// The entries of a symmetric matrix (upper triangle) or of a vector, one per equation.

@@ -101,7 +101,7 @@ impl ExerciseKind for NumericInstance {
             list(&kq),
             list(&kqd)
         )));
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement,
             solution,
             slots,
@@ -110,6 +110,6 @@ impl ExerciseKind for NumericInstance {
                 q,
                 qd,
             },
-        }))
+        })))
     }
 }

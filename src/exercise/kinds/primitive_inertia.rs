@@ -36,7 +36,7 @@ impl ExerciseKind for PrimitiveInertia {
         ctx.parsed_entries(&slot, &i_c)?;
         verify::check_inertia(&b.body, &Vector3::zeros(), &to_f64(&b.i_c))
             .map_err(|d| ctx.verification(&slot.id, d))?;
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement: vec![Block::Text(format!(
                 "Consider {}. Give its inertia matrix $I_c$ about the centre of mass, in the body frame whose axes are the axes of symmetry (answer slot `{}`, a 3×3 matrix in kg m²).",
                 b.text, slot.id
@@ -47,6 +47,6 @@ impl ExerciseKind for PrimitiveInertia {
             ],
             slots: vec![slot],
             subject: Subject::Body(b.body),
-        }))
+        })))
     }
 }

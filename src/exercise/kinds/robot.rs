@@ -5,9 +5,9 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::{Ctx, params_of};
-use crate::lagrange::{DeriveOptions, SymbolicData, derive};
 use crate::exercise::robot::{describe, random_robot};
 use crate::exercise::{Block, ExerciseError};
+use crate::lagrange::{DeriveOptions, SymbolicData, derive};
 use crate::robot::Model;
 use crate::symbolic::Expr;
 

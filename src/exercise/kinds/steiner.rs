@@ -44,7 +44,7 @@ impl ExerciseKind for Steiner {
         let shift = Vector3::new(k[0] as f64, k[1] as f64, k[2] as f64) / 100.0;
         verify::check_inertia(&b.body, &shift, &to_f64(&i_o))
             .map_err(|d| ctx.verification(&slot.id, d))?;
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement: vec![Block::Text(format!(
                 "Consider {}. Its centre of mass lies at $r = {}$ m from a point $O$, in axes parallel to the body axes. Give the inertia matrix $I_O$ about $O$ in these axes (slot `{}`, 3×3, kg m²).",
                 b.text,
@@ -61,6 +61,6 @@ impl ExerciseKind for Steiner {
             ],
             slots: vec![slot],
             subject: Subject::Body(b.body),
-        }))
+        })))
     }
 }

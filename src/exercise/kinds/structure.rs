@@ -8,10 +8,10 @@ use rand_chacha::ChaCha8Rng;
 
 use super::robot::draw_symbolic_robot;
 use super::{Ctx, Draw, ExerciseKind, Variant, entry_lines};
-use crate::lagrange::facts;
 use crate::dynamics::{Data, NumericModel};
 use crate::exercise::verify::{self, Quantity};
 use crate::exercise::{Block, ExerciseError, Subject};
+use crate::lagrange::facts;
 
 /// The kind `structure`.
 pub struct Structure;
@@ -126,11 +126,11 @@ impl ExerciseKind for Structure {
                 n,
             ),
         ];
-        Ok(Draw::Variant(Variant {
+        Ok(Draw::Variant(Box::new(Variant {
             statement,
             solution,
             slots,
             subject: Subject::Robot(r.model),
-        }))
+        })))
     }
 }
