@@ -328,10 +328,12 @@ fn grade_scores_answers_and_reports_bad_files() {
 }
 
 /// The files of a sheet that must not change when the exercise code is restructured
-/// (issue 10). The snapshots in `tests/snapshots/exercise-seed<N>-*` were written by the
-/// binary *before* the exercise kinds moved behind a trait, so they record the old
-/// output, not the code under test's own. `moodle.xml` is left out on purpose: its
-/// question text changed (Markdown through pulldown-cmark).
+/// (issue 10). The Markdown and key snapshots in `tests/snapshots/exercise-seed<N>-*`
+/// were written by the binary *before* the exercise kinds moved behind a trait, so they
+/// record the old output, not the code under test's own. The two `.tex` snapshots were
+/// rewritten once, on purpose, when the sheets moved to the preamble every `.tex` output
+/// shares (`page::render::tex_preamble`); the body text is the same. `moodle.xml` is left
+/// out on purpose: its question text changed (Markdown through pulldown-cmark).
 const SNAPSHOT_FILES: [&str; 5] = [
     "sheet.md",
     "sheet.tex",

@@ -18,9 +18,9 @@ use rand_chacha::ChaCha8Rng;
 fn files(sheet: &Sheet) -> Vec<String> {
     vec![
         render::markdown(sheet, false),
-        render::latex(sheet, false),
+        render::latex(sheet, false).unwrap(),
         render::markdown(sheet, true),
-        render::latex(sheet, true),
+        render::latex(sheet, true).unwrap(),
         render::key_json(sheet),
         render::moodle_xml(sheet),
     ]
