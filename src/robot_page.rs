@@ -87,6 +87,11 @@ enum Place {
     Q1,
     LastDiagonal,
     Q2,
+    EulerLagrange,
+    JacobianForm,
+    VectorForm,
+    AltEnergy,
+    Energy,
 }
 
 /// Where each check of the derivation is shown: where the quantity it covers is
@@ -104,6 +109,11 @@ fn place(c: LagrangeCheck) -> Place {
         L::MDot | L::NumericMDot => Place::MDot,
         L::Skew => Place::Skew,
         L::AltNotSkew => Place::AltNotSkew,
+        L::EulerLagrange => Place::EulerLagrange,
+        L::JacobianForm => Place::JacobianForm,
+        L::VectorCEqualsSQd => Place::VectorForm,
+        L::AltEnergy => Place::AltEnergy,
+        L::EnergyRate => Place::Energy,
         L::AltCEqualsSQd => Place::AltC,
         L::NumericU => Place::NonConservative,
         L::MIndependentOfQ1 => Place::Q1,
@@ -183,9 +193,11 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
     links(&mut p, d);
     inertia(&mut p, d, &checks);
     gravity(&mut p, d, &checks);
+    euler_lagrange(&mut p, d, &checks);
     christoffel(&mut p, d, &checks);
     factorization(&mut p, d, &checks);
     full_model(&mut p, model, d, &checks);
+    energy(&mut p, &checks);
     structure(&mut p, model, d, &checks);
 
     // Every check has a place; should a branch above not print the step of its place,
@@ -290,6 +302,21 @@ fn links(p: &mut Page, d: &SymbolicData) {
             format!("r_{{0,c{i}}} = {}", column(&vec3(&l.r_c))),
             format!("Position of the centre of mass of link {i}."),
         );
+        let jl = tex::pmatrix(3, d.n, |r, c| tex(&l.j_l[(r, c)]));
+        let ja = tex::pmatrix(3, d.n, |r, c| tex(&l.j_a[(r, c)]));
+        if d.n <= 3 && jl.len() + ja.len() < 600 {
+            p.step(
+                format!("J_{{L{i}}}(q) = {jl}, \\qquad J_{{A{i}}}(q) = {ja}"),
+                format!(
+                    "The partial Jacobians of link {i}: column $j$ is the velocity of the centre of mass (and the angular velocity) when only joint $j$ moves at unit speed{}.",
+                    if i < d.n {
+                        format!(", so the columns of the joints after {i} are zero")
+                    } else {
+                        String::new()
+                    }
+                ),
+            );
+        }
         p.step(
             format!(
                 "v_{{c{i}}} = J_{{L{i}}}\\dot q = {}, \\qquad \\omega_{i} = J_{{A{i}}}\\dot q = {}",
@@ -300,6 +327,14 @@ fn links(p: &mut Page, d: &SymbolicData) {
                 "Linear and angular velocity of link {i}: only the joints up to {i} contribute."
             ),
         );
+        let local = column(&vec3(&l.omega_local));
+        let inertia = tex::pmatrix(3, 3, |r, c| tex(&l.inertia[(r, c)]));
+        if local.len() + inertia.len() < 600 {
+            p.step(
+                format!("{{}}^{i}\\omega_{i} = {{}}^0R_{i}^T\\,\\omega_{i} = {local}, \\qquad {{}}^{i}I_{{c{i}}} = {inertia}"),
+                format!("The angular velocity expressed in the frame of link {i}, where its inertia matrix about the centre of mass is constant."),
+            );
+        }
         p.step(
             equation(&format!("T_{i}"), &tex(&l.kinetic)),
             format!(
@@ -327,6 +362,11 @@ fn inertia(p: &mut Page, d: &SymbolicData, checks: &Checks) {
         equation("T", &tex(&d.t)),
         "The total kinetic energy.",
         checks.at(Place::KineticEnergy),
+    );
+    p.step_checked_by(
+        "T = \\frac12 \\dot q^T \\left(\\sum_{i=1}^N m_i J_{Li}^T(q) J_{Li}(q) + J_{Ai}^T(q)\\,{}^0R_i(q)\\,{}^iI_{ci}\\,{}^0R_i^T(q)\\,J_{Ai}(q)\\right)\\dot q",
+        "Substituting the velocities into König's formula for each link: the matrix in parentheses is $M(q)$, built from the Jacobians above (plus $I_m n_r^2$ on the diagonal for each rotor).",
+        checks.at(Place::JacobianForm),
     );
     for k in 0..n {
         for j in k..n {
@@ -410,6 +450,24 @@ fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
                 check,
             );
         } else if total_len(ck) < 500 {
+            // The notes' construction: the Jacobian of the k-th column of M, its
+            // transpose and the derivative of M along q_k, when they fit on a line.
+            let dmk = DMatrix::from_fn(n, n, |i, j| d.dm[j][(i, k)].clone());
+            if n <= 3 && 2 * total_len(&dmk) + total_len(&d.dm[k]) < 500 {
+                p.step(
+                    format!(
+                        "\\frac{{\\partial M_{k1}}}{{\\partial q}} = {a}, \\qquad \\left(\\frac{{\\partial M_{k1}}}{{\\partial q}}\\right)^T = {at}, \\qquad \\frac{{\\partial M}}{{\\partial q_{k1}}} = {b}",
+                        k1 = k + 1,
+                        a = matrix(&dmk),
+                        at = matrix(&dmk.transpose()),
+                        b = matrix(&d.dm[k])
+                    ),
+                    format!(
+                        "Column $j$ of $\\partial M_{k1}/\\partial q$ is the derivative of the {k1}-th column of $M$ with respect to $q_j$; $\\partial M/\\partial q_{k1}$ differentiates every entry of $M$ with respect to $q_{k1}$.",
+                        k1 = k + 1
+                    ),
+                );
+            }
             p.step_checked_by(
                 format!("C_{} = {}", k + 1, matrix(ck)),
                 format!("Christoffel matrix of joint {}; it is symmetric.", k + 1),
@@ -456,6 +514,103 @@ fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     }
 }
 
+/// Lagrange's equations applied term by term, in the course notes' scalar form.
+fn euler_lagrange(p: &mut Page, d: &SymbolicData, checks: &Checks) {
+    let n = d.n;
+    p.section(
+        "The Euler–Lagrange equations",
+        Some("With the Lagrangian $L = T - U$, the motion of each joint obeys $\\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} - \\frac{\\partial L}{\\partial q_k} = u_k$, $k = 1, \\dots, N$, where $u_k$ is the non-conservative generalized force (active or dissipative) that does work on the coordinate $q_k$."),
+    );
+    p.step(
+        "L(q,\\dot q) = T(q,\\dot q) - U(q) = \\frac12 \\sum_{i,j} m_{ij}(q)\\,\\dot q_i \\dot q_j - U(q)",
+        "The Lagrangian, with the kinetic energy written through the elements of $M$.",
+    );
+    p.step(
+        "\\frac{\\partial L}{\\partial \\dot q_k} = \\sum_j m_{kj}\\dot q_j \\quad\\Rightarrow\\quad \\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} = \\sum_j m_{kj}\\ddot q_j + \\sum_{i,j} \\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i \\dot q_j, \\qquad \\frac{\\partial L}{\\partial q_k} = \\frac12 \\sum_{i,j}\\frac{\\partial m_{ij}}{\\partial q_k}\\dot q_i\\dot q_j - \\frac{\\partial U}{\\partial q_k}",
+        "$U$ does not depend on the velocities, and $M$ is symmetric; the time derivative acts on $m_{kj}(q(t))$ through the chain rule. The result is linear in the accelerations, quadratic in the velocities and nonlinear in the configuration.",
+    );
+    let short = n <= 3
+        && d.euler_lagrange.iter().all(|el| {
+            tex(&el.dl_dqd).len() + tex(&el.ddt_dl_dqd).len() + tex(&el.dl_dq).len() < 900
+        });
+    if short {
+        for (k, el) in d.euler_lagrange.iter().enumerate() {
+            let k1 = k + 1;
+            p.step(
+                equation(
+                    &format!("\\frac{{\\partial L}}{{\\partial \\dot q_{k1}}}"),
+                    &tex(&el.dl_dqd),
+                ),
+                format!("Joint {k1}: the generalized momentum, the derivative of $T$ with respect to $\\dot q_{k1}$."),
+            );
+            p.step(
+                equation(
+                    &format!("\\frac{{d}}{{dt}}\\frac{{\\partial L}}{{\\partial \\dot q_{k1}}}"),
+                    &tex(&el.ddt_dl_dqd),
+                ),
+                "Its time derivative along the motion: every $q_i$ inside it varies with $\\dot q_i$, every $\\dot q_i$ with $\\ddot q_i$.",
+            );
+            p.step(
+                equation(
+                    &format!("\\frac{{\\partial L}}{{\\partial q_{k1}}}"),
+                    &tex(&el.dl_dq),
+                ),
+                format!(
+                    "The derivative of $L = T - U$ with respect to $q_{k1}$ at constant velocities."
+                ),
+            );
+        }
+    }
+    p.step(
+        "\\sum_j m_{kj}\\ddot q_j + \\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} - \\frac12\\frac{\\partial m_{ij}}{\\partial q_k}\\right)\\dot q_i\\dot q_j + \\frac{\\partial U}{\\partial q_k} = u_k",
+        "Subtracting the two gives the $k$-th dynamic equation.",
+    );
+    p.step(
+        "\\sum_{i,j}\\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i\\dot q_j = \\frac12\\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j}\\right)\\dot q_i\\dot q_j \\quad\\Rightarrow\\quad \\sum_{i,j} c_{kij}\\,\\dot q_i\\dot q_j, \\quad c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)",
+        "The indices $i$ and $j$ of the double sum are mute: renaming one as the other does not change the sum, so it equals the average of the two orderings. With the $-\\frac12\\partial m_{ij}/\\partial q_k$ term this gives the Christoffel symbols of the first kind, symmetric in $i$ and $j$.",
+    );
+    let mut rows = Vec::new();
+    if short {
+        for (k, el) in d.euler_lagrange.iter().enumerate() {
+            let lhs = &el.ddt_dl_dqd - &el.dl_dq;
+            rows.push(format!("{} &= u_{}", tex(&lhs), k + 1));
+        }
+    }
+    if rows.is_empty() || rows.iter().map(String::len).sum::<usize>() > 900 {
+        p.step_checked_by(
+            "\\underbrace{\\sum_j m_{kj}(q)\\ddot q_j}_{\\text{inertial}} + \\underbrace{\\sum_{i,j} c_{kij}(q)\\dot q_i\\dot q_j}_{\\text{centrifugal and Coriolis}} + \\underbrace{\\frac{\\partial U}{\\partial q_k}}_{g_k(q)} = u_k, \\qquad k = 1, \\dots, N",
+            "The $k$-th equation in the notes' interpretation. For this robot the expansions of each term are long; the exact check below confirms that the equations computed directly from $T$ and $U$ equal the model assembled from $M$, the Christoffel symbols and $g$ in the next sections.",
+            checks.at(Place::EulerLagrange),
+        );
+    } else {
+        p.step_checked_by(
+            Display::aligned(rows),
+            "The equations of this robot, $\\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} - \\frac{\\partial L}{\\partial q_k} = u_k$; grouped as inertial, centrifugal and Coriolis, and gravity terms they are $\\sum_j m_{kj}\\ddot q_j + c_k + g_k = u_k$, with the entries of the next sections.",
+            checks.at(Place::EulerLagrange),
+        );
+    }
+}
+
+/// The energy balance: Ė = q̇ᵀ u, derived from the model.
+fn energy(p: &mut Page, checks: &Checks) {
+    p.section(
+        "Energy",
+        Some("The total energy $E = T + U = \\frac12 \\dot q^T M(q)\\dot q + U(q)$ changes only through the work of the non-conservative forces."),
+    );
+    p.step_checked_by(
+        "\\dot E = \\dot q^T M(q)\\ddot q + \\frac12 \\dot q^T \\dot M(q)\\dot q + \\frac{\\partial U}{\\partial q}\\dot q",
+        "Differentiating $E$ along the motion, using the symmetry of $M$.",
+        checks.at(Place::Energy),
+    );
+    p.step(
+        Display::aligned(vec![
+            "\\dot E &= \\dot q^T\\left(u - S(q,\\dot q)\\dot q - g(q)\\right) + \\frac12 \\dot q^T \\dot M \\dot q + \\dot q^T g(q)".to_owned(),
+            "&= \\dot q^T u + \\frac12 \\dot q^T\\left(\\dot M - 2S\\right)\\dot q = \\dot q^T u".to_owned(),
+        ]),
+        "Substituting $M\\ddot q = u - S\\dot q - g$ from the model. Any factorization $c = S\\dot q$ can be used here, because the quadratic form $\\dot q^T(\\dot M - 2S)\\dot q$ vanishes for all of them. With $u = 0$ the energy is constant; in general its rate equals the power of the non-conservative forces.",
+    );
+}
+
 fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     p.section(
         "Factorizations of c",
@@ -484,6 +639,16 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
             all,
         );
     }
+    let sv_text = if total_len(&d.s_vector) < 700 {
+        format!(" = {}", matrix(&d.s_vector))
+    } else {
+        String::new()
+    };
+    p.step_checked_by(
+        format!("S_v(q,\\dot q) = \\sum_i \\left(\\frac{{\\partial M_i}}{{\\partial q}} - \\frac12\\left(\\frac{{\\partial M_i}}{{\\partial q}}\\right)^T\\right)\\dot q_i{sv_text}"),
+        "The vector-format derivation of the notes' appendix writes $M = \\sum_i M_i e_i^T$ (its columns times the unit vectors), so that $\\frac{d}{dt}(M\\dot q) = M\\ddot q + \\sum_i \\frac{\\partial M_i}{\\partial q}\\dot q\\,\\dot q_i$ and $(\\partial L/\\partial q)^T = \\frac12\\sum_i (\\partial M_i/\\partial q)^T\\dot q_i\\,\\dot q - (\\partial U/\\partial q)^T$; collecting $\\dot q$ on the right gives this $S_v$, again with $c = S_v\\dot q$. Taking instead each row as $s_k^T = \\dot q^T C_k$ gives the Christoffel $S$ above.",
+        checks.at(Place::VectorForm),
+    );
     match &d.s_alt {
         Some(s_alt) => {
             let n_alt = &d.mdot - s_alt * Expr::int(2);
@@ -504,6 +669,11 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
                 "c(q,\\dot q) = S'(q,\\dot q)\\,\\dot q",
                 "Both factorizations reproduce the same velocity terms.",
                 checks.at(Place::AltC),
+            );
+            p.step_checked_by(
+                "\\dot q^T\\left(\\dot M - 2S'\\right)\\dot q = 0",
+                "Yet the energy balance below still holds with $S'$: the quadratic form is taken with the same $\\dot q$ that appears inside $\\dot M$ and $S'$, a weaker property than skew-symmetry, which asks $x^T(\\dot M - 2S)x = 0$ for every $x$.",
+                checks.at(Place::AltEnergy),
             );
         }
         None => p.step(
@@ -729,63 +899,65 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     let all: Vec<&Expr> = d.m.iter().collect();
     let base = facts::point_for(&values, &all, n);
     if n >= 2 {
+        let couplings = facts::couplings(d, &values);
         let mut lines = Vec::new();
         let mut words = Vec::new();
-        for k in 0..n {
-            for j in (k + 1)..n {
-                let e = &d.m[(k, j)];
-                if e.is_zero() {
-                    words.push(format!("$m_{{{}{}}} = 0$: at rest, a force at joint {} alone does not accelerate joint {} through the inertia coupling", k + 1, j + 1, j + 1, k + 1));
-                    continue;
-                }
-                lines.push(format!("m_{{{}{}}} = {}", k + 1, j + 1, tex(e)));
-                let dep = crate::lagrange::verify::joint_dependencies(e);
-                if dep.is_empty() {
-                    words.push(format!("$m_{{{}{}}}$ is a non-zero constant: the coupling between joints {} and {} is always present", k + 1, j + 1, k + 1, j + 1));
-                } else if dep.len() == 1 && facts::is_revolute(d, dep[0] as usize - 1) {
-                    let i = dep[0] as usize - 1;
-                    match facts::affine_trig(e, &base, i) {
-                        Some((a, b, c)) => {
-                            let zs = facts::trig_zeros(a, b, c);
-                            if zs.is_empty() {
-                                words.push(format!("$m_{{{}{}}}$ never vanishes with the file's values: the coupling is always present", k + 1, j + 1));
-                            } else {
-                                let z: Vec<String> = zs
-                                    .iter()
-                                    .map(|z| format!("$q_{} = {}$", i + 1, tex::angle(*z)))
-                                    .collect();
-                                words.push(format!("$m_{{{}{}}}$ vanishes only at {} (with the file's values), where the coupling disappears", k + 1, j + 1, z.join(" and ")));
-                            }
-                        }
-                        None => words.push(format!(
-                            "$m_{{{}{}}}$ varies with $q_{}$",
-                            k + 1,
-                            j + 1,
-                            i + 1
-                        )),
-                    }
-                } else {
-                    words.push(format!(
-                        "$m_{{{}{}}}$ depends on several joint variables",
-                        k + 1,
-                        j + 1
-                    ));
+        for cp in &couplings {
+            let (i, j) = (cp.from + 1, cp.to + 1);
+            let entry = format!("(M^{{-1}})_{{{j}{i}}}");
+            let cof = cp.cofactor.as_ref().map(tex);
+            if let Some(t) = &cof {
+                if n >= 3 && !matches!(cp.kind, facts::CouplingKind::Never) {
+                    lines.push(format!("\\operatorname{{adj}}(M)_{{{j}{i}}} = {t}"));
                 }
             }
+            words.push(match &cp.kind {
+                facts::CouplingKind::Never => format!("${entry} = 0$ identically: a force at joint {i} alone never accelerates joint {j} (nor the other way round)"),
+                facts::CouplingKind::Always => format!("${entry} \\ne 0$ for every configuration (with the file's values): joints {i} and {j} always accelerate each other"),
+                facts::CouplingKind::VanishesAt { joint, angles } => {
+                    let z: Vec<String> = angles
+                        .iter()
+                        .map(|z| format!("$q_{} = {}$", joint + 1, tex::angle(*z)))
+                        .collect();
+                    format!("${entry}$ vanishes only at {} (with the file's values, confirmed on the numeric $M^{{-1}}$): only there does a force at joint {i} leave joint {j} at rest", z.join(" and "))
+                }
+                facts::CouplingKind::Varies { joints } => {
+                    let js: Vec<String> = joints.iter().map(|k| format!("$q_{k}$")).collect();
+                    format!("${entry}$ depends on {}: the joints are coupled except on the configurations where it vanishes", js.join(", "))
+                }
+                facts::CouplingKind::Numeric { points, min_rel } => format!(
+                    "${entry}$ is non-zero at all {points} configurations tested with the file's values (smallest $|{entry}|$ relative to the largest entry of $M^{{-1}}$: ${}$)",
+                    tex::num(*min_rel)
+                ),
+            });
         }
-        p.step(
-            if lines.is_empty() {
-                Display::line("M(q) = \\mathrm{diag}(m_{11}, \\dots, m_{NN})")
-            } else if lines.iter().map(String::len).sum::<usize>() > 500 {
-                Display::line("u = M(q)\\ddot q \\quad (\\dot q = 0,\\ g = 0)")
-            } else {
-                Display::aligned(lines)
-            },
+        let why = if n == 2 {
             format!(
-                "Q3. At rest and without gravity, $u = M(q)\\ddot q$: a force at one joint accelerates the others through the off-diagonal entries of $M$ (for two joints, $\\ddot q_2 = -m_{{21}}u_1/\\det M$ when only $u_1$ acts). {}.",
+                "Q3. At rest and without gravity, $u = M(q)\\ddot q$, so $\\ddot q = M^{{-1}}u$: a force $u_1$ alone accelerates joint 2 by $\\ddot q_2 = (M^{{-1}})_{{21}}u_1 = -m_{{21}}u_1/\\det M$. {}.",
                 words.join("; ")
-            ),
-        );
+            )
+        } else {
+            format!(
+                "Q3. At rest and without gravity, $\\ddot q = M^{{-1}}(q)\\,u$: a force at joint $i$ alone accelerates joint $j$ by $(M^{{-1}})_{{ji}}u_i$, with $(M^{{-1}})_{{ji}} = \\operatorname{{adj}}(M)_{{ji}}/\\det M$. With three or more joints this entry, not $m_{{ji}}$, decides the coupling: $m_{{ji}} = 0$ does not stop joint $j$, which is still pushed through the other joints. {}.",
+                words.join("; ")
+            )
+        };
+        let math = if n == 2 {
+            Display::line(format!(
+                "\\ddot q = M^{{-1}}u, \\qquad (M^{{-1}})_{{21}} = -\\frac{{m_{{21}}}}{{\\det M}} = \\frac{{{}}}{{\\det M}}",
+                tex(&-d.m[(1, 0)].clone())
+            ))
+        } else if couplings
+            .iter()
+            .all(|c| c.kind == facts::CouplingKind::Never)
+        {
+            Display::line("M^{-1}(q) = \\mathrm{diag}\\left(\\frac{1}{m_{11}}, \\dots, \\frac{1}{m_{NN}}\\right)")
+        } else if lines.is_empty() || lines.iter().map(String::len).sum::<usize>() > 600 {
+            Display::line("\\ddot q = M^{-1}(q)\\,u = \\frac{\\operatorname{adj} M(q)}{\\det M(q)}\\,u \\quad (\\dot q = 0,\\ g = 0)")
+        } else {
+            Display::aligned(lines)
+        };
+        p.step(math, why);
     }
     // Q4
     p.step(

@@ -1,7 +1,7 @@
 //! The exact Lagrangian model: kinetic energy by König, M(q), g(q), Christoffel
 //! symbols, c, S, Ṁ, and the non-conservative terms.
 
-use nalgebra::{DMatrix, DVector, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix3xX, Vector3};
 
 use super::chain::SymbolicRobot;
 use crate::dynamics::{com_jacobians, potential_energy};
@@ -21,6 +21,26 @@ pub struct LinkTerms {
     pub omega_local: Vector3<Expr>,
     /// T_i = ½ m_i v_ciᵀ v_ci + ½ ^iω_iᵀ I_ci ^iω_i.
     pub kinetic: Expr,
+    /// The partial Jacobians J_Li(q), J_Ai(q) (3 × N, zero columns past joint i).
+    pub j_l: Matrix3xX<Expr>,
+    pub j_a: Matrix3xX<Expr>,
+    /// ^0R_i(q), the orientation of the link frame.
+    pub rotation: Matrix3<Expr>,
+    /// m_i and the constant ^iI_ci in the link frame.
+    pub mass: Expr,
+    pub inertia: Matrix3<Expr>,
+}
+
+/// The terms of the k-th Euler–Lagrange equation, d/dt(∂L/∂q̇_k) − ∂L/∂q_k = u_k, with
+/// L = T − U (course notes, "Applying Euler–Lagrange equations").
+#[derive(Debug, Clone)]
+pub struct EulerLagrangeTerms {
+    /// ∂L/∂q̇_k = Σ_j m_kj q̇_j.
+    pub dl_dqd: Expr,
+    /// d/dt(∂L/∂q̇_k) = Σ_j m_kj q̈_j + Σ_{i,j} ∂m_kj/∂q_i q̇_i q̇_j.
+    pub ddt_dl_dqd: Expr,
+    /// ∂L/∂q_k = ½ Σ_{i,j} ∂m_ij/∂q_k q̇_i q̇_j − ∂U/∂q_k.
+    pub dl_dq: Expr,
 }
 
 /// Everything the derivation states, as exact values.
@@ -52,6 +72,12 @@ pub struct SymbolicData {
     pub s_alt: Option<DMatrix<Expr>>,
     /// Ṁ = Σ_i ∂M/∂q_i q̇_i.
     pub mdot: DMatrix<Expr>,
+    /// The Euler–Lagrange equations applied to L = T − U, one entry per joint, computed
+    /// directly from T and U (not from M, C_k and g).
+    pub euler_lagrange: Vec<EulerLagrangeTerms>,
+    /// The factorization of the course notes' vector-format derivation (appendix):
+    /// S_v = Σ_i (∂M_i/∂q − ½ (∂M_i/∂q)ᵀ) q̇_i, with M_i the i-th column of M.
+    pub s_vector: DMatrix<Expr>,
     /// Viscous friction coefficient on the link side per joint: b_l + b_m n_r².
     pub damping: Vec<Option<Expr>>,
     /// Reduction ratio per joint with a motor.
@@ -93,6 +119,11 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
             omega,
             omega_local,
             kinetic,
+            j_l: jac.linear[i].clone(),
+            j_a: jac.angular[i].clone(),
+            rotation: r.clone(),
+            mass: link.mass.clone(),
+            inertia: link.inertia.clone(),
         });
     }
     let mut rotor_kinetic = Vec::with_capacity(n);
@@ -147,6 +178,26 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         mdot += d * qd[i].clone();
     }
     let s_alt = alternative_factorization(&dm, &qd, &s, &mdot);
+    let euler_lagrange = (0..n)
+        .map(|k| {
+            let dl_dqd = dt[k].clone();
+            // T is polynomial in q, q̇ and the trigonometric functions of q: its time
+            // derivative always exists.
+            let ddt_dl_dqd = dl_dqd.time_derivative().unwrap_or_else(|_| Expr::zero());
+            let dl_dq = t.diff_q(k as u32 + 1) - &g[k];
+            EulerLagrangeTerms {
+                dl_dqd,
+                ddt_dl_dqd,
+                dl_dq,
+            }
+        })
+        .collect();
+    // (∂M_i/∂q)_{kj} = ∂m_ki/∂q_j, so (S_v)_{kj} = Σ_i (∂m_ki/∂q_j − ½ ∂m_ji/∂q_k) q̇_i.
+    let s_vector = DMatrix::from_fn(n, n, |k, j| {
+        (0..n)
+            .map(|i| (&dm[j][(k, i)] - &half * &dm[k][(j, i)]) * &qd[i])
+            .sum::<Expr>()
+    });
 
     let n_r = chain
         .motors
@@ -182,6 +233,8 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         s,
         s_alt,
         mdot,
+        euler_lagrange,
+        s_vector,
         damping,
         n_r,
         tip_torque,
