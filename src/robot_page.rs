@@ -101,7 +101,7 @@ fn place(c: LagrangeCheck) -> Place {
     use LagrangeCheck as L;
     match c {
         L::KineticEnergy => Place::KineticEnergy,
-        L::MSymmetric | L::NumericM => Place::InertiaMatrix,
+        L::MSymmetric | L::NumericM | L::PositiveDefinite => Place::InertiaMatrix,
         L::NumericG => Place::Gravity,
         L::ChristoffelSymmetric | L::NumericChristoffel => Place::Christoffel,
         L::NumericC => Place::VelocityTerms,
@@ -383,13 +383,13 @@ fn inertia(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     if total_len(&d.m) < 600 {
         p.step_checked_by(
             format!("M(q) = {}", matrix(&d.m)),
-            "The robot inertia matrix: symmetric and positive definite for every $q$.",
+            "The robot inertia matrix: symmetric for every $q$ (an exact identity) and positive definite, as it must be since $T > 0$ for $\\dot q \\ne 0$ (checked numerically at the verification points).",
             checks.at(Place::InertiaMatrix),
         );
     } else {
         p.step_checked_by(
             "M(q) = M^T(q) \\succ 0",
-            "The robot inertia matrix is symmetric and positive definite for every $q$.",
+            "The robot inertia matrix is symmetric for every $q$ (an exact identity) and positive definite, as it must be since $T > 0$ for $\\dot q \\ne 0$ (checked numerically at the verification points).",
             checks.at(Place::InertiaMatrix),
         );
     }
@@ -906,10 +906,11 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
             let (i, j) = (cp.from + 1, cp.to + 1);
             let entry = format!("(M^{{-1}})_{{{j}{i}}}");
             let cof = cp.cofactor.as_ref().map(tex);
-            if let Some(t) = &cof {
-                if n >= 3 && !matches!(cp.kind, facts::CouplingKind::Never) {
-                    lines.push(format!("\\operatorname{{adj}}(M)_{{{j}{i}}} = {t}"));
-                }
+            if let Some(t) = &cof
+                && n >= 3
+                && !matches!(cp.kind, facts::CouplingKind::Never)
+            {
+                lines.push(format!("\\operatorname{{adj}}(M)_{{{j}{i}}} = {t}"));
             }
             words.push(match &cp.kind {
                 facts::CouplingKind::Never => format!("${entry} = 0$ identically: a force at joint {i} alone never accelerates joint {j} (nor the other way round)"),
@@ -951,9 +952,13 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
             .iter()
             .all(|c| c.kind == facts::CouplingKind::Never)
         {
-            Display::line("M^{-1}(q) = \\mathrm{diag}\\left(\\frac{1}{m_{11}}, \\dots, \\frac{1}{m_{NN}}\\right)")
+            Display::line(
+                "M^{-1}(q) = \\mathrm{diag}\\left(\\frac{1}{m_{11}}, \\dots, \\frac{1}{m_{NN}}\\right)",
+            )
         } else if lines.is_empty() || lines.iter().map(String::len).sum::<usize>() > 600 {
-            Display::line("\\ddot q = M^{-1}(q)\\,u = \\frac{\\operatorname{adj} M(q)}{\\det M(q)}\\,u \\quad (\\dot q = 0,\\ g = 0)")
+            Display::line(
+                "\\ddot q = M^{-1}(q)\\,u = \\frac{\\operatorname{adj} M(q)}{\\det M(q)}\\,u \\quad (\\dot q = 0,\\ g = 0)",
+            )
         } else {
             Display::aligned(lines)
         };
