@@ -6,7 +6,9 @@ use std::collections::BTreeMap;
 
 use dynbook::dynamics::{self, Data, NumericModel};
 use dynbook::exercise::grade::{Answer, Verdict, read_answers};
-use dynbook::exercise::{Expected, Key, KeySlot, Kind, Sheet, generate, grade, render, verify};
+use dynbook::exercise::{
+    Expected, Key, KeySlot, Kind, Sheet, Subject, generate, grade, render, verify,
+};
 use dynbook::symbolic::{Expr, Point, parse};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
@@ -16,9 +18,9 @@ use rand_chacha::ChaCha8Rng;
 fn files(sheet: &Sheet) -> Vec<String> {
     vec![
         render::markdown(sheet, false),
-        render::latex(sheet, false),
+        render::latex(sheet, false).unwrap(),
         render::markdown(sheet, true),
-        render::latex(sheet, true),
+        render::latex(sheet, true).unwrap(),
         render::key_json(sheet),
         render::moodle_xml(sheet),
     ]
@@ -85,7 +87,7 @@ fn reverify(sheet: &Sheet) -> usize {
     let mut checked = 0;
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     for ex in &sheet.exercises {
-        if let Some(body) = &ex.body
+        if let Some(body) = ex.subject.body()
             && ex.kind == Kind::PrimitiveInertia
         {
             let key = entries(&ex.slots[0]);
@@ -99,7 +101,9 @@ fn reverify(sheet: &Sheet) -> usize {
             );
             checked += 1;
         }
-        let Some(model) = &ex.robot else { continue };
+        let Some(model) = ex.subject.robot() else {
+            continue;
+        };
         let n = model.dof();
         for _ in 0..3 {
             let values: BTreeMap<String, f64> = model
@@ -162,7 +166,14 @@ fn every_key_entry_agrees_with_the_numeric_algorithms() {
 fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
     let s = generate(5, 3, &[Kind::NumericInstance]).unwrap();
     for ex in &s.exercises {
-        let model = ex.robot.as_ref().unwrap();
+        let Subject::NumericInstance {
+            robot: model,
+            q,
+            qd,
+        } = &ex.subject
+        else {
+            panic!("{}: not a numeric instance", ex.id)
+        };
         let values: BTreeMap<String, f64> = model
             .values
             .iter()
@@ -170,10 +181,9 @@ fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
             .collect();
         let nm = NumericModel::from_model(model, &values).unwrap();
         let mut data = Data::new(&nm);
-        let (q, qd) = ex.at.clone().unwrap();
-        let m = dynamics::crba(&nm, &mut data, &q).clone();
-        let c = dynamics::coriolis_vector(&nm, &mut data, &q, &qd).clone();
-        let g = dynamics::gravity(&nm, &mut data, &q).clone();
+        let m = dynamics::crba(&nm, &mut data, q).clone();
+        let c = dynamics::coriolis_vector(&nm, &mut data, q, qd).clone();
+        let g = dynamics::gravity(&nm, &mut data, q).clone();
         for slot in &ex.slots {
             let Expected::Number { value, .. } = slot.expected else {
                 panic!()
@@ -186,7 +196,8 @@ fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
             let want = match &name[..1] {
                 "m" => m[(idx[0], idx[1])],
                 "c" => c[idx[0]],
-                _ => g[idx[0]],
+                "g" => g[idx[0]],
+                other => panic!("{}: unexpected slot group {other}", slot.id),
             };
             // The key is printed with 6 decimals; the slot tolerance is 0.1 %.
             assert!(
@@ -202,7 +213,7 @@ fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
 fn a_deliberately_wrong_key_is_caught_by_the_verification() {
     let s = generate(2, 1, &[Kind::InertiaMatrix]).unwrap();
     let ex = &s.exercises[0];
-    let model = ex.robot.as_ref().unwrap();
+    let model = ex.subject.robot().unwrap();
     let mut key = entries(&ex.slots[0]);
     assert!(verify::check_robot(model, verify::Quantity::M, &key, 1).is_ok());
     key[0][0] = &key[0][0] * Expr::ratio(21, 20);
@@ -373,4 +384,35 @@ proptest! {
         let v = single(slot, text, &perturbed);
         prop_assert_eq!(v, Verdict::Wrong, "{} accepted for {}", perturbed, text);
     }
+}
+
+// ------------------------------------------------------------------ key format
+
+#[test]
+fn keys_written_before_the_kinds_were_typed_still_read_and_grade() {
+    // The snapshot key was written by the binary before `KeySlot.kind` became an enum.
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/snapshots/exercise-seed11-key.json"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let key: Key = serde_json::from_str(&text).unwrap();
+    assert_eq!(key.slots.len(), 46);
+    // Every kind occurs, each slot reads as the kind the generator gives it today.
+    for kind in Kind::ALL {
+        assert!(key.slots.iter().any(|s| s.kind == kind), "{}", kind.id());
+    }
+    let fresh = generate(11, 18, &[]).unwrap().key();
+    let kinds = |k: &Key| -> Vec<(String, Kind)> {
+        k.slots.iter().map(|s| (s.id.clone(), s.kind)).collect()
+    };
+    assert!(kinds(&key) == kinds(&fresh));
+    let report = grade(&key, &answers_from_key(&key), "answers.json").unwrap();
+    assert_eq!(report.score, report.max_score);
+    // An unknown kind is an error that names it and the known ones.
+    let bad = text.replacen("\"kind\": \"steiner\"", "\"kind\": \"stiener\"", 1);
+    assert_ne!(bad, text);
+    let e = serde_json::from_str::<Key>(&bad).unwrap_err().to_string();
+    assert!(e.contains("unknown exercise kind 'stiener'"), "{e}");
+    assert!(e.contains("numeric-instance"), "{e}");
 }

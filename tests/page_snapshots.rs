@@ -92,6 +92,7 @@ const REWORDED: &[&str] = &[
     // Issue 12: Q5 asks about entries of like units, not λ_max of a mixed-unit M.
     "Q5.",
     "\\lambda_{\\max}(M)",
+    "maximal and minimal at the configurations shown",
 ];
 
 /// Whether `old` appears in `new` in order, other lines allowed in between.
