@@ -17,12 +17,12 @@ use rand_chacha::ChaCha8Rng;
 
 fn files(sheet: &Sheet) -> Vec<String> {
     vec![
-        render::markdown(sheet, false),
+        render::markdown(sheet, false).unwrap(),
         render::latex(sheet, false).unwrap(),
-        render::markdown(sheet, true),
+        render::markdown(sheet, true).unwrap(),
         render::latex(sheet, true).unwrap(),
         render::key_json(sheet),
-        render::moodle_xml(sheet),
+        render::moodle_xml(sheet).unwrap(),
     ]
 }
 

@@ -55,6 +55,7 @@ proptest! {
                 Outcome::Numeric { max_rel_err, tol, .. } => max_rel_err <= tol,
                 Outcome::Exact => true,
                 Outcome::Positive { min, .. } => min > 0.0,
+                Outcome::Agree { .. } => true,
             });
             prop_assert!(within);
             // Every check made is shown on a step.

@@ -275,10 +275,6 @@ fn exercise_page(part: &str, seed: &str, kinds: &[&str]) -> Result<String, Strin
         kinds.len()
     };
     let sheet = crate::exercise::generate(seed, count, &kinds).map_err(|e| e.to_string())?;
-    let md = crate::exercise::render::markdown(&sheet, part == "solutions");
-    // Drop the page title and the generator line: the chapter has its own heading.
-    Ok(md
-        .split_once("\n## ")
-        .map(|(_, rest)| format!("## {rest}"))
-        .unwrap_or(md))
+    crate::exercise::render::markdown_fragment(&sheet, part == "solutions")
+        .map_err(|e| e.to_string())
 }

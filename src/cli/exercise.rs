@@ -65,12 +65,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     });
     let sheet = exercise::generate(args.seed.unwrap_or_default(), count, &kinds)?;
     let files = [
-        ("sheet.md", render::markdown(&sheet, false)),
+        ("sheet.md", render::markdown(&sheet, false)?),
         ("sheet.tex", render::latex(&sheet, false)?),
-        ("solutions.md", render::markdown(&sheet, true)),
+        ("solutions.md", render::markdown(&sheet, true)?),
         ("solutions.tex", render::latex(&sheet, true)?),
         ("key.json", render::key_json(&sheet)),
-        ("moodle.xml", render::moodle_xml(&sheet)),
+        ("moodle.xml", render::moodle_xml(&sheet)?),
     ];
     write_all(&args.out, &files)?;
     eprintln!(

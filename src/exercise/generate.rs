@@ -49,9 +49,10 @@ fn draw_exercise(
     seen: &mut BTreeSet<String>,
 ) -> Result<Exercise, ExerciseError> {
     let def = kind.definition();
-    let ctx = Ctx { id, kind };
     let mut last = String::new();
     for _ in 0..MAX_TRIES {
+        // A fresh context per try: checks of a discarded variant are not kept.
+        let ctx = Ctx::new(id, kind);
         match def.draw(&ctx, rng)? {
             Draw::Variant(variant) => {
                 let Variant {
@@ -70,6 +71,7 @@ fn draw_exercise(
                         solution,
                         slots,
                         subject,
+                        checks: ctx.checks.into_inner(),
                     });
                 }
                 last = "duplicate of an earlier exercise".to_owned();

@@ -272,6 +272,9 @@ pub struct Exercise {
     pub solution: Vec<Block>,
     pub slots: Vec<KeySlot>,
     pub subject: Subject,
+    /// The checks the key passed before the exercise was accepted, each with the id of
+    /// the slot it covers (shown on the solutions, never on the students' sheet).
+    pub checks: Vec<(String, crate::page::Check)>,
 }
 
 /// A generated, verified sheet.

@@ -112,15 +112,32 @@ pub fn numeric(
     }
 }
 
+impl Quantity {
+    /// The numeric algorithm the key of this quantity is compared with, in words.
+    pub fn algorithm(self) -> String {
+        match self {
+            Quantity::M => "the composite-rigid-body algorithm".to_owned(),
+            Quantity::G => "the Newton–Euler gravity pass".to_owned(),
+            Quantity::C(k) => format!(
+                "the numeric Christoffel symbols $C_{}$ of the closed-form $\\partial M/\\partial q$",
+                k + 1
+            ),
+            Quantity::Coriolis => "the numeric Coriolis vector".to_owned(),
+            Quantity::MDot => "the numeric $\\dot M$".to_owned(),
+        }
+    }
+}
+
 /// Compares the key `entries` (row-major, parsed from their text) of `what` with the
-/// numeric algorithm at [`POINTS`] random points.
+/// numeric algorithm at [`POINTS`] random points; the largest relative error.
 pub fn check_robot(
     model: &Model,
     what: Quantity,
     entries: &[Vec<Expr>],
     seed: u64,
-) -> Result<(), String> {
+) -> Result<f64, String> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut worst: f64 = 0.0;
     for _ in 0..POINTS {
         let (values, q, qd, point) = random_point(model, &mut rng, false);
         let nm = NumericModel::from_model(model, &values).map_err(|e| e.to_string())?;
@@ -142,16 +159,17 @@ pub fn check_robot(
                         num[(r, c)]
                     ));
                 }
+                worst = worst.max(err);
             }
         }
     }
-    Ok(())
+    Ok(worst)
 }
 
 /// Compares a rigid-body inertia matrix about the point at `-shift` from the CoM (i.e.
 /// the CoM is at `shift` from the point) with quadrature of ∫ (ρᵀρ E − ρ ρᵀ) dm,
 /// ρ = shift + r.
-pub fn check_inertia(body: &Body, shift: &Vector3<f64>, key: &Matrix3<f64>) -> Result<(), String> {
+pub fn check_inertia(body: &Body, shift: &Vector3<f64>, key: &Matrix3<f64>) -> Result<f64, String> {
     let num: Matrix3<f64> = quadrature::integrate(body, |r| {
         let p = shift + r;
         Matrix3::identity() * p.dot(&p) - p * p.transpose()
@@ -163,7 +181,7 @@ pub fn check_inertia(body: &Body, shift: &Vector3<f64>, key: &Matrix3<f64>) -> R
             "inertia key differs from quadrature (relative error {err:.2e})"
         ));
     }
-    Ok(())
+    Ok(err)
 }
 
 /// Compares a kinetic energy with quadrature of ∫ ½ |v_c + ω × r|² dm.
@@ -172,7 +190,7 @@ pub fn check_kinetic(
     v_c: &Vector3<f64>,
     omega: &Vector3<f64>,
     key: f64,
-) -> Result<(), String> {
+) -> Result<f64, String> {
     let num: f64 = quadrature::integrate(body, |r| {
         let v = v_c + omega.cross(r);
         0.5 * v.dot(&v)
@@ -183,5 +201,5 @@ pub fn check_kinetic(
             "kinetic energy key {key} differs from quadrature {num} (relative error {err:.2e})"
         ));
     }
-    Ok(())
+    Ok(err)
 }

@@ -44,7 +44,9 @@ impl Serialize for JsonCheck<'_> {
         };
         let (exact, err, tol, points) = match c.outcome {
             Outcome::Exact => (true, 0.0, 0.0, 0),
-            Outcome::Positive { points, .. } => (false, 0.0, 0.0, points),
+            Outcome::Positive { points, .. } | Outcome::Agree { points } => {
+                (false, 0.0, 0.0, points)
+            }
             Outcome::Numeric {
                 points,
                 max_rel_err,

@@ -114,6 +114,9 @@ pub enum Outcome {
     /// A quantity that must be positive, evaluated numerically at `points` points: its
     /// smallest value found (dimensionless).
     Positive { points: usize, min: f64 },
+    /// Qualitative answers (which variables, whether a term is present) derived exactly
+    /// and numerically, found to agree at `points` points.
+    Agree { points: usize },
 }
 
 /// The record of one check that passed.
@@ -140,7 +143,7 @@ impl Check {
         match self.outcome {
             Outcome::Exact => 0.0,
             Outcome::Numeric { max_rel_err, .. } => max_rel_err,
-            Outcome::Positive { .. } => 0.0,
+            Outcome::Positive { .. } | Outcome::Agree { .. } => 0.0,
         }
     }
 }

@@ -92,11 +92,29 @@ pub struct AnswerSlot {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Block {
-    Prose { text: Prose },
-    Math { math: Display },
-    Table { table: Table },
-    Step { step: Step },
-    Answer { slot: AnswerSlot },
+    Prose {
+        text: Prose,
+    },
+    Math {
+        math: Display,
+    },
+    Table {
+        table: Table,
+    },
+    Step {
+        step: Step,
+    },
+    Answer {
+        slot: AnswerSlot,
+    },
+    /// A bulleted list.
+    List {
+        items: Vec<Prose>,
+    },
+    /// The checks of [`Page::checks`] that cover the blocks before it (e.g. a key).
+    Verified {
+        checks: Vec<CheckId>,
+    },
 }
 
 /// A titled group of blocks.
@@ -203,11 +221,11 @@ impl Page {
         self.sections
             .iter()
             .flat_map(|s| s.blocks.iter())
-            .filter_map(|b| match b {
-                Block::Step { step } => Some(step.checks.iter().copied()),
-                _ => None,
+            .flat_map(|b| match b {
+                Block::Step { step } => step.checks.clone(),
+                Block::Verified { checks } => checks.clone(),
+                _ => Vec::new(),
             })
-            .flatten()
     }
 
     /// All steps, in order.

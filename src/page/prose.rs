@@ -24,6 +24,10 @@ pub enum Inline {
     User(String),
     /// Inline math (LaTeX, without delimiters).
     Math(String),
+    /// A code span of dynbook's own text (an answer-slot name, a command).
+    Code(String),
+    /// Strong emphasis of dynbook's own text (`**Key.**`).
+    Strong(String),
 }
 
 /// Running text: a sequence of text and inline-math parts.
@@ -31,20 +35,18 @@ pub enum Inline {
 pub struct Prose(pub Vec<Inline>);
 
 impl Prose {
-    /// dynbook's own prose, inline math between `$` signs (an unmatched `$` stays text).
+    /// dynbook's own prose: inline math between `$` signs, code spans between
+    /// backticks and strong emphasis between `**` (an unmatched delimiter stays text).
     pub fn trusted(s: &str) -> Prose {
-        Prose(
-            split_math(s)
-                .into_iter()
-                .map(|(math, part)| {
-                    if math {
-                        Inline::Math(part.to_owned())
-                    } else {
-                        Inline::Text(part.to_owned())
-                    }
-                })
-                .collect(),
-        )
+        let mut out = Vec::new();
+        for (math, part) in split_math(s) {
+            if math {
+                out.push(Inline::Math(part.to_owned()));
+            } else {
+                split_spans(part, &mut out);
+            }
+        }
+        Prose(out)
     }
 
     /// Text from a user file, with no math at all.
@@ -84,7 +86,11 @@ impl Prose {
     /// No text at all.
     pub fn is_empty(&self) -> bool {
         self.0.iter().all(|p| match p {
-            Inline::Text(s) | Inline::User(s) | Inline::Math(s) => s.is_empty(),
+            Inline::Text(s)
+            | Inline::User(s)
+            | Inline::Math(s)
+            | Inline::Code(s)
+            | Inline::Strong(s) => s.is_empty(),
         })
     }
 
@@ -96,6 +102,8 @@ impl Prose {
             .map(|p| match p {
                 Inline::Text(s) | Inline::User(s) => s.clone(),
                 Inline::Math(m) => format!("${m}$"),
+                Inline::Code(c) => format!("`{c}`"),
+                Inline::Strong(t) => format!("**{t}**"),
             })
             .collect()
     }
@@ -109,6 +117,8 @@ impl Prose {
                 Inline::Text(s) => s.clone(),
                 Inline::User(s) => escape_markdown(s),
                 Inline::Math(m) => format!("${m}$"),
+                Inline::Code(c) => format!("`{c}`"),
+                Inline::Strong(t) => format!("**{t}**"),
             })
             .collect();
         s.trim().to_owned()
@@ -122,6 +132,8 @@ impl Prose {
             .map(|p| match p {
                 Inline::Text(s) | Inline::User(s) => super::tex::escape(s),
                 Inline::Math(m) => format!("\\({m}\\)"),
+                Inline::Code(c) => format!("\\texttt{{{}}}", super::tex::escape(c)),
+                Inline::Strong(t) => format!("\\textbf{{{}}}", super::tex::escape(t)),
             })
             .collect();
         s.trim().to_owned()
@@ -135,6 +147,8 @@ impl Prose {
             .map(|p| match p {
                 Inline::Text(s) | Inline::User(s) => escape_html(s),
                 Inline::Math(m) => format!("\\({}\\)", escape_html(m)),
+                Inline::Code(c) => format!("<code>{}</code>", escape_html(c)),
+                Inline::Strong(t) => format!("<strong>{}</strong>", escape_html(t)),
             })
             .collect();
         s.trim().to_owned()
@@ -162,6 +176,40 @@ pub fn split_math(s: &str) -> Vec<(bool, &str)> {
         out.push((false, rest));
     }
     out
+}
+
+/// Splits dynbook's own text into plain text, `code` spans and `**strong**` spans.
+fn split_spans(s: &str, out: &mut Vec<Inline>) {
+    let mut rest = s;
+    let mut text = String::new();
+    while !rest.is_empty() {
+        if let Some(body) = rest.strip_prefix("**")
+            && let Some(end) = body.find("**")
+        {
+            flush(&mut text, out);
+            out.push(Inline::Strong(body[..end].to_owned()));
+            rest = &body[end + 2..];
+            continue;
+        }
+        if let Some(body) = rest.strip_prefix('`')
+            && let Some(end) = body.find('`')
+        {
+            flush(&mut text, out);
+            out.push(Inline::Code(body[..end].to_owned()));
+            rest = &body[end + 1..];
+            continue;
+        }
+        let c = rest.chars().next().unwrap_or(' ');
+        text.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    flush(&mut text, out);
+}
+
+fn flush(text: &mut String, out: &mut Vec<Inline>) {
+    if !text.is_empty() {
+        out.push(Inline::Text(std::mem::take(text)));
+    }
 }
 
 /// Escapes user text for Markdown read by the workbook: a backslash and a dollar (which

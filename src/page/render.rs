@@ -70,6 +70,10 @@ const TEMPLATES: &[(&str, &str)] = &[
         "preamble.tex",
         include_str!("../../templates/preamble.tex.tera"),
     ),
+    (
+        "moodle.xml",
+        include_str!("../../templates/moodle.xml.tera"),
+    ),
 ];
 
 fn tera() -> &'static Tera {
@@ -144,6 +148,12 @@ enum BlockView {
         label: String,
         solution: Option<String>,
     },
+    List {
+        items: Vec<String>,
+    },
+    Verified {
+        checks: Vec<CheckView>,
+    },
 }
 
 #[derive(Serialize)]
@@ -175,12 +185,22 @@ fn check_view(format: Format, c: &Check) -> CheckView {
             tolerance: String::new(),
             found: None,
         },
+        Outcome::Agree { points } => CheckView {
+            exact: false,
+            what: format!("{what} at {points} random points"),
+            rel_error: String::new(),
+            tolerance: String::new(),
+            found: Some("the exact and the numeric answers agree".to_owned()),
+        },
         Outcome::Positive { points, min } => CheckView {
             exact: false,
             what: format!("{what} at {points} random points"),
             rel_error: String::new(),
             tolerance: String::new(),
-            found: Some(tex::num(min)),
+            found: Some(format.prose(&Prose::trusted(&format!(
+                "smallest value ${}$",
+                tex::num(min)
+            )))),
         },
         Outcome::Numeric {
             points,
@@ -255,6 +275,22 @@ fn view(page: &Page, format: Format, standalone: bool) -> Result<PageView, Rende
                     label: format.prose(&slot.label),
                     solution: slot.solution.as_ref().map(tex::display),
                 },
+                Block::List { items } => BlockView::List {
+                    items: items.iter().map(|p| format.prose(p)).collect(),
+                },
+                Block::Verified { checks: ids } => {
+                    let mut checks = Vec::new();
+                    for id in ids {
+                        let c = page.check(*id).ok_or_else(|| RenderError::MissingCheck {
+                            page: page.id.clone(),
+                            id: *id,
+                        })?;
+                        shown += 1;
+                        max_rel = max_rel.max(c.max_rel_err());
+                        checks.push(check_view(format, c));
+                    }
+                    BlockView::Verified { checks }
+                }
             };
             blocks.push(bv);
         }

@@ -75,7 +75,7 @@ mod tests {
     fn the_recipe_kind_gives_a_verified_gradable_sheet() {
         let sheet = generate(3, 4, &[Kind::Demo]).unwrap();
         assert_eq!(sheet.exercises.len(), 4);
-        let md = render::markdown(&sheet, true);
+        let md = render::markdown(&sheet, true).unwrap();
         assert!(md.contains("Kinetic energy of a point mass [demo]"), "{md}");
         let key = sheet.key();
         let json = render::key_json(&sheet);

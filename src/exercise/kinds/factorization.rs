@@ -1,5 +1,6 @@
 //! Is a proposed S(q, q̇) a factorization c = S q̇, and is Ṁ − 2S skew-symmetric?
 
+use crate::page::Outcome;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -83,6 +84,7 @@ impl ExerciseKind for Factorization {
         // the numeric Ṁ, at random points.
         let mut vrng = ChaCha8Rng::seed_from_u64(r.seed);
         let (mut num_valid, mut num_skew) = (true, true);
+        let mut worst: f64 = 0.0;
         for _ in 0..verify::POINTS {
             let (values, q, qdv, point) = verify::random_point(model, &mut vrng, false);
             let nm = NumericModel::from_model(model, &values)
@@ -97,6 +99,7 @@ impl ExerciseKind for Factorization {
                     .fold(0.0, f64::max)
                     * (1.0 + qdv.iter().map(|x| x.abs()).sum::<f64>());
             let sq = &sn * DVector::from_column_slice(&qdv);
+            worst = (0..n).fold(worst, |w, i| w.max((sq[i] - c[(i, 0)]).abs() / scale));
             if (0..n).any(|i| (sq[i] - c[(i, 0)]).abs() > verify::VERIFY_TOL * scale) {
                 num_valid = false;
             }
@@ -112,6 +115,24 @@ impl ExerciseKind for Factorization {
                     "exact (valid {valid}, skew {skew}) and numeric (valid {num_valid}, skew {num_skew}) disagree"
                 ),
             ));
+        }
+        ctx.record(
+            ctx.id,
+            "whether $S\\dot q = c$ and whether $\\dot M - 2S$ is skew-symmetric, exactly and against the numeric Coriolis vector and $\\dot M$",
+            Outcome::Agree {
+                points: verify::POINTS,
+            },
+        );
+        if valid {
+            ctx.record(
+                ctx.id,
+                "$S\\dot q$ against the numeric Coriolis vector",
+                Outcome::Numeric {
+                    points: verify::POINTS,
+                    max_rel_err: worst,
+                    tol: verify::VERIFY_TOL,
+                },
+            );
         }
         let mut statement = r.statement;
         statement.push(Block::Text("Its inertia matrix is".to_owned()));

@@ -1,6 +1,7 @@
 //! König: the kinetic energy of a body from the velocity of its CoM and its angular
 //! velocity.
 
+use crate::page::Outcome;
 use nalgebra::Vector3;
 use rand_chacha::ChaCha8Rng;
 
@@ -39,8 +40,17 @@ impl ExerciseKind for Koenig {
         let slot = ctx.number_slot("T", "kinetic energy T in J", tv, Some(&t));
         verify::roundtrip(&t.to_text(), &t).map_err(|d| ctx.verification(&slot.id, d))?;
         let f = |k: &[i64; 3]| Vector3::new(k[0] as f64, k[1] as f64, k[2] as f64) / 100.0;
-        verify::check_kinetic(&b.body, &f(&kv), &f(&kw), tv)
+        let err = verify::check_kinetic(&b.body, &f(&kv), &f(&kw), tv)
             .map_err(|d| ctx.verification(&slot.id, d))?;
+        ctx.record(
+            &slot.id,
+            "the key against exact quadrature of $\\frac12\\int_B |v_c + \\omega \\times r|^2 dm$",
+            Outcome::Numeric {
+                points: 1,
+                max_rel_err: err,
+                tol: verify::VERIFY_TOL,
+            },
+        );
         Ok(Draw::Variant(Box::new(Variant {
             statement: vec![Block::Text(format!(
                 "Consider {}. Its centre of mass moves with $v_c = {}$ m/s and it rotates with $\\omega = {}$ rad/s, both in the body frame. Give its kinetic energy $T$ (slot `{}`, in J, 0.1 % tolerance).",

@@ -29,6 +29,7 @@ use super::verify::{self, Quantity};
 use super::{
     Block, Entry, ExerciseError, Expected, KeySlot, Kind, NUMBER_REL_TOL, SYMBOLIC_TOL, Subject,
 };
+use crate::page::{Check, CheckId, Outcome, Prose};
 use crate::robot::Model;
 use crate::symbolic::{Expr, Symbol};
 
@@ -65,13 +66,38 @@ pub struct Variant {
 }
 
 /// The exercise being drawn: its id (`e3`) and kind, for slot ids and errors.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Ctx<'a> {
     pub id: &'a str,
     pub kind: Kind,
+    /// The checks the key passed while this variant was drawn, with the slot each covers.
+    pub checks: std::cell::RefCell<Vec<(String, Check)>>,
 }
 
-impl Ctx<'_> {
+impl<'a> Ctx<'a> {
+    /// A fresh context for drawing exercise `id` of kind `kind`.
+    pub fn new(id: &'a str, kind: Kind) -> Self {
+        Ctx {
+            id,
+            kind,
+            checks: Default::default(),
+        }
+    }
+
+    /// Records a check that slot `slot` passed.
+    pub fn record(&self, slot: &str, what: &str, outcome: Outcome) {
+        let mut checks = self.checks.borrow_mut();
+        let id = CheckId::Local(checks.len() as u32);
+        checks.push((
+            slot.to_owned(),
+            Check {
+                id,
+                what: Prose::trusted(what),
+                outcome,
+            },
+        ));
+    }
+
     /// The slot id `<exercise>-<name>`, e.g. `e3-M`.
     pub fn slot_id(&self, name: &str) -> String {
         format!("{}-{name}", self.id)
@@ -212,7 +238,18 @@ impl Ctx<'_> {
         seed: u64,
     ) -> Result<(), ExerciseError> {
         let entries = self.parsed_entries(slot, m)?;
-        verify::check_robot(model, what, &entries, seed).map_err(|d| self.verification(&slot.id, d))
+        let err = verify::check_robot(model, what, &entries, seed)
+            .map_err(|d| self.verification(&slot.id, d))?;
+        self.record(
+            &slot.id,
+            &format!("the key of `{}` against {}", slot.id, what.algorithm()),
+            Outcome::Numeric {
+                points: verify::POINTS,
+                max_rel_err: err,
+                tol: verify::VERIFY_TOL,
+            },
+        );
+        Ok(())
     }
 }
 

@@ -1,5 +1,6 @@
 //! M, c and g of a random robot with numeric parameters, evaluated at a given (q, q̇).
 
+use crate::page::Outcome;
 use std::collections::BTreeMap;
 
 use rand::Rng;
@@ -57,6 +58,8 @@ impl ExerciseKind for NumericInstance {
         ];
         for (name, what, m, sym) in groups {
             let num = verify::numeric(&nm, &mut data, what, &q, &qd);
+            let mut worst: f64 = 0.0;
+            let mut group_slots = Vec::new();
             for r in 0..m.nrows() {
                 for c in 0..m.ncols() {
                     if sym && c < r {
@@ -69,6 +72,8 @@ impl ExerciseKind for NumericInstance {
                         .eval(&point)
                         .map_err(|e| ctx.verification(&slot_id, e.to_string()))?;
                     let scale = 1.0 + m[(r, c)].eval_magnitude(&point).unwrap_or(v.abs());
+                    worst = worst.max((v - num[(r, c)]).abs() / scale);
+                    group_slots.push(slot_id.clone());
                     if (v - num[(r, c)]).abs() > verify::VERIFY_TOL * scale {
                         return Err(ctx.verification(
                             &slot_id,
@@ -87,6 +92,21 @@ impl ExerciseKind for NumericInstance {
                         None,
                     ));
                 }
+            }
+            // One check per quantity, shown once with its last entry.
+            if let Some(last) = group_slots.last() {
+                ctx.record(
+                    last,
+                    &format!(
+                        "the exact ${name}$ at this state against {}",
+                        what.algorithm()
+                    ),
+                    Outcome::Numeric {
+                        points: 1,
+                        max_rel_err: worst,
+                        tol: verify::VERIFY_TOL,
+                    },
+                );
             }
         }
         let mut statement = describe(&model, true);

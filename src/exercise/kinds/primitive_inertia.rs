@@ -1,5 +1,6 @@
 //! The inertia matrix I_c of a homogeneous primitive body about its CoM.
 
+use crate::page::Outcome;
 use nalgebra::Vector3;
 use rand_chacha::ChaCha8Rng;
 
@@ -34,8 +35,17 @@ impl ExerciseKind for PrimitiveInertia {
             0,
         );
         ctx.parsed_entries(&slot, &i_c)?;
-        verify::check_inertia(&b.body, &Vector3::zeros(), &to_f64(&b.i_c))
+        let err = verify::check_inertia(&b.body, &Vector3::zeros(), &to_f64(&b.i_c))
             .map_err(|d| ctx.verification(&slot.id, d))?;
+        ctx.record(
+            &slot.id,
+            "the key against exact quadrature of $\\int_B (r^Tr E - r r^T)\\,dm$",
+            Outcome::Numeric {
+                points: 1,
+                max_rel_err: err,
+                tol: verify::VERIFY_TOL,
+            },
+        );
         Ok(Draw::Variant(Box::new(Variant {
             statement: vec![Block::Text(format!(
                 "Consider {}. Give its inertia matrix $I_c$ about the centre of mass, in the body frame whose axes are the axes of symmetry (answer slot `{}`, a 3×3 matrix in kg m²).",

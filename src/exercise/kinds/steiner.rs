@@ -1,5 +1,6 @@
 //! Steiner: the inertia matrix of a body about a point shifted from its CoM.
 
+use crate::page::Outcome;
 use nalgebra::Vector3;
 use rand_chacha::ChaCha8Rng;
 
@@ -42,8 +43,17 @@ impl ExerciseKind for Steiner {
         );
         ctx.parsed_entries(&slot, &dyn_m(&i_o))?;
         let shift = Vector3::new(k[0] as f64, k[1] as f64, k[2] as f64) / 100.0;
-        verify::check_inertia(&b.body, &shift, &to_f64(&i_o))
+        let err = verify::check_inertia(&b.body, &shift, &to_f64(&i_o))
             .map_err(|d| ctx.verification(&slot.id, d))?;
+        ctx.record(
+            &slot.id,
+            "the key against exact quadrature of $\\int_B (\\rho^T\\rho E - \\rho\\rho^T)\\,dm$ about $O$",
+            Outcome::Numeric {
+                points: 1,
+                max_rel_err: err,
+                tol: verify::VERIFY_TOL,
+            },
+        );
         Ok(Draw::Variant(Box::new(Variant {
             statement: vec![Block::Text(format!(
                 "Consider {}. Its centre of mass lies at $r = {}$ m from a point $O$, in axes parallel to the body axes. Give the inertia matrix $I_O$ about $O$ in these axes (slot `{}`, 3×3, kg m²).",

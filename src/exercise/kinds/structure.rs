@@ -1,6 +1,7 @@
 //! The course notes' structural questions Q1–Q3 for a random robot: which joints M(q)
 //! depends on, whether Coriolis terms are present, whether joint 1 couples to joint 2.
 
+use crate::page::Outcome;
 use std::collections::BTreeSet;
 
 use rand::SeedableRng;
@@ -73,6 +74,13 @@ impl ExerciseKind for Structure {
                 "exact facts and the numeric algorithms disagree".into(),
             ));
         }
+        ctx.record(
+            ctx.id,
+            "the answers to Q1–Q3 read off the exact model against the numeric $M$ and Christoffel symbols",
+            Outcome::Agree {
+                points: verify::POINTS,
+            },
+        );
         let mut statement = r.statement;
         statement.push(Block::Text(format!(
             "Without computing the whole model: (Q1) which joint variables does $M(q)$ depend on? (slot `{id}-Q1`, e.g. `q2, q3` or `none`) (Q2) are Coriolis terms ($c_{{kij}} \\neq 0$ with $i \\neq j$) present? (slot `{id}-Q2`, yes/no) (Q3) starting from rest, does a force $u_1$ at joint 1 alone accelerate joint 2 at a generic configuration, i.e. is $m_{{12}} \\neq 0$? (slot `{id}-Q3`, yes/no)"
