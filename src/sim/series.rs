@@ -21,13 +21,7 @@ pub struct TimeSeries {
 /// `f64`, in plain notation for `1e-4 ≤ |x| < 1e15` and in exponent notation otherwise;
 /// `-0` is written `0`. The same input gives the same bytes on every platform.
 pub fn format_number(x: f64) -> String {
-    if x == 0.0 {
-        "0".to_owned()
-    } else if (1e-4..1e15).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
+    crate::number::format(x, crate::number::Style::RoundTrip)
 }
 
 impl TimeSeries {

@@ -268,12 +268,7 @@ pub fn params_of<'a>(exprs: impl IntoIterator<Item = &'a Expr>) -> Vec<String> {
 
 /// Fixed-point text of a numeric key (6 decimals: well below the 0.1 % tolerance).
 pub fn number_text(v: f64) -> String {
-    let t = format!("{v:.6}");
-    if t == "-0.000000" {
-        "0.000000".to_owned()
-    } else {
-        t
-    }
+    crate::number::format(v, crate::number::Style::Fixed6)
 }
 
 /// `q2, q3`, or `none` for no joint.
