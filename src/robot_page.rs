@@ -267,7 +267,12 @@ fn setup(p: &mut Page, model: &Model, d: &SymbolicData) {
     }
     p.step(
         format!(
-            "\\begin{{array}}{{cc|cccc}} i & \\text{{joint}} & a_i & \\alpha_i & d_i & \\theta_i \\\\ \\hline {} \\end{{array}}",
+            "\\begin{{array}}{{cc|cccc}} i & \\text{{joint}} & {} & d_i & \\theta_i \\\\ \\hline {} \\end{{array}}",
+            match model.convention {
+                // Modified DH: a and α of row i belong to the axis of joint i − 1.
+                DhConvention::Modified => "a_{i-1} & \\alpha_{i-1}",
+                DhConvention::Standard => "a_i & \\alpha_i",
+            },
             rows.join(" ")
         ),
         "The DH table: each revolute joint adds its variable to $\\theta_i$, each prismatic joint to $d_i$.",
