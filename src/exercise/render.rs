@@ -162,20 +162,10 @@ pub fn key_json(sheet: &Sheet) -> String {
     s
 }
 
-/// XML character escaping for text and attribute values.
+/// XML character escaping for text and attribute values (control characters, which
+/// XML 1.0 forbids, become spaces).
 pub fn escape_xml(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            c => out.push(c),
-        }
-    }
-    out
+    crate::page::prose::escape_html(s)
 }
 
 #[derive(Serialize)]

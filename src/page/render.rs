@@ -221,6 +221,23 @@ fn check_view(format: Format, c: &Check) -> CheckView {
 }
 
 fn view(page: &Page, format: Format, standalone: bool) -> Result<PageView, RenderError> {
+    // The records of the checks `ids`, counted as shown; a missing record is an error.
+    let resolve = |ids: &[CheckId],
+                   shown: &mut usize,
+                   max_rel: &mut f64|
+     -> Result<Vec<CheckView>, RenderError> {
+        ids.iter()
+            .map(|id| {
+                let c = page.check(*id).ok_or_else(|| RenderError::MissingCheck {
+                    page: page.id.clone(),
+                    id: *id,
+                })?;
+                *shown += 1;
+                *max_rel = max_rel.max(c.max_rel_err());
+                Ok(check_view(format, c))
+            })
+            .collect()
+    };
     let mut sections = Vec::new();
     let mut shown = 0usize;
     let mut max_rel: f64 = 0.0;
@@ -246,16 +263,7 @@ fn view(page: &Page, format: Format, standalone: bool) -> Result<PageView, Rende
                 },
                 Block::Step { step } => {
                     number += 1;
-                    let mut checks = Vec::new();
-                    for id in &step.checks {
-                        let c = page.check(*id).ok_or_else(|| RenderError::MissingCheck {
-                            page: page.id.clone(),
-                            id: *id,
-                        })?;
-                        shown += 1;
-                        max_rel = max_rel.max(c.max_rel_err());
-                        checks.push(check_view(format, c));
-                    }
+                    let checks = resolve(&step.checks, &mut shown, &mut max_rel)?;
                     let sv = StepView {
                         number,
                         math: tex::display(&step.math),
@@ -278,19 +286,9 @@ fn view(page: &Page, format: Format, standalone: bool) -> Result<PageView, Rende
                 Block::List { items } => BlockView::List {
                     items: items.iter().map(|p| format.prose(p)).collect(),
                 },
-                Block::Verified { checks: ids } => {
-                    let mut checks = Vec::new();
-                    for id in ids {
-                        let c = page.check(*id).ok_or_else(|| RenderError::MissingCheck {
-                            page: page.id.clone(),
-                            id: *id,
-                        })?;
-                        shown += 1;
-                        max_rel = max_rel.max(c.max_rel_err());
-                        checks.push(check_view(format, c));
-                    }
-                    BlockView::Verified { checks }
-                }
+                Block::Verified { checks } => BlockView::Verified {
+                    checks: resolve(checks, &mut shown, &mut max_rel)?,
+                },
             };
             blocks.push(bv);
         }
