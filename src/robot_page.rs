@@ -468,7 +468,7 @@ fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
                         b = matrix(&d.dm[k])
                     ),
                     format!(
-                        "Column $j$ of $\\partial M_{k1}/\\partial q$ is the derivative of the {k1}-th column of $M$ with respect to $q_j$; $\\partial M/\\partial q_{k1}$ differentiates every entry of $M$ with respect to $q_{k1}$.",
+                        "Column $j$ of $\\partial M_{k1}/\\partial q$ is the derivative of column {k1} of $M$ with respect to $q_j$; $\\partial M/\\partial q_{k1}$ differentiates every entry of $M$ with respect to $q_{k1}$.",
                         k1 = k + 1
                     ),
                 );
