@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use nalgebra::{DMatrix, Vector3};
 
 use crate::lagrange::{Derived, SymbolicData, facts};
-use crate::page::{CheckId, Display, LagrangeCheck, Page, Prose, tex};
+use crate::page::{Block, CheckId, Display, LagrangeCheck, Page, Prose, tex};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
 use crate::symbolic::Expr;
 
@@ -20,8 +20,145 @@ const MAX_PRINT: usize = 6000;
 /// Most Christoffel symbols listed for one joint.
 const MAX_LISTED: usize = 40;
 
+thread_local! {
+    /// The LaTeX names of the joint variables of the page being built (see
+    /// [`joint_names`]); empty outside [`page`].
+    static JOINT_NAMES: std::cell::RefCell<Vec<Option<String>>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Sets the joint names for the page being built and clears them when dropped.
+struct NamesGuard;
+
+impl NamesGuard {
+    fn set(names: Vec<Option<String>>) -> NamesGuard {
+        JOINT_NAMES.with(|n| *n.borrow_mut() = names);
+        NamesGuard
+    }
+}
+
+impl Drop for NamesGuard {
+    fn drop(&mut self) {
+        JOINT_NAMES.with(|n| n.borrow_mut().clear());
+    }
+}
+
+const GREEK: &[&str] = &[
+    "alpha", "beta", "gamma", "delta", "epsilon", "eta", "theta", "iota", "kappa", "lambda", "mu",
+    "nu", "xi", "rho", "sigma", "tau", "phi", "chi", "psi", "omega",
+];
+
+/// The joint variables a robot file names: a joint whose `name` is a Greek letter,
+/// optionally followed by digits (`theta`, `phi2`), is written with that letter on the
+/// page (`\theta`, `\phi_2`) instead of `q_i`. Other names are labels.
+pub fn joint_names(model: &Model) -> Vec<Option<String>> {
+    model
+        .joints
+        .iter()
+        .map(|j| {
+            let letters: String = j
+                .name
+                .chars()
+                .take_while(|c| c.is_ascii_alphabetic())
+                .collect();
+            let digits = &j.name[letters.len()..];
+            (GREEK.contains(&letters.as_str()) && digits.chars().all(|c| c.is_ascii_digit())).then(
+                || {
+                    if digits.is_empty() {
+                        format!("\\{letters}")
+                    } else {
+                        format!("\\{letters}_{{{digits}}}")
+                    }
+                },
+            )
+        })
+        .collect()
+}
+
+/// Writes the joint variables that dynbook's own labels name `q_i` with their names.
+fn rename_joints(latex: &str, names: &[Option<String>]) -> String {
+    let mut out = latex.to_owned();
+    for (k, name) in names.iter().enumerate() {
+        let Some(name) = name else { continue };
+        let i = k + 1;
+        for (from, to) in [
+            (format!("\\ddot q_{i}"), format!("\\ddot{{{name}}}")),
+            (format!("\\ddot q_{{{i}}}"), format!("\\ddot{{{name}}}")),
+            (format!("\\dot q_{i}"), format!("\\dot{{{name}}}")),
+            (format!("\\dot q_{{{i}}}"), format!("\\dot{{{name}}}")),
+            (format!("q_{{{i}}}"), name.clone()),
+        ] {
+            out = out.replace(&from, &to);
+        }
+        // `q_1` but not `q_12`.
+        let pat = format!("q_{i}");
+        let mut res = String::with_capacity(out.len());
+        let mut rest = out.as_str();
+        while let Some(at) = rest.find(&pat) {
+            let after = &rest[at + pat.len()..];
+            res.push_str(&rest[..at]);
+            if after.starts_with(|c: char| c.is_ascii_digit()) {
+                res.push_str(&pat);
+            } else {
+                res.push_str(name);
+            }
+            rest = after;
+        }
+        res.push_str(rest);
+        out = res;
+    }
+    out
+}
+
+fn rename_prose(p: &mut Prose, names: &[Option<String>]) {
+    for part in &mut p.0 {
+        if let crate::page::Inline::Math(m) = part {
+            *m = rename_joints(m, names);
+        }
+    }
+}
+
+/// Applies the joint names to every formula of the page.
+fn rename_page(p: &mut Page, names: &[Option<String>]) {
+    if names.iter().all(Option::is_none) {
+        return;
+    }
+    rename_prose(&mut p.statement, names);
+    for c in &mut p.checks {
+        rename_prose(&mut c.what, names);
+    }
+    for s in &mut p.sections {
+        if let Some(intro) = &mut s.intro {
+            rename_prose(intro, names);
+        }
+        for b in &mut s.blocks {
+            match b {
+                Block::Step { step } => {
+                    for r in &mut step.math.rows {
+                        *r = rename_joints(r, names);
+                    }
+                    rename_prose(&mut step.why, names);
+                }
+                Block::Math { math } => {
+                    for r in &mut math.rows {
+                        *r = rename_joints(r, names);
+                    }
+                }
+                Block::Prose { text } => rename_prose(text, names),
+                _ => {}
+            }
+        }
+    }
+}
+
 fn tex(e: &Expr) -> String {
-    let t = e.to_latex();
+    let t = JOINT_NAMES.with(|n| {
+        let n = n.borrow();
+        if n.iter().any(Option::is_some) {
+            e.to_latex_named(&n)
+        } else {
+            e.to_latex()
+        }
+    });
     if t.len() > MAX_PRINT {
         tex::too_long(e.n_terms())
     } else {
@@ -140,6 +277,8 @@ impl Checks {
 /// The page of a derived model (see the module doc for what it contains). Every
 /// check of the verification is shown on the step of the quantity it covers.
 pub fn page(model: &Model, derived: &Derived) -> Page {
+    let names = joint_names(model);
+    let _guard = NamesGuard::set(names.clone());
     let d = &derived.data;
     let n = d.n;
     let checks = Checks {
@@ -218,6 +357,7 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
         );
     }
 
+    rename_page(&mut p, &names);
     let v = &derived.verification;
     p.note = Some(Prose::trusted(&format!(
         "Exact checks compare normal forms of the symbolic algebra; numeric checks evaluate the formulas at {} random configurations and velocities with random parameter values (seed {}) and compare them with the numeric algorithms.",
@@ -809,7 +949,9 @@ fn pendulum_forms(p: &mut Page, _model: &Model, d: &SymbolicData) {
         "The model in $q = \\theta$, the link angle.",
     );
     let sub = |s: String| {
-        s.replace("\\sin\\theta", "\\sin\\frac{\\theta_m}{n_r}")
+        s.replace("\\sin \\theta", "\\sin\\theta")
+            .replace("\\cos \\theta", "\\cos\\theta")
+            .replace("\\sin\\theta", "\\sin\\frac{\\theta_m}{n_r}")
             .replace("\\cos\\theta", "\\cos\\frac{\\theta_m}{n_r}")
     };
     let mut rhs_m = "\\tau_m".to_owned();

@@ -461,3 +461,40 @@ inertia = { shape = "point" }
     assert!(err.contains("singular"), "{err}");
     assert!(err.contains("q = "), "{err}");
 }
+
+/// A robot file may name its joint variables: `pendulum.toml` calls its joint `theta`,
+/// so the page writes θ, θ̇, θ̈, cos θ and sin θ throughout and never q_1.
+#[test]
+fn the_pendulum_page_is_written_in_theta() {
+    let model = load("pendulum.toml");
+    assert_eq!(
+        robot_page::joint_names(&model),
+        vec![Some("\\theta".to_owned())]
+    );
+    let d = derive(&model, DeriveOptions::default()).unwrap();
+    let md = dynbook::page::render(
+        &robot_page::page(&model, &d),
+        dynbook::page::Format::Md,
+        true,
+    )
+    .unwrap();
+    for absent in ["q_1", "q_{1}", "s_1", "c_1^"] {
+        assert!(!md.contains(absent), "{absent} on the pendulum page");
+    }
+    for present in [
+        "\\ddot{\\theta}",
+        "\\dot{\\theta}",
+        "\\sin \\theta",
+        "\\cos \\theta",
+    ] {
+        assert!(md.contains(present), "{present} missing");
+    }
+    // Named printing is a display pass: powers of a named cosine read cos² θ.
+    let e = expr("cos(q1)^2*qd1");
+    assert_eq!(
+        e.to_latex_named(&[Some("\\theta".to_owned())]),
+        "\\cos^{2} \\theta \\dot{\\theta}"
+    );
+    // A file whose joints are labels (q1, q2) keeps q_i.
+    assert_eq!(robot_page::joint_names(&load("pr.toml")), vec![None, None]);
+}

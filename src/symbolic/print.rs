@@ -442,6 +442,66 @@ fn joint_sub(v: &[u32]) -> String {
     }
 }
 
+/// [`Latex`] with named joint variables.
+struct NamedLatex<'a> {
+    names: &'a [Option<String>],
+}
+
+impl NamedLatex<'_> {
+    fn name(&self, v: &[u32]) -> Option<&str> {
+        match v {
+            [i] => self.names.get(*i as usize - 1).and_then(|n| n.as_deref()),
+            _ => None,
+        }
+    }
+}
+
+impl Syntax for NamedLatex<'_> {
+    fn atom(&self, a: &DAtom) -> String {
+        match a {
+            DAtom::Q(i) => match self.name(&[*i]) {
+                Some(n) => n.to_owned(),
+                None => Latex.atom(a),
+            },
+            DAtom::Cos(v) => match self.name(v) {
+                Some(n) => format!("\\cos {n}"),
+                None => Latex.atom(a),
+            },
+            DAtom::Sin(v) => match self.name(v) {
+                Some(n) => format!("\\sin {n}"),
+                None => Latex.atom(a),
+            },
+            DAtom::Qd(i) => match self.name(&[*i]) {
+                Some(n) => format!("\\dot{{{n}}}"),
+                None => Latex.atom(a),
+            },
+            DAtom::Qdd(i) => match self.name(&[*i]) {
+                Some(n) => format!("\\ddot{{{n}}}"),
+                None => Latex.atom(a),
+            },
+            DAtom::Param(_) => Latex.atom(a),
+        }
+    }
+    fn power(&self, base: String, exp: u32) -> String {
+        // `\cos^2 \theta`, not `\cos \theta^2`.
+        for f in ["\\cos ", "\\sin "] {
+            if let Some(arg) = base.strip_prefix(f) {
+                return format!("{}^{{{exp}}} {arg}", f.trim_end());
+            }
+        }
+        Latex.power(base, exp)
+    }
+    fn times(&self) -> &'static str {
+        Latex.times()
+    }
+    fn fraction(&self, n: &str, d: &str) -> String {
+        Latex.fraction(n, d)
+    }
+    fn group(&self, key: String, inner: String) -> String {
+        Latex.group(key, inner)
+    }
+}
+
 impl Syntax for Latex {
     fn atom(&self, a: &DAtom) -> String {
         match a {
@@ -552,6 +612,13 @@ impl Expr {
     /// It parses back to the same value.
     pub fn to_display_text(&self) -> String {
         render(&Text, &display_groups(self))
+    }
+
+    /// LaTeX with joint variables given their own names: `names[i]` (LaTeX, e.g.
+    /// `\theta`) replaces `q_{i+1}`, so `c_1` prints `\cos\theta`, `\dot q_1` prints
+    /// `\dot\theta`; joints without a name, and angle sums, print as in [`Expr::to_latex`].
+    pub fn to_latex_named(&self, names: &[Option<String>]) -> String {
+        render(&NamedLatex { names }, &display_groups(self))
     }
 
     /// LaTeX in the course notes' notation: `c_2`, `s_{12}`, `m_2`, `d_{c2}`,
