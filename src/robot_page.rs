@@ -932,6 +932,30 @@ fn pendulum_forms(p: &mut Page, _model: &Model, d: &SymbolicData) {
     let g = tex(&d.g[0]);
     let b = d.damping[0].as_ref().map(wrap);
     let tip = d.tip_torque.as_ref().map(|t| tex(&t[0]));
+    // The notes' intermediate results, read off the quantities derived above.
+    let link = theta(tex(&d.links[0].kinetic));
+    let rotor = theta(tex(&d.rotor_kinetic[0]));
+    p.step(
+        Display::aligned(vec![
+            format!("T_l &= {link}"),
+            format!("T_m &= {rotor}"),
+            format!(
+                "T &= T_l + T_m = \\frac12 I\\,\\dot\\theta^2, \\qquad I = {}",
+                theta(tex(&d.m[(0, 0)]))
+            ),
+        ]),
+        "In the notes' terms: the link's kinetic energy $T_l$ carries its own inertia about the centre of mass and the Steiner term $m d^2$ of the offset of the centre of mass from the axis; the rotor, spinning at $\\dot\\theta_m = n_r\\dot\\theta$, adds $T_m = \\frac12 I_m \\dot\\theta_m^2$. Together they give the inertia $I$ seen at the joint.",
+    );
+    if let Some(t) = &tip {
+        p.step(
+            format!("J_x F_x = {}", theta(t.clone())),
+            "The tip force does work through the Jacobian of the tip position: with $p_x$ the horizontal coordinate of the tip, $J_x = \\partial p_x/\\partial\\theta$ and the generalized force is $J_x F_x$.",
+        );
+    }
+    p.step(
+        "u = n_r\\,\\tau_m - b_l\\,\\dot\\theta - n_r\\, b_m\\,\\dot\\theta_m + J_x F_x, \\qquad \\dot\\theta_m = n_r\\dot\\theta",
+        "The non-conservative force on the link: the motor torque amplified by the reduction, friction on the link side, friction on the motor side brought through the gear (a torque $b_m\\dot\\theta_m$ at the motor is $n_r b_m\\dot\\theta_m = n_r^2 b_m\\dot\\theta$ at the link) and the tip force.",
+    );
     let mut rhs = "n_r \\tau_m".to_owned();
     if let Some(b) = &b {
         rhs.push_str(&format!(" - {b} \\dot\\theta"));
