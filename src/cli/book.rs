@@ -32,15 +32,18 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let catalog = super::homework::catalog(args.homework_dir.as_deref())?;
     let index = dynbook::book::build(&args.book_dir, catalog)?;
-    println!("Workbook built: open {} in a browser.", index.display());
+    super::println(&format!(
+        "Workbook built: open {} in a browser.",
+        index.display()
+    ))?;
     if args.open {
-        open_in_browser(&index);
+        open_in_browser(&index)?;
     }
     Ok(Outcome::Success)
 }
 
 /// Best effort: a machine without a desktop has no opener, which is not an error.
-fn open_in_browser(page: &std::path::Path) {
+fn open_in_browser(page: &std::path::Path) -> anyhow::Result<()> {
     for opener in ["xdg-open", "open"] {
         let launched = std::process::Command::new(opener)
             .arg(page)
@@ -48,8 +51,8 @@ fn open_in_browser(page: &std::path::Path) {
             .stderr(std::process::Stdio::null())
             .status();
         if launched.is_ok_and(|s| s.success()) {
-            return;
+            return Ok(());
         }
     }
-    println!("(no browser opener found on this machine; open the file above by hand)");
+    super::println("(no browser opener found on this machine; open the file above by hand)")
 }

@@ -79,14 +79,15 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             ));
         }
     }
-    print!("{out}");
     if failures.is_empty() {
-        println!("all {} properties hold", results.len());
+        out.push_str(&format!("all {} properties hold\n", results.len()));
+        super::print(&out)?;
         Ok(Outcome::Success)
     } else {
         for f in &failures {
-            println!("FAILED: {f}");
+            out.push_str(&format!("FAILED: {f}\n"));
         }
+        super::print(&out)?;
         Ok(Outcome::Failure)
     }
 }

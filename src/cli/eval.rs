@@ -213,6 +213,6 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         text_vector(&mut out, "friction -(b_l + b_m n_r^2) qd", &friction);
         text_vector(&mut out, "tip force J_tip' F", &tip);
     }
-    print!("{out}");
+    super::print(&out)?;
     Ok(Outcome::Success)
 }

@@ -49,9 +49,11 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     if args.list_kinds {
         let w = Kind::ALL.iter().map(|k| k.id().len()).max().unwrap_or(0);
+        let mut out = String::new();
         for k in Kind::ALL {
-            println!("{:w$}  {}", k.id(), k.description());
+            out.push_str(&format!("{:w$}  {}\n", k.id(), k.description()));
         }
+        super::print(&out)?;
         return Ok(Outcome::Success);
     }
     let kinds = match &args.kinds {
@@ -82,11 +84,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     Ok(Outcome::Success)
 }
 
-/// Writes every file to a temporary file in `dir` first, then renames them all: on an
-/// error no partial file is left and existing files stay untouched.
+/// Builds the folder in a temporary sibling and renames it into place: on an error
+/// or a kill no partial folder is left and an existing one stays untouched.
 fn write_all(dir: &Path, files: &[(&str, String)]) -> anyhow::Result<()> {
-    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let files: Vec<(&str, &[u8])> = files.iter().map(|(n, t)| (*n, t.as_bytes())).collect();
-    dynbook::fsutil::write_all_atomic(dir, &files)
+    dynbook::fsutil::write_dir_atomic(dir, &files)
         .with_context(|| format!("{}: cannot write the exercise files", dir.display()))
 }

@@ -55,10 +55,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         let b = parse(&pair[1])?;
         let d = &a - &b;
         if d.is_zero() {
-            println!("equal");
+            super::println("equal")?;
             return Ok(Outcome::Success);
         }
-        println!("not equal: A - B = {}", show(&d, args.latex));
+        super::println(&format!("not equal: A - B = {}", show(&d, args.latex)))?;
         return Ok(Outcome::Failure);
     }
     let src = args.expr.as_deref().unwrap_or_default();
@@ -67,6 +67,6 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         let s: Symbol = var.parse().with_context(|| format!("--diff {var:?}"))?;
         e = e.diff(&s);
     }
-    println!("{}", show(&e, args.latex));
+    super::println(&show(&e, args.latex))?;
     Ok(Outcome::Success)
 }

@@ -64,9 +64,9 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let answers = grade::read_answers(&file, &text)?;
     let report = grade(&key, &answers, &file)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        super::println(&serde_json::to_string_pretty(&report)?)?;
     } else {
-        print!("{}", report.table());
+        super::print(&report.table())?;
     }
     Ok(Outcome::Success)
 }

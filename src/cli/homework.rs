@@ -52,7 +52,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         for item in catalog.items() {
             out.push_str(&format!("{:width$}  {}\n", item.id, item.title));
         }
-        print!("{out}");
+        super::print(&out)?;
         return Ok(Outcome::Success);
     }
     let id = args.id.as_deref().unwrap_or_default();

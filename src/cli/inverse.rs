@@ -2,7 +2,6 @@
 
 use std::path::PathBuf;
 
-use anyhow::Context as _;
 use dynbook::sim::figures;
 use dynbook::sim::plot::render_svg;
 use dynbook::sim::{
@@ -144,8 +143,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         None => None,
     };
     if let (Some(path), Some(svg)) = (&args.plot, &svg) {
-        dynbook::fsutil::write_atomic(path, svg.as_bytes())
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        super::write_file(Some(path), svg.as_bytes())?;
     }
     super::emit(args.out.as_deref(), &series.to_csv())?;
     let summary = format!(
@@ -157,8 +155,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         format_number(err.at),
         format_number(err.velocity),
     );
-    if args.out.is_some() {
-        println!("{summary}");
+    if args.out.as_deref().is_some_and(|p| !super::is_stdout(p)) {
+        super::println(&summary)?;
     } else {
         eprintln!("{summary}");
     }

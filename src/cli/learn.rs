@@ -3,7 +3,6 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use anyhow::Context as _;
 use dynbook::sim::figures;
 use dynbook::sim::plot::render_svg;
 use dynbook::sim::{LearningOptions, LearningReport, format_number, learn};
@@ -153,12 +152,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             900,
             380,
         )?;
-        dynbook::fsutil::write_atomic(path, svg.as_bytes())
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        super::write_file(Some(path), svg.as_bytes())?;
     }
     if let Some(path) = &args.out {
-        dynbook::fsutil::write_atomic(path, csv.as_bytes())
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        super::write_file(Some(path), csv.as_bytes())?;
     }
     let mut table =
         String::from("trial  rms |e_k| [rad]  max |e_k| [rad]  rms |u_k - u_d|  max |u_k - u_d|\n");

@@ -33,6 +33,58 @@ mod simulate;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    budget: BudgetArgs,
+}
+
+/// Size budgets for expressions read from the command line and from files
+/// (defaults in `dynbook::symbolic::Budget`; each also read from the
+/// environment variable named in its help).
+#[derive(Debug, clap::Args)]
+struct BudgetArgs {
+    /// Largest number of terms of an expression [env: DYNBOOK_MAX_TERMS; default 20000].
+    #[arg(long, global = true, value_name = "N")]
+    max_terms: Option<u64>,
+    /// Largest exponent of one symbol [env: DYNBOOK_MAX_EXPONENT; default 1000].
+    #[arg(long, global = true, value_name = "N")]
+    max_exponent: Option<u64>,
+    /// Largest coefficient, in bits of numerator plus denominator
+    /// [env: DYNBOOK_MAX_COEFF_BITS; default 4096].
+    #[arg(long, global = true, value_name = "N")]
+    max_coeff_bits: Option<u64>,
+}
+
+impl BudgetArgs {
+    /// The budget from the flags, else the environment, else the defaults.
+    fn resolve(&self) -> anyhow::Result<dynbook::symbolic::Budget> {
+        let mut b = dynbook::symbolic::Budget::default();
+        let pick = |flag: Option<u64>, var: &str, dflt: u64| -> anyhow::Result<u64> {
+            if let Some(v) = flag {
+                return Ok(v);
+            }
+            match std::env::var(var) {
+                Ok(s) => s
+                    .trim()
+                    .parse::<u64>()
+                    .ok()
+                    .filter(|&v| v > 0)
+                    .ok_or_else(|| {
+                        anyhow::anyhow!(
+                            "environment variable {var}: expected a positive integer, found {s:?}"
+                        )
+                    }),
+                Err(_) => Ok(dflt),
+            }
+        };
+        b.max_terms = pick(self.max_terms, "DYNBOOK_MAX_TERMS", b.max_terms)?;
+        b.max_exponent = pick(self.max_exponent, "DYNBOOK_MAX_EXPONENT", b.max_exponent)?;
+        b.max_coeff_bits = pick(
+            self.max_coeff_bits,
+            "DYNBOOK_MAX_COEFF_BITS",
+            b.max_coeff_bits,
+        )?;
+        Ok(b)
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -64,6 +116,13 @@ pub enum Outcome {
 /// Entry point used by `main.rs`.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
+    match cli.budget.resolve() {
+        Ok(b) => b.install(),
+        Err(err) => {
+            eprintln!("dynbook: error: {err:#}");
+            return ExitCode::from(2);
+        }
+    }
     let result = match cli.command {
         Command::Homework(args) => homework::run(args),
         Command::Book(args) => book::run(args),
@@ -81,6 +140,15 @@ pub fn main() -> ExitCode {
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,
         Ok(Outcome::Failure) => ExitCode::from(1),
+        Err(err) if stdout_error(&err).is_some() => match stdout_error(&err) {
+            // The reader went away (`| head`): nothing left to say to anyone.
+            Some(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+            Some(e) => {
+                eprintln!("dynbook: error: standard output: {e}");
+                ExitCode::from(2)
+            }
+            None => unreachable!(),
+        },
         Err(err) => {
             // `{:#}` joins the context chain on one line: "file: item: rule".
             eprintln!("dynbook: error: {err:#}");
@@ -89,18 +157,61 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Writes `text` to `out` atomically, or to standard output when `out` is `None`.
+/// A failed write to standard output: a broken pipe ends the command quietly
+/// with exit 0, any other error (a full disk) is exit 2 with one line.
+#[derive(Debug)]
+pub struct StdoutError(pub std::io::Error);
+
+impl std::fmt::Display for StdoutError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "standard output: {}", self.0)
+    }
+}
+
+impl std::error::Error for StdoutError {}
+
+fn stdout_error(err: &anyhow::Error) -> Option<&std::io::Error> {
+    err.chain()
+        .find_map(|e| e.downcast_ref::<StdoutError>())
+        .map(|e| &e.0)
+}
+
+/// The one writer of standard output for every command: writes `text` and
+/// flushes, so that a write error is seen here (as a [`StdoutError`]) and never
+/// lost or turned into a panic.
+pub fn print(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+        .map_err(|e| anyhow::Error::new(StdoutError(e)))
+}
+
+/// [`print`] followed by a newline.
+pub fn println(text: &str) -> anyhow::Result<()> {
+    print(&format!("{text}\n"))
+}
+
+/// True for the output path `-`, which means standard output.
+pub fn is_stdout(path: &std::path::Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Writes `text` to `out` (see [`dynbook::fsutil::write_atomic`]: atomic for a
+/// file, written through a symbolic link, streamed to a FIFO or device), or to
+/// standard output when `out` is `None` or `-`.
 pub fn emit(out: Option<&std::path::Path>, text: &str) -> anyhow::Result<Outcome> {
+    write_file(out, text.as_bytes())?;
+    Ok(Outcome::Success)
+}
+
+/// Writes `bytes` to the file `out`, or to standard output when `out` is `None` or `-`.
+pub fn write_file(out: Option<&std::path::Path>, bytes: &[u8]) -> anyhow::Result<()> {
     use anyhow::Context as _;
     match out {
-        Some(path) => dynbook::fsutil::write_atomic(path, text.as_bytes())
-            .with_context(|| format!("{}: cannot write", path.display()))?,
-        None => {
-            use std::io::Write as _;
-            let mut stdout = std::io::stdout().lock();
-            // A closed pipe (e.g. `| head`) is not an error worth reporting.
-            let _ = stdout.write_all(text.as_bytes());
-        }
+        Some(path) if !is_stdout(path) => dynbook::fsutil::write_atomic(path, bytes)
+            .with_context(|| format!("{}: cannot write", path.display())),
+        _ => print(&String::from_utf8_lossy(bytes)),
     }
-    Ok(Outcome::Success)
 }

@@ -1,7 +1,5 @@
 //! `dynbook mdbook-preprocessor`: the mdBook preprocessor protocol.
 
-use std::io::Write;
-
 use anyhow::Context;
 use dynbook::book::DynbookPreprocessor;
 use dynbook::homework::Catalog;
@@ -42,8 +40,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let (ctx, book) = mdbook_preprocessor::parse_input(std::io::stdin().lock())
         .context("standard input: not an mdBook preprocessor request")?;
     let book = pre.run(&ctx, book)?;
-    let mut out = std::io::stdout().lock();
-    serde_json::to_writer(&mut out, &book).context("writing the book to standard output")?;
-    out.flush()?;
+    let json = serde_json::to_string(&book).context("serializing the book")?;
+    super::print(&json)?;
     Ok(Outcome::Success)
 }

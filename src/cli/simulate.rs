@@ -181,12 +181,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         dynbook::sim::format_number(traj.energy_drift()),
     );
     if let (Some(path), Some(svg)) = (&args.plot, &svg) {
-        dynbook::fsutil::write_atomic(path, svg.as_bytes())
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        super::write_file(Some(path), svg.as_bytes())?;
     }
     super::emit(args.out.as_deref(), &csv)?;
-    if args.out.is_some() {
-        println!("{summary}");
+    if args.out.as_deref().is_some_and(|p| !super::is_stdout(p)) {
+        super::println(&summary)?;
     } else {
         eprintln!("{summary}");
     }

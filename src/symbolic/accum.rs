@@ -14,7 +14,7 @@ use num_traits::One;
 
 use super::atom::{self, Atom, Factor, Kind, atom, exp_in, f_atom, f_exp, factor, kind, weight};
 use super::coeff::Coeff;
-use super::{Expr, Term, arena_index};
+use super::{Expr, SymbolicError, Term, arena_index};
 
 const EMPTY: u32 = u32::MAX;
 
@@ -32,6 +32,9 @@ pub(crate) struct Acc {
     prod: Vec<Factor>,
     highs: Vec<(Atom, u32)>,
     ks: Vec<u32>,
+    /// Some product exceeded [`atom::MAX_STORED_EXPONENT`]: the value is not
+    /// representable and [`Acc::finish_checked`] reports it.
+    overflow: bool,
 }
 
 impl Acc {
@@ -58,6 +61,7 @@ impl Acc {
             prod: Vec::new(),
             highs: Vec::new(),
             ks: Vec::new(),
+            overflow: false,
         }
     }
 
@@ -81,8 +85,13 @@ impl Acc {
     #[inline]
     pub(crate) fn add_product(&mut self, h: u64, fa: &[Factor], fb: &[Factor], c: Coeff) {
         let start = self.arena.len();
-        let sin = atom::merge_append(fa, fb, &mut self.arena);
-        self.add_tail(h, start, c, sin);
+        let m = atom::merge_append(fa, fb, &mut self.arena);
+        if m.overflow {
+            self.overflow = true;
+            self.arena.truncate(start);
+            return;
+        }
+        self.add_tail(h, start, c, m.sin);
     }
 
     /// Adds `c · m` where `build` appends the sorted factors of `m` (with
@@ -188,7 +197,10 @@ impl Acc {
                         hh = hh.wrapping_add(2u64.wrapping_mul(weight(ca)));
                     }
                 }
-                atom::merge_into(&base, &tmp2, &mut tmp);
+                if atom::merge_into(&base, &tmp2, &mut tmp).overflow {
+                    self.overflow = true;
+                    continue;
+                }
                 let coef = if mask.count_ones() % 2 == 1 {
                     neg.clone()
                 } else {
@@ -232,7 +244,12 @@ impl Acc {
                     continue;
                 }
                 let old = exp_in(tmp, ca);
-                atom::set_exp(tmp, ca, old + 2 * k, tmp2);
+                let new = (old as u64) + 2 * k as u64;
+                if new > atom::MAX_STORED_EXPONENT as u64 {
+                    self.overflow = true;
+                    return;
+                }
+                atom::set_exp(tmp, ca, new as u32, tmp2);
                 mem::swap(tmp, tmp2);
                 hh = hh.wrapping_add((2 * k as u64).wrapping_mul(weight(ca)));
                 coef = coef.mul(&signed_binomial(hj, k));
@@ -254,7 +271,27 @@ impl Acc {
     }
 
     /// The accumulated terms without zeros, sorted: a normal form.
+    ///
+    /// Panics if an exponent overflowed (see [`Acc::finish_checked`]): an
+    /// overflow is an error, never a wrong value.
     pub(crate) fn finish(self) -> Expr {
+        match self.finish_checked() {
+            Ok(e) => e,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    /// [`Acc::finish`], with an exponent overflow as an error.
+    pub(crate) fn finish_checked(self) -> Result<Expr, SymbolicError> {
+        if self.overflow {
+            return Err(SymbolicError::ExponentOverflow {
+                limit: atom::MAX_STORED_EXPONENT,
+            });
+        }
+        Ok(self.finish_unchecked())
+    }
+
+    fn finish_unchecked(self) -> Expr {
         let (mut raw, arena, shift) = (self.terms, self.arena, self.shift);
         // The slot of a hash is its top bits, so reading the table in slot order
         // gives the terms almost sorted (probing moves them a few places; those

@@ -19,6 +19,11 @@ const KIND_SHIFT: u32 = 28;
 const INDEX_MASK: u32 = (1 << KIND_SHIFT) - 1;
 /// Largest joint index accepted (1-based).
 pub(crate) const MAX_JOINT: u32 = 1 << 20;
+/// Largest exponent ever stored (`i32::MAX`, so that an exponent plus one still
+/// fits in the 32 bits of a [`Factor`] and converts to `i32` for `powi`). A
+/// product that would exceed it is an error ([`merge_append`] reports it),
+/// never a wrap into the atom bits.
+pub(crate) const MAX_STORED_EXPONENT: u32 = i32::MAX as u32;
 
 /// An atom id: kind in the top bits, joint index or interned parameter id below.
 pub(crate) type Atom = u32;
@@ -164,20 +169,30 @@ pub(crate) fn exp_in(f: &[Factor], a: Atom) -> u32 {
     }
 }
 
+/// What [`merge_append`] found besides the merged list.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct Merged {
+    /// An atom `sin q_i` occurs in both (so the product has `sin^e q_i` with
+    /// `e >= 2` if the inputs have exponents >= 1).
+    pub(crate) sin: bool,
+    /// Some exponent of the product exceeds [`MAX_STORED_EXPONENT`]; the list
+    /// written is then garbage and must be discarded.
+    pub(crate) overflow: bool,
+}
+
 /// Merges two sorted factor lists (the product of two monomials) into `out`.
-/// Returns true when an atom `sin q_i` occurs in both (so the product has
-/// `sin^e q_i` with `e >= 2` if the inputs have exponents >= 1).
-pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> bool {
+pub(crate) fn merge_into(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> Merged {
     out.clear();
     merge_append(a, b, out)
 }
 
 /// [`merge_into`], appending to `out`.
 #[inline]
-pub(crate) fn merge_append(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> bool {
+pub(crate) fn merge_append(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) -> Merged {
     out.reserve(a.len() + b.len());
     let (mut i, mut j) = (0, 0);
     let mut sin = false;
+    let mut overflow = false;
     // Branch-free merge step: the order of atoms is unpredictable.
     while i < a.len() && j < b.len() {
         let (x, y) = (a[i], b[j]);
@@ -185,10 +200,9 @@ pub(crate) fn merge_append(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) ->
         let eq = ax == ay;
         let v = if ax <= ay { x } else { y };
         let add = if eq { f_exp(y) as u64 } else { 0 };
-        debug_assert!(
-            f_exp(v) as u64 + add <= u32::MAX as u64,
-            "exponent overflow"
-        );
+        // Both exponents are at most MAX_STORED_EXPONENT < 2^31, so the sum fits in
+        // the low 32 bits; past the limit the result is flagged, never used.
+        overflow |= f_exp(v) as u64 + add > MAX_STORED_EXPONENT as u64;
         out.push(v + add);
         sin |= eq & (ax >> KIND_SHIFT == Kind::Sin as u32);
         i += usize::from(ax <= ay);
@@ -196,7 +210,7 @@ pub(crate) fn merge_append(a: &[Factor], b: &[Factor], out: &mut Vec<Factor>) ->
     }
     out.extend_from_slice(&a[i..]);
     out.extend_from_slice(&b[j..]);
-    sin
+    Merged { sin, overflow }
 }
 
 /// Appends `f` with the exponents of `a1 < a2` set to `e1`, `e2` (0 removes)

@@ -185,6 +185,7 @@ impl Expr {
                 });
             }
             if es > 0 {
+                assert!(ec < atom::MAX_STORED_EXPONENT, "exponent overflow");
                 // d(s^es) = es s^(es−1) c
                 let (h, c) = (
                     h.wrapping_sub(ws).wrapping_add(wc),

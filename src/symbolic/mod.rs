@@ -40,6 +40,7 @@
 
 mod accum;
 mod atom;
+mod budget;
 mod calculus;
 mod coeff;
 mod matrix;
@@ -57,9 +58,10 @@ use accum::Acc;
 use atom::{Factor, Kind, MonoRef, atom, f_atom, f_exp, kind};
 use coeff::Coeff;
 
+pub use budget::Budget;
 pub use calculus::{Point, Symbol};
 pub use matrix::{ExprMatrix, eval_matrix, is_skew_symmetric, is_symmetric};
-pub use parse::{ParseError, parse};
+pub use parse::{ParseError, parse, parse_within};
 pub use trig::PiMultiple;
 
 /// Errors of the symbolic algebra (other than parsing, see [`ParseError`]).
@@ -89,6 +91,20 @@ pub enum SymbolicError {
     /// A malformed decimal literal.
     #[error("invalid decimal number {literal:?}")]
     InvalidDecimal { literal: String },
+    /// A product whose exponent does not fit the representation.
+    #[error("exponent overflow: a power above {limit} is not representable")]
+    ExponentOverflow { limit: u32 },
+    /// A value larger than the [`Budget`] allows.
+    #[error(
+        "{what} of {size}, above the limit of {limit} (raise it with --{flag} or {})",
+        budget::env_name(flag)
+    )]
+    Budget {
+        what: &'static str,
+        size: String,
+        limit: u64,
+        flag: &'static str,
+    },
 }
 
 /// A polynomial in parameters, `q_i`, `cos q_i`, `sin q_i`, `q̇_i`, `q̈_i` with
@@ -272,7 +288,29 @@ impl Expr {
         }
     }
 
-    /// `self^n` (with `x^0 = 1`).
+    /// `self^n` (with `x^0 = 1`); an error instead of an exponent overflow.
+    pub fn checked_pow(&self, mut n: u32) -> Result<Expr, SymbolicError> {
+        let mut base = self.clone();
+        let mut acc = Expr::one();
+        while n > 0 {
+            if n & 1 == 1 {
+                acc = acc.checked_mul(&base)?;
+            }
+            n >>= 1;
+            if n > 0 {
+                base = base.checked_mul(&base)?;
+            }
+        }
+        Ok(acc)
+    }
+
+    /// `self · other`; an error instead of an exponent overflow (the `*`
+    /// operator panics on overflow, it never wraps).
+    pub fn checked_mul(&self, other: &Expr) -> Result<Expr, SymbolicError> {
+        self.mul_checked(other)
+    }
+
+    /// `self^n` (with `x^0 = 1`). Panics on exponent overflow (see [`Expr::checked_pow`]).
     pub fn pow(&self, mut n: u32) -> Expr {
         let mut base = self.clone();
         let mut acc = Expr::one();
@@ -411,14 +449,21 @@ impl Expr {
     }
 
     fn mul_ref(&self, other: &Expr) -> Expr {
+        match self.mul_checked(other) {
+            Ok(e) => e,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    fn mul_checked(&self, other: &Expr) -> Result<Expr, SymbolicError> {
         if self.is_zero() || other.is_zero() {
-            return Expr::zero();
+            return Ok(Expr::zero());
         }
         if self.is_constant() {
-            return other.scale(&self.terms[0].coeff);
+            return Ok(other.scale(&self.terms[0].coeff));
         }
         if other.is_constant() {
-            return self.scale(&other.terms[0].coeff);
+            return Ok(self.scale(&other.terms[0].coeff));
         }
         let len = |e: &Expr| e.arena.len() / e.terms.len();
         let (na, nb) = (self.terms.len(), other.terms.len());
@@ -436,7 +481,7 @@ impl Expr {
                 acc.add_product(h, fa, other.factors(tb), ta.coeff.mul(&tb.coeff));
             }
         }
-        acc.finish()
+        acc.finish_checked()
     }
 
     /// Test hook: the product computed *without* the `sin² → 1 − cos²` rule,
@@ -448,7 +493,8 @@ impl Expr {
         let mut buf = Vec::new();
         for ta in &self.terms {
             for tb in &other.terms {
-                atom::merge_into(self.factors(ta), other.factors(tb), &mut buf);
+                let m = atom::merge_into(self.factors(ta), other.factors(tb), &mut buf);
+                assert!(!m.overflow, "exponent overflow");
                 let h = ta.hash.wrapping_add(tb.hash);
                 acc.add_raw(h, &buf, ta.coeff.mul(&tb.coeff));
             }

@@ -18,7 +18,7 @@ use num_traits::{Signed, ToPrimitive, Zero};
 
 use super::atom::{self, Kind, atom, f_atom, f_exp, kind};
 use super::coeff::Coeff;
-use super::{Expr, PiMultiple, SymbolicError};
+use super::{Budget, Expr, PiMultiple, SymbolicError};
 
 /// A syntax error in an expression.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -153,6 +153,7 @@ fn describe(t: &Tok) -> Option<String> {
 
 struct Parser<'a> {
     src: &'a str,
+    budget: Budget,
     toks: Vec<(Tok, usize)>,
     pos: usize,
     depth: usize,
@@ -236,13 +237,22 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
     Ok(toks)
 }
 
-/// Parses the plain-text syntax (see the module grammar) into the normal form.
+/// Parses the plain-text syntax (see the module grammar) into the normal form,
+/// within the process-wide [`Budget::current`].
 ///
 /// Bad input is a [`ParseError`] with the 1-based column; the parser never panics.
 pub fn parse(src: &str) -> Result<Expr, ParseError> {
+    parse_within(src, Budget::current())
+}
+
+/// [`parse`] with an explicit size budget: every sum, product and power is
+/// checked against it (products and powers before they are computed), so a
+/// hostile input fails fast instead of exhausting time or memory.
+pub fn parse_within(src: &str, budget: Budget) -> Result<Expr, ParseError> {
     let toks = lex(src)?;
     let mut p = Parser {
         src,
+        budget,
         toks,
         pos: 0,
         depth: 0,
@@ -294,17 +304,28 @@ impl Parser<'_> {
         Ok(())
     }
 
+    /// A budget error at `column`.
+    fn too_big(&self, column: usize, e: SymbolicError) -> ParseError {
+        self.error_at(column, "a smaller expression", Some(e.to_string()))
+    }
+
     fn expr(&mut self) -> Result<Expr, ParseError> {
         self.enter()?;
         let mut acc = self.term()?;
         loop {
-            if self.eat('+') {
-                acc += self.term()?;
+            let col = self.col();
+            let negate = if self.eat('+') {
+                false
             } else if self.eat('-') {
-                acc -= self.term()?;
+                true
             } else {
                 break;
-            }
+            };
+            let t = self.term()?;
+            acc = self
+                .budget
+                .add(&acc, &t, negate)
+                .map_err(|e| self.too_big(col, e))?;
         }
         self.depth -= 1;
         Ok(acc)
@@ -313,8 +334,13 @@ impl Parser<'_> {
     fn term(&mut self) -> Result<Expr, ParseError> {
         let mut acc = self.unary()?;
         loop {
+            let col = self.col();
             if self.eat('*') {
-                acc *= self.unary()?;
+                let f = self.unary()?;
+                acc = self
+                    .budget
+                    .mul(&acc, &f)
+                    .map_err(|e| self.too_big(col, e))?;
             } else if self.peek() == &Tok::Op('/') {
                 self.pos += 1;
                 let col = self.col();
@@ -323,7 +349,10 @@ impl Parser<'_> {
                     .as_rational()
                     .and_then(|r| Coeff::from_big(r).recip())
                     .ok_or_else(|| self.error_at(col, "a nonzero constant divisor", None))?;
-                acc = acc.scale(&inv);
+                acc = self
+                    .budget
+                    .mul(&acc, &Expr::constant(inv))
+                    .map_err(|e| self.too_big(col, e))?;
             } else {
                 return Ok(acc);
             }
@@ -353,8 +382,11 @@ impl Parser<'_> {
             Tok::Num(n) if n.is_integer() && !n.is_negative() => {
                 match n.to_integer().to_u32().filter(|&k| k <= MAX_EXPONENT) {
                     Some(k) => {
+                        let col = self.col();
                         self.pos += 1;
-                        Ok(base.pow(k))
+                        self.budget
+                            .pow(&base, k as u64)
+                            .map_err(|e| self.too_big(col, e))
                     }
                     None => Err(self.error(expected)),
                 }
@@ -440,8 +472,12 @@ impl Parser<'_> {
                 Expr::sin_const(&offset)
             }
         } else {
-            Expr::trig_sum(&angles, &offset).map(|(c, s)| if cos { c } else { s })
+            Expr::trig_sum_within(&angles, &offset, &self.budget)
+                .map(|(c, s)| if cos { c } else { s })
         };
+        if let Err(e @ SymbolicError::Budget { .. }) = r {
+            return Err(self.too_big(col, e));
+        }
         r.map_err(|_| {
             self.error_at(
                 col,

@@ -6,7 +6,7 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
 
-use super::{Expr, SymbolicError};
+use super::{Budget, Expr, SymbolicError};
 
 /// A constant angle `r·π` with `r` rational, kept reduced to `0 ≤ r < 2`.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
@@ -131,20 +131,42 @@ impl Expr {
         angles: &[(u32, i64)],
         offset: &PiMultiple,
     ) -> Result<(Expr, Expr), SymbolicError> {
+        let unbounded = Budget {
+            max_terms: u64::MAX / 128,
+            max_exponent: u64::MAX / 2,
+            max_coeff_bits: u64::MAX / 2,
+        };
+        Expr::trig_sum_within(angles, offset, &unbounded)
+    }
+
+    /// [`Expr::trig_sum`] with every intermediate value checked against `budget`.
+    pub fn trig_sum_within(
+        angles: &[(u32, i64)],
+        offset: &PiMultiple,
+        budget: &Budget,
+    ) -> Result<(Expr, Expr), SymbolicError> {
         let (mut c, mut s) = match (Expr::cos_const(offset), Expr::sin_const(offset)) {
             (Ok(c), Ok(s)) => (c, s),
             (Err(e), _) | (_, Err(e)) => return Err(e),
         };
         for &(j, k) in angles {
+            // (cos k q_j, sin k q_j) first, by repeated angle addition: these have
+            // at most k + 1 terms, so the expensive products below happen once
+            // per joint, not once per unit of k.
             let (cj, sj) = (Expr::cos_q(j), Expr::sin_q(j));
             let sj = if k < 0 { -sj } else { sj };
+            let (mut ck, mut sk) = (Expr::one(), Expr::zero());
             for _ in 0..k.unsigned_abs() {
                 // cos(x + y) = cos x cos y − sin x sin y, sin(x + y) = sin x cos y + cos x sin y
-                let nc = &c * &cj - &s * &sj;
-                let ns = &s * &cj + &c * &sj;
-                c = nc;
-                s = ns;
+                let nc = budget.add(&budget.mul(&ck, &cj)?, &budget.mul(&sk, &sj)?, true)?;
+                let ns = budget.add(&budget.mul(&sk, &cj)?, &budget.mul(&ck, &sj)?, false)?;
+                ck = nc;
+                sk = ns;
             }
+            let nc = budget.add(&budget.mul(&c, &ck)?, &budget.mul(&s, &sk)?, true)?;
+            let ns = budget.add(&budget.mul(&s, &ck)?, &budget.mul(&c, &sk)?, false)?;
+            c = nc;
+            s = ns;
         }
         Ok((c, s))
     }
