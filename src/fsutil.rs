@@ -171,22 +171,23 @@ pub fn write_dir_atomic(dir: &Path, files: &[(&str, &[u8])]) -> io::Result<()> {
         f.write_all(bytes)?;
         f.flush()?;
     }
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o755))?;
-    }
     replace_dir(tmp, &dir, &parent, &base)
 }
 
-/// Renames the finished temporary folder `tmp` to `dir`, moving an existing `dir`
-/// aside first and deleting it after.
+/// Renames the finished temporary folder `tmp` (a sibling of `dir` in `parent`,
+/// `base` being the file name of `dir`) to `dir`, moving an existing `dir` aside
+/// first and deleting it after. The new folder gets mode `rwxr-xr-x`.
 pub fn replace_dir(
     tmp: tempfile::TempDir,
     dir: &Path,
     parent: &Path,
     base: &str,
 ) -> io::Result<()> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o755))?;
+    }
     if dir.exists() {
         let old = tempfile::Builder::new()
             .prefix(&format!(".{base}.old-"))
@@ -203,6 +204,32 @@ pub fn replace_dir(
     } else {
         std::fs::rename(tmp.path(), dir)?;
         let _ = tmp.keep();
+    }
+    Ok(())
+}
+
+/// Removes what killed runs of [`write_dir_atomic`] or [`replace_dir`] may have
+/// left beside `dir`: hidden `.NAME.tmp-*` and `.NAME.old-*` folders.
+pub fn remove_stale_siblings(dir: &Path) -> io::Result<()> {
+    let (Some(parent), Some(base)) = (dir.parent(), dir.file_name()) else {
+        return Ok(());
+    };
+    let parent = if parent.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        parent
+    };
+    let base = base.to_string_lossy();
+    let (tmp, old) = (format!(".{base}.tmp-"), format!(".{base}.old-"));
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return Ok(());
+    };
+    for entry in entries {
+        let entry = entry?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if (name.starts_with(&tmp) || name.starts_with(&old)) && entry.file_type()?.is_dir() {
+            std::fs::remove_dir_all(entry.path())?;
+        }
     }
     Ok(())
 }

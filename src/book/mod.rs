@@ -256,10 +256,37 @@ pub fn build(book_dir: &Path, catalog: Catalog) -> anyhow::Result<PathBuf> {
     let mut book = mdbook_driver::MDBook::load(book_dir)
         .with_context(|| format!("{}: cannot load the book", book_dir.display()))?;
     book.with_preprocessor(DynbookPreprocessor::new(catalog));
+    // All or nothing: build into a hidden sibling of the build folder and rename it
+    // into place only when the whole book built, so a failed or killed build never
+    // wipes or half-replaces the previous one.
+    let final_dir = book.root.join(&book.config.build.build_dir);
+    let parent = final_dir
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    let base = final_dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "build".into());
+    std::fs::create_dir_all(&parent)
+        .with_context(|| format!("{}: cannot create", parent.display()))?;
+    crate::fsutil::remove_stale_siblings(&final_dir)
+        .with_context(|| format!("{}: cannot clean up", parent.display()))?;
+    let tmp = tempfile::Builder::new()
+        .prefix(&format!(".{base}.tmp-"))
+        .tempdir_in(&parent)
+        .with_context(|| format!("{}: cannot create a build folder", parent.display()))?;
+    book.config.build.build_dir = tmp.path().to_path_buf();
     book.build()
         .with_context(|| format!("{}: building the book failed", book_dir.display()))?;
-    let out = book.build_dir_for("html");
-    Ok(out.join("index.html"))
+    let html = book.build_dir_for("html");
+    let rel = html
+        .strip_prefix(tmp.path())
+        .unwrap_or(Path::new(""))
+        .to_path_buf();
+    crate::fsutil::replace_dir(tmp, &final_dir, &parent, &base)
+        .with_context(|| format!("{}: cannot replace", final_dir.display()))?;
+    Ok(final_dir.join(rel).join("index.html"))
 }
 
 /// The sheet or the solutions of `{{#dynbook exercise sheet|solutions SEED [kinds...]}}`,
