@@ -112,7 +112,8 @@ impl DynbookPreprocessor {
                     ["--numeric"] => true,
                     _ => return Err(err("expected `derive PATH [--numeric]`".to_owned())),
                 };
-                derive_page(&resolve(root, path), numeric).map_err(|e| err(format!("{e:#}")))
+                let path = resolve(root, path).map_err(err)?;
+                derive_page(&path, numeric).map_err(|e| err(format!("{e:#}")))
             }
             ["derive"] => Err(err("expected a robot file: `derive PATH`".to_owned())),
             [kind @ ("simulate" | "inverse" | "learn"), robot, rest @ ..] => {
@@ -200,7 +201,8 @@ fn simulation_figure(
     let mut plant = match crate::sim::figures::builtin_plant(robot) {
         Some(p) => p,
         None => {
-            let model = crate::robot::Model::load(resolve(root, robot))?;
+            let path = resolve(root, robot).map_err(anyhow::Error::msg)?;
+            let model = crate::robot::Model::load(path)?;
             let numeric = model.numeric(&std::collections::BTreeMap::new())?;
             Box::new(crate::sim::RobotPlant::new(numeric)) as Box<dyn crate::sim::Plant>
         }
@@ -215,19 +217,49 @@ fn simulation_figure(
 
 /// A path of a directive: relative to the book folder, or else to its parent (the
 /// project, where `robots/` lives).
-fn resolve(root: &Path, path: &str) -> PathBuf {
+fn resolve(root: &Path, path: &str) -> Result<PathBuf, String> {
     let p = Path::new(path);
-    if p.is_absolute() {
-        return p.to_owned();
+    let confined = || {
+        format!(
+            "path {path:?} leaves the book folder and its parent project; \
+             directive paths are relative and stay inside them"
+        )
+    };
+    if p.is_absolute() || p.has_root() {
+        return Err(confined());
     }
+    // Lexically: `..` may climb from the book folder to the project, no further.
+    let mut depth: i64 = 0;
+    for c in p.components() {
+        match c {
+            std::path::Component::ParentDir => depth -= 1,
+            std::path::Component::Normal(_) => depth += 1,
+            std::path::Component::CurDir => {}
+            _ => return Err(confined()),
+        }
+        if depth < -1 {
+            return Err(confined());
+        }
+    }
+    let project = match root.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent.to_path_buf(),
+        _ => root.join(".."),
+    };
     let in_book = root.join(p);
-    if in_book.exists() {
-        return in_book;
+    let chosen = if in_book.exists() {
+        in_book
+    } else if project.join(p).exists() {
+        project.join(p)
+    } else {
+        in_book
+    };
+    // Through symbolic links too: the file itself must be inside the project.
+    if let (Ok(real), Ok(top)) = (chosen.canonicalize(), project.canonicalize())
+        && !real.starts_with(&top)
+    {
+        return Err(confined());
     }
-    match root.parent() {
-        Some(parent) if parent.join(p).exists() => parent.join(p),
-        _ => in_book,
-    }
+    Ok(chosen)
 }
 
 /// The derivation page of a robot file, as a Markdown fragment.

@@ -111,6 +111,13 @@ pub(super) fn load_robot(
             if v.len() != 3 {
                 bail!("--gravity: expected 3 values x,y,z, got {}", v.len());
             }
+            let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            if norm > dynbook::robot::MAX_GRAVITY {
+                bail!(
+                    "--gravity: |g| = {norm:e} m/s^2 is above the physical bound of {} m/s^2",
+                    dynbook::robot::MAX_GRAVITY
+                );
+            }
             Some([v[0], v[1], v[2]])
         }
         None => None,

@@ -22,6 +22,9 @@ use super::simulate::{load_plant, parse_integrator, parse_vector};
 /// Examples:
 ///   dynbook learn builtin:pendulum --trajectory quintic --q1 2 --trials 8 --plot learning.svg
 ///   dynbook learn builtin:rr-planar --trajectory quintic --q0 -1.5708,0 --q1 -0.5708,0.8 --trials 10
+/// Largest `--trials` accepted: every trial is a full simulation.
+const MAX_TRIALS: usize = 1000;
+
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {
@@ -113,6 +116,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     if args.trials == 0 {
         anyhow::bail!("--trials: at least one trial is needed (got 0)");
+    }
+    if args.trials > MAX_TRIALS {
+        anyhow::bail!(
+            "--trials: at most {MAX_TRIALS} trials (got {}); learning converges in tens",
+            args.trials
+        );
     }
     if !(args.tc > 0.0 && args.tc.is_finite()) {
         anyhow::bail!(

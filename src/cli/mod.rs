@@ -115,7 +115,10 @@ pub enum Outcome {
 
 /// Entry point used by `main.rs`.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(e),
+    };
     match cli.budget.resolve() {
         Ok(b) => b.install(),
         Err(err) => {
@@ -144,17 +147,79 @@ pub fn main() -> ExitCode {
             // The reader went away (`| head`): nothing left to say to anyone.
             Some(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
             Some(e) => {
-                eprintln!("dynbook: error: standard output: {e}");
+                eprintln!(
+                    "dynbook: error: standard output: {}",
+                    one_line(&e.to_string())
+                );
                 ExitCode::from(2)
             }
             None => unreachable!(),
         },
         Err(err) => {
             // `{:#}` joins the context chain on one line: "file: item: rule".
-            eprintln!("dynbook: error: {err:#}");
+            eprintln!("dynbook: error: {}", one_line(&format!("{err:#}")));
             ExitCode::from(2)
         }
     }
+}
+
+/// Help and version go to standard output as clap renders them; a usage error
+/// becomes one line on standard error (clap's message without its usage block),
+/// exit 2.
+fn usage_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let text = e.render().to_string();
+        let code = if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+            ExitCode::from(2)
+        } else {
+            ExitCode::SUCCESS
+        };
+        return match print(&text) {
+            Ok(()) => code,
+            Err(err) => match stdout_error(&err) {
+                Some(io) if io.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                _ => ExitCode::from(2),
+            },
+        };
+    }
+    let rendered = e.render().to_string();
+    let mut parts = Vec::new();
+    for line in rendered.lines() {
+        let line = line.trim();
+        if line.starts_with("Usage:") || line.starts_with("For more information") {
+            break;
+        }
+        if !line.is_empty() {
+            parts.push(line.strip_prefix("error: ").unwrap_or(line).to_owned());
+        }
+    }
+    eprintln!(
+        "dynbook: error: {} (see --help)",
+        one_line(&parts.join("; ").replace(":; ", ": "))
+    );
+    ExitCode::from(2)
+}
+
+/// `text` on one line: newlines, carriage returns and other control characters
+/// (which may come from user text echoed in a message) are escaped.
+pub fn one_line(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '\n' => out.push_str("\\n"),
+            '\r' => out.push_str("\\r"),
+            '\t' => out.push_str("\\t"),
+            c if c.is_control() => out.push_str(&format!("\\u{{{:x}}}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out
 }
 
 /// A failed write to standard output: a broken pipe ends the command quietly

@@ -25,6 +25,10 @@ pub use error::ModelError;
 pub use param::Param;
 pub use shapes::{Axis, inertia_tensor};
 
+/// Largest magnitude of the gravity vector accepted, m/s² (about 100 g: anything
+/// larger is a typo, and 1e308 would overflow to NaN in the dynamics).
+pub const MAX_GRAVITY: f64 = 1000.0;
+
 use crate::dynamics::NumericModel;
 
 /// Kind of a joint.

@@ -143,5 +143,12 @@ pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), 
             "must be finite numbers",
         ));
     }
+    if num.gravity.iter().map(|v| v * v).sum::<f64>().sqrt() > super::MAX_GRAVITY {
+        return Err(ModelError::invalid(
+            file,
+            "gravity",
+            "must have a magnitude of at most 1000 m/s^2 (about 100 g)",
+        ));
+    }
     Ok(())
 }

@@ -142,7 +142,14 @@ pub fn book_directive(
     args: &[&str],
 ) -> Result<String, SimError> {
     let n = plant.dof();
-    let name = robot.trim_start_matches("builtin:");
+    // The name comes from a chapter (a directive path): escaped for the HTML
+    // caption, and reduced to harmless characters for the chart titles.
+    let raw = robot.trim_start_matches("builtin:");
+    let safe: String = raw
+        .chars()
+        .filter(|c| !matches!(c, '<' | '>' | '&' | '"' | '\'' | '$' | '\\') && !c.is_control())
+        .collect();
+    let name = safe.as_str();
     let mut kv = std::collections::BTreeMap::new();
     for a in args {
         let (k, v) = a

@@ -1,0 +1,93 @@
+//! Bounded work and one-line errors (issue 13): each bad input below gives exit 2,
+//! exactly one line on standard error and no standard output, quickly.
+
+use std::process::{Command, Output};
+
+fn dynbook(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dynbook"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .expect("run dynbook")
+}
+
+fn assert_one_line_error(args: &[&str], needle: &str) {
+    let o = dynbook(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: expected {needle:?} in {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn usage_errors_are_one_line() {
+    assert_one_line_error(&["expr", "--bogus"], "unexpected argument '--bogus'");
+    assert_one_line_error(&["frobnicate"], "unrecognized subcommand");
+    assert_one_line_error(&["expr"], "required arguments were not provided");
+    assert_one_line_error(&["learn", "builtin:pendulum"], "--trajectory");
+    // Help and version still print normally.
+    assert!(dynbook(&["--version"]).status.success());
+    assert!(dynbook(&["expr", "--help"]).status.success());
+}
+
+#[test]
+fn user_text_with_newlines_stays_on_one_line() {
+    assert_one_line_error(&["expr", "a\nb"], "a\\nb");
+    assert_one_line_error(&["homework", "no\nsuch\u{1b}[31m"], "no\\nsuch");
+    assert_one_line_error(&["expr", "--diff", "x\ny", "q1"], "x\\ny");
+}
+
+#[test]
+fn learn_trials_and_gravity_are_bounded() {
+    assert_one_line_error(
+        &[
+            "learn",
+            "builtin:pendulum",
+            "--trajectory",
+            "quintic",
+            "--trials",
+            "18446744073709551615",
+        ],
+        "--trials: at most",
+    );
+    assert_one_line_error(
+        &[
+            "eval",
+            "robots/pendulum.toml",
+            "--gravity",
+            "0,0,1e308",
+            "--q",
+            "0",
+            "--qd",
+            "0",
+        ],
+        "physical bound",
+    );
+    let d = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/pendulum.toml"),
+    )
+    .unwrap();
+    let p = d.path().join("heavy.toml");
+    let heavy = text
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("gravity") {
+                "gravity = [0.0, 0.0, -1e308]".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(heavy.contains("1e308"), "the pendulum file sets gravity");
+    std::fs::write(&p, heavy).unwrap();
+    assert_one_line_error(
+        &["eval", p.to_str().unwrap(), "--q", "0", "--qd", "0"],
+        "gravity",
+    );
+}
