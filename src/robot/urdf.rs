@@ -60,7 +60,8 @@ impl Body {
     fn total(&self) -> (f64, Vector3<f64>, Matrix3<f64>) {
         let m: f64 = self.parts.iter().map(|p| p.0).sum();
         if m <= 0.0 {
-            return (0.0, Vector3::zeros(), Matrix3::zeros());
+            let i = self.parts.iter().fold(Matrix3::zeros(), |a, p| a + p.2);
+            return (0.0, Vector3::zeros(), i);
         }
         let c = self
             .parts
@@ -77,13 +78,96 @@ impl Body {
     }
 }
 
+/// Deepest element nesting accepted (real URDFs nest four or five levels).
+const MAX_DEPTH: usize = 64;
+/// Most elements accepted in one file (the largest robots have a few thousand).
+const MAX_ELEMENTS: usize = 200_000;
+/// Most joints accepted in one file.
+pub(crate) const MAX_JOINTS: usize = 10_000;
+
+/// Checks the raw XML before the parser sees it: bounded nesting (the parser is
+/// recursive) and element count, and no entity declarations (so nothing, least of
+/// all a file, is ever expanded into the model).
+fn precheck(text: &str) -> Result<(), String> {
+    if text.contains("<!ENTITY") || text.contains("<!DOCTYPE") {
+        return Err(
+            "DOCTYPE and entity declarations are not supported (nothing is expanded)".into(),
+        );
+    }
+    let b = text.as_bytes();
+    let (mut depth, mut elements) = (0usize, 0usize);
+    let mut i = 0;
+    while let Some(k) = text[i..].find('<') {
+        let s = i + k;
+        let Some(e) = text[s..].find('>') else {
+            break;
+        };
+        let tag = &b[s + 1..s + e];
+        i = s + e + 1;
+        match tag.first() {
+            Some(b'/') => depth = depth.saturating_sub(1),
+            Some(b'?') | Some(b'!') => {}
+            _ => {
+                elements += 1;
+                if tag.last() != Some(&b'/') {
+                    depth += 1;
+                }
+            }
+        }
+        if depth > MAX_DEPTH {
+            return Err(format!("elements nested more than {MAX_DEPTH} deep"));
+        }
+        if elements > MAX_ELEMENTS {
+            return Err(format!("more than {MAX_ELEMENTS} elements"));
+        }
+    }
+    Ok(())
+}
+
+/// Drops `<texture/>` elements without a `filename` (they carry nothing dynbook
+/// uses, and the parser rejects them although files such as iCub's have them).
+fn drop_empty_textures(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.contains("<texture") {
+        return text.into();
+    }
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(k) = rest.find("<texture") {
+        out.push_str(&rest[..k]);
+        let after = &rest[k..];
+        match after.find('>') {
+            Some(e) if after[..e].ends_with('/') && !after[..e].contains("filename") => {
+                rest = &after[e + 1..];
+            }
+            Some(e) => {
+                out.push_str(&after[..=e]);
+                rest = &after[e + 1..];
+            }
+            None => {
+                out.push_str(after);
+                rest = "";
+            }
+        }
+    }
+    out.push_str(rest);
+    out.into()
+}
+
 pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Model, ModelError> {
     let err = |message: String| ModelError::Urdf {
         file: file.to_string(),
         message,
     };
-    let robot = urdf_rs::read_from_string(text)
+    precheck(text).map_err(err)?;
+    let text = drop_empty_textures(text);
+    let robot = urdf_rs::read_from_string(&text)
         .map_err(|e| err(e.to_string().lines().next().unwrap_or("").to_string()))?;
+    if robot.joints.len() > MAX_JOINTS {
+        return Err(err(format!(
+            "{} joints, more than the {MAX_JOINTS} supported",
+            robot.joints.len()
+        )));
+    }
     let links: BTreeMap<&str, &urdf_rs::Link> =
         robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
     let mut parent_joint: BTreeMap<&str, usize> = BTreeMap::new();
@@ -97,6 +181,13 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
                     format!("unknown link `{l}`"),
                 ));
             }
+        }
+        if j.parent.link == j.child.link {
+            return Err(ModelError::invalid(
+                file,
+                format!("joint {}", j.name),
+                format!("connects link `{}` to itself", j.child.link),
+            ));
         }
         if parent_joint.insert(j.child.link.as_str(), k).is_some() {
             return Err(ModelError::invalid(
@@ -143,6 +234,13 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
             while let Some(&k) = parent_joint.get(cur) {
                 out.push(k);
                 cur = robot.joints[k].parent.link.as_str();
+                if out.len() > robot.joints.len() {
+                    return Err(ModelError::invalid(
+                        file,
+                        format!("link {tip}"),
+                        "its joints form a cycle (closed chains are not supported)",
+                    ));
+                }
             }
             out.reverse();
             out
@@ -228,7 +326,12 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
     while let Some((name, body, pose)) = stack.pop() {
         let link = links[name];
         let inertial = &link.inertial;
-        if inertial.mass.value != 0.0 {
+        let t = &inertial.inertia;
+        let has_inertia = [t.ixx, t.iyy, t.izz, t.ixy, t.ixz, t.iyz]
+            .iter()
+            .any(|&v| v != 0.0);
+        // A massless link may still carry rotational inertia (Pinocchio adds it to M).
+        if inertial.mass.value != 0.0 || has_inertia {
             let ip = Pose::from_urdf(&inertial.origin);
             let full = pose.then(&ip);
             let t = &inertial.inertia;
@@ -283,6 +386,7 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
     let mut out_links = Vec::with_capacity(n);
     for (b, body) in bodies.iter().enumerate().skip(1) {
         let (m, c, i) = body.total();
+        let point = i.iter().all(|&v| v == 0.0);
         if !(m > 0.0) {
             return Err(ModelError::invalid(
                 file,
@@ -295,14 +399,18 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
             name: body_link[b].clone(),
             mass: num(m),
             com: [num(c.x), num(c.y), num(c.z)],
-            inertia: InertiaSpec::Components([
-                num(i[(0, 0)]),
-                num(i[(1, 1)]),
-                num(i[(2, 2)]),
-                num(i[(0, 1)]),
-                num(i[(0, 2)]),
-                num(i[(1, 2)]),
-            ]),
+            inertia: if point {
+                InertiaSpec::Point
+            } else {
+                InertiaSpec::Components([
+                    num(i[(0, 0)]),
+                    num(i[(1, 1)]),
+                    num(i[(2, 2)]),
+                    num(i[(0, 1)]),
+                    num(i[(0, 2)]),
+                    num(i[(1, 2)]),
+                ])
+            },
         });
     }
     let gravity = options.gravity.unwrap_or([0.0, 0.0, -9.81]);

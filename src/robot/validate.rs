@@ -42,7 +42,12 @@ const INERTIA_RTOL: f64 = 1e-12;
 pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), ModelError> {
     let file = &model.source;
     for (i, (link, l)) in model.links.iter().zip(&num.links).enumerate() {
-        let item = format!("link {}", i + 1);
+        // Named as the file names it: URDF links by name, TOML links by number.
+        let item = if file.to_ascii_lowercase().ends_with(".urdf") && !link.name.is_empty() {
+            format!("link {}", link.name)
+        } else {
+            format!("link {}", i + 1)
+        };
         if !(l.mass > 0.0) {
             return Err(ModelError::invalid(
                 file,
