@@ -7,6 +7,9 @@ use std::process::{Command, Output};
 use dynbook::symbolic::{Budget, Expr, Point, SymbolicError, parse, parse_within};
 use proptest::prelude::*;
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
+
 fn dynbook(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))
         .args(args)
@@ -171,7 +174,7 @@ fn independent_power(e: u64) -> f64 {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config::config("exact_overflow", 256))]
 
     /// Products of monomials with exponents up to 2^31: the exponents stored agree
     /// with an independent evaluation (u64 sums, and the value at a point near 1),

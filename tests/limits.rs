@@ -91,3 +91,69 @@ fn learn_trials_and_gravity_are_bounded() {
         "gravity",
     );
 }
+
+/// A malformed key.json (shapes that disagree, a huge dof) is an error, not a panic.
+#[test]
+fn malformed_keys_are_errors() {
+    let d = tempfile::tempdir().unwrap();
+    let ex = d.path().join("ex");
+    let o = dynbook(&[
+        "exercise",
+        "--seed",
+        "4",
+        "--kinds",
+        "gravity",
+        "--out",
+        ex.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let key: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(ex.join("key.json")).unwrap()).unwrap();
+    let answers = d.path().join("a.toml");
+    std::fs::write(&answers, "").unwrap();
+    let idx = key["slots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|s| s["type"] == "matrix")
+        .expect("a matrix slot");
+    let variants: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>)> = vec![
+        (
+            "do not form",
+            Box::new(move |k| k["slots"][idx]["rows"] = 5.into()),
+        ),
+        (
+            "do not form",
+            Box::new(move |k| {
+                k["slots"][idx]["entries"][0]
+                    .as_array_mut()
+                    .unwrap()
+                    .clear()
+            }),
+        ),
+        (
+            "dof",
+            Box::new(move |k| k["slots"][idx]["dof"] = u64::MAX.into()),
+        ),
+        (
+            "matrix",
+            Box::new(move |k| k["slots"][idx]["cols"] = 100000.into()),
+        ),
+    ];
+    for (needle, mutate) in variants {
+        let mut bad = key.clone();
+        mutate(&mut bad);
+        let p = d.path().join("key.json");
+        std::fs::write(&p, bad.to_string()).unwrap();
+        assert_one_line_error(
+            &[
+                "grade",
+                "--key",
+                p.to_str().unwrap(),
+                "--answers",
+                answers.to_str().unwrap(),
+            ],
+            needle,
+        );
+    }
+}

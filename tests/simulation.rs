@@ -3,6 +3,8 @@
 //! CSV and plots. Reference models are the closed-form pendulum and planar RR arm of the
 //! course notes (`dynbook::sim::analytic`), themselves checked against finite differences.
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
 #[path = "common/robot_strategies.rs"]
 mod robot_strategies;
 
@@ -278,7 +280,7 @@ fn a_dropped_coriolis_term_breaks_energy_conservation() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(proptest_config::config("simulation", 24))]
 
     #[test]
     fn rr_energy_is_conserved_for_random_arms_and_states(
@@ -490,7 +492,7 @@ fn inverse_dynamics_satisfies_the_forward_model_at_every_sample() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(16))]
+    #![proptest_config(proptest_config::config("simulation", 16))]
 
     #[test]
     fn inverse_then_simulate_tracks_random_quintics_of_random_arms(
@@ -759,7 +761,7 @@ fn robot_file(name: &str) -> RobotPlant {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(proptest_config::config("simulation", 24))]
 
     #[test]
     fn robot_files_agree_with_the_closed_form_models(
@@ -792,7 +794,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(12))]
+    #![proptest_config(proptest_config::config("simulation", 12))]
 
     #[test]
     fn random_robots_balance_energy_and_reproduce_inverse_dynamics(
@@ -805,7 +807,11 @@ proptest! {
         let n = model.dof();
         let mut plant = RobotPlant::new(model);
         let q0: Vec<f64> = (0..n).map(|i| (seed * 7.0 + i as f64).sin()).collect();
-        let traj = simulate(&mut plant, &q0, &vec![0.0; n], &Torque::Zero, &SimOptions::new(0.2, 1e-3, Integrator::Rk4)).unwrap();
+        // The step comes from the model: a random robot can be stiff (see
+        // `the_stiff_coaxial_robot_needs_a_step_from_the_model`).
+        let h = step_for(&mut plant, &q0);
+        prop_assume!(h >= 1e-5, "too stiff for a test of this length (h = {:e})", h);
+        let traj = simulate(&mut plant, &q0, &vec![0.0; n], &Torque::Zero, &SimOptions::new(0.2, h, Integrator::Rk4)).unwrap();
         let e = traj.total_energy();
         let w = traj.work();
         let last = traj.len() - 1;
@@ -813,9 +819,9 @@ proptest! {
         prop_assert!((e[last] - e[0] - w[last]).abs() < 1e-4 * scale, "ΔE {} W {}", e[last] - e[0], w[last]);
         let goal: Vec<f64> = q0.iter().map(|q| q + 0.05).collect();
         let desired = Desired::quintic(q0.clone(), goal, 0.3).unwrap();
-        let u = u_columns(&inverse_dynamics(&mut plant, &desired, 0.3, 1e-3).unwrap(), n);
+        let u = u_columns(&inverse_dynamics(&mut plant, &desired, 0.3, h).unwrap(), n);
         let (a, b) = desired.initial_state();
-        let traj = simulate(&mut plant, &a, &b, &Torque::Table(&u), &SimOptions::new(0.3, 1e-3, Integrator::Rk4)).unwrap();
+        let traj = simulate(&mut plant, &a, &b, &Torque::Table(&u), &SimOptions::new(0.3, h, Integrator::Rk4)).unwrap();
         prop_assert!(tracking_error(&traj, &desired).position < 1e-4 * 0.05 + 1e-6);
     }
 }
@@ -831,6 +837,90 @@ fn the_panda_conserves_energy_and_learning_converges_on_the_rr_file() {
     // Fourth order (ratio ≈ 16, see above), unless both are at rounding level.
     prop_assert_ratio(a, b);
     assert_converges(&mut robot_file("rr_planar.toml"), &hanging_rr_motion(), 10);
+}
+
+/// An RK4 step for `plant` near `q0`, from the model: the fastest rates of the
+/// linearised dynamics, ρ_v = ‖∂q̈/∂q̇‖_∞ (damping over inertia, a decay rate) and
+/// ρ_q = ‖∂q̈/∂q‖_∞ (a squared frequency), by central differences. The infinity norm
+/// bounds the spectral radius; RK4 is stable for |λ h| < 2.78 and accurate to a few
+/// 1e-5 per unit time for |λ h| ≤ 0.1, hence h = min(1e-3, 0.1/ρ_v, 0.1/√ρ_q).
+fn step_for(plant: &mut dyn Plant, q0: &[f64]) -> f64 {
+    let n = q0.len();
+    let (qd0, u) = (vec![0.0; n], vec![0.0; n]);
+    let eps = 1e-6;
+    let mut acc = |q: &[f64], qd: &[f64]| {
+        let mut a = vec![0.0; n];
+        plant.acceleration(q, qd, &u, &mut a).unwrap();
+        a
+    };
+    let (mut jq, mut jv) = (vec![0.0f64; n], vec![0.0f64; n]);
+    for k in 0..n {
+        let (mut qp, mut qm) = (q0.to_vec(), q0.to_vec());
+        qp[k] += eps;
+        qm[k] -= eps;
+        let (ap, am) = (acc(&qp, &qd0), acc(&qm, &qd0));
+        let (mut vp, mut vm) = (qd0.clone(), qd0.clone());
+        vp[k] += eps;
+        vm[k] -= eps;
+        let (bp, bm) = (acc(q0, &vp), acc(q0, &vm));
+        for i in 0..n {
+            jq[i] += ((ap[i] - am[i]) / (2.0 * eps)).abs();
+            jv[i] += ((bp[i] - bm[i]) / (2.0 * eps)).abs();
+        }
+    }
+    let rho_q = jq.iter().fold(0.0f64, |m, &x| m.max(x));
+    let rho_v = jv.iter().fold(0.0f64, |m, &x| m.max(x));
+    (1e-3f64)
+        .min(0.1 / rho_v.max(1e-12))
+        .min(0.1 / rho_q.sqrt().max(1e-12))
+}
+
+/// The random robot that made the suite fail on a fresh clone (issue 13), kept by
+/// name: at the old fixed step RK4 blows up and `simulate` says so (suggesting a
+/// smaller --dt); at the step chosen from the model the work–energy balance holds.
+#[test]
+fn the_stiff_coaxial_robot_needs_a_step_from_the_model() {
+    let path = format!(
+        "{}/tests/fixtures/stiff_coaxial.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let model = dynbook::robot::Model::load(&path)
+        .unwrap()
+        .numeric(&Default::default())
+        .unwrap();
+    let mut plant = RobotPlant::new(model);
+    let (q0, qd0) = ([0.5, 0.2, 0.1], [1.0, 0.0, -1.0]);
+    let fixed = simulate(
+        &mut plant,
+        &q0,
+        &qd0,
+        &Torque::Zero,
+        &SimOptions::new(0.2, 1e-3, Integrator::Rk4),
+    );
+    let err = fixed.unwrap_err();
+    assert!(matches!(err, SimError::Diverged { .. }), "{err}");
+    assert!(err.to_string().contains("smaller --dt"), "{err}");
+    let h = step_for(&mut plant, &q0);
+    assert!(h < 1e-3 && h > 1e-6, "h = {h:e}");
+    let traj = run(
+        &mut plant,
+        &q0,
+        &qd0,
+        &Torque::Zero,
+        0.2,
+        h,
+        Integrator::Rk4,
+    );
+    let (e, w) = (traj.total_energy(), traj.work());
+    let last = traj.len() - 1;
+    // Same bound as the random suite: the trapezoid rule on the work integral.
+    let scale = e.iter().fold(1e-3f64, |m, x| m.max(x.abs()));
+    assert!(
+        (e[last] - e[0] - w[last]).abs() < 1e-4 * scale,
+        "ΔE {} W {}",
+        e[last] - e[0],
+        w[last]
+    );
 }
 
 fn prop_assert_ratio(a: f64, b: f64) {

@@ -1,5 +1,7 @@
 //! Tests of the exact symbolic algebra (`dynbook::symbolic`).
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
 #[path = "common/symbolic_strategies.rs"]
 mod symbolic_strategies;
 
@@ -25,10 +27,7 @@ fn close(a: f64, b: f64, rel: f64, scale: f64) -> bool {
 }
 
 fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 256,
-        ..ProptestConfig::default()
-    }
+    proptest_config::config("symbolic", 256)
 }
 
 proptest! {

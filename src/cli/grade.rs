@@ -58,6 +58,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             dynbook::exercise::KEY_FORMAT
         );
     }
+    grade::validate_key(&key, &args.key.display().to_string())?;
     let file = args.answers.display().to_string();
     let text =
         std::fs::read_to_string(&args.answers).with_context(|| format!("{file}: cannot read"))?;

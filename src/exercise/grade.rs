@@ -198,6 +198,64 @@ pub fn read_answers(file: &str, text: &str) -> Result<BTreeMap<String, Answer>, 
     Ok(out)
 }
 
+/// Largest `dof` of a key slot (the exercises use robots of a few joints; a huge
+/// value would allocate huge evaluation points).
+pub const MAX_KEY_DOF: usize = 64;
+/// Largest number of rows or columns of a matrix slot.
+pub const MAX_KEY_DIM: usize = 64;
+
+/// Checks that a key read from a file is consistent before grading with it: matrix
+/// shapes agree with their entries, `dof` and dimensions are bounded, tolerances and
+/// numbers are finite. `file` names the key in errors.
+pub fn validate_key(key: &Key, file: &str) -> Result<(), GradeError> {
+    let bad = |id: &str, rule: String| GradeError::Malformed {
+        file: file.to_owned(),
+        item: format!("slot '{id}'"),
+        rule,
+    };
+    let mut seen = BTreeSet::new();
+    for slot in &key.slots {
+        let id = slot.id.as_str();
+        if !seen.insert(id) {
+            return Err(bad(id, "appears twice".into()));
+        }
+        if slot.dof > MAX_KEY_DOF {
+            return Err(bad(
+                id,
+                format!("dof {} is above the limit of {MAX_KEY_DOF}", slot.dof),
+            ));
+        }
+        if !(slot.tolerance >= 0.0 && slot.tolerance.is_finite()) {
+            return Err(bad(id, "tolerance must be a finite number >= 0".into()));
+        }
+        match &slot.expected {
+            Expected::Matrix {
+                rows,
+                cols,
+                entries,
+            } => {
+                if *rows == 0 || *cols == 0 || *rows > MAX_KEY_DIM || *cols > MAX_KEY_DIM {
+                    return Err(bad(
+                        id,
+                        format!("a {rows}x{cols} matrix (1 to {MAX_KEY_DIM} rows and columns)"),
+                    ));
+                }
+                if entries.len() != *rows || entries.iter().any(|r| r.len() != *cols) {
+                    return Err(bad(
+                        id,
+                        format!("entries do not form the declared {rows}x{cols} matrix"),
+                    ));
+                }
+            }
+            Expected::Number { value, .. } if !value.is_finite() => {
+                return Err(bad(id, "value must be a finite number".into()));
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// Grades `answers` against `key`. Unknown slot ids are an error; missing ones get no
 /// credit.
 pub fn grade(

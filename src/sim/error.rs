@@ -23,7 +23,7 @@ pub enum SimError {
     Plant { t: f64, message: String },
     /// The state left the finite numbers (the motion diverged).
     #[error(
-        "the simulation diverged at t = {t} s (a state entry is not finite; try a smaller --dt)"
+        "the simulation diverged at t = {t} s (the state blew up, as an explicit integrator does on a stiff model; try a smaller --dt)"
     )]
     Diverged { t: f64 },
     /// Drawing a chart failed.

@@ -117,6 +117,16 @@ pub fn step_count(duration: f64, dt: f64) -> Result<(usize, f64), SimError> {
     Ok((n, duration / n as f64))
 }
 
+/// Most numbers a recorded trajectory may hold (5e7, 400 MB of `f64`).
+pub const MAX_RECORDED_VALUES: usize = 50_000_000;
+
+/// True when a step has clearly left the physical range: a joint rate so large that
+/// one step turns the joint by more than 1e3 rad is numerical blow-up (an explicit
+/// integrator on a stiff model), not motion; NaN and infinity count too.
+fn diverging(qd: &[f64], h: f64) -> bool {
+    qd.iter().any(|v| !(v.abs() * h <= 1e3))
+}
+
 /// The preallocated workspace of one integration step (no allocation per step).
 #[derive(Debug, Clone)]
 pub struct Stepper {
@@ -420,7 +430,20 @@ pub fn simulate<P: Plant + ?Sized>(
     }
     let (steps, h) = step_count(options.duration, options.dt)?;
     let every = options.record_every.max(1);
-    let mut traj = Trajectory::with_capacity(n, steps / every + 2);
+    // Memory bound: each sample holds t, q, q̇, u, f_nc (4N + 1 numbers) and the energy.
+    let samples = steps / every + 2;
+    let values = samples.saturating_mul(4 * n + 3);
+    if values > MAX_RECORDED_VALUES {
+        return Err(SimError::option(
+            "--t",
+            &format!(
+                "the trajectory would hold {samples} samples of {n} joints, more than \
+                 {MAX_RECORDED_VALUES} numbers in memory; use a shorter --t or a larger --dt"
+            ),
+            options.duration,
+        ));
+    }
+    let mut traj = Trajectory::with_capacity(n, samples);
     let mut stepper = Stepper::new(n);
     let (mut q, mut qd) = (q0.to_vec(), qd0.to_vec());
     let mut f_nc = vec![0.0; n];
@@ -443,6 +466,9 @@ pub fn simulate<P: Plant + ?Sized>(
     for k in 0..steps {
         let t = k as f64 * h;
         stepper.step(plant, torque, options.integrator, t, h, &mut q, &mut qd)?;
+        if diverging(&qd, h) {
+            return Err(SimError::Diverged { t: t + h });
+        }
         if (k + 1) % every == 0 || k + 1 == steps {
             record(&mut traj, &mut stepper, plant, (k + 1) as f64 * h, &q, &qd);
         }
