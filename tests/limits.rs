@@ -157,3 +157,42 @@ fn malformed_keys_are_errors() {
         );
     }
 }
+
+/// A chain of `n` revolute joints with unit links (TOML).
+fn long_chain(n: usize) -> String {
+    let mut s = String::from("name = \"long\"\ngravity = [0, 0, -9.81]\n");
+    for _ in 0..n {
+        s.push_str("\n[[joints]]\nkind = \"revolute\"\na = 0.1\n");
+    }
+    for _ in 0..n {
+        s.push_str(
+            "\n[[links]]\nmass = 1\ncom = [0.05, 0, 0]\ninertia = { xx = 0.01, yy = 0.01, zz = 0.01 }\n",
+        );
+    }
+    s
+}
+
+#[test]
+fn joint_counts_and_trajectories_are_bounded() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("long.toml");
+    std::fs::write(&p, long_chain(1000)).unwrap();
+    let path = p.to_str().unwrap();
+    assert_one_line_error(&["check", path], "--max-joints");
+    assert_one_line_error(&["derive", path], "--max-joints");
+    assert_one_line_error(
+        &["derive", "robots/pendulum.toml", "--max-joints", "0"],
+        "--max-joints",
+    );
+    assert_one_line_error(
+        &[
+            "simulate",
+            "robots/pendulum.toml",
+            "--t",
+            "90000",
+            "--dt",
+            "1e-3",
+        ],
+        "shorter --t",
+    );
+}

@@ -32,6 +32,10 @@ pub struct Args {
     pub seed: u64,
     #[command(flatten)]
     pub robot_options: RobotOptions,
+    /// Refuse robots with more joints than N (the checks build N×N matrices per
+    /// joint at every sample: memory grows as N³).
+    #[arg(long, value_name = "N", default_value_t = 64)]
+    pub max_joints: usize,
 }
 
 fn fmt_list(v: &[f64]) -> String {
@@ -44,6 +48,14 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         anyhow::bail!("--samples: must be at least 1");
     }
     let model = load_robot(&args.robot, &args.robot_options)?;
+    if model.dof() > args.max_joints {
+        anyhow::bail!(
+            "{}: {} joints, more than the {} checked by default (raise it with --max-joints)",
+            args.robot.display(),
+            model.dof(),
+            args.max_joints
+        );
+    }
     let results = properties::check_properties(&model, args.samples, args.seed);
     let mut out = String::new();
     out.push_str(&format!(

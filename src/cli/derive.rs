@@ -53,10 +53,25 @@ pub struct Args {
     /// Seed of the random verification points.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Refuse robots with more joints than N: the exact derivation grows steeply with
+    /// the number of joints (a fully symbolic 8-joint arm takes minutes and gigabytes).
+    #[arg(long, value_name = "N", default_value_t = MAX_JOINTS)]
+    max_joints: usize,
 }
+
+/// Default of `--max-joints` (every robot of the course has at most 7).
+const MAX_JOINTS: usize = 7;
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let model = Model::load(&args.robot)?;
+    if model.joints.len() > args.max_joints {
+        anyhow::bail!(
+            "{}: {} joints, more than the {} an exact derivation is allowed (raise it with --max-joints)",
+            args.robot.display(),
+            model.joints.len(),
+            args.max_joints
+        );
+    }
     let opts = DeriveOptions {
         numeric: args.numeric,
         points: args.points as usize,
