@@ -44,8 +44,12 @@ impl Default for Budget {
     }
 }
 
-/// Work of one product, as a multiple of the term budget.
+/// Work of one product (terms × terms), as a multiple of the term budget.
 const WORK_PER_TERM: u64 = 100;
+/// Work of one whole expression (the sum over its products, each term product
+/// weighted by the 64-bit words of its coefficients), as a multiple of the term
+/// budget: 20 000 × 25 = 5e5 weighted term products, well under a second.
+const TOTAL_WORK_PER_TERM: u64 = 25;
 
 static TERMS: AtomicU64 = AtomicU64::new(0);
 static EXPONENT: AtomicU64 = AtomicU64::new(0);
@@ -112,31 +116,48 @@ impl Budget {
         }
         Ok(())
     }
+}
+
+/// A [`Budget`] and the work spent so far on one expression: every operation of
+/// the parser goes through a meter, so the budget bounds the whole computation and
+/// not only each step.
+pub(crate) struct Meter {
+    budget: Budget,
+    work: std::cell::Cell<u128>,
+}
+
+impl Meter {
+    pub(crate) fn new(budget: Budget) -> Meter {
+        Meter {
+            budget,
+            work: std::cell::Cell::new(0),
+        }
+    }
 
     /// Checks, before computing it, that `a · b` stays within the budget
     /// (exponents add, coefficient sizes add, work is the product of the term counts).
     fn check_mul(&self, a: &Expr, b: &Expr) -> Result<(), SymbolicError> {
         let (sa, sb) = (Size::of(a), Size::of(b));
         let exponent = sa.exponent + sb.exponent;
-        if exponent > self.max_exponent as u128 {
+        if exponent > self.budget.max_exponent as u128 {
             return Err(Budget::exceeded(
                 "an exponent",
                 exponent,
-                self.max_exponent,
+                self.budget.max_exponent,
                 "max-exponent",
             ));
         }
         let bits = sa.bits + sb.bits;
-        if bits > self.max_coeff_bits as u128 {
+        if bits > self.budget.max_coeff_bits as u128 {
             return Err(Budget::exceeded(
                 "a coefficient size in bits",
                 bits,
-                self.max_coeff_bits,
+                self.budget.max_coeff_bits,
                 "max-coeff-bits",
             ));
         }
         let work = sa.terms * sb.terms;
-        let max_work = self.max_terms.saturating_mul(WORK_PER_TERM);
+        let max_work = self.budget.max_terms.saturating_mul(WORK_PER_TERM);
         if work > max_work as u128 {
             return Err(Budget::exceeded(
                 "a product of term counts",
@@ -145,6 +166,18 @@ impl Budget {
                 "max-terms",
             ));
         }
+        // Big coefficients cost a word-by-word multiplication per term product.
+        let total = self.work.get() + work * (1 + (sa.bits + sb.bits) / 64);
+        let max_total = self.budget.max_terms.saturating_mul(TOTAL_WORK_PER_TERM);
+        if total > max_total as u128 {
+            return Err(Budget::exceeded(
+                "a total work (term products)",
+                total,
+                max_total,
+                "max-terms",
+            ));
+        }
+        self.work.set(total);
         Ok(())
     }
 
@@ -152,14 +185,14 @@ impl Budget {
     pub fn mul(&self, a: &Expr, b: &Expr) -> Result<Expr, SymbolicError> {
         self.check_mul(a, b)?;
         let r = a.checked_mul(b)?;
-        self.check(&r)?;
+        self.budget.check(&r)?;
         Ok(r)
     }
 
     /// `a ± b`, checked after (the sum has at most the terms of both).
     pub fn add(&self, a: &Expr, b: &Expr, negate: bool) -> Result<Expr, SymbolicError> {
         let r = if negate { a - b } else { a + b };
-        self.check(&r)?;
+        self.budget.check(&r)?;
         Ok(r)
     }
 
@@ -169,11 +202,11 @@ impl Budget {
         let mut acc = Expr::one();
         // Exponent check up front, so `x^huge` fails without any work.
         let e = Size::of(a).exponent.saturating_mul(n as u128);
-        if e > self.max_exponent as u128 {
+        if e > self.budget.max_exponent as u128 {
             return Err(Budget::exceeded(
                 "an exponent",
                 e,
-                self.max_exponent,
+                self.budget.max_exponent,
                 "max-exponent",
             ));
         }

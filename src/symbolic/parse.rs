@@ -17,6 +17,7 @@ use num_rational::BigRational;
 use num_traits::{Signed, ToPrimitive, Zero};
 
 use super::atom::{self, Kind, atom, f_atom, f_exp, kind};
+use super::budget::Meter;
 use super::coeff::Coeff;
 use super::{Budget, Expr, PiMultiple, SymbolicError};
 
@@ -153,7 +154,7 @@ fn describe(t: &Tok) -> Option<String> {
 
 struct Parser<'a> {
     src: &'a str,
-    budget: Budget,
+    meter: Meter,
     toks: Vec<(Tok, usize)>,
     pos: usize,
     depth: usize,
@@ -252,7 +253,7 @@ pub fn parse_within(src: &str, budget: Budget) -> Result<Expr, ParseError> {
     let toks = lex(src)?;
     let mut p = Parser {
         src,
-        budget,
+        meter: Meter::new(budget),
         toks,
         pos: 0,
         depth: 0,
@@ -323,7 +324,7 @@ impl Parser<'_> {
             };
             let t = self.term()?;
             acc = self
-                .budget
+                .meter
                 .add(&acc, &t, negate)
                 .map_err(|e| self.too_big(col, e))?;
         }
@@ -337,10 +338,7 @@ impl Parser<'_> {
             let col = self.col();
             if self.eat('*') {
                 let f = self.unary()?;
-                acc = self
-                    .budget
-                    .mul(&acc, &f)
-                    .map_err(|e| self.too_big(col, e))?;
+                acc = self.meter.mul(&acc, &f).map_err(|e| self.too_big(col, e))?;
             } else if self.peek() == &Tok::Op('/') {
                 self.pos += 1;
                 let col = self.col();
@@ -350,7 +348,7 @@ impl Parser<'_> {
                     .and_then(|r| Coeff::from_big(r).recip())
                     .ok_or_else(|| self.error_at(col, "a nonzero constant divisor", None))?;
                 acc = self
-                    .budget
+                    .meter
                     .mul(&acc, &Expr::constant(inv))
                     .map_err(|e| self.too_big(col, e))?;
             } else {
@@ -384,7 +382,7 @@ impl Parser<'_> {
                     Some(k) => {
                         let col = self.col();
                         self.pos += 1;
-                        self.budget
+                        self.meter
                             .pow(&base, k as u64)
                             .map_err(|e| self.too_big(col, e))
                     }
@@ -472,7 +470,7 @@ impl Parser<'_> {
                 Expr::sin_const(&offset)
             }
         } else {
-            Expr::trig_sum_within(&angles, &offset, &self.budget)
+            Expr::trig_sum_within(&angles, &offset, &self.meter)
                 .map(|(c, s)| if cos { c } else { s })
         };
         if let Err(e @ SymbolicError::Budget { .. }) = r {

@@ -6,6 +6,7 @@ use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, ToPrimitive, Zero};
 
+use super::budget::Meter;
 use super::{Budget, Expr, SymbolicError};
 
 /// A constant angle `r·π` with `r` rational, kept reduced to `0 ≤ r < 2`.
@@ -136,14 +137,14 @@ impl Expr {
             max_exponent: u64::MAX / 2,
             max_coeff_bits: u64::MAX / 2,
         };
-        Expr::trig_sum_within(angles, offset, &unbounded)
+        Expr::trig_sum_within(angles, offset, &Meter::new(unbounded))
     }
 
     /// [`Expr::trig_sum`] with every intermediate value checked against `budget`.
-    pub fn trig_sum_within(
+    pub(crate) fn trig_sum_within(
         angles: &[(u32, i64)],
         offset: &PiMultiple,
-        budget: &Budget,
+        budget: &Meter,
     ) -> Result<(Expr, Expr), SymbolicError> {
         let (mut c, mut s) = match (Expr::cos_const(offset), Expr::sin_const(offset)) {
             (Ok(c), Ok(s)) => (c, s),
