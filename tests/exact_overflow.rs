@@ -201,7 +201,7 @@ proptest! {
                 let tol = (se + sf + 64) as f64 * 4.0 * f64::EPSILON;
                 prop_assert!((got - want).abs() <= tol * want, "{got} vs {want}");
                 // The parity of each exponent, exactly: (−1)^e.
-                let sign = |e: u64| if e % 2 == 0 { 1.0 } else { -1.0 };
+                let sign = |e: u64| if e.is_multiple_of(2) { 1.0 } else { -1.0 };
                 prop_assert_eq!(p.eval(&Point::new(&[-1.0], &[0.0, 1.0], &[])).unwrap(), sign(se));
                 prop_assert_eq!(p.eval(&Point::new(&[1.0], &[0.0, -1.0], &[])).unwrap(), sign(sf));
                 let terms = p.terms_for_test();

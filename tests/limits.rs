@@ -117,7 +117,8 @@ fn malformed_keys_are_errors() {
         .iter()
         .position(|s| s["type"] == "matrix")
         .expect("a matrix slot");
-    let variants: Vec<(&str, Box<dyn Fn(&mut serde_json::Value)>)> = vec![
+    type Mutation = Box<dyn Fn(&mut serde_json::Value)>;
+    let variants: Vec<(&str, Mutation)> = vec![
         (
             "do not form",
             Box::new(move |k| k["slots"][idx]["rows"] = 5.into()),

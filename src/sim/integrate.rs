@@ -124,7 +124,7 @@ pub const MAX_RECORDED_VALUES: usize = 50_000_000;
 /// one step turns the joint by more than 1e3 rad is numerical blow-up (an explicit
 /// integrator on a stiff model), not motion; NaN and infinity count too.
 fn diverging(qd: &[f64], h: f64) -> bool {
-    qd.iter().any(|v| !(v.abs() * h <= 1e3))
+    qd.iter().any(|v| v.is_nan() || v.abs() * h > 1e3)
 }
 
 /// The preallocated workspace of one integration step (no allocation per step).
