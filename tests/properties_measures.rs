@@ -74,22 +74,24 @@ fn christoffel_symmetry_error_looks_at_every_matrix() {
 
 #[test]
 fn skew_error_measures_the_symmetric_part_of_mdot_minus_2s() {
+    // max |Ṁ| = 2 and max |S| = 3 differ, so every term of the scale counts.
     let mdot = m2(2.0, 0.0, 0.0, 2.0);
-    // N = Ṁ − 2S = [[0, −2], [0, 0]], N + Nᵀ has max 2; scale max |Ṁ| + 2 max |S| = 4.
-    assert_eq!(skew_error(&mdot, &m2(1.0, 1.0, 0.0, 1.0)), 0.5);
-    // N = [[0, −2], [2, 0]] is skew.
-    assert_eq!(skew_error(&mdot, &m2(1.0, 1.0, -1.0, 1.0)), 0.0);
+    // N = Ṁ − 2S = [[0, −6], [−4, 0]], N + Nᵀ has max 10; scale 2 + 2 · 3 = 8.
+    assert_eq!(skew_error(&mdot, &m2(1.0, 3.0, 2.0, 1.0)), 1.25);
+    // N = [[0, −6], [6, 0]] is skew.
+    assert_eq!(skew_error(&mdot, &m2(1.0, 3.0, -3.0, 1.0)), 0.0);
 }
 
 #[test]
 fn quadratic_form_error_measures_qdt_n_qd() {
-    let (mdot, s) = (m2(2.0, 0.0, 0.0, 2.0), m2(1.0, 1.0, 0.0, 1.0));
-    // N q̇ = [−4, 0] for q̇ = [1, 2]: |q̇ᵀ N q̇| = 4, scale (2 + 2) · 3² = 36.
-    assert_eq!(quadratic_form_error(&mdot, &s, &v2(1.0, 2.0)), 4.0 / 36.0);
-    // q̇ = [1, 1]: |−2| / (4 · 4).
-    assert_eq!(quadratic_form_error(&mdot, &s, &v2(1.0, 1.0)), 0.125);
+    let (mdot, s) = (m2(2.0, 0.0, 0.0, 2.0), m2(1.0, 3.0, 2.0, 1.0));
+    // N = [[0, −6], [−4, 0]], N q̇ = [−12, −4] for q̇ = [1, 2]: |q̇ᵀ N q̇| = 20,
+    // scale (2 + 2 · 3) · 3² = 72.
+    assert_eq!(quadratic_form_error(&mdot, &s, &v2(1.0, 2.0)), 20.0 / 72.0);
+    // q̇ = [1, 1]: |−10| / (8 · 4).
+    assert_eq!(quadratic_form_error(&mdot, &s, &v2(1.0, 1.0)), 10.0 / 32.0);
     assert_eq!(
-        quadratic_form_error(&mdot, &m2(1.0, 1.0, -1.0, 1.0), &v2(1.0, 2.0)),
+        quadratic_form_error(&mdot, &m2(1.0, 3.0, -3.0, 1.0), &v2(1.0, 2.0)),
         0.0
     );
 }
