@@ -58,15 +58,16 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             dynbook::exercise::KEY_FORMAT
         );
     }
+    grade::validate_key(&key, &args.key.display().to_string())?;
     let file = args.answers.display().to_string();
     let text =
         std::fs::read_to_string(&args.answers).with_context(|| format!("{file}: cannot read"))?;
     let answers = grade::read_answers(&file, &text)?;
     let report = grade(&key, &answers, &file)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        super::println(&serde_json::to_string_pretty(&report)?)?;
     } else {
-        print!("{}", report.table());
+        super::print(&report.table())?;
     }
     Ok(Outcome::Success)
 }

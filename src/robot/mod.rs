@@ -28,6 +28,10 @@ pub use numeric::{JointGeometry, NumericJoint, NumericLink, NumericModel, Numeri
 pub use param::Param;
 pub use shapes::inertia_tensor;
 
+/// Largest magnitude of the gravity vector accepted, m/s² (about 100 g: anything
+/// larger is a typo, and 1e308 would overflow to NaN in the dynamics).
+pub const MAX_GRAVITY: f64 = 1000.0;
+
 /// Kind of a joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {

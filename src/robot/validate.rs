@@ -37,7 +37,12 @@ pub(crate) fn validate_model(model: &Model) -> Result<(), ModelError> {
 pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), ModelError> {
     let file = &model.source;
     for (i, (link, l)) in model.links.iter().zip(&num.links).enumerate() {
-        let item = format!("link {}", i + 1);
+        // Named as the file names it: URDF links by name, TOML links by number.
+        let item = if file.to_ascii_lowercase().ends_with(".urdf") && !link.name.is_empty() {
+            format!("link {}", link.name)
+        } else {
+            format!("link {}", i + 1)
+        };
         if !(l.mass > 0.0) {
             return Err(ModelError::invalid(
                 file,
@@ -115,6 +120,13 @@ pub(crate) fn validate_numeric(model: &Model, num: &NumericModel) -> Result<(), 
             file,
             "gravity",
             "must be finite numbers",
+        ));
+    }
+    if num.gravity.iter().map(|v| v * v).sum::<f64>().sqrt() > super::MAX_GRAVITY {
+        return Err(ModelError::invalid(
+            file,
+            "gravity",
+            "must have a magnitude of at most 1000 m/s^2 (about 100 g)",
         ));
     }
     Ok(())

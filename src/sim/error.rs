@@ -25,7 +25,7 @@ pub enum SimError {
     Plant { t: f64, message: String },
     /// The state left the finite numbers (the motion diverged).
     #[error(
-        "the simulation diverged at t = {t} s (a state entry is not finite; try a smaller step dt)"
+        "the simulation diverged at t = {t} s (the state blew up, as an explicit integrator does on a stiff model; try a smaller step dt)"
     )]
     Diverged { t: f64 },
     /// Drawing a chart failed.

@@ -1,0 +1,199 @@
+//! Bounded work and one-line errors (issue 13): each bad input below gives exit 2,
+//! exactly one line on standard error and no standard output, quickly.
+
+use std::process::{Command, Output};
+
+fn dynbook(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dynbook"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(args)
+        .output()
+        .expect("run dynbook")
+}
+
+fn assert_one_line_error(args: &[&str], needle: &str) {
+    let o = dynbook(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "{args:?}: expected {needle:?} in {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn usage_errors_are_one_line() {
+    assert_one_line_error(&["expr", "--bogus"], "unexpected argument '--bogus'");
+    assert_one_line_error(&["frobnicate"], "unrecognized subcommand");
+    assert_one_line_error(&["expr"], "required arguments were not provided");
+    assert_one_line_error(&["learn", "builtin:pendulum"], "--trajectory");
+    // Help and version still print normally.
+    assert!(dynbook(&["--version"]).status.success());
+    assert!(dynbook(&["expr", "--help"]).status.success());
+}
+
+#[test]
+fn user_text_with_newlines_stays_on_one_line() {
+    assert_one_line_error(&["expr", "a\nb"], "a\\nb");
+    assert_one_line_error(&["homework", "no\nsuch\u{1b}[31m"], "no\\nsuch");
+    assert_one_line_error(&["expr", "--diff", "x\ny", "q1"], "x\\ny");
+}
+
+#[test]
+fn learn_trials_and_gravity_are_bounded() {
+    assert_one_line_error(
+        &[
+            "learn",
+            "builtin:pendulum",
+            "--trajectory",
+            "quintic",
+            "--trials",
+            "18446744073709551615",
+        ],
+        "--trials: at most",
+    );
+    assert_one_line_error(
+        &[
+            "eval",
+            "robots/pendulum.toml",
+            "--gravity",
+            "0,0,1e308",
+            "--q",
+            "0",
+            "--qd",
+            "0",
+        ],
+        "physical bound",
+    );
+    let d = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/pendulum.toml"),
+    )
+    .unwrap();
+    let p = d.path().join("heavy.toml");
+    let heavy = text
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("gravity") {
+                "gravity = [0.0, 0.0, -1e308]".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(heavy.contains("1e308"), "the pendulum file sets gravity");
+    std::fs::write(&p, heavy).unwrap();
+    assert_one_line_error(
+        &["eval", p.to_str().unwrap(), "--q", "0", "--qd", "0"],
+        "gravity",
+    );
+}
+
+/// A malformed key.json (shapes that disagree, a huge dof) is an error, not a panic.
+#[test]
+fn malformed_keys_are_errors() {
+    let d = tempfile::tempdir().unwrap();
+    let ex = d.path().join("ex");
+    let o = dynbook(&[
+        "exercise",
+        "--seed",
+        "4",
+        "--kinds",
+        "gravity",
+        "--out",
+        ex.to_str().unwrap(),
+    ]);
+    assert!(o.status.success());
+    let key: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(ex.join("key.json")).unwrap()).unwrap();
+    let answers = d.path().join("a.toml");
+    std::fs::write(&answers, "").unwrap();
+    let idx = key["slots"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|s| s["type"] == "matrix")
+        .expect("a matrix slot");
+    type Mutation = Box<dyn Fn(&mut serde_json::Value)>;
+    let variants: Vec<(&str, Mutation)> = vec![
+        (
+            "do not form",
+            Box::new(move |k| k["slots"][idx]["rows"] = 5.into()),
+        ),
+        (
+            "do not form",
+            Box::new(move |k| {
+                k["slots"][idx]["entries"][0]
+                    .as_array_mut()
+                    .unwrap()
+                    .clear()
+            }),
+        ),
+        (
+            "dof",
+            Box::new(move |k| k["slots"][idx]["dof"] = u64::MAX.into()),
+        ),
+        (
+            "matrix",
+            Box::new(move |k| k["slots"][idx]["cols"] = 100000.into()),
+        ),
+    ];
+    for (needle, mutate) in variants {
+        let mut bad = key.clone();
+        mutate(&mut bad);
+        let p = d.path().join("key.json");
+        std::fs::write(&p, bad.to_string()).unwrap();
+        assert_one_line_error(
+            &[
+                "grade",
+                "--key",
+                p.to_str().unwrap(),
+                "--answers",
+                answers.to_str().unwrap(),
+            ],
+            needle,
+        );
+    }
+}
+
+/// A chain of `n` revolute joints with unit links (TOML).
+fn long_chain(n: usize) -> String {
+    let mut s = String::from("name = \"long\"\ngravity = [0, 0, -9.81]\n");
+    for _ in 0..n {
+        s.push_str("\n[[joints]]\nkind = \"revolute\"\na = 0.1\n");
+    }
+    for _ in 0..n {
+        s.push_str(
+            "\n[[links]]\nmass = 1\ncom = [0.05, 0, 0]\ninertia = { xx = 0.01, yy = 0.01, zz = 0.01 }\n",
+        );
+    }
+    s
+}
+
+#[test]
+fn joint_counts_and_trajectories_are_bounded() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("long.toml");
+    std::fs::write(&p, long_chain(1000)).unwrap();
+    let path = p.to_str().unwrap();
+    assert_one_line_error(&["check", path], "--max-joints");
+    assert_one_line_error(&["derive", path], "--max-joints");
+    assert_one_line_error(
+        &["derive", "robots/pendulum.toml", "--max-joints", "0"],
+        "--max-joints",
+    );
+    assert_one_line_error(
+        &[
+            "simulate",
+            "robots/pendulum.toml",
+            "--t",
+            "90000",
+            "--dt",
+            "1e-3",
+        ],
+        "shorter --t",
+    );
+}
