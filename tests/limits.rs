@@ -52,7 +52,7 @@ fn learn_trials_and_gravity_are_bounded() {
             "--trials",
             "18446744073709551615",
         ],
-        "--trials: at most",
+        "--trials: expected a whole number of trials in 1..=1000",
     );
     assert_one_line_error(
         &[

@@ -713,7 +713,8 @@ fn plots_are_deterministic_and_labelled() {
 
 #[test]
 fn book_directives_render_deterministic_inline_figures() {
-    use dynbook::sim::figures::{book_directive, builtin_plant};
+    use dynbook::book::figures::book_directive;
+    use dynbook::sim::figures::builtin_plant;
     for (kind, robot, args) in [
         (
             "simulate",
@@ -785,7 +786,7 @@ fn learning_options_are_validated_in_one_place() {
         assert!(err.starts_with(field) && !err.contains("--"), "{err}");
     }
     // The book goes through the same constructor: negative gains are rejected there too.
-    let err = dynbook::sim::figures::book_directive(
+    let err = dynbook::book::figures::book_directive(
         "learn",
         "builtin:pendulum",
         dynbook::sim::figures::builtin_plant("builtin:pendulum")
@@ -805,7 +806,7 @@ fn comma_lists_have_one_parser() {
         parse_numbers("1,x").unwrap_err().to_string(),
         "`x` is not a number"
     );
-    let err = dynbook::sim::figures::book_directive(
+    let err = dynbook::book::figures::book_directive(
         "simulate",
         "builtin:rr-planar",
         dynbook::sim::figures::builtin_plant("builtin:rr-planar")
@@ -970,7 +971,7 @@ fn the_stiff_coaxial_robot_needs_a_step_from_the_model() {
     );
     let err = fixed.unwrap_err();
     assert!(matches!(err, SimError::Diverged { .. }), "{err}");
-    assert!(err.to_string().contains("smaller --dt"), "{err}");
+    assert!(err.to_string().contains("smaller step dt"), "{err}");
     let h = step_for(&mut plant, &q0);
     assert!(h < 1e-3 && h > 1e-6, "h = {h:e}");
     let traj = run(

@@ -9,13 +9,14 @@
 //!   of the robot file `PATH` (relative to the book folder or to its parent);
 //! * `{{#dynbook simulate|inverse|learn ROBOT key=value ...}}`: a simulation, an
 //!   inverse-dynamics or an iterative-learning figure (inline SVG), see
-//!   [`crate::sim::figures::book_directive`].
+//!   [`figures::book_directive`].
 //!
 //! A backslash before the directive (`\{{#dynbook ...}}`) prints it literally.
 //!
 //! The same [`DynbookPreprocessor`] runs in-process in `dynbook book` and as
 //! `dynbook mdbook-preprocessor` under the stock `mdbook` command.
 
+pub mod figures;
 mod mathml;
 
 pub use mathml::{MathError, latex_to_mathml, markdown_math_to_mathml};
@@ -207,12 +208,7 @@ fn simulation_figure(
             Box::new(crate::sim::RobotPlant::new(numeric)) as Box<dyn crate::sim::Plant>
         }
     };
-    Ok(crate::sim::figures::book_directive(
-        kind,
-        robot,
-        plant.as_mut(),
-        args,
-    )?)
+    Ok(figures::book_directive(kind, robot, plant.as_mut(), args)?)
 }
 
 /// A path of a directive: relative to the book folder, or else to its parent (the
