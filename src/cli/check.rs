@@ -1,5 +1,6 @@
 //! `dynbook check`: structural properties of the dynamic model at random configurations.
 
+use dynbook::number::{Style, format};
 use std::path::PathBuf;
 
 use dynbook::dynamics::properties::{self, Criterion, TOLERANCE};
@@ -39,7 +40,7 @@ pub struct Args {
 }
 
 fn fmt_list(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| format!("{x:.6}")).collect();
+    let items: Vec<String> = v.iter().map(|x| format(*x, Style::Fixed6)).collect();
     format!("[{}]", items.join(", "))
 }
 

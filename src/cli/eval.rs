@@ -1,5 +1,6 @@
 //! `dynbook eval`: the dynamic model of a robot at one state.
 
+use dynbook::number::{Style, format};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -135,9 +136,8 @@ fn vector(v: &DVector<f64>) -> serde_json::Value {
 }
 
 fn fmt_num(x: f64) -> String {
-    // Avoid "-0.000000" for tiny negative rounding noise.
-    let x = if x == 0.0 { 0.0 } else { x };
-    format!("{x:>13.6}")
+    // Six decimals, "-0.000000" for tiny negative rounding noise shown as 0.
+    format!("{:>13}", format(x, Style::Fixed6))
 }
 
 fn text_vector(out: &mut String, name: &str, v: &DVector<f64>) {

@@ -352,11 +352,10 @@ fn numerically_equal(slot: &KeySlot, expected: &Expr, got: &Expr) -> bool {
     let mut rng = ChaCha8Rng::seed_from_u64(seed_of(&slot.id));
     let n = slot.dof;
     for _ in 0..GRADE_POINTS {
-        let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
-        let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let (q, qd) = crate::lagrange::sample::random_state(n, &mut rng);
         let mut p = Point::new(&q, &qd, &vec![0.0; n]);
         for s in &slot.symbols {
-            p = p.with_param(s, rng.random_range(0.5..1.5));
+            p = p.with_param(s, rng.random_range(crate::lagrange::sample::PARAM_RANGE));
         }
         let (Ok(a), Ok(b)) = (expected.eval(&p), got.eval(&p)) else {
             return false;

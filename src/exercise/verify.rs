@@ -12,13 +12,13 @@
 use std::collections::BTreeMap;
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::dynamics::{self, Data, NumericModel};
 use crate::homework::quadrature;
 use crate::rigid_body::Body;
-use crate::robot::{Model, Param};
+use crate::robot::Model;
 use crate::symbolic::{Expr, Point, parse};
 
 /// Relative tolerance of the numeric re-verification: both sides take a few hundred
@@ -49,28 +49,7 @@ pub fn random_point(
     rng: &mut ChaCha8Rng,
     exact_values: bool,
 ) -> (BTreeMap<String, f64>, Vec<f64>, Vec<f64>, Point) {
-    let n = model.dof();
-    let mut values = BTreeMap::new();
-    for name in model.symbols() {
-        let base = model
-            .values
-            .get(&name)
-            .and_then(Param::constant)
-            .unwrap_or(1.0);
-        let v = if exact_values {
-            base
-        } else {
-            base * rng.random_range(0.5..1.5)
-        };
-        values.insert(name, v);
-    }
-    let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
-    let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
-    let mut point = Point::new(&q, &qd, &vec![0.0; n]);
-    for (k, v) in &values {
-        point = point.with_param(k, *v);
-    }
-    (values, q, qd, point)
+    crate::lagrange::sample::random_point(model, rng, !exact_values)
 }
 
 /// Which numeric algorithm a robot answer is compared with.
