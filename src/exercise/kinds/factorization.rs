@@ -146,6 +146,14 @@ impl ExerciseKind for Factorization {
         )));
         let mut solution = vec![Block::Text(format!("The matrix is {origin}."))];
         solution.extend(entry_lines("c", &column(&d.c), false));
+        solution.push(Block::Text(
+            "For (b), $\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i$ has the entries".to_owned(),
+        ));
+        solution.extend(entry_lines("\\dot m", &d.mdot, true));
+        solution.push(Block::Text(
+            "and $N = \\dot M - 2S$ has the entries below; it is skew-symmetric exactly when $n_{kj} = -n_{jk}$ for every $k, j$ (in particular $n_{kk} = 0$).".to_owned(),
+        ));
+        solution.extend(entry_lines("n", &(&d.mdot - &s * Expr::int(2)), false));
         solution.push(Block::Text(format!(
             "(a) {}: $S\\dot q$ {} $c$. (b) {}.",
             if valid { "yes" } else { "no" },

@@ -52,6 +52,8 @@ impl ExerciseKind for PrimitiveInertia {
                 b.text, slot.id
             ))],
             solution: vec![
+                Block::Text("The inertia matrix about the centre of mass is the integral over the body of the mass elements' contributions, with $r = (x, y, z)$ the position of $dm$ from the centre of mass:".to_owned()),
+                Block::Math("I_c = \\int_B \\left(r^T r\\,E - r\\,r^T\\right) dm, \\qquad I_{xx} = \\int_B (y^2 + z^2)\\,dm, \\quad I_{xy} = -\\int_B x\\,y\\,dm, \\ \\dots".to_owned()),
                 Block::Text("By symmetry the products of inertia vanish; the moments follow from the table of body inertia matrices in the course notes:".to_owned()),
                 Block::Math(format!("I_c = {}", pmatrix(&i_c))),
             ],
