@@ -382,13 +382,24 @@ fn sheets_and_keys_keep_their_snapshot_content() {
             .unwrap()
         };
         let got_sheet = std::fs::read_to_string(d.path().join("sheet.md")).unwrap();
-        assert_eq!(
-            non_blank(&got_sheet),
-            non_blank(&snap("sheet.md")),
-            "seed {seed}"
+        // Issue 12: Q3 of the structure exercise is asked through M⁻¹, not m_12.
+        let want_sheet = snap("sheet.md").replace(
+            "i.e. is $m_{12} \\neq 0$?",
+            "i.e. is $(M^{-1})_{21} \\neq 0$?",
         );
+        assert_eq!(non_blank(&got_sheet), non_blank(&want_sheet), "seed {seed}");
         let got = std::fs::read_to_string(d.path().join("solutions.md")).unwrap();
-        let want = snap("solutions.md");
+        // Issue 12: Q3 through M⁻¹ (statement and answer reworded).
+        let want = snap("solutions.md")
+            .replace(
+                "i.e. is $m_{12} \\neq 0$?",
+                "i.e. is $(M^{-1})_{21} \\neq 0$?",
+            )
+            .replace(
+                "yes, $m_{12} \\neq 0$ couples the joints",
+                "yes: $(M^{-1})_{21} = \\operatorname{adj}(M)_{21}/\\det M \\neq 0$, so $\\ddot q_2 = (M^{-1})_{21}u_1$ at rest",
+            )
+            .replace("no, $m_{12} = 0$", "no: $(M^{-1})_{21} = 0$ identically");
         let (got, want) = (non_blank(&got), non_blank(&want));
         // Every old line is still there, in order; what is new is the checks of each key,
         // the page's verification summary and worked steps added to the solutions.

@@ -35,7 +35,10 @@ impl ExerciseKind for Structure {
         let (d, n, id, model) = (&r.d, r.n, ctx.id, &r.model);
         let deps: Vec<u32> = facts::inertia_dependencies(d).into_iter().collect();
         let (_, coriolis) = facts::nonzero_christoffel(d);
-        let coupled = !d.m[(0, 1)].is_zero();
+        // Q3 is decided by M⁻¹ (q̈ = M⁻¹u at rest without gravity): (M⁻¹)_21 is the
+        // cofactor adj(M)_21 over det M, which for three joints can be non-zero while
+        // m_12 vanishes. The sheets' robots have at most three joints.
+        let coupled = facts::adjugate(&d.m).is_some_and(|adj| !adj[(1, 0)].is_zero());
         // Independent numeric check: perturb each q_i in the CRBA, evaluate the
         // numeric Christoffel symbols c_kij (i ≠ j) and m_12.
         let mut vrng = ChaCha8Rng::seed_from_u64(r.seed);
@@ -65,7 +68,10 @@ impl ExerciseKind for Structure {
                     }
                 }
             }
-            num_coupled |= m0[(0, 1)].abs() > 1e-9 * scale;
+            if let Some(inv) = m0.clone().try_inverse() {
+                let inv_scale = inv.abs().max();
+                num_coupled |= inv[(1, 0)].abs() > 1e-9 * inv_scale;
+            }
         }
         let num_deps: Vec<u32> = num_deps.into_iter().collect();
         if num_deps != deps || num_cor == coriolis.is_empty() || num_coupled != coupled {
@@ -83,7 +89,7 @@ impl ExerciseKind for Structure {
         );
         let mut statement = r.statement;
         statement.push(Block::Text(format!(
-            "Without computing the whole model: (Q1) which joint variables does $M(q)$ depend on? (slot `{id}-Q1`, e.g. `q2, q3` or `none`) (Q2) are Coriolis terms ($c_{{kij}} \\neq 0$ with $i \\neq j$) present? (slot `{id}-Q2`, yes/no) (Q3) starting from rest, does a force $u_1$ at joint 1 alone accelerate joint 2 at a generic configuration, i.e. is $m_{{12}} \\neq 0$? (slot `{id}-Q3`, yes/no)"
+            "Without computing the whole model: (Q1) which joint variables does $M(q)$ depend on? (slot `{id}-Q1`, e.g. `q2, q3` or `none`) (Q2) are Coriolis terms ($c_{{kij}} \\neq 0$ with $i \\neq j$) present? (slot `{id}-Q2`, yes/no) (Q3) starting from rest, does a force $u_1$ at joint 1 alone accelerate joint 2 at a generic configuration, i.e. is $(M^{{-1}})_{{21}} \\neq 0$? (slot `{id}-Q3`, yes/no)"
         )));
         let mut solution = entry_lines("m", &d.m, true);
         solution.push(Block::Text(format!(
@@ -109,9 +115,9 @@ impl ExerciseKind for Structure {
                 )
             },
             if coupled {
-                "yes, $m_{12} \\neq 0$ couples the joints"
+                "yes: $(M^{-1})_{21} = \\operatorname{adj}(M)_{21}/\\det M \\neq 0$, so $\\ddot q_2 = (M^{-1})_{21}u_1$ at rest"
             } else {
-                "no, $m_{12} = 0$"
+                "no: $(M^{-1})_{21} = 0$ identically"
             }
         )));
         let slots = vec![
