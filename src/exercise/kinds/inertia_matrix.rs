@@ -39,10 +39,27 @@ impl ExerciseKind for InertiaMatrix {
             "Compute the kinetic energy $T$ by König and give the inertia matrix $M(q)$ ({n}×{n}, slot `{}`).",
             slot.id
         )));
-        let mut solution = vec![
-            Block::Math(format!("T = {}", d.t.to_latex())),
-            Block::Text("From $T = \\frac12 \\dot q^T M(q) \\dot q$:".to_owned()),
-        ];
+        // Worked: per link the CoM position, its velocity, the angular velocity in the
+        // link frame and T_i by König, then T and its coefficients.
+        let mut solution = vec![Block::Text(
+            "Link by link: the position of the centre of mass in the base frame, its velocity $v_{ci} = J_{Li}\\dot q$, the angular velocity expressed in the link frame ${}^i\\omega_i = {}^0R_i^T\\omega_i$, and the kinetic energy by König, $T_i = \\frac12 m_i v_{ci}^Tv_{ci} + \\frac12\\,{}^i\\omega_i^T\\,I_{ci}\\,{}^i\\omega_i$:".to_owned(),
+        )];
+        let col =
+            |v: &nalgebra::Vector3<Expr>| crate::page::tex::pmatrix(3, 1, |r, _| v[r].to_latex());
+        for (k, l) in d.links.iter().enumerate() {
+            let i = k + 1;
+            solution.push(Block::Math(format!(
+                "r_{{c{i}}} = {}, \\qquad v_{{c{i}}} = {}, \\qquad {{}}^{i}\\omega_{i} = {}",
+                col(&l.r_c),
+                col(&l.v_c),
+                col(&l.omega_local)
+            )));
+            solution.push(Block::Math(format!("T_{i} = {}", l.kinetic.to_latex())));
+        }
+        solution.push(Block::Math(format!("T = {}", d.t.to_latex())));
+        solution.push(Block::Text(
+            "From $T = \\frac12 \\dot q^T M(q) \\dot q$:".to_owned(),
+        ));
         solution.extend(entry_lines("m", &d.m, true));
         Ok(Draw::Variant(Box::new(Variant {
             statement,
