@@ -1,6 +1,9 @@
 //! Identities of the numeric dynamics over random robots (N in 1..=7), each checked against
 //! an independent second computation, and a deliberately wrong term caught in each suite.
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
+
 #[path = "common/robot_strategies.rs"]
 mod robot_strategies;
 
@@ -15,13 +18,9 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use robot_strategies::{robot, robot_and_state, robot_with};
 
-/// 256 cases on a fixed seed (reproducible runs; failures are still persisted).
+/// 256 cases on the suites' fixed seed (see `tests/common/proptest_config.rs`).
 fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 256,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0D1B_0003),
-        ..ProptestConfig::default()
-    }
+    proptest_config::config("dynamics_identities", 256)
 }
 
 fn dv(v: &[f64]) -> DVector<f64> {

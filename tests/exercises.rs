@@ -2,6 +2,9 @@
 //! against the numeric algorithms and closed forms independently of the generator, and
 //! the grader accepting equivalent rewrites and rejecting perturbations.
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
+
 use std::collections::BTreeMap;
 
 use dynbook::dynamics::{self, Data, NumericModel};
@@ -342,7 +345,7 @@ fn single(slot: &KeySlot, text: &str, answer: &str) -> Verdict {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(proptest_config::config("exercises", 48))]
 
     #[test]
     fn equivalent_rewrites_are_accepted(pick in any::<prop::sample::Index>(), how in 0..5usize, j in 1..=3u32) {

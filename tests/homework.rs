@@ -1,6 +1,9 @@
 //! The homework generators: every item derives for random physically valid instances,
 //! its checks are able to fail, and its LaTeX compiles.
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
+
 use std::path::Path;
 
 use dynbook::homework::{Catalog, Item, quadrature};
@@ -26,7 +29,7 @@ fn vec3() -> impl Strategy<Value = [f64; 3]> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(proptest_config::config("homework", 48))]
 
     /// The checks of every generator hold on random bodies, not only on the shipped numbers.
     #[test]

@@ -2,6 +2,9 @@
 //! random points for random robots, reproduces the course notes' closed forms, and a
 //! corrupted formula is caught by its checks.
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
+
 #[path = "common/derive_strategies.rs"]
 mod derive_strategies;
 
@@ -35,7 +38,7 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(24))]
+    #![proptest_config(proptest_config::config("lagrange", 24))]
 
     /// Symbolic M, g, c, C_k evaluated at random points with random parameter values equal
     /// independent numeric computations: M by CRBA and by the f64 definition, g by central
@@ -365,7 +368,7 @@ fn every_shipped_robot_derives() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(16))]
+    #![proptest_config(proptest_config::config("lagrange", 16))]
 
     /// Q3 is decided by M⁻¹: on random robots with N ≤ 4 (file values as in the page),
     /// "never" means the numeric (M⁻¹)_ji vanishes at random configurations, "always"

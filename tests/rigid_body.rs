@@ -4,6 +4,9 @@
 //! valid inputs, and each with a deliberately wrong formula that the same
 //! comparison must reject.
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
+
 #[path = "common/rigid_strategies.rs"]
 mod rigid_strategies;
 

@@ -1,6 +1,9 @@
 //! Robot files: the course notes' closed forms (pendulum, PR robot), every shipped robot,
 //! validation errors, and URDF import against Pinocchio reference values.
 
+#[path = "common/proptest_config.rs"]
+mod proptest_config;
+
 #[path = "common/robot_strategies.rs"]
 mod robot_strategies;
 
@@ -23,7 +26,7 @@ fn close(a: f64, b: f64, scale: f64) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config::config("robot_model", 256))]
 
     /// Pendulum (course notes): I = I_l + m d² + I_m n_r², g = m g0 d sin θ, c = 0,
     /// friction −(b_l + b_m n_r²) θ̇, tip force l cos θ F_x.
@@ -472,7 +475,8 @@ fn same_verdict(i: &nalgebra::Matrix3<f64>) -> Result<(), TestCaseError> {
             let toml = toml.clone().unwrap_err();
             let urdf = urdf.clone().unwrap_err();
             prop_assert_eq!(&toml, &format!("x.toml: link 1: {rule}"));
-            prop_assert_eq!(&urdf, &format!("x.urdf: link 1: {rule}"));
+            // URDF errors name the link by its name in the file (`arm`).
+            prop_assert_eq!(&urdf, &format!("x.urdf: link arm: {rule}"));
         }
     }
     Ok(())
@@ -526,12 +530,7 @@ fn boundary_inertia() -> impl Strategy<Value = nalgebra::Matrix3<f64>> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: 256,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0D1B_0010),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(proptest_config::config("robot_model", 256))]
 
     /// One validator: the library, a TOML robot and a URDF robot accept or reject the
     /// same matrix, with the same rule.

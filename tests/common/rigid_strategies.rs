@@ -8,19 +8,12 @@ use std::f64::consts::PI;
 use dynbook::rigid_body::{Body, Primitive};
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence, RngSeed};
+use proptest::test_runner::Config;
 
 /// Fixed seed and a small case count: the whole suite runs in seconds on 2 cores.
 /// Failures are persisted under `tests/proptest-regressions/` (committed).
 pub fn config(cases: u32) -> Config {
-    Config {
-        cases,
-        rng_seed: RngSeed::Fixed(0x0D1B_0042),
-        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource(
-            "proptest-regressions",
-        ))),
-        ..Config::default()
-    }
+    super::proptest_config::config("rigid_body", cases)
 }
 
 // ---------------------------------------------------------------- strategies
