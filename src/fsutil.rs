@@ -95,6 +95,44 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     }
 }
 
+/// Writes several files as [`write_atomic`] does, all or nothing as far as writing
+/// goes: every regular file is first written in full to a temporary file beside it, and
+/// only when all of them are written are they renamed into place (then the streams, a
+/// FIFO or a device, are written). A failure while writing (a full disk) leaves every
+/// target as it was and no temporary file behind.
+pub fn write_all_atomic(files: &[(&Path, &[u8])]) -> io::Result<()> {
+    let mut prepared = Vec::new();
+    let mut streams = Vec::new();
+    for (path, bytes) in files {
+        match output_target(path)? {
+            Target::Stream(p) => streams.push((p, *bytes)),
+            Target::File(p) => {
+                let dir = match p.parent() {
+                    Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
+                    _ => Path::new(".").to_owned(),
+                };
+                let mut tmp = tempfile::Builder::new()
+                    .prefix(".dynbook-")
+                    .suffix(".tmp")
+                    .tempfile_in(&dir)?;
+                tmp.write_all(bytes)?;
+                tmp.flush()?;
+                set_permissions(tmp.path(), &p)?;
+                prepared.push((tmp, p));
+            }
+        }
+    }
+    for (tmp, p) in prepared {
+        tmp.persist(&p).map_err(|e| e.error)?;
+    }
+    for (p, bytes) in streams {
+        let mut f = std::fs::OpenOptions::new().write(true).open(p)?;
+        f.write_all(bytes)?;
+        f.flush()?;
+    }
+    Ok(())
+}
+
 /// The atomic rename of [`write_atomic`] for a link-free path.
 fn replace_file(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let dir = match path.parent() {

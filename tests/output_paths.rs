@@ -251,3 +251,61 @@ fn book_build_is_all_or_nothing() {
     assert_eq!(std::fs::read(&index).unwrap(), before);
     no_temporaries(&book);
 }
+
+/// `--plot` and `--out` are written together: when one of the two cannot be written,
+/// neither file appears (and no temporary file is left).
+#[test]
+fn plot_and_out_are_all_or_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let csv = tmp.path().join("u.csv");
+    let svg = tmp.path().join("u.svg");
+    let missing = tmp.path().join("no-such-folder");
+    let base = [
+        "inverse",
+        "robots/pendulum.toml",
+        "--trajectory",
+        "sine",
+        "--t",
+        "0.02",
+        "--dt",
+        "0.01",
+    ];
+    for (out, plot) in [
+        (csv.clone(), missing.join("u.svg")),
+        (missing.join("u.csv"), svg.clone()),
+    ] {
+        let mut args: Vec<String> = base.iter().map(|s| s.to_string()).collect();
+        args.extend([
+            "--out".into(),
+            out.display().to_string(),
+            "--plot".into(),
+            plot.display().to_string(),
+        ]);
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = dynbook(&args);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+        assert!(
+            !csv.exists() && !svg.exists(),
+            "a partial output was written"
+        );
+        no_temporaries(tmp.path());
+    }
+    // Both writable: both written.
+    let o = dynbook(&[
+        base[0],
+        base[1],
+        base[2],
+        base[3],
+        base[4],
+        base[5],
+        base[6],
+        base[7],
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(csv.exists() && svg.exists());
+}

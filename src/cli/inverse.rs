@@ -149,10 +149,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         )?),
         None => None,
     };
-    if let (Some(path), Some(svg)) = (&args.plot, &svg) {
-        super::write_file(Some(path), svg.as_bytes())?;
-    }
-    super::emit(args.out.as_deref(), &series.to_csv())?;
+    let plot = args.plot.as_deref().zip(svg.as_deref().map(str::as_bytes));
+    super::emit_with_plot(args.out.as_deref(), series.to_csv().as_bytes(), plot)?;
     let summary = format!(
         "{}: u_d at {} samples; simulating with u_d ({}) reproduces q_d within max |q_d - q| = {} at t = {} s, max |qd_d - qd| = {}",
         args.robot,

@@ -120,16 +120,21 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     .map_err(flag_form)?;
     let report = learn(plant.as_mut(), &desired, &options).map_err(flag_form)?;
     let csv = learning_csv(&report);
-    if let Some(path) = &args.plot {
-        let svg = render_svg(
+    let svg = match &args.plot {
+        Some(_) => Some(render_svg(
             &figures::learning_charts(&report, args.robot.trim_start_matches("builtin:")),
             900,
             380,
-        )?;
-        super::write_file(Some(path), svg.as_bytes())?;
-    }
-    if let Some(path) = &args.out {
-        super::write_file(Some(path), csv.as_bytes())?;
+        )?),
+        None => None,
+    };
+    // The CSV goes only to --out (the table below goes to standard output); the plot
+    // and the CSV are written together.
+    let plot = args.plot.as_deref().zip(svg.as_deref().map(str::as_bytes));
+    match (args.out.as_deref(), plot) {
+        (Some(out), plot) => super::emit_with_plot(Some(out), csv.as_bytes(), plot)?,
+        (None, Some((path, bytes))) => super::write_file(Some(path), bytes)?,
+        (None, None) => {}
     }
     let mut table =
         String::from("trial  rms |e_k| [rad]  max |e_k| [rad]  rms |u_k - u_d|  max |u_k - u_d|\n");

@@ -271,6 +271,32 @@ pub fn emit(out: Option<&std::path::Path>, text: &str) -> anyhow::Result<Outcome
     Ok(Outcome::Success)
 }
 
+/// Writes the data of a command (`out`, standard output when `None` or `-`) and its
+/// plot (`plot`) together: when both go to files, both are written before either
+/// replaces its target ([`dynbook::fsutil::write_all_atomic`]).
+pub fn emit_with_plot(
+    out: Option<&std::path::Path>,
+    data: &[u8],
+    plot: Option<(&std::path::Path, &[u8])>,
+) -> anyhow::Result<()> {
+    use anyhow::Context as _;
+    let mut files: Vec<(&std::path::Path, &[u8])> = Vec::new();
+    if let Some((p, bytes)) = plot {
+        files.push((p, bytes));
+    }
+    let to_file = out.filter(|p| !is_stdout(p));
+    if let Some(p) = to_file {
+        files.push((p, data));
+    }
+    let names: Vec<String> = files.iter().map(|(p, _)| p.display().to_string()).collect();
+    dynbook::fsutil::write_all_atomic(&files)
+        .with_context(|| format!("{}: cannot write", names.join(", ")))?;
+    if to_file.is_none() {
+        print(&String::from_utf8_lossy(data))?;
+    }
+    Ok(())
+}
+
 /// Writes `bytes` to the file `out`, or to standard output when `out` is `None` or `-`.
 pub fn write_file(out: Option<&std::path::Path>, bytes: &[u8]) -> anyhow::Result<()> {
     use anyhow::Context as _;

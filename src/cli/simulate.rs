@@ -175,10 +175,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         dynbook::sim::format_number(work),
         dynbook::sim::format_number(traj.energy_drift()),
     );
-    if let (Some(path), Some(svg)) = (&args.plot, &svg) {
-        super::write_file(Some(path), svg.as_bytes())?;
-    }
-    super::emit(args.out.as_deref(), &csv)?;
+    let plot = args.plot.as_deref().zip(svg.as_deref().map(str::as_bytes));
+    super::emit_with_plot(args.out.as_deref(), csv.as_bytes(), plot)?;
     if args.out.as_deref().is_some_and(|p| !super::is_stdout(p)) {
         super::println(&summary)?;
     } else {
