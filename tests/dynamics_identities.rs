@@ -348,10 +348,15 @@ fn property_suite_catches_wrong_terms() {
         .clone();
     assert!(properties::energy_balance_error(&m, &mdot, &g, &qdv, &qdd, &u) < TOLERANCE);
     assert!(properties::energy_balance_error(&m, &mdot, &(-&g), &qdv, &qdd, &u) > 1e-3);
-    // Christoffel matrices made non-symmetric, and an indefinite "M".
-    let mut ck = christoffel(&model, &mut data, q).to_vec();
-    ck[1][(0, 2)] += 0.1;
-    assert!(properties::christoffel_symmetry_error(&ck) > 1e-3);
+    // A wrong formula for the Christoffel matrices (the scalar form before the mute
+    // indices are symmetrized, c'_kij = ∂m_kj/∂q_i − ½ ∂m_ij/∂q_k) is caught by the
+    // symmetry measure; the right one passes. And an indefinite "M".
+    let ck = christoffel(&model, &mut data, q).to_vec();
+    assert!(properties::christoffel_symmetry_error(&ck) < TOLERANCE);
+    let ck_wrong: Vec<DMatrix<f64>> = (0..n)
+        .map(|k| DMatrix::from_fn(n, n, |i, j| dm[i][(k, j)] - 0.5 * dm[k][(i, j)]))
+        .collect();
+    assert!(properties::christoffel_symmetry_error(&ck_wrong) > 1e-3);
     let mut bad = m.clone();
     bad[(0, 0)] = -1.0;
     assert!(properties::relative_min_eigenvalue(&bad) < 0.0);
