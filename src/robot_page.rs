@@ -1249,7 +1249,7 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
         )
     } else {
         format!(
-            "Q5. The inertia seen at a joint, $m_{{kk}}(q)$, varies with the configuration; with the file's values it is largest and smallest where shown (every maximiser and minimiser on a grid of step $\\pi/720$ for one joint, $\\pi/60$ for two).{units}{}",
+            "Q5. The inertia seen at a joint, $m_{{kk}}(q)$, varies with the configuration; with the file's values it is largest and smallest where shown (every maximiser and minimiser, found on a grid of step $\\pi/720$ for one joint and $\\pi/24$ for two, refined twelve times finer).{units}{}",
             if notes.is_empty() {
                 String::new()
             } else {

@@ -366,7 +366,7 @@ pub struct Extremes {
 /// Grid steps per joint: π/720 for one joint, π/120 for two (both hit every multiple of
 /// π/12 exactly, so textbook maximisers such as q_2 = π/2 are found as such).
 const STEPS_1: usize = 1440;
-const STEPS_2: usize = 120;
+const STEPS_2: usize = 48;
 
 /// The extremes of `f(e)` over the revolute joints `joints` (one or two, 0-based), the
 /// other variables at `base`; `abs` takes the magnitude (for couplings). `None` for more
@@ -395,7 +395,17 @@ pub fn entry_extremes(e: &Expr, base: &Point, joints: &[usize], abs: bool) -> Op
     let min = values.iter().copied().fold(f64::INFINITY, f64::min);
     // Values within 1e-9 of the range are ties (rounding of the evaluation only).
     let tol = 1e-9 * (1.0 + max.abs().max(min.abs()));
-    let clusters = |target: f64| -> Vec<Vec<f64>> {
+    let eval_at = |angles: &[f64]| -> f64 {
+        let mut p = base.clone();
+        for (&j, &a) in joints.iter().zip(angles) {
+            p.q[j] = a;
+        }
+        let v = e.eval(&p).unwrap_or(f64::NAN);
+        if abs { v.abs() } else { v }
+    };
+    // Each cluster of coarse-grid ties is refined on a local grid 12 times finer (still
+    // through every multiple of π/12), keeping the best point: (angles, value).
+    let clusters = |target: f64, largest: bool| -> Vec<(Vec<f64>, f64)> {
         let hits: Vec<usize> = (0..total)
             .filter(|&k| (values[k] - target).abs() <= tol)
             .collect();
@@ -424,15 +434,59 @@ pub fn entry_extremes(e: &Expr, base: &Point, joints: &[usize], abs: bool) -> Op
                 reps.push(c);
             }
         }
+        let fine = 2.0 * PI / steps as f64 / 12.0;
+        let offsets: Vec<Vec<i32>> = (0..25i32.pow(dims as u32))
+            .map(|k| {
+                let mut rest = k;
+                (0..dims)
+                    .map(|_| {
+                        let o = rest % 25 - 12;
+                        rest /= 25;
+                        o
+                    })
+                    .collect()
+            })
+            .collect();
         reps.into_iter()
-            .map(|c| c.into_iter().map(angle).collect())
+            .map(|c| {
+                let center: Vec<f64> = c.into_iter().map(angle).collect();
+                let mut best = (center.clone(), eval_at(&center));
+                for o in &offsets {
+                    let a: Vec<f64> = center
+                        .iter()
+                        .zip(o)
+                        .map(|(x, &k)| x + fine * k as f64)
+                        .collect();
+                    let v = eval_at(&a);
+                    let better = if largest {
+                        v > best.1 + tol
+                    } else {
+                        v < best.1 - tol
+                    };
+                    if better {
+                        best = (a, v);
+                    }
+                }
+                best
+            })
+            .collect()
+    };
+    let hi = clusters(max, true);
+    let lo = clusters(min, false);
+    let max = hi.iter().map(|x| x.1).fold(max, f64::max);
+    let min = lo.iter().map(|x| x.1).fold(min, f64::min);
+    // Keep the refined points that reach the refined extreme (ties of symmetric optima).
+    let keep = |v: Vec<(Vec<f64>, f64)>, target: f64| -> Vec<Vec<f64>> {
+        v.into_iter()
+            .filter(|(_, x)| (x - target).abs() <= tol)
+            .map(|(a, _)| a)
             .collect()
     };
     Some(Extremes {
         joints: joints.to_vec(),
         max,
-        argmax: clusters(max),
+        argmax: keep(hi, max),
         min,
-        argmin: clusters(min),
+        argmin: keep(lo, min),
     })
 }
