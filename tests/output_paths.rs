@@ -260,16 +260,7 @@ fn plot_and_out_are_all_or_nothing() {
     let csv = tmp.path().join("u.csv");
     let svg = tmp.path().join("u.svg");
     let missing = tmp.path().join("no-such-folder");
-    let base = [
-        "inverse",
-        "robots/pendulum.toml",
-        "--trajectory",
-        "sine",
-        "--t",
-        "0.02",
-        "--dt",
-        "0.01",
-    ];
+    let base = INVERSE;
     for (out, plot) in [
         (csv.clone(), missing.join("u.svg")),
         (missing.join("u.csv"), svg.clone()),
