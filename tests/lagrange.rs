@@ -501,3 +501,64 @@ fn the_pendulum_page_is_written_in_theta() {
     // A file whose joints are labels (q1, q2) keeps q_i.
     assert_eq!(robot_page::joint_names(&load("pr.toml")), vec![None, None]);
 }
+
+proptest! {
+    #![proptest_config(proptest_config::config("lagrange", 12))]
+
+    /// Q5's extremes against an independent dense search: for every diagonal entry of M
+    /// that depends on one or two revolute joints, the reported maximum and minimum are
+    /// attained at the reported configurations and no point of a denser, shifted grid
+    /// does better (beyond rounding and the grid's resolution).
+    #[test]
+    fn q5_extremes_agree_with_a_dense_grid(model in derive_strategies::symbolic_robot(2..=4)) {
+        let d = derive(&model, DeriveOptions { points: 1, ..Default::default() }).unwrap().data;
+        let values = model.symbol_values(&BTreeMap::new()).unwrap_or_default();
+        let all: Vec<&Expr> = d.m.iter().collect();
+        let base = facts::point_for(&values, &all, d.n);
+        for k in 0..d.n {
+            let e = &d.m[(k, k)];
+            let deps: Vec<usize> = verify::joint_dependencies(e).into_iter().map(|j| j as usize - 1).collect();
+            if deps.is_empty() || deps.len() > 2 || !deps.iter().all(|&j| facts::is_revolute(&d, j)) {
+                continue;
+            }
+            let x = facts::entry_extremes(e, &base, &deps, false).unwrap();
+            let at = |angles: &[f64]| {
+                let mut p = base.clone();
+                for (&j, &a) in deps.iter().zip(angles) {
+                    p.q[j] = a;
+                }
+                e.eval(&p).unwrap()
+            };
+            let scale = 1.0 + x.max.abs().max(x.min.abs());
+            for a in &x.argmax {
+                prop_assert!((at(a) - x.max).abs() <= 1e-9 * scale);
+            }
+            for a in &x.argmin {
+                prop_assert!((at(a) - x.min).abs() <= 1e-9 * scale);
+            }
+            prop_assert!(!x.argmax.is_empty() && !x.argmin.is_empty());
+            // A dense grid offset from the search's own: an entry of M is a trigonometric
+            // polynomial of degree ≤ 2 in each angle, so between grid points it can
+            // exceed its sampled maximum by at most ~ (second derivative) · h²; with
+            // h = 2π/997 that is below 1e-4 of its size.
+            let steps = if deps.len() == 1 { 997 } else { 151 };
+            let h = 2.0 * std::f64::consts::PI / steps as f64;
+            let mut dense_max = f64::NEG_INFINITY;
+            let mut dense_min = f64::INFINITY;
+            let total = if deps.len() == 1 { steps } else { steps * steps };
+            for idx in 0..total {
+                let a: Vec<f64> = if deps.len() == 1 {
+                    vec![0.123 + h * idx as f64]
+                } else {
+                    vec![0.123 + h * (idx % steps) as f64, 0.321 + h * (idx / steps) as f64]
+                };
+                let v = at(&a);
+                dense_max = dense_max.max(v);
+                dense_min = dense_min.min(v);
+            }
+            let slack = if deps.len() == 1 { 1e-6 } else { 1e-4 };
+            prop_assert!(dense_max <= x.max + slack * scale, "max {} < dense {}", x.max, dense_max);
+            prop_assert!(dense_min >= x.min - slack * scale, "min {} > dense {}", x.min, dense_min);
+        }
+    }
+}
