@@ -46,6 +46,19 @@ impl ExerciseKind for Christoffel {
                 n,
             );
             ctx.check(&r.model, &slot, ck, Quantity::C(k), r.seed)?;
+            // Worked as in the notes: ∂M_k/∂q, its transpose and ∂M/∂q_k, then the
+            // half sum.
+            let dmk = nalgebra::DMatrix::from_fn(n, n, |i, j| d.dm[j][(i, k)].clone());
+            solution.push(Block::Math(format!(
+                "\\frac{{\\partial M_{k1}}}{{\\partial q}} = {}, \\qquad \\frac{{\\partial M}}{{\\partial q_{k1}}} = {}",
+                pmatrix(&dmk),
+                pmatrix(&d.dm[k]),
+                k1 = k + 1
+            )));
+            solution.push(Block::Math(format!(
+                "C_{k1} = \\frac12\\left(\\frac{{\\partial M_{k1}}}{{\\partial q}} + \\left(\\frac{{\\partial M_{k1}}}{{\\partial q}}\\right)^T - \\frac{{\\partial M}}{{\\partial q_{k1}}}\\right)",
+                k1 = k + 1
+            )));
             solution.push(Block::Math(format!("C_{} = {}", k + 1, pmatrix(ck))));
             slots.push(slot);
         }

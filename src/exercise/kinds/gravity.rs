@@ -38,7 +38,21 @@ impl ExerciseKind for Gravity {
             "Compute the potential energy $U(q)$ and give the gravity vector $g(q) = (\\partial U / \\partial q)^T$ (slot `{}`, {n}×1).",
             slot.id
         )));
-        let mut solution = vec![Block::Math(format!("U = {}", d.u.to_latex()))];
+        // Worked: the CoM positions in the base frame, then U = −Σ m_i gᵀ r_ci.
+        let mut solution = vec![Block::Text(
+            "The centres of mass in the base frame, from the product of the link transforms applied to $r_{ci}$:".to_owned(),
+        )];
+        for (k, l) in d.links.iter().enumerate() {
+            solution.push(Block::Math(format!(
+                "r_{{0,c{}}} = {}",
+                k + 1,
+                crate::page::tex::pmatrix(3, 1, |r, _| l.r_c[r].to_latex())
+            )));
+        }
+        solution.push(Block::Text(
+            "Gravity is the only potential, $U = -\\sum_i m_i\\, g^T r_{0,ci}$:".to_owned(),
+        ));
+        solution.push(Block::Math(format!("U = {}", d.u.to_latex())));
         solution.extend(entry_lines("g", &g, false));
         Ok(Draw::Variant(Box::new(Variant {
             statement,
