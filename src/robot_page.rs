@@ -190,7 +190,9 @@ fn param_tex(p: &Param) -> String {
         Param::Symbol { name, negated } => {
             let t = Expr::try_param(name)
                 .map(|e| e.to_latex())
-                .unwrap_or_else(|_| name.clone());
+                // The loader accepts only valid symbol names; should one get here
+                // anyway, it is printed as escaped text, never as raw LaTeX.
+                .unwrap_or_else(|_| tex::text(name));
             if *negated { format!("-{t}") } else { t }
         }
     }
@@ -671,7 +673,10 @@ fn euler_lagrange(p: &mut Page, d: &SymbolicData, checks: &Checks) {
         "The Lagrangian, with the kinetic energy written through the elements of $M$.",
     );
     p.step(
-        "\\frac{\\partial L}{\\partial \\dot q_k} = \\sum_j m_{kj}\\dot q_j \\quad\\Rightarrow\\quad \\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} = \\sum_j m_{kj}\\ddot q_j + \\sum_{i,j} \\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i \\dot q_j, \\qquad \\frac{\\partial L}{\\partial q_k} = \\frac12 \\sum_{i,j}\\frac{\\partial m_{ij}}{\\partial q_k}\\dot q_i\\dot q_j - \\frac{\\partial U}{\\partial q_k}",
+        Display::aligned(vec![
+            "\\frac{\\partial L}{\\partial \\dot q_k} &= \\sum_j m_{kj}\\dot q_j \\quad\\Rightarrow\\quad \\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} = \\sum_j m_{kj}\\ddot q_j + \\sum_{i,j} \\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i \\dot q_j".to_owned(),
+            "\\frac{\\partial L}{\\partial q_k} &= \\frac12 \\sum_{i,j}\\frac{\\partial m_{ij}}{\\partial q_k}\\dot q_i\\dot q_j - \\frac{\\partial U}{\\partial q_k}".to_owned(),
+        ]),
         "$U$ does not depend on the velocities, and $M$ is symmetric; the time derivative acts on $m_{kj}(q(t))$ through the chain rule. The result is linear in the accelerations, quadratic in the velocities and nonlinear in the configuration.",
     );
     let short = n <= 3
@@ -711,7 +716,10 @@ fn euler_lagrange(p: &mut Page, d: &SymbolicData, checks: &Checks) {
         "Subtracting the two gives the $k$-th dynamic equation.",
     );
     p.step(
-        "\\sum_{i,j}\\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i\\dot q_j = \\frac12\\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j}\\right)\\dot q_i\\dot q_j \\quad\\Rightarrow\\quad \\sum_{i,j} c_{kij}\\,\\dot q_i\\dot q_j, \\quad c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)",
+        Display::aligned(vec![
+            "\\sum_{i,j}\\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i\\dot q_j &= \\frac12\\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j}\\right)\\dot q_i\\dot q_j".to_owned(),
+            "\\Rightarrow\\quad c_k &= \\sum_{i,j} c_{kij}\\,\\dot q_i\\dot q_j, \\quad c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)".to_owned(),
+        ]),
         "The indices $i$ and $j$ of the double sum are mute: renaming one as the other does not change the sum, so it equals the average of the two orderings. With the $-\\frac12\\partial m_{ij}/\\partial q_k$ term this gives the Christoffel symbols of the first kind, symmetric in $i$ and $j$.",
     );
     let mut rows = Vec::new();
@@ -791,7 +799,7 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     };
     p.step_checked_by(
         format!("S_v(q,\\dot q) = \\sum_i \\left(\\frac{{\\partial M_i}}{{\\partial q}} - \\frac12\\left(\\frac{{\\partial M_i}}{{\\partial q}}\\right)^T\\right)\\dot q_i{sv_text}"),
-        "The vector-format derivation of the notes' appendix writes $M = \\sum_i M_i e_i^T$ (its columns times the unit vectors), so that $\\frac{d}{dt}(M\\dot q) = M\\ddot q + \\sum_i \\frac{\\partial M_i}{\\partial q}\\dot q\\,\\dot q_i$ and $(\\partial L/\\partial q)^T = \\frac12\\sum_i (\\partial M_i/\\partial q)^T\\dot q_i\\,\\dot q - (\\partial U/\\partial q)^T$; collecting $\\dot q$ on the right gives this $S_v$, again with $c = S_v\\dot q$. Taking instead each row as $s_k^T = \\dot q^T C_k$ gives the Christoffel $S$ above.",
+        "The vector-format derivation of the notes' appendix writes $M = \\sum_i M_i e_i^T$ (its columns times the unit vectors), so that $\\frac{d}{dt}(M\\dot q) = M\\ddot q + \\sum_i \\frac{\\partial M_i}{\\partial q}\\dot q\\,\\dot q_i$ and $(\\partial L/\\partial q)^T$ has the velocity part $\\frac12\\sum_i (\\partial M_i/\\partial q)^T\\dot q_i\\,\\dot q$; collecting $\\dot q$ on the right gives this $S_v$, again with $c = S_v\\dot q$. Taking instead each row as $s_k^T = \\dot q^T C_k$ gives the Christoffel $S$ above.",
         checks.at(Place::VectorForm),
     );
     match &d.s_alt {

@@ -236,10 +236,8 @@ fn rk4_energy_drift(model: &NumericModel, q0: &[f64], qd0: &[f64], coriolis_fact
 
 #[test]
 fn energy_is_conserved_by_rk4() {
-    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
-        cases: 32,
-        ..ProptestConfig::default()
-    });
+    let mut runner =
+        proptest::test_runner::TestRunner::new(proptest_config::config("dynamics_identities", 32));
     let strategy = robot_with(1..=7).prop_flat_map(|m| {
         let n = m.dof();
         (

@@ -224,6 +224,9 @@ pub fn adjugate(m: &DMatrix<Expr>) -> Option<DMatrix<Expr>> {
     }))
 }
 
+/// Largest total number of terms of M for which Q3 uses the exact adjugate.
+pub const MAX_ADJUGATE_TERMS: usize = 300;
+
 /// How a force at one joint reaches another through the inertia (course notes' Q3).
 #[derive(Debug, Clone, PartialEq)]
 pub enum CouplingKind {
@@ -272,7 +275,11 @@ pub fn couplings(d: &SymbolicData, values: &BTreeMap<String, f64>) -> Vec<Coupli
     let n = d.n;
     let all: Vec<&Expr> = d.m.iter().collect();
     let base = point_for(values, &all, n);
-    let adj = adjugate(&d.m);
+    // The exact adjugate multiplies N − 1 entries per term: past a few hundred terms
+    // in M (a general symbolic 4-joint chain) it would be too costly, and the numeric
+    // answer is given instead.
+    let small = d.m.iter().map(Expr::n_terms).sum::<usize>() <= MAX_ADJUGATE_TERMS;
+    let adj = if small { adjugate(&d.m) } else { None };
     let mut out = Vec::new();
     for i in 0..n {
         for j in (i + 1)..n {
@@ -447,7 +454,10 @@ pub fn entry_extremes(e: &Expr, base: &Point, joints: &[usize], abs: bool) -> Op
                     .collect()
             })
             .collect();
+        // At most 16 clusters are refined (a page names at most four): a flat
+        // extremum, a curve of ties, stays bounded work.
         reps.into_iter()
+            .take(16)
             .map(|c| {
                 let center: Vec<f64> = c.into_iter().map(angle).collect();
                 let mut best = (center.clone(), eval_at(&center));
