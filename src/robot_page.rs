@@ -331,7 +331,7 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
     p.checks = derived.verification.checks.clone();
 
     setup(&mut p, model, d);
-    links(&mut p, d);
+    links(&mut p, d, model.base_rotation.as_ref());
     inertia(&mut p, d, &checks);
     gravity(&mut p, d, &checks);
     euler_lagrange(&mut p, d, &checks);
@@ -438,11 +438,16 @@ fn setup(p: &mut Page, model: &Model, d: &SymbolicData) {
     );
 }
 
-fn links(p: &mut Page, d: &SymbolicData) {
-    p.section(
-        "Kinetic energy of each link",
-        Some("For each link, the position of its centre of mass follows from the product of the homogeneous transforms $^0A_1 \\cdots {}^{i-1}A_i$ applied to its constant position in $RF_i$; its velocity is $v_{ci} = J_{Li}(q)\\dot q$ and its angular velocity $\\omega_i = J_{Ai}(q)\\dot q$. The König theorem then gives $T_i = \\frac12 m_i v_{ci}^T v_{ci} + \\frac12 \\omega_i^T I_{ci}\\,\\omega_i$, with $\\omega_i$ and $I_{ci}$ in the same frame (the link frame, where $I_{ci}$ is constant)."),
-    );
+fn links(p: &mut Page, d: &SymbolicData, base: Option<&[[i8; 3]; 3]>) {
+    let intro = "For each link, the position of its centre of mass follows from the product of the homogeneous transforms $^0A_1 \\cdots {}^{i-1}A_i$ applied to its constant position in $RF_i$; its velocity is $v_{ci} = J_{Li}(q)\\dot q$ and its angular velocity $\\omega_i = J_{Ai}(q)\\dot q$. The König theorem then gives $T_i = \\frac12 m_i v_{ci}^T v_{ci} + \\frac12 \\omega_i^T I_{ci}\\,\\omega_i$, with $\\omega_i$ and $I_{ci}$ in the same frame (the link frame, where $I_{ci}$ is constant).";
+    let intro = match base {
+        Some(r) => format!(
+            "{intro} The robot file places the DH base frame with a constant rotation, $R_{{\\mathrm{{base}}}} = {}$: every vector below, and gravity, is expressed in the frame the figure draws (called frame 0 on this page), so ${{}}^0R_i = R_{{\\mathrm{{base}}}}\\,{{}}^{{0}}R_i^{{\\mathrm{{DH}}}}$. The dynamic model does not change: $M$, $c$ and $g$ are the same in any fixed frame.",
+            tex::pmatrix(3, 3, |i, j| r[i][j].to_string())
+        ),
+        None => intro.to_owned(),
+    };
+    p.section("Kinetic energy of each link", Some(intro.as_str()));
     for (k, l) in d.links.iter().enumerate() {
         let i = k + 1;
         p.step(

@@ -562,3 +562,152 @@ proptest! {
         }
     }
 }
+
+/// The PR robot's intermediate vectors are the notes' own, term by term: with the file's
+/// `base_rotation` the rail is x_0 and the plane of motion is (x_0, y_0), so
+/// p_c1 = (q_1 − d_c1, 0, 0), p_c2 = (q_1 + d_c2 c_2, d_c2 s_2, 0), v_c2 and ω_2 = (0, 0, q̇_2),
+/// T_1 = ½ m_1 q̇_1², T_2 = ½ m_2 (q̇_1² + d_c2² q̇_2² − 2 d_c2 s_2 q̇_1 q̇_2) + ½ I_c2,zz q̇_2².
+/// Every expected value below is typed from the notes, not produced by the code.
+#[test]
+fn pr_robot_vectors_are_the_notes_vectors() {
+    let d = derive(&load("pr.toml"), DeriveOptions::default())
+        .unwrap()
+        .data;
+    let v = |e: &[&str; 3]| e.map(expr);
+    let got = |x: &nalgebra::Vector3<Expr>| [x[0].clone(), x[1].clone(), x[2].clone()];
+    assert_eq!(got(&d.links[0].r_c), v(&["q1 - d_c1", "0", "0"]));
+    assert_eq!(got(&d.links[0].v_c), v(&["qd1", "0", "0"]));
+    assert_eq!(got(&d.links[0].omega), v(&["0", "0", "0"]));
+    assert_eq!(
+        got(&d.links[1].r_c),
+        v(&["q1 + d_c2*cos(q2)", "d_c2*sin(q2)", "0"])
+    );
+    assert_eq!(
+        got(&d.links[1].v_c),
+        v(&["qd1 - d_c2*sin(q2)*qd2", "d_c2*cos(q2)*qd2", "0"])
+    );
+    assert_eq!(got(&d.links[1].omega), v(&["0", "0", "qd2"]));
+    assert_eq!(d.links[0].kinetic, expr("m1*qd1^2/2"));
+    assert_eq!(
+        d.links[1].kinetic,
+        expr("m2*(qd1^2 + d_c2^2*qd2^2 - 2*d_c2*sin(q2)*qd1*qd2)/2 + I_c2zz*qd2^2/2")
+    );
+    // ∂M_1/∂q and ∂M_2/∂q of the notes' C_k construction (M_k is the k-th column).
+    assert_eq!(d.dm[1][(0, 1)], expr("-m2*d_c2*cos(q2)"));
+    assert!(d.dm[0].iter().all(Expr::is_zero));
+}
+
+fn pr_with_base(rows: &str) -> Result<Model, String> {
+    let text = std::fs::read_to_string(root().join("robots/pr.toml")).unwrap();
+    let text = text.replace(
+        "base_rotation = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]",
+        &format!("base_rotation = {rows}"),
+    );
+    Model::from_toml_str(&text, "pr.toml").map_err(|e| e.to_string())
+}
+
+/// A base rotation that is not a signed permutation with determinant +1 is refused with a
+/// one-line error naming the file, the item and the rule.
+#[test]
+fn a_bad_base_rotation_is_refused() {
+    for (rows, rule) in [
+        ("[[1, 0], [0, 1]]", "three rows of three integers"),
+        ("[[2, 0, 0], [0, 1, 0], [0, 0, 1]]", "three rows of three integers"),
+        ("[[0.5, 0, 0], [0, 1, 0], [0, 0, 1]]", "three rows of three integers"),
+        ("[[1, 1, 0], [0, 1, 0], [0, 0, 1]]", "exactly one non-zero entry"),
+        ("[[1, 0, 0], [1, 0, 0], [0, 0, 1]]", "exactly one non-zero entry"),
+        ("[[-1, 0, 0], [0, 1, 0], [0, 0, 1]]", "determinant -1"),
+    ] {
+        let err = pr_with_base(rows).expect_err(rows);
+        assert!(err.contains("pr.toml"), "{err}");
+        assert!(err.contains("base_rotation"), "{err}");
+        assert!(err.contains(rule), "{rows}: {err}");
+        assert!(!err.contains('\n'), "{err}");
+    }
+    assert!(pr_with_base("[[0, 1, 0], [0, 0, 1], [1, 0, 0]]").is_ok());
+}
+
+fn negated(p: &dynbook::robot::Param) -> dynbook::robot::Param {
+    use dynbook::robot::Param;
+    match p {
+        Param::Symbol { name, negated } => Param::Symbol {
+            name: name.clone(),
+            negated: !negated,
+        },
+        Param::Number { value, .. } => Param::number(-value),
+        Param::Pi { num, den } => Param::Pi {
+            num: -num,
+            den: *den,
+        },
+    }
+}
+
+/// The 24 proper signed permutation matrices (the rotations a `base_rotation` may give).
+fn base_rotations() -> Vec<[[i8; 3]; 3]> {
+    let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+    let mut out = Vec::new();
+    for p in perms {
+        for signs in 0..8u8 {
+            let mut r = [[0i8; 3]; 3];
+            for i in 0..3 {
+                r[i][p[i]] = if signs >> i & 1 == 1 { -1 } else { 1 };
+            }
+            let m = nalgebra::Matrix3::from_fn(|i, j| r[i][j] as f64);
+            if m.determinant() > 0.0 {
+                out.push(r);
+            }
+        }
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("lagrange_base", 16))]
+
+    /// Turning the base frame by any of the 24 base rotations, with gravity turned with it
+    /// (g_W = R g_0), changes no entry of M, c or g: exact equality, and every vector of the
+    /// kinematics is the rotated one (r_W = R r_0, ω_W = R ω_0). An independent check of the
+    /// numeric side is derive's own verification, which compares the rotated symbolic model
+    /// with the frame-0 numeric algorithms at random points.
+    #[test]
+    fn a_base_rotation_changes_vectors_not_the_model(
+        model in derive_strategies::symbolic_robot(1..=3),
+        which in 0usize..24,
+    ) {
+        let r = base_rotations()[which];
+        let plain = derive(&model, DeriveOptions::default()).unwrap().data;
+        let mut turned = model.clone();
+        turned.base_rotation = Some(r);
+        let rot = |v: &[dynbook::robot::Param; 3]| -> [dynbook::robot::Param; 3] {
+            // Gravity in the strategies is numeric or a symbol times a sign: rotate by
+            // picking and negating entries (R is a signed permutation).
+            std::array::from_fn(|i| {
+                let j = (0..3).find(|&j| r[i][j] != 0).unwrap();
+                if r[i][j] > 0 { v[j].clone() } else { negated(&v[j]) }
+            })
+        };
+        turned.gravity = rot(&model.gravity);
+        let t = derive(&turned, DeriveOptions::default()).unwrap().data;
+        prop_assert_eq!(&t.m, &plain.m);
+        prop_assert_eq!(&t.c, &plain.c);
+        prop_assert_eq!(&t.g, &plain.g);
+        let rm = nalgebra::Matrix3::from_fn(|i, j| Expr::int(r[i][j] as i64));
+        for (a, b) in t.links.iter().zip(&plain.links) {
+            prop_assert_eq!(&a.r_c, &(&rm * &b.r_c));
+            prop_assert_eq!(&a.omega, &(&rm * &b.omega));
+        }
+    }
+}
+
+/// The property above can fail: a base rotation applied to the vectors but not to gravity
+/// changes g(q) for a robot that gravity acts on (the 2R arm in a vertical plane).
+#[test]
+fn a_base_rotation_without_turned_gravity_changes_g() {
+    let model = load("rr_planar.toml");
+    let plain = derive(&model, DeriveOptions::default()).unwrap().data;
+    let mut turned = model.clone();
+    turned.base_rotation = Some([[0, 0, 1], [1, 0, 0], [0, 1, 0]]);
+    let t = derive(&turned, DeriveOptions::default()).unwrap().data;
+    assert_eq!(t.m, plain.m);
+    assert_ne!(t.g, plain.g);
+}

@@ -36,10 +36,13 @@ pub struct ChainValues<S> {
     pub convention: DhConvention,
     pub joints: Vec<JointValues<S>>,
     pub links: Vec<LinkValues<S>>,
-    /// Gravity acceleration in the base frame.
+    /// Gravity acceleration in the world frame W.
     pub gravity: Vector3<S>,
     /// `(I_m, n_r)` per joint with a motor.
     pub motors: Vec<Option<(S, S)>>,
+    /// `^W R_0`: the DH base frame 0 in the world frame W in which every vector of the
+    /// kinematics is expressed (the identity unless the robot file sets `base_rotation`).
+    pub base: Matrix3<S>,
 }
 
 /// `ChainValues<f64>` of a DH model at `q` (N entries); `None` for a model with URDF
@@ -91,6 +94,8 @@ pub fn chain_values(model: &NumericModel, q: &[f64]) -> Option<ChainValues<f64>>
             .collect(),
         gravity: model.gravity,
         motors: model.joints.iter().map(|j| j.motor).collect(),
+        // The numeric model has gravity and the tip force in frame 0 already.
+        base: Matrix3::identity(),
     })
 }
 
@@ -151,9 +156,10 @@ pub fn dh_transform<S: Scalar>(
 }
 
 /// Forward kinematics `(r_{0,ci}; 1) = ^0A_1 ^1A_2 ⋯ ^{i-1}A_i (r_{i,ci}; 1)` (course notes,
-/// potential energy), for the N joints of `chain`.
+/// potential energy), for the N joints of `chain`, expressed in the world frame
+/// (`^W R_0 r_{0,ci}`, with `chain.base = ^W R_0`).
 pub fn forward_kinematics<S: Scalar>(chain: &ChainValues<S>) -> Kinematics<S> {
-    let mut rotations = vec![Matrix3::identity()];
+    let mut rotations = vec![chain.base.clone()];
     let mut origins = vec![Vector3::zeros()];
     let mut coms = Vec::with_capacity(chain.joints.len());
     for (j, link) in chain.joints.iter().zip(&chain.links) {

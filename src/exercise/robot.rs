@@ -130,6 +130,7 @@ pub fn random_robot(rng: &mut ChaCha8Rng, n: usize, spatial: bool, name: &str) -
         joints,
         links,
         tip: None,
+        base_rotation: None,
         values,
     }
 }

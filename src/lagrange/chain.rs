@@ -2,7 +2,7 @@
 
 use std::collections::BTreeMap;
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use super::DeriveError;
 use crate::dynamics::{ChainValues, JointValues, LinkValues};
@@ -219,6 +219,10 @@ pub fn symbolic_robot(model: &Model, numeric: bool) -> Result<SymbolicRobot, Der
             links,
             gravity,
             motors,
+            base: Matrix3::from_fn(|i, j| match &model.base_rotation {
+                Some(r) => Expr::int(r[i][j] as i64),
+                None => Expr::int((i == j) as i64),
+            }),
         },
         damping,
         tip,

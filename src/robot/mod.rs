@@ -164,6 +164,12 @@ pub struct Model {
     /// `links[i]` is moved by `joints[i]`.
     pub links: Vec<Link>,
     pub tip: Option<TipForce>,
+    /// The constant rotation `^W R_0` of the DH base frame 0 in the world frame W in which
+    /// gravity, the tip force and every printed vector are expressed, as rows of a signed
+    /// permutation matrix (`None`: W is frame 0). It lets a file draw the robot in the
+    /// frames of a textbook figure (the PR robot's rail along x) while its DH table keeps
+    /// joint 1 along z_0.
+    pub base_rotation: Option<[[i8; 3]; 3]>,
     /// Values of the symbols (the `[values]` table), numbers or π constants.
     pub values: BTreeMap<String, Param>,
 }
@@ -178,6 +184,14 @@ pub struct LoadOptions {
 }
 
 impl Model {
+    /// `^W R_0` as a matrix (the identity when the file gives no `base_rotation`).
+    pub fn base_rotation_matrix(&self) -> Matrix3<f64> {
+        match &self.base_rotation {
+            Some(r) => Matrix3::from_fn(|i, j| r[i][j] as f64),
+            None => Matrix3::identity(),
+        }
+    }
+
     /// Loads a robot file: `.toml` (DH table) or `.urdf`, chosen by the extension.
     pub fn load(path: impl AsRef<Path>) -> Result<Model, ModelError> {
         Self::load_with(path, &LoadOptions::default())

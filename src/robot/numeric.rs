@@ -136,6 +136,10 @@ impl NumericModel {
             });
         }
         let r = |p: &Param| p.resolve(values).expect("checked above");
+        // Gravity and the tip force are given in the world frame; the numeric algorithms
+        // work in the DH base frame 0: v_0 = ^W R_0ᵀ v_W.
+        let base = model.base_rotation_matrix();
+        let to_frame0 = |v: Vector3<f64>| base.transpose() * v;
         let v3 = |p: &[Param; 3]| Vector3::new(r(&p[0]), r(&p[1]), r(&p[2]));
         let mut joints = Vec::with_capacity(model.joints.len());
         for j in &model.joints {
@@ -209,10 +213,10 @@ impl NumericModel {
             name: model.name.clone(),
             joints,
             links,
-            gravity: v3(&model.gravity),
+            gravity: to_frame0(v3(&model.gravity)),
             tip: model.tip.as_ref().map(|t| NumericTip {
                 point: v3(&t.point),
-                force: v3(&t.force),
+                force: to_frame0(v3(&t.force)),
             }),
             values: values.clone(),
         })

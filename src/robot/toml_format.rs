@@ -30,6 +30,8 @@ struct RawRobot {
     links: Vec<RawLink>,
     #[serde(default)]
     tip: Option<RawTip>,
+    #[serde(default)]
+    base_rotation: Option<Vec<Vec<Value>>>,
 }
 
 #[derive(Deserialize)]
@@ -360,6 +362,10 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Model, ModelError> {
         }),
         None => None,
     };
+    let base_rotation = match &raw.base_rotation {
+        Some(rows) => Some(base_rotation(file, rows)?),
+        None => None,
+    };
     Ok(Model {
         name: raw.name,
         source: file.to_string(),
@@ -368,6 +374,58 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Model, ModelError> {
         joints,
         links,
         tip,
+        base_rotation,
         values,
     })
+}
+
+/// `base_rotation`: the rows of `^W R_0`, a signed permutation matrix (entries −1, 0, 1, one
+/// non-zero per row and column) with determinant +1, so that it is exactly a rotation and
+/// the exact derivation stays free of irrational constants.
+fn base_rotation(file: &str, rows: &[Vec<Value>]) -> Result<[[i8; 3]; 3], ModelError> {
+    let item = "base_rotation";
+    let shape = || {
+        ModelError::invalid(
+            file,
+            item,
+            "must be three rows of three integers -1, 0 or 1 (the rows of the rotation from frame 0 to the world frame)",
+        )
+    };
+    if rows.len() != 3 || rows.iter().any(|r| r.len() != 3) {
+        return Err(shape());
+    }
+    let mut r = [[0i8; 3]; 3];
+    for (i, row) in rows.iter().enumerate() {
+        for (j, v) in row.iter().enumerate() {
+            r[i][j] = match v {
+                Value::Integer(x) if (-1..=1).contains(x) => *x as i8,
+                _ => return Err(shape()),
+            };
+        }
+    }
+    let ones_per_row = r
+        .iter()
+        .all(|row| row.iter().filter(|x| **x != 0).count() == 1);
+    let ones_per_col = (0..3).all(|j| r.iter().filter(|row| row[j] != 0).count() == 1);
+    if !ones_per_row || !ones_per_col {
+        return Err(ModelError::invalid(
+            file,
+            item,
+            "must have exactly one non-zero entry in every row and every column (each axis of frame 0 along one world axis)",
+        ));
+    }
+    let det = |m: &[[i8; 3]; 3]| -> i32 {
+        let m = |i: usize, j: usize| m[i][j] as i32;
+        m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
+            - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
+            + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0))
+    };
+    if det(&r) != 1 {
+        return Err(ModelError::invalid(
+            file,
+            item,
+            "has determinant -1, a reflection: flip the sign of one row to make it a rotation",
+        ));
+    }
+    Ok(r)
 }

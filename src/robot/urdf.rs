@@ -428,6 +428,7 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
             .collect(),
         links: out_links,
         tip: None,
+        base_rotation: None,
         values: BTreeMap::new(),
     })
 }

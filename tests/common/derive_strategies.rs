@@ -187,6 +187,7 @@ pub fn build(samples: &[JointSample], modified: bool, gravity_axis: usize) -> Mo
         joints,
         links,
         tip: None,
+        base_rotation: None,
         values,
     }
 }

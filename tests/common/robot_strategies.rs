@@ -105,6 +105,7 @@ pub fn build_model(joints: &[JointTuple], modified: bool, gravity: [f64; 3]) -> 
         joints: js,
         links: ls,
         tip: None,
+        base_rotation: None,
         values: BTreeMap::new(),
     }
 }
