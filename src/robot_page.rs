@@ -1183,17 +1183,37 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     let mixed = d.kinds.iter().any(|k| *k != d.kinds[0]);
     let mut rows = Vec::new();
     let mut notes = Vec::new();
-    let extreme_row = |label: String,
-                       e: &Expr,
-                       abs: bool,
-                       rows: &mut Vec<String>,
-                       notes: &mut Vec<String>| {
+    let mut exact_rows: Vec<String> = Vec::new();
+    let mut extreme_row = |label: String,
+                           e: &Expr,
+                           abs: bool,
+                           rows: &mut Vec<String>,
+                           notes: &mut Vec<String>| {
         let deps: Vec<usize> = crate::lagrange::verify::joint_dependencies(e)
             .into_iter()
             .map(|j| j as usize - 1)
             .collect();
         let revolute = deps.iter().all(|&j| facts::is_revolute(d, j));
-        match (revolute, facts::entry_extremes(e, &base, &deps, abs)) {
+        let grid = facts::entry_extremes(e, &base, &deps, abs);
+        // One angle through one harmonic: the exact form, its extremes in closed form,
+        // confirmed by the grid search (the independent computation).
+        if let (true, [j], Some(x)) = (revolute, deps.as_slice(), &grid)
+            && let Some(hm) = facts::single_harmonic(e, *j)
+            && let Some((max, argmax, min, argmin)) = facts::harmonic_extremes(&hm, &base, abs)
+            && harmonic_agrees(x, max, &argmax, min, &argmin)
+        {
+            rows.extend(harmonic_rows(&label, &hm, abs));
+            rows.push(format!(
+                "\\quad \\max {label} = {} \\text{{ at }} {}, \\quad \\min {label} = {} \\text{{ at }} {}",
+                tex::num(max),
+                configs(&x.joints, &argmax.iter().map(|a| vec![*a]).collect::<Vec<_>>()),
+                tex::num(min),
+                configs(&x.joints, &argmin.iter().map(|a| vec![*a]).collect::<Vec<_>>())
+            ));
+            exact_rows.push(label.clone());
+            return;
+        }
+        match (revolute, grid) {
             (true, Some(x)) => rows.push(format!(
                 "{label}: \\ \\max = {} \\text{{ at }} {}, \\quad \\min = {} \\text{{ at }} {}",
                 tex::num(x.max),
@@ -1249,6 +1269,26 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     } else {
         " Each entry is the inertia seen at one joint, so it answers the question for that joint."
     };
+    let exact_note = if exact_rows.is_empty() {
+        String::new()
+    } else {
+        format!(
+            " {} on a single angle through a single harmonic, $a + b\\cos hq_j + c\\sin hq_j$ with $a$, $b$, $c$ free of $q_j$ (found exactly, $a = e + e''/h^2$ for the entry $e$), so the extremes are $a \\pm \\sqrt{{b^2 + c^2}}$ in closed form, where $(\\cos hq_j, \\sin hq_j)$ points along $\\pm(b, c)$: only the signs of $b$ and $c$ come from the file's values, and the grid search agrees.",
+            if exact_rows.len() == 1 {
+                format!("${}$ depends", exact_rows[0])
+            } else {
+                format!(
+                    "{} each depend",
+                    exact_rows
+                        .iter()
+                        .map(|l| format!("${l}$"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            }
+        )
+    };
+    let units = format!("{units}{exact_note}");
     let why = if deps.is_empty() {
         "Q5. $M$ is constant: every configuration has the same inertia.".to_owned()
     } else if varying.is_empty() {
@@ -1280,4 +1320,115 @@ fn structure(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
         Display::aligned(rows)
     };
     p.step(math, why);
+}
+
+/// True when the LaTeX `t` is a sum at its top level (a `+` or a binary `−` outside every
+/// group), so that a factor after it needs parentheses.
+fn top_level_sum(t: &str) -> bool {
+    let mut depth = 0i32;
+    let mut prev = ' ';
+    for (k, ch) in t.char_indices() {
+        match ch {
+            '{' | '(' => depth += 1,
+            '}' | ')' => depth -= 1,
+            '+' if depth == 0 => return true,
+            '-' if depth == 0 && k > 0 && prev != '{' => return true,
+            _ => {}
+        }
+        if !ch.is_whitespace() {
+            prev = ch;
+        }
+    }
+    false
+}
+
+/// The grid search and the closed form agree: the same extreme values (to 1e-9 of the
+/// entry's scale, the rounding of evaluating it) and the same number of maximisers and
+/// minimisers, each within a grid step.
+fn harmonic_agrees(
+    x: &facts::Extremes,
+    max: f64,
+    argmax: &[f64],
+    min: f64,
+    argmin: &[f64],
+) -> bool {
+    let scale = 1.0 + max.abs().max(min.abs());
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * scale;
+    let same_points = |grid: &[Vec<f64>], exact: &[f64]| {
+        grid.len() == exact.len()
+            && exact.iter().all(|e| {
+                grid.iter().any(|g| {
+                    let d = (g[0] - e).rem_euclid(2.0 * std::f64::consts::PI);
+                    d.min(2.0 * std::f64::consts::PI - d) < 1e-2
+                })
+            })
+    };
+    close(x.max, max)
+        && close(x.min, min)
+        && same_points(&x.argmax, argmax)
+        && same_points(&x.argmin, argmin)
+}
+
+/// `e = a + b cos(h q_j) + c sin(h q_j)` written as a textbook would: with c_j, s_j for
+/// h = 1, with c_j² (or s_j c_j) when only one term of the second harmonic is present.
+fn harmonic_rows(label: &str, hm: &facts::Harmonic, abs: bool) -> Vec<String> {
+    let i = hm.joint as u32 + 1;
+    let (cos, sin) = (tex(&Expr::cos_q(i)), tex(&Expr::sin_q(i)));
+    let mut terms: Vec<(Expr, String)> = Vec::new();
+    match hm.order {
+        1 => {
+            terms.push((hm.a.clone(), String::new()));
+            terms.push((hm.b.clone(), cos));
+            terms.push((hm.c.clone(), sin));
+        }
+        _ if hm.c.is_zero() => {
+            // b cos 2q = 2b c² − b
+            terms.push((&hm.a - &hm.b, String::new()));
+            terms.push((Expr::int(2) * &hm.b, tex(&Expr::cos_q(i).pow(2))));
+        }
+        _ if hm.b.is_zero() => {
+            terms.push((hm.a.clone(), String::new()));
+            terms.push((
+                Expr::int(2) * &hm.c,
+                tex(&(Expr::sin_q(i) * Expr::cos_q(i))),
+            ));
+        }
+        _ => {
+            terms.push((hm.a.clone(), String::new()));
+            terms.push((hm.b.clone(), format!("\\cos 2q_{{{i}}}")));
+            terms.push((hm.c.clone(), format!("\\sin 2q_{{{i}}}")));
+        }
+    }
+    let mut out = String::new();
+    for (coef, factor) in terms.iter().filter(|(c, _)| !c.is_zero()) {
+        let single = coef.n_terms() == 1;
+        let t = tex(coef);
+        let (neg, body) = match t.strip_prefix('-') {
+            Some(rest) if single => (true, rest.to_owned()),
+            _ => (false, t),
+        };
+        let body = if factor.is_empty() {
+            body
+        } else if single || !top_level_sum(&body) {
+            if body == "1" {
+                factor.clone()
+            } else {
+                format!("{body}\\,{factor}")
+            }
+        } else {
+            format!("\\left({body}\\right){factor}")
+        };
+        if out.is_empty() {
+            out = if neg { format!("-{body}") } else { body };
+        } else {
+            out.push_str(if neg { " - " } else { " + " });
+            out.push_str(&body);
+        }
+    }
+    let lhs = if abs {
+        label.trim_matches('|').to_owned()
+    } else {
+        label.to_owned()
+    };
+    vec![format!("{lhs} = {out}")]
 }

@@ -612,10 +612,22 @@ fn pr_with_base(rows: &str) -> Result<Model, String> {
 fn a_bad_base_rotation_is_refused() {
     for (rows, rule) in [
         ("[[1, 0], [0, 1]]", "three rows of three integers"),
-        ("[[2, 0, 0], [0, 1, 0], [0, 0, 1]]", "three rows of three integers"),
-        ("[[0.5, 0, 0], [0, 1, 0], [0, 0, 1]]", "three rows of three integers"),
-        ("[[1, 1, 0], [0, 1, 0], [0, 0, 1]]", "exactly one non-zero entry"),
-        ("[[1, 0, 0], [1, 0, 0], [0, 0, 1]]", "exactly one non-zero entry"),
+        (
+            "[[2, 0, 0], [0, 1, 0], [0, 0, 1]]",
+            "three rows of three integers",
+        ),
+        (
+            "[[0.5, 0, 0], [0, 1, 0], [0, 0, 1]]",
+            "three rows of three integers",
+        ),
+        (
+            "[[1, 1, 0], [0, 1, 0], [0, 0, 1]]",
+            "exactly one non-zero entry",
+        ),
+        (
+            "[[1, 0, 0], [1, 0, 0], [0, 0, 1]]",
+            "exactly one non-zero entry",
+        ),
         ("[[-1, 0, 0], [0, 1, 0], [0, 0, 1]]", "determinant -1"),
     ] {
         let err = pr_with_base(rows).expect_err(rows);
@@ -644,7 +656,14 @@ fn negated(p: &dynbook::robot::Param) -> dynbook::robot::Param {
 
 /// The 24 proper signed permutation matrices (the rotations a `base_rotation` may give).
 fn base_rotations() -> Vec<[[i8; 3]; 3]> {
-    let perms = [[0, 1, 2], [0, 2, 1], [1, 0, 2], [1, 2, 0], [2, 0, 1], [2, 1, 0]];
+    let perms = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
     let mut out = Vec::new();
     for p in perms {
         for signs in 0..8u8 {
@@ -678,15 +697,13 @@ proptest! {
         let plain = derive(&model, DeriveOptions::default()).unwrap().data;
         let mut turned = model.clone();
         turned.base_rotation = Some(r);
-        let rot = |v: &[dynbook::robot::Param; 3]| -> [dynbook::robot::Param; 3] {
-            // Gravity in the strategies is numeric or a symbol times a sign: rotate by
-            // picking and negating entries (R is a signed permutation).
-            std::array::from_fn(|i| {
-                let j = (0..3).find(|&j| r[i][j] != 0).unwrap();
-                if r[i][j] > 0 { v[j].clone() } else { negated(&v[j]) }
-            })
-        };
-        turned.gravity = rot(&model.gravity);
+        // Gravity in the strategies is numeric or a symbol times a sign: g_W = R g_0 by
+        // picking and negating entries (R is a signed permutation).
+        let g0 = &model.gravity;
+        turned.gravity = std::array::from_fn(|i| {
+            let j = (0..3).find(|&j| r[i][j] != 0).unwrap();
+            if r[i][j] > 0 { g0[j].clone() } else { negated(&g0[j]) }
+        });
         let t = derive(&turned, DeriveOptions::default()).unwrap().data;
         prop_assert_eq!(&t.m, &plain.m);
         prop_assert_eq!(&t.c, &plain.c);
@@ -710,4 +727,110 @@ fn a_base_rotation_without_turned_gravity_changes_g() {
     let t = derive(&turned, DeriveOptions::default()).unwrap().data;
     assert_eq!(t.m, plain.m);
     assert_ne!(t.g, plain.g);
+}
+
+/// The exact single-harmonic decomposition behind the symbolic Q5, on forms typed by hand:
+/// the first harmonic, the second written with c², and a mix that has no such form.
+#[test]
+fn single_harmonic_decomposes_typed_forms() {
+    let hm = facts::single_harmonic(&expr("a1 + 2*m2*l1*d_c2*cos(q2) - b1*sin(q2)"), 1).unwrap();
+    assert_eq!((hm.joint, hm.order), (1, 1));
+    assert_eq!(hm.a, expr("a1"));
+    assert_eq!(hm.b, expr("2*m2*l1*d_c2"));
+    assert_eq!(hm.c, expr("-b1"));
+    // A + B c² = (A + B/2) + (B/2) cos 2q.
+    let hm = facts::single_harmonic(&expr("A1 + B1*cos(q3)^2"), 2).unwrap();
+    assert_eq!(hm.order, 2);
+    assert_eq!(hm.a, expr("A1 + B1/2"));
+    assert_eq!(hm.b, expr("B1/2"));
+    assert!(hm.c.is_zero());
+    // s c = ½ sin 2q.
+    let hm = facts::single_harmonic(&expr("sin(q1)*cos(q1)"), 0).unwrap();
+    assert_eq!((hm.order, hm.b.is_zero()), (2, true));
+    assert_eq!(hm.c, expr("1/2"));
+    // Two harmonics at once, or none at all.
+    assert!(facts::single_harmonic(&expr("cos(q1) + cos(q1)^2"), 0).is_none());
+    assert!(facts::single_harmonic(&expr("m1"), 0).is_none());
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("lagrange_q5_exact", 24))]
+
+    /// The closed-form extremes of every single-harmonic diagonal entry (or coupling) of M
+    /// on random robots: the reported values are attained at every reported configuration
+    /// and a dense shifted grid (997 points) never does better, beyond the grid's
+    /// resolution (an entry of degree ≤ 2 in the angle exceeds its samples by at most
+    /// ~ e''·h²/8 < 1e-5 of its scale for h = 2π/997).
+    #[test]
+    fn q5_closed_form_extremes_agree_with_a_dense_grid(
+        model in derive_strategies::symbolic_robot(2..=4),
+    ) {
+        let d = derive(&model, DeriveOptions { points: 1, ..Default::default() }).unwrap().data;
+        let values = model.symbol_values(&BTreeMap::new()).unwrap_or_default();
+        let all: Vec<&Expr> = d.m.iter().collect();
+        let base = facts::point_for(&values, &all, d.n);
+        for e in d.m.iter() {
+            let deps: Vec<usize> = verify::joint_dependencies(e).into_iter().map(|j| j as usize - 1).collect();
+            let [j] = deps.as_slice() else { continue };
+            if !facts::is_revolute(&d, *j) {
+                continue;
+            }
+            let Some(hm) = facts::single_harmonic(e, *j) else { continue };
+            for abs in [false, true] {
+                let Some(x) = facts::harmonic_extremes(&hm, &base, abs) else { continue };
+                prop_assert!(dense_grid_confirms(e, &base, *j, abs, &x));
+            }
+        }
+    }
+}
+
+/// True when the extremes `x` = (max, argmax, min, argmin) of `e` (or |e|) over joint `j`
+/// are attained where stated and not beaten on a dense grid.
+fn dense_grid_confirms(
+    e: &Expr,
+    base: &Point,
+    j: usize,
+    abs: bool,
+    x: &(f64, Vec<f64>, f64, Vec<f64>),
+) -> bool {
+    let at = |a: f64| {
+        let mut p = base.clone();
+        p.q[j] = a;
+        let v = e.eval(&p).unwrap();
+        if abs { v.abs() } else { v }
+    };
+    let (max, argmax, min, argmin) = x;
+    let scale = 1.0 + max.abs().max(min.abs());
+    let attained = argmax.iter().all(|&a| (at(a) - max).abs() <= 1e-9 * scale)
+        && argmin.iter().all(|&a| (at(a) - min).abs() <= 1e-9 * scale)
+        && !argmax.is_empty()
+        && !argmin.is_empty();
+    let h = 2.0 * std::f64::consts::PI / 997.0;
+    let samples: Vec<f64> = (0..997).map(|k| at(0.123 + h * k as f64)).collect();
+    let dense_max = samples.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let dense_min = samples.iter().copied().fold(f64::INFINITY, f64::min);
+    attained && dense_max <= max + 1e-5 * scale && dense_min >= min - 1e-5 * scale
+}
+
+/// The dense-grid comparison can fail: a decomposition with the sign of b flipped (a wrong
+/// closed form for m_11 of the 2R arm) puts the maximum at q_2 = π, which the grid rejects.
+#[test]
+fn a_wrong_closed_form_is_caught_by_the_grid() {
+    let d = derive(&load("rr_planar.toml"), DeriveOptions::default())
+        .unwrap()
+        .data;
+    let model = load("rr_planar.toml");
+    let values = model.symbol_values(&BTreeMap::new()).unwrap();
+    let all: Vec<&Expr> = d.m.iter().collect();
+    let base = facts::point_for(&values, &all, d.n);
+    let e = &d.m[(0, 0)];
+    let hm = facts::single_harmonic(e, 1).unwrap();
+    let right = facts::harmonic_extremes(&hm, &base, false).unwrap();
+    assert!(dense_grid_confirms(e, &base, 1, false, &right));
+    // m_11 is largest at c_2 = 1, as in the notes.
+    assert_eq!(right.1, vec![0.0]);
+    let mut wrong = hm.clone();
+    wrong.b = -wrong.b;
+    let bad = facts::harmonic_extremes(&wrong, &base, false).unwrap();
+    assert!(!dense_grid_confirms(e, &base, 1, false, &bad));
 }

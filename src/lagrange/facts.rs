@@ -500,3 +500,124 @@ pub fn entry_extremes(e: &Expr, base: &Point, joints: &[usize], abs: bool) -> Op
         argmin: keep(lo, min),
     })
 }
+
+/// An entry of M that depends on one revolute joint through a single harmonic, written
+/// exactly as `e = a + b cos(h q_j) + c sin(h q_j)` with `a, b, c` free of `q_j` (course
+/// notes' Q5 answered symbolically: "m_11 is largest at c_2 = 1").
+#[derive(Debug, Clone, PartialEq)]
+pub struct Harmonic {
+    /// The joint (0-based).
+    pub joint: usize,
+    /// 1 (`c_j`, `s_j`) or 2 (`c_j²`, `s_j c_j`, written through cos 2q_j, sin 2q_j).
+    pub order: u32,
+    pub a: Expr,
+    pub b: Expr,
+    pub c: Expr,
+}
+
+/// `cos(h q_j)` and `sin(h q_j)` for h = 1, 2 (1-based joint index `i`).
+fn harmonic_basis(i: u32, order: u32) -> (Expr, Expr) {
+    let (c, s) = (Expr::cos_q(i), Expr::sin_q(i));
+    match order {
+        1 => (c, s),
+        _ => (Expr::int(2) * &c * &c - Expr::one(), Expr::int(2) * &s * &c),
+    }
+}
+
+/// Decomposes `e` as a single harmonic of the revolute joint `joint` (0-based), exactly:
+/// `e + e''/h² = a` must be free of `q_j`; then with `f = e − a`,
+/// `b = f cos(hq) − (f'/h) sin(hq)` and `c = f sin(hq) + (f'/h) cos(hq)` (both checked free
+/// of `q_j`, and `a + b cos + c sin` checked equal to `e`). `None` when `e` is not of that form
+/// (mixed harmonics) for h = 1 and h = 2.
+pub fn single_harmonic(e: &Expr, joint: usize) -> Option<Harmonic> {
+    let i = joint as u32 + 1;
+    for order in [1u32, 2] {
+        let d1 = e.diff_q(i);
+        let d2 = d1.diff_q(i);
+        // a = e + e''/h²
+        let a = e + &(&d2 * &Expr::ratio(1, (order * order) as i64));
+        if a.depends_on_q(i) {
+            continue;
+        }
+        let f = e - &a;
+        let fp = &d1 * &Expr::ratio(1, order as i64);
+        let (ch, sh) = harmonic_basis(i, order);
+        let b = &(&f * &ch) - &(&fp * &sh);
+        let c = &(&f * &sh) + &(&fp * &ch);
+        if b.depends_on_q(i) || c.depends_on_q(i) {
+            continue;
+        }
+        if b.is_zero() && c.is_zero() {
+            return None;
+        }
+        if &(&a + &(&b * &ch)) + &(&c * &sh) != *e {
+            continue;
+        }
+        return Some(Harmonic {
+            joint,
+            order,
+            a,
+            b,
+            c,
+        });
+    }
+    None
+}
+
+/// Extremes of a single harmonic at the parameter values of `base`: (max, argmax, min,
+/// argmin) with every maximiser and minimiser in (−π, π]. `abs` takes |e| and needs `a = 0`.
+pub fn harmonic_extremes(
+    hm: &Harmonic,
+    base: &Point,
+    abs: bool,
+) -> Option<(f64, Vec<f64>, f64, Vec<f64>)> {
+    let a = hm.a.eval(base).ok()?;
+    let b = hm.b.eval(base).ok()?;
+    let c = hm.c.eval(base).ok()?;
+    let r = b.hypot(c);
+    if !r.is_finite() || r == 0.0 {
+        return None;
+    }
+    // The phase φ with (cos φ, sin φ) = (b, c)/r: exact for the axis cases.
+    let phi = if c == 0.0 {
+        if b > 0.0 { 0.0 } else { PI }
+    } else if b == 0.0 {
+        if c > 0.0 { PI / 2.0 } else { -PI / 2.0 }
+    } else {
+        c.atan2(b)
+    };
+    let wrap = |mut x: f64| {
+        while x > PI + 1e-12 {
+            x -= 2.0 * PI;
+        }
+        while x <= -PI + 1e-12 {
+            x += 2.0 * PI;
+        }
+        x
+    };
+    // h q = φ + 2πk: h solutions in (−π, π].
+    let solutions = |angle: f64| -> Vec<f64> {
+        let h = hm.order as f64;
+        let mut v: Vec<f64> = (0..hm.order)
+            .map(|k| wrap((angle + 2.0 * PI * k as f64) / h))
+            .collect();
+        v.sort_by(|x, y| x.total_cmp(y));
+        v
+    };
+    if abs {
+        if hm.a != Expr::zero() {
+            return None;
+        }
+        // |r cos(hq − φ)|: largest r at hq = φ, φ + π; smallest 0 at hq = φ ± π/2.
+        let mut max_at = solutions(phi);
+        max_at.extend(solutions(phi + PI));
+        let mut min_at = solutions(phi + PI / 2.0);
+        min_at.extend(solutions(phi - PI / 2.0));
+        for v in [&mut max_at, &mut min_at] {
+            v.sort_by(|x, y| x.total_cmp(y));
+            v.dedup_by(|x, y| (*x - *y).abs() < 1e-12);
+        }
+        return Some((r, max_at, 0.0, min_at));
+    }
+    Some((a + r, solutions(phi), a - r, solutions(phi + PI)))
+}
