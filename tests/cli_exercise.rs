@@ -370,6 +370,12 @@ fn sheets_and_keys_keep_their_snapshot_content() {
         assert!(o.status.success(), "{}", err(&o));
         for f in SNAPSHOT_FILES {
             let got = std::fs::read_to_string(d.path().join(f)).unwrap();
+            // Issue 12: the Q3 slot's prompt names (M⁻¹)_21, not m_12; mapped back so that
+            // every other byte is still compared.
+            let got = got.replace(
+                "does u_1 alone accelerate joint 2 ((M^-1)_21 != 0)?",
+                "does u_1 alone accelerate joint 2 (m_12 != 0)?",
+            );
             if let Some(diff) = snapshot_differs(&format!("exercise-seed{seed}-{f}"), &got) {
                 panic!("{diff}");
             }
@@ -400,7 +406,10 @@ fn sheets_and_keys_keep_their_snapshot_content() {
                 "yes: $(M^{-1})_{21} = \\operatorname{adj}(M)_{21}/\\det M \\neq 0$, so $\\ddot q_2 = (M^{-1})_{21}u_1$ at rest",
             )
             .replace("no, $m_{12} = 0$", "no: $(M^{-1})_{21} = 0$ identically");
-        let (got, want) = (non_blank(&got), non_blank(&want));
+        let (got, mut want) = (non_blank(&got), non_blank(&want));
+        // Issue 12: the structure answers' one-paragraph summary "(Q1) … (Q2) … (Q3) …" is
+        // now worked in steps (tested in tests/exercises.rs); the entries of M stay.
+        want.retain(|l| !l.starts_with("(Q1) "));
         // Every old line is still there, in order; what is new is the checks of each key,
         // the page's verification summary and worked steps added to the solutions.
         let mut it = want.iter().peekable();

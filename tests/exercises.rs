@@ -419,3 +419,131 @@ fn keys_written_before_the_kinds_were_typed_still_read_and_grade() {
     assert!(e.contains("unknown exercise kind 'stiener'"), "{e}");
     assert!(e.contains("numeric-instance"), "{e}");
 }
+
+/// The worked numeric-instance solution: its trigonometric table holds cos and sin of the
+/// given q, and its route through the Christoffel matrices gives, for each k,
+/// q̇ᵀC_k q̇ equal to c_k from Newton–Euler (the independent algorithm), within the six
+/// decimals the solution prints (an absolute 1e-6 of rounding, plus 1e-6 relative).
+#[test]
+fn numeric_instance_solutions_work_through_the_state_and_the_christoffel_route() {
+    use dynbook::exercise::Block;
+    let s = generate(5, 3, &[Kind::NumericInstance]).unwrap();
+    for ex in &s.exercises {
+        let Subject::NumericInstance {
+            robot: model,
+            q,
+            qd,
+        } = &ex.subject
+        else {
+            panic!("{}: not a numeric instance", ex.id)
+        };
+        let values: BTreeMap<String, f64> = model
+            .values
+            .iter()
+            .map(|(k, v)| (k.clone(), v.constant().unwrap()))
+            .collect();
+        let nm = NumericModel::from_model(model, &values).unwrap();
+        let mut data = Data::new(&nm);
+        let c = dynamics::coriolis_vector(&nm, &mut data, q, qd).clone();
+        let table = ex
+            .solution
+            .iter()
+            .find_map(|b| match b {
+                Block::Table(head, rows) if head.len() == 5 => Some(rows.clone()),
+                _ => None,
+            })
+            .expect("a table of the state");
+        let num = |cell: &str| cell.trim_matches('$').parse::<f64>().ok();
+        for (i, row) in table.iter().enumerate() {
+            assert!((num(&row[1]).unwrap() - q[i]).abs() < 1e-12);
+            if let Some(ci) = num(&row[2]) {
+                assert!((ci - q[i].cos()).abs() <= 1e-6, "{}: c_{}", ex.id, i + 1);
+                assert!((num(&row[3]).unwrap() - q[i].sin()).abs() <= 1e-6);
+            }
+            assert!((num(&row[4]).unwrap() - qd[i]).abs() < 1e-12);
+        }
+        let routes: Vec<f64> = ex
+            .solution
+            .iter()
+            .filter_map(|b| match b {
+                Block::Math(m) if m.starts_with("C_{") => m
+                    .rsplit("\\approx ")
+                    .next()
+                    .and_then(|x| x.trim().parse().ok()),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(routes.len(), c.len(), "{}: one route per c_k", ex.id);
+        for (k, v) in routes.iter().enumerate() {
+            assert!(
+                (v - c[k]).abs() <= 1e-6 + 1e-6 * c[k].abs(),
+                "{}: q̇ᵀC_{}q̇ = {v}, Newton–Euler c = {}",
+                ex.id,
+                k + 1,
+                c[k]
+            );
+        }
+    }
+}
+
+/// The worked structure solution names, for Q2, exactly the Coriolis symbols c_kij
+/// (i < j) that the numeric Christoffel symbols show non-zero at a random point, and
+/// states Q1 per joint variable and Q3 through (M⁻¹)_21.
+#[test]
+fn structure_solutions_list_the_coriolis_symbols_and_work_q3() {
+    use dynbook::exercise::Block;
+    let s = generate(4, 6, &[Kind::Structure]).unwrap();
+    let mut with_coriolis = 0;
+    for ex in &s.exercises {
+        let Subject::Robot(model) = &ex.subject else {
+            panic!()
+        };
+        let text: Vec<&str> = ex
+            .solution
+            .iter()
+            .filter_map(|b| match b {
+                Block::Text(t) | Block::Math(t) => Some(t.as_str()),
+                _ => None,
+            })
+            .collect();
+        assert!(
+            text.iter()
+                .any(|t| t.starts_with("(Q1) Reading the entries"))
+        );
+        assert!(text.iter().any(|t| t.starts_with("(Q3) At rest")));
+        assert!(text.iter().any(|t| t.starts_with("(M^{-1})_{21} =")));
+        let listed: Vec<String> = text
+            .iter()
+            .filter(|t| t.starts_with("c_{"))
+            .map(|t| t[3..6].to_owned())
+            .collect();
+        // Numeric Christoffel symbols at a generic point with values 0.3..1.3.
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut values = BTreeMap::new();
+        for name in model.symbols() {
+            values.insert(name, rng.random_range(0.3..1.3));
+        }
+        let nm = NumericModel::from_model(model, &values).unwrap();
+        let mut data = Data::new(&nm);
+        let n = nm.dof();
+        let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let ck = dynamics::christoffel(&nm, &mut data, &q).to_vec();
+        let scale = 1.0 + ck.iter().map(|m| m.abs().max()).fold(0.0, f64::max);
+        let mut expected = Vec::new();
+        for (k, m) in ck.iter().enumerate() {
+            for i in 0..n {
+                for j in (i + 1)..n {
+                    if m[(i, j)].abs() > 1e-9 * scale {
+                        expected.push(format!("{}{}{}", k + 1, i + 1, j + 1));
+                    }
+                }
+            }
+        }
+        assert_eq!(listed, expected, "{}", ex.id);
+        with_coriolis += (!expected.is_empty()) as usize;
+    }
+    assert!(
+        with_coriolis > 0,
+        "the seeds should include a robot with Coriolis terms"
+    );
+}

@@ -50,7 +50,7 @@ impl ExerciseKind for NumericInstance {
             .map_err(|e| ctx.verification("model", e.to_string()))?;
         let mut data = Data::new(&nm);
         let mut slots = Vec::new();
-        let mut solution = Vec::new();
+        let mut solution = state_table(&d, &q, &kq, &kqd);
         let groups = [
             ("m", Quantity::M, d.m.clone(), true),
             ("c", Quantity::Coriolis, column(&d.c), false),
@@ -93,6 +93,9 @@ impl ExerciseKind for NumericInstance {
                     ));
                 }
             }
+            if name == "c" {
+                solution.extend(christoffel_route(ctx, &d, &point, &qd)?);
+            }
             // One check per quantity, shown once with its last entry.
             if let Some(last) = group_slots.last() {
                 ctx.record(
@@ -132,4 +135,99 @@ impl ExerciseKind for NumericInstance {
             },
         })))
     }
+}
+
+/// Step 1 of the worked solution: the values the exact model needs at the given state.
+fn state_table(
+    d: &crate::lagrange::SymbolicData,
+    q: &[f64],
+    kq: &[i64],
+    kqd: &[i64],
+) -> Vec<Block> {
+    let rows = (0..d.n)
+        .map(|i| {
+            let revolute = d.kinds[i] == crate::robot::JointKind::Revolute;
+            let trig = |x: f64| {
+                if revolute {
+                    format!("${}$", number_text(x))
+                } else {
+                    "—".to_owned()
+                }
+            };
+            vec![
+                format!("${}$", i + 1),
+                format!("${}$", decimal_text(kq[i])),
+                trig(q[i].cos()),
+                trig(q[i].sin()),
+                format!("${}$", decimal_text(kqd[i])),
+            ]
+        })
+        .collect();
+    vec![
+        Block::Text(
+            "First the values the model needs at this state ($c_i = \\cos q_i$, $s_i = \\sin q_i$ of the revolute joints; a prismatic $q_i$ enters as a length):".to_owned(),
+        ),
+        Block::Table(
+            ["$i$", "$q_i$", "$c_i$", "$s_i$", "$\\dot q_i$"]
+                .map(str::to_owned)
+                .to_vec(),
+            rows,
+        ),
+        Block::Text(
+            "Then each entry of the exact model (derived with these parameter values) is evaluated there:".to_owned(),
+        ),
+    ]
+}
+
+/// The route to c through the Christoffel matrices: C_k(q) at the state, then
+/// c_k = q̇ᵀ C_k q̇ (course notes).
+fn christoffel_route(
+    ctx: &Ctx,
+    d: &crate::lagrange::SymbolicData,
+    point: &crate::symbolic::Point,
+    qd: &[f64],
+) -> Result<Vec<Block>, ExerciseError> {
+    let n = d.n;
+    let mut out = vec![Block::Text(
+        "The same $c$ through the Christoffel matrices, $c_k = \\dot q^T C_k(q)\\,\\dot q$, with $C_k$ evaluated at this $q$:".to_owned(),
+    )];
+    for (k, ck) in d.christoffel.iter().enumerate() {
+        let mut vals = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                vals[i * n + j] = ck[(i, j)].eval(point).unwrap_or(f64::NAN);
+            }
+        }
+        let quad: f64 = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| qd[i] * vals[i * n + j] * qd[j])
+            .sum();
+        // The quadratic form must give the c_k printed above (the Christoffel symbols are
+        // derived from M, c from them: a disagreement is a bug, never a page).
+        let direct = d.c[k]
+            .eval(point)
+            .map_err(|e| ctx.verification("c", e.to_string()))?;
+        let scale = 1.0 + d.c[k].eval_magnitude(point).unwrap_or(direct.abs());
+        if (quad - direct).abs() > verify::VERIFY_TOL * scale {
+            return Err(ctx.verification(
+                "c",
+                format!("q̇ᵀC_{}q̇ = {quad} but c_{} = {direct}", k + 1, k + 1),
+            ));
+        }
+        let m = crate::page::tex::pmatrix(n, n, |i, j| {
+            if ck[(i, j)].is_zero() {
+                "0".to_owned()
+            } else {
+                number_text(vals[i * n + j])
+            }
+        });
+        out.push(Block::Math(format!(
+            "C_{{{}}}(q) \\approx {m}, \\qquad c_{{{}}} = \\dot q^T C_{{{}}}\\,\\dot q \\approx {}",
+            k + 1,
+            k + 1,
+            k + 1,
+            number_text(quad)
+        )));
+    }
+    Ok(out)
 }

@@ -91,35 +91,7 @@ impl ExerciseKind for Structure {
         statement.push(Block::Text(format!(
             "Without computing the whole model: (Q1) which joint variables does $M(q)$ depend on? (slot `{id}-Q1`, e.g. `q2, q3` or `none`) (Q2) are Coriolis terms ($c_{{kij}} \\neq 0$ with $i \\neq j$) present? (slot `{id}-Q2`, yes/no) (Q3) starting from rest, does a force $u_1$ at joint 1 alone accelerate joint 2 at a generic configuration, i.e. is $(M^{{-1}})_{{21}} \\neq 0$? (slot `{id}-Q3`, yes/no)"
         )));
-        let mut solution = entry_lines("m", &d.m, true);
-        solution.push(Block::Text(format!(
-            "(Q1) {}; $q_1$ never appears, a general property (the base rotation does not change the inertia seen by the chain). (Q2) {}. (Q3) {}.",
-            if deps.is_empty() {
-                "none".to_owned()
-            } else {
-                deps.iter()
-                    .map(|i| format!("$q_{i}$"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            },
-            if coriolis.is_empty() {
-                "no".to_owned()
-            } else {
-                format!(
-                    "yes: {}",
-                    coriolis
-                        .iter()
-                        .map(|s| format!("$c_{{{}{}{}}}$", s.k, s.i, s.j))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            },
-            if coupled {
-                "yes: $(M^{-1})_{21} = \\operatorname{adj}(M)_{21}/\\det M \\neq 0$, so $\\ddot q_2 = (M^{-1})_{21}u_1$ at rest"
-            } else {
-                "no: $(M^{-1})_{21} = 0$ identically"
-            }
-        )));
+        let solution = worked_solution(d, &deps, &coriolis, coupled);
         let slots = vec![
             ctx.joints_slot(
                 "Q1",
@@ -135,7 +107,7 @@ impl ExerciseKind for Structure {
             ),
             ctx.choice_slot(
                 "Q3",
-                "does u_1 alone accelerate joint 2 (m_12 != 0)? yes/no",
+                "does u_1 alone accelerate joint 2 ((M^-1)_21 != 0)? yes/no",
                 coupled,
                 n,
             ),
@@ -147,4 +119,93 @@ impl ExerciseKind for Structure {
             subject: Subject::Robot(r.model),
         })))
     }
+}
+
+/// The worked answers: M entry by entry; Q1 from which entries contain each q_i (∂M/∂q_i ≠ 0);
+/// Q2 from the Christoffel symbols c_kij with i ≠ j, each shown; Q3 from (M⁻¹)_21, through
+/// −m_21/det M for two joints or the cofactor adj(M)_21 for three.
+fn worked_solution(
+    d: &crate::lagrange::SymbolicData,
+    deps: &[u32],
+    coriolis: &[facts::Symbol3],
+    coupled: bool,
+) -> Vec<Block> {
+    let n = d.n;
+    let mut out = vec![Block::Text(
+        "The inertia matrix of this robot, entry by entry ($m_{ji} = m_{ij}$):".to_owned(),
+    )];
+    out.extend(entry_lines("m", &d.m, true));
+    // Q1: where each joint variable appears.
+    let mut q1 = Vec::new();
+    for i in 1..=n as u32 {
+        let entries: Vec<String> = (0..n)
+            .flat_map(|r| (r..n).map(move |c| (r, c)))
+            .filter(|&(r, c)| d.m[(r, c)].depends_on_q(i))
+            .map(|(r, c)| format!("$m_{{{}{}}}$", r + 1, c + 1))
+            .collect();
+        q1.push(if entries.is_empty() {
+            format!("$\\partial M/\\partial q_{i} = 0$")
+        } else {
+            format!("$q_{i}$ appears in {}", entries.join(", "))
+        });
+    }
+    out.push(Block::Text(format!(
+        "(Q1) Reading the entries: {}. So $M$ depends on {}. $q_1$ never appears: turning the whole chain about the first joint axis (or sliding it along) does not change how its links are arranged relative to each other, so the inertia it presents is the same (a general property).",
+        q1.join("; "),
+        if deps.is_empty() {
+            "no joint variable (it is constant)".to_owned()
+        } else {
+            deps.iter()
+                .map(|i| format!("$q_{i}$"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        }
+    )));
+    // Q2: the Coriolis symbols.
+    if coriolis.is_empty() {
+        out.push(Block::Text(
+            "(Q2) Every Christoffel symbol $c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)$ with $i \\ne j$ is zero, so no Coriolis terms: no.".to_owned(),
+        ));
+    } else {
+        out.push(Block::Text(
+            "(Q2) The Christoffel symbols $c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)$ with $i \\ne j$ that are not zero (each appears twice in $c_k$, as $c_{kij} = c_{kji}$), so yes:".to_owned(),
+        ));
+        for sym in coriolis {
+            out.push(Block::Math(format!(
+                "c_{{{}{}{}}} = {}",
+                sym.k,
+                sym.i,
+                sym.j,
+                sym.value.to_latex()
+            )));
+        }
+    }
+    // Q3: through M⁻¹.
+    let adj21 = facts::adjugate(&d.m).map(|adj| adj[(1, 0)].clone());
+    let formula = if n == 2 && d.m[(1, 0)].is_zero() {
+        "(M^{-1})_{21} = -\\frac{m_{21}}{\\det M} = 0".to_owned()
+    } else if n == 2 {
+        format!(
+            "(M^{{-1}})_{{21}} = -\\frac{{m_{{21}}}}{{\\det M}} = \\frac{{{}}}{{\\det M}}",
+            (-d.m[(1, 0)].clone()).to_latex()
+        )
+    } else {
+        match &adj21 {
+            Some(a) => format!(
+                "(M^{{-1}})_{{21}} = \\frac{{\\operatorname{{adj}}(M)_{{21}}}}{{\\det M}}, \\qquad \\operatorname{{adj}}(M)_{{21}} = -(m_{{21}} m_{{33}} - m_{{23}} m_{{31}}) = {}",
+                a.to_latex()
+            ),
+            None => "(M^{-1})_{21} = \\operatorname{adj}(M)_{21}/\\det M".to_owned(),
+        }
+    };
+    out.push(Block::Text(
+        "(Q3) At rest ($\\dot q = 0$) and without gravity, $M(q)\\ddot q = u$, so $\\ddot q = M^{-1}(q)\\,u$ and a force $u_1$ alone gives $\\ddot q_2 = (M^{-1})_{21}u_1$:".to_owned(),
+    ));
+    out.push(Block::Math(formula));
+    out.push(Block::Text(if coupled {
+        "This is not identically zero, so yes: joint 2 accelerates (at every configuration where the numerator does not vanish).".to_owned()
+    } else {
+        "This is identically zero, so no: joint 2 stays at rest.".to_owned()
+    }));
+    out
 }
