@@ -197,3 +197,88 @@ fn joint_counts_and_trajectories_are_bounded() {
         "shorter --t",
     );
 }
+
+/// A general spatial chain of `n` revolute joints with every inertial parameter symbolic
+/// (CoM and full inertia tensor per link), the kind of file whose exact derivation grows
+/// steeply with n.
+fn symbolic_chain(n: usize) -> String {
+    let mut s = format!("name = \"general {n}\"\n");
+    for i in 1..=n {
+        let alpha = ["0", "pi/2", "-pi/2"][i % 3];
+        s.push_str(&format!(
+            "\n[[joints]]\nkind = \"revolute\"\na = \"a{i}\"\nd = \"d{i}\"\nalpha = \"{alpha}\"\n"
+        ));
+    }
+    for i in 1..=n {
+        s.push_str(&format!(
+            "\n[[links]]\nmass = \"m{i}\"\ncom = [\"r{i}x\", \"r{i}y\", \"r{i}z\"]\ninertia = {{ xx = \"I_c{i}xx\", yy = \"I_c{i}yy\", zz = \"I_c{i}zz\", xy = \"I_c{i}xy\", xz = \"I_c{i}xz\", yz = \"I_c{i}yz\" }}\n"
+        ));
+    }
+    s
+}
+
+/// `derive` honours the term budget: past `--max-terms` it stops with one line naming the
+/// stage that was too large and how to raise the limit, and writes no output file. The
+/// same robot derives within the default budget.
+#[test]
+fn derive_stops_at_its_term_budget() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path().join("general3.toml");
+    std::fs::write(&p, symbolic_chain(3)).unwrap();
+    let path = p.to_str().unwrap();
+    let out = d.path().join("page.md");
+    let out = out.to_str().unwrap();
+    for (budget, stage) in [
+        ("20", "the kinetic energy of link"),
+        ("150", "is too large"),
+    ] {
+        assert_one_line_error(
+            &["derive", path, "--max-terms", budget, "--out", out],
+            stage,
+        );
+        assert_one_line_error(&["derive", path, "--max-terms", budget], "--max-terms");
+        assert!(!std::path::Path::new(out).exists());
+    }
+    let o = dynbook(&["derive", path, "--format", "json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// Progress on stderr: with the threshold at 0 s every stage is reported, in order, and
+/// standard output is the same page as without the report.
+#[test]
+fn derive_reports_its_stages_on_stderr() {
+    let quiet = dynbook(&["derive", "robots/rr_planar.toml"]);
+    assert!(quiet.status.success());
+    assert!(
+        quiet.stderr.is_empty(),
+        "a small robot reports nothing by default"
+    );
+    let o = Command::new(env!("CARGO_BIN_EXE_dynbook"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .env("DYNBOOK_PROGRESS_AFTER", "0")
+        .args(["derive", "robots/rr_planar.toml"])
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert_eq!(o.stdout, quiet.stdout);
+    let err = String::from_utf8_lossy(&o.stderr);
+    let stages: Vec<&str> = err
+        .lines()
+        .map(|l| l.split_once(" s: ").map_or("", |x| x.1))
+        .collect();
+    assert_eq!(
+        stages,
+        [
+            "kinetic energy of link 1 of 2",
+            "kinetic energy of link 2 of 2",
+            "inertia matrix M(q) and gravity g(q)",
+            "Christoffel symbols and c(q, q̇)",
+            "factorizations S, S' and Ṁ",
+            "Euler–Lagrange equations",
+            "exact checks",
+            "numeric checks at 5 points",
+            "page",
+        ]
+    );
+    assert!(err.lines().all(|l| l.starts_with("dynbook derive: ")));
+}

@@ -1,6 +1,9 @@
 //! `dynbook derive`: the worked, verified symbolic derivation of a robot's dynamic model.
 
+use std::io::Write;
 use std::path::PathBuf;
+use std::sync::OnceLock;
+use std::time::Instant;
 
 use anyhow::Context;
 use dynbook::lagrange::{DeriveOptions, derive, json::to_json};
@@ -29,6 +32,12 @@ pub enum DeriveFormat {
 /// Before anything is printed, exact identities (M symmetric, C_k symmetric, Ṁ − 2S skew,
 /// c = S q̇) are checked and every formula is compared with the numeric algorithms at
 /// random points; a failed check is an error (exit 2), never a page.
+///
+/// The work is bounded: every value the derivation builds has at most --max-terms terms
+/// (default 20000, enough for every shipped robot, the symbolic Panda included), checked
+/// before each heavy product, so a robot too large to derive exactly stops with a
+/// one-line error instead of running for minutes. A derivation that runs longer than a
+/// second reports its stages on stderr (DYNBOOK_PROGRESS_AFTER=SECONDS changes when).
 ///
 /// Examples:
 ///   dynbook derive robots/pr.toml
@@ -60,6 +69,33 @@ pub struct Args {
     max_joints: usize,
 }
 
+/// When the derivation started (for the progress report).
+static START: OnceLock<Instant> = OnceLock::new();
+
+/// Progress on stderr, one line per stage, once the derivation has run for more than a
+/// second (small robots print nothing): `dynbook derive: 2.3 s: Christoffel symbols ...`.
+fn report_progress(stage: &str) {
+    let Some(start) = START.get() else { return };
+    let t = start.elapsed().as_secs_f64();
+    if t > progress_after() {
+        // Progress is advisory: a closed or full stderr must not stop the derivation.
+        let _ = writeln!(std::io::stderr(), "dynbook derive: {t:.1} s: {stage}");
+    }
+}
+
+/// Seconds after which progress is reported: 1, or `DYNBOOK_PROGRESS_AFTER` (e.g. 0 to
+/// see every stage of a small robot).
+fn progress_after() -> f64 {
+    static AFTER: OnceLock<f64> = OnceLock::new();
+    *AFTER.get_or_init(|| {
+        std::env::var("DYNBOOK_PROGRESS_AFTER")
+            .ok()
+            .and_then(|s| s.trim().parse::<f64>().ok())
+            .filter(|v| v.is_finite() && *v >= 0.0)
+            .unwrap_or(1.0)
+    })
+}
+
 /// Default of `--max-joints` (every robot of the course has at most 7).
 const MAX_JOINTS: usize = 7;
 
@@ -73,12 +109,16 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             args.max_joints
         );
     }
+    let _ = START.set(Instant::now());
     let opts = DeriveOptions {
         numeric: args.numeric,
         points: args.points as usize,
         seed: args.seed,
+        max_terms: dynbook::symbolic::Budget::current().max_terms,
+        progress: Some(report_progress),
     };
     let derived = derive(&model, opts)?;
+    report_progress("page");
     let text = match args.format {
         DeriveFormat::Json => {
             let mut s = serde_json::to_string_pretty(&to_json(&model.name, &derived))

@@ -37,6 +37,15 @@ pub enum DeriveError {
         what: String,
         detail: String,
     },
+    #[error(
+        "{file}: the exact derivation is too large: {stage} needs {size} terms, more than the budget of {limit} (raise it with --max-terms or DYNBOOK_MAX_TERMS, or derive with --numeric)"
+    )]
+    TooLarge {
+        file: String,
+        stage: String,
+        size: u128,
+        limit: u128,
+    },
 }
 
 /// Options of a derivation.
@@ -48,6 +57,14 @@ pub struct DeriveOptions {
     pub points: usize,
     /// Seed of the random points.
     pub seed: u64,
+    /// Largest number of terms of any value the derivation builds (a heavy product may
+    /// take 100 × this many term products); the default is the process-wide
+    /// [`crate::symbolic::Budget`] (`--max-terms`, 20 000), which every shipped robot
+    /// fits in (the largest value of the symbolic Panda has about 10 600 terms).
+    pub max_terms: u64,
+    /// Called with the name of each stage as it starts (the command line reports them on
+    /// stderr when a derivation runs longer than a second).
+    pub progress: Option<fn(&str)>,
 }
 
 impl Default for DeriveOptions {
@@ -56,6 +73,8 @@ impl Default for DeriveOptions {
             numeric: false,
             points: 5,
             seed: 1,
+            max_terms: crate::symbolic::Budget::current().max_terms,
+            progress: None,
         }
     }
 }
@@ -71,8 +90,22 @@ pub struct Derived {
 /// Derives the exact model of the robot `model` and verifies it.
 pub fn derive(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError> {
     let robot = symbolic_robot(model, opts.numeric)?;
-    let d = symbolic_data(&robot);
+    let mut report = |stage: &str| {
+        if let Some(p) = opts.progress {
+            p(stage)
+        }
+    };
+    let d = model::symbolic_data_within(&robot, opts.max_terms, &mut report).map_err(|e| {
+        DeriveError::TooLarge {
+            file: model.source.clone(),
+            stage: e.stage,
+            size: e.size,
+            limit: e.limit,
+        }
+    })?;
+    report("exact checks");
     let mut checks = verify::exact_checks(&d, &model.source)?;
+    report(&format!("numeric checks at {} points", opts.points));
     checks.extend(verify::numeric_checks(
         model,
         &d,

@@ -93,8 +93,75 @@ fn dot(a: &Vector3<Expr>, b: &Vector3<Expr>) -> Expr {
     a.iter().zip(b.iter()).map(|(x, y)| x * y).sum()
 }
 
-/// Derives the model of `robot` (built by [`super::chain::symbolic_robot`]).
+/// Derives the model of `robot` (built by [`super::chain::symbolic_robot`]), without a
+/// size limit.
 pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
+    symbolic_data_within(robot, u64::MAX, &mut |_| {})
+        .expect("an unlimited derivation has no budget to exceed")
+}
+
+/// A derivation stopped by its term budget: `stage` needed `size` terms (or term
+/// products), more than `limit` allows.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TooLarge {
+    pub stage: String,
+    pub size: u128,
+    pub limit: u128,
+}
+
+/// Bounds the work of one derivation: every value it builds has at most `max_terms`
+/// terms, and every heavy product (the squares of the velocities in T) at most
+/// 100 × `max_terms` term products, checked *before* it is formed.
+struct Guard {
+    max_terms: u128,
+}
+
+impl Guard {
+    fn value(&self, stage: impl Fn() -> String, e: &Expr) -> Result<(), TooLarge> {
+        let size = e.n_terms() as u128;
+        if size > self.max_terms {
+            return Err(TooLarge {
+                stage: stage(),
+                size,
+                limit: self.max_terms,
+            });
+        }
+        Ok(())
+    }
+
+    fn product(
+        &self,
+        stage: impl Fn() -> String,
+        a: &[&Expr],
+        b: &[&Expr],
+    ) -> Result<(), TooLarge> {
+        let work: u128 = a
+            .iter()
+            .zip(b)
+            .map(|(x, y)| x.n_terms() as u128 * y.n_terms() as u128)
+            .sum();
+        let limit = self.max_terms.saturating_mul(100);
+        if work > limit {
+            return Err(TooLarge {
+                stage: stage(),
+                size: work,
+                limit,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// [`symbolic_data`] with a term budget (`max_terms` per value, see `Guard`) and a
+/// progress report: `progress` is called with the name of each stage as it starts.
+pub fn symbolic_data_within(
+    robot: &SymbolicRobot,
+    max_terms: u64,
+    progress: &mut dyn FnMut(&str),
+) -> Result<SymbolicData, TooLarge> {
+    let guard = Guard {
+        max_terms: max_terms as u128,
+    };
     let chain = &robot.chain;
     let n = chain.joints.len();
     let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
@@ -104,15 +171,25 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
     let mut links = Vec::with_capacity(n);
     let mut t = Expr::zero();
     for i in 0..n {
+        progress(&format!("kinetic energy of link {} of {n}", i + 1));
         let link = &chain.links[i];
         let v_c: Vector3<Expr> = &jac.linear[i] * &qd;
         let omega: Vector3<Expr> = &jac.angular[i] * &qd;
         let r = &jac.kinematics.rotations[i + 1];
         let omega_local: Vector3<Expr> = r.transpose() * &omega;
+        let stage = || format!("the kinetic energy of link {}", i + 1);
+        let v: Vec<&Expr> = v_c.iter().collect();
+        guard.product(stage, &v, &v)?;
         let trans = &half * &link.mass * dot(&v_c, &v_c);
-        let rot = &half * dot(&omega_local, &(&link.inertia * &omega_local));
+        let i_omega = &link.inertia * &omega_local;
+        let w: Vec<&Expr> = omega_local.iter().collect();
+        let iw: Vec<&Expr> = i_omega.iter().collect();
+        guard.product(stage, &w, &iw)?;
+        let rot = &half * dot(&omega_local, &i_omega);
         let kinetic = trans + rot;
+        guard.value(stage, &kinetic)?;
         t += &kinetic;
+        guard.value(|| "the kinetic energy T".to_owned(), &t)?;
         links.push(LinkTerms {
             r_c: jac.kinematics.coms[i].clone(),
             v_c,
@@ -136,6 +213,7 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         rotor_kinetic.push(e);
     }
 
+    progress("inertia matrix M(q) and gravity g(q)");
     // m_kj = ∂²T/∂q̇_k ∂q̇_j (T is a quadratic form in q̇).
     let dt: Vec<Expr> = (0..n).map(|k| t.diff_qd(k as u32 + 1)).collect();
     let mut m = DMatrix::from_element(n, n, Expr::zero());
@@ -150,6 +228,10 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
     let u = potential_energy(chain);
     let g = DVector::from_fn(n, |k, _| u.diff_q(k as u32 + 1));
 
+    for e in g.iter() {
+        guard.value(|| "g(q)".to_owned(), e)?;
+    }
+    progress("Christoffel symbols and c(q, q̇)");
     let dm: Vec<DMatrix<Expr>> = (0..n).map(|k| m.map(|e| e.diff_q(k as u32 + 1))).collect();
     let christoffel: Vec<DMatrix<Expr>> = (0..n)
         .map(|k| {
@@ -170,6 +252,10 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         }
         sum
     });
+    for e in c.iter() {
+        guard.value(|| "c(q, q̇)".to_owned(), e)?;
+    }
+    progress("factorizations S, S' and Ṁ");
     let s = DMatrix::from_fn(n, n, |k, j| {
         (0..n).map(|i| &christoffel[k][(i, j)] * &qd[i]).sum()
     });
@@ -178,6 +264,7 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         mdot += d * qd[i].clone();
     }
     let s_alt = alternative_factorization(&dm, &qd, &s, &mdot);
+    progress("Euler–Lagrange equations");
     let euler_lagrange = (0..n)
         .map(|k| {
             let dl_dqd = dt[k].clone();
@@ -218,7 +305,7 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         None => (None, None),
     };
 
-    SymbolicData {
+    Ok(SymbolicData {
         n,
         kinds: chain.joints.iter().map(|j| j.kind).collect(),
         links,
@@ -239,7 +326,7 @@ pub fn symbolic_data(robot: &SymbolicRobot) -> SymbolicData {
         n_r,
         tip_torque,
         tip_force,
-    }
+    })
 }
 
 /// The factorization of the scalar derivation, s'_kj = Σ_i (∂m_kj/∂q_i − ½ ∂m_ij/∂q_k) q̇_i:

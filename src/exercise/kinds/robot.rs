@@ -28,6 +28,7 @@ pub fn draw_robot(
             numeric,
             points: 2,
             seed: verify_seed,
+            ..Default::default()
         },
     )
     .map_err(|source| ExerciseError::Derive {
