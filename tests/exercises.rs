@@ -165,24 +165,31 @@ fn every_key_entry_agrees_with_the_numeric_algorithms() {
     assert!(checked > 50, "only {checked} checks");
 }
 
+/// The numeric model and the state (q, q̇) of a numeric-instance exercise.
+fn numeric_instance(ex: &dynbook::exercise::Exercise) -> (NumericModel, Vec<f64>, Vec<f64>) {
+    let Subject::NumericInstance {
+        robot: model,
+        q,
+        qd,
+    } = &ex.subject
+    else {
+        panic!("{}: not a numeric instance", ex.id)
+    };
+    let values: BTreeMap<String, f64> = model
+        .values
+        .iter()
+        .map(|(k, v)| (k.clone(), v.constant().unwrap()))
+        .collect();
+    let nm = NumericModel::from_model(model, &values).unwrap();
+    (nm, q.clone(), qd.clone())
+}
+
 #[test]
 fn numeric_instance_keys_agree_with_crba_at_the_given_point() {
     let s = generate(5, 3, &[Kind::NumericInstance]).unwrap();
     for ex in &s.exercises {
-        let Subject::NumericInstance {
-            robot: model,
-            q,
-            qd,
-        } = &ex.subject
-        else {
-            panic!("{}: not a numeric instance", ex.id)
-        };
-        let values: BTreeMap<String, f64> = model
-            .values
-            .iter()
-            .map(|(k, v)| (k.clone(), v.constant().unwrap()))
-            .collect();
-        let nm = NumericModel::from_model(model, &values).unwrap();
+        let (nm, q, qd) = numeric_instance(ex);
+        let (q, qd) = (&q, &qd);
         let mut data = Data::new(&nm);
         let m = dynamics::crba(&nm, &mut data, q).clone();
         let c = dynamics::coriolis_vector(&nm, &mut data, q, qd).clone();
@@ -429,20 +436,8 @@ fn numeric_instance_solutions_work_through_the_state_and_the_christoffel_route()
     use dynbook::exercise::Block;
     let s = generate(5, 3, &[Kind::NumericInstance]).unwrap();
     for ex in &s.exercises {
-        let Subject::NumericInstance {
-            robot: model,
-            q,
-            qd,
-        } = &ex.subject
-        else {
-            panic!("{}: not a numeric instance", ex.id)
-        };
-        let values: BTreeMap<String, f64> = model
-            .values
-            .iter()
-            .map(|(k, v)| (k.clone(), v.constant().unwrap()))
-            .collect();
-        let nm = NumericModel::from_model(model, &values).unwrap();
+        let (nm, q, qd) = numeric_instance(ex);
+        let (q, qd) = (&q, &qd);
         let mut data = Data::new(&nm);
         let c = dynamics::coriolis_vector(&nm, &mut data, q, qd).clone();
         let table = ex
