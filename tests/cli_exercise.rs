@@ -338,6 +338,28 @@ fn grade_scores_answers_and_reports_bad_files() {
 /// `moodle.xml` changed on purpose (Markdown through pulldown-cmark).
 const SNAPSHOT_FILES: [&str; 1] = ["key.json"];
 
+/// The sentence issue 15 added to the sheets' opening line.
+const ISSUE15_TOLERANCE_NOTE: &str = " Numbers, and matrices of numbers, are accepted within 0.1 % of the key: give 4 significant digits. Formulas are compared exactly (fractions such as 1/3 are exact; a decimal coefficient needs 7 significant digits).";
+
+/// The key with the issue-15 tolerance of the matrices of numbers (`primitive-inertia`,
+/// `steiner`) written back as the snapshot's `1e-6`, after checking it is 0.1 %.
+fn relabel_number_matrix_tolerance(key: &str) -> String {
+    let mut out = String::new();
+    let mut numeric_matrix = false;
+    for line in key.split_inclusive('\n') {
+        if line.contains("\"kind\":") {
+            numeric_matrix = line.contains("\"primitive-inertia\"") || line.contains("\"steiner\"");
+        }
+        if numeric_matrix && line.trim_start().starts_with("\"tolerance\":") {
+            assert_eq!(line.trim(), "\"tolerance\": 0.001,", "{line}");
+            out.push_str(&line.replace("0.001", "1e-6"));
+        } else {
+            out.push_str(line);
+        }
+    }
+    out
+}
+
 fn non_blank(s: &str) -> Vec<&str> {
     s.lines().filter(|l| !l.trim().is_empty()).collect()
 }
@@ -370,6 +392,9 @@ fn sheets_and_keys_keep_their_snapshot_content() {
         assert!(o.status.success(), "{}", err(&o));
         for f in SNAPSHOT_FILES {
             let got = std::fs::read_to_string(d.path().join(f)).unwrap();
+            // Issue 15: matrices of numbers (the rigid-body kinds) carry the 0.1 % of
+            // numbers instead of 1e-6; every other byte is unchanged.
+            let got = relabel_number_matrix_tolerance(&got);
             if let Some(diff) = snapshot_differs(&format!("exercise-seed{seed}-{f}"), &got) {
                 panic!("{diff}");
             }
@@ -382,13 +407,17 @@ fn sheets_and_keys_keep_their_snapshot_content() {
             .unwrap()
         };
         let got_sheet = std::fs::read_to_string(d.path().join("sheet.md")).unwrap();
+        // Issue 15: the sheet says how many significant digits are needed.
+        let got_sheet = got_sheet.replace(ISSUE15_TOLERANCE_NOTE, "");
         // Issue 12: Q3 of the structure exercise is asked through M⁻¹, not m_12.
         let want_sheet = snap("sheet.md").replace(
             "i.e. is $m_{12} \\neq 0$?",
             "i.e. is $(M^{-1})_{21} \\neq 0$?",
         );
         assert_eq!(non_blank(&got_sheet), non_blank(&want_sheet), "seed {seed}");
-        let got = std::fs::read_to_string(d.path().join("solutions.md")).unwrap();
+        let got = std::fs::read_to_string(d.path().join("solutions.md"))
+            .unwrap()
+            .replace(ISSUE15_TOLERANCE_NOTE, "");
         // Issue 12: Q3 through M⁻¹ (statement and answer reworded).
         let want = snap("solutions.md")
             .replace(

@@ -20,11 +20,23 @@ use super::Outcome;
 /// tolerance (decimals rounded to 7 digits pass). Matrices get credit per entry. Numbers
 /// are compared with the slot's tolerance (0.1 %).
 ///
-/// Exit code 0 whatever the score; 2 for a malformed file or an unknown slot id.
+/// Numbers are compared with the slot's tolerance (0.1 % of the key: give 4
+/// significant digits). A wrong entry gets a hint: the sign, a factor of 2, the
+/// difference from the key when it is short, the expected value of a number.
+///
+/// A whole class: --answers DIR --out REPORT_DIR grades every .toml/.json file of DIR
+/// and writes REPORT_DIR/grades.csv (student, score per exercise, total),
+/// REPORT_DIR/summary.md (scores, per-slot statistics with the most common wrong
+/// answers in normal form, malformed files) and feedback-<student>.txt per student,
+/// all together or nothing. A malformed file is reported in the summary, not fatal.
+///
+/// Exit code 0 whatever the score; 2 for a malformed file or an unknown slot id (one
+/// file), or a bad key or folder.
 ///
 /// Examples:
 ///   dynbook grade --key exercises/key.json --answers alice.toml
 ///   dynbook grade --key exercises/key.json --answers alice.json --json
+///   dynbook grade --key exercises/key.json --answers week3-answers/ --out week3-report
 ///
 /// alice.toml:
 ///   e4-M = [["I_c1zz + m1*d_c1^2", "0"], ["0", "m2"]]
@@ -37,12 +49,15 @@ pub struct Args {
     /// The key.json written by `dynbook exercise`.
     #[arg(long, value_name = "FILE")]
     key: PathBuf,
-    /// The answers (TOML or JSON).
-    #[arg(long, value_name = "FILE")]
+    /// The answers (TOML or JSON), or a folder of answer files (one per student).
+    #[arg(long, value_name = "FILE|DIR")]
     answers: PathBuf,
-    /// Machine-readable JSON report instead of the table.
+    /// Machine-readable JSON report instead of the table (one answer file).
     #[arg(long)]
     json: bool,
+    /// The report folder of a class run (with --answers DIR).
+    #[arg(long, value_name = "REPORT_DIR")]
+    out: Option<PathBuf>,
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
@@ -59,6 +74,15 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         );
     }
     grade::validate_key(&key, &args.key.display().to_string())?;
+    if args.answers.is_dir() {
+        return class(&key, &args);
+    }
+    if let Some(out) = &args.out {
+        anyhow::bail!(
+            "--out {}: a report folder is written for a folder of answers (--answers DIR)",
+            out.display()
+        );
+    }
     let file = args.answers.display().to_string();
     let text =
         std::fs::read_to_string(&args.answers).with_context(|| format!("{file}: cannot read"))?;
@@ -69,5 +93,78 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     } else {
         super::print(&report.table())?;
     }
+    Ok(Outcome::Success)
+}
+
+/// Grades every answer file of the folder `args.answers` into the report folder.
+fn class(key: &Key, args: &Args) -> anyhow::Result<Outcome> {
+    let dir = &args.answers;
+    let Some(out) = &args.out else {
+        anyhow::bail!(
+            "--answers {}: a folder of answers needs --out REPORT_DIR for the class report",
+            dir.display()
+        );
+    };
+    if args.json {
+        anyhow::bail!("--json: only for one answer file (a class run writes REPORT_DIR)");
+    }
+    let mut names = Vec::new();
+    for entry in
+        std::fs::read_dir(dir).with_context(|| format!("{}: cannot read", dir.display()))?
+    {
+        let entry = entry.with_context(|| format!("{}: cannot read", dir.display()))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') || !entry.path().is_file() {
+            continue;
+        }
+        names.push(name);
+    }
+    names.sort();
+    if names.len() > grade::MAX_CLASS_FILES {
+        anyhow::bail!(
+            "--answers {}: {} files, above the limit of {}",
+            dir.display(),
+            names.len(),
+            grade::MAX_CLASS_FILES
+        );
+    }
+    let (answer_files, skipped): (Vec<String>, Vec<String>) = names
+        .into_iter()
+        .partition(|n| n.ends_with(".toml") || n.ends_with(".json"));
+    let files: Vec<(String, Result<String, String>)> = answer_files
+        .into_iter()
+        .map(|name| {
+            let path = dir.join(&name);
+            let text = match std::fs::metadata(&path) {
+                Ok(m) if m.len() > grade::MAX_ANSWER_BYTES => Err(format!(
+                    "{name}: {} bytes, above the limit of {} for an answer file",
+                    m.len(),
+                    grade::MAX_ANSWER_BYTES
+                )),
+                _ => {
+                    std::fs::read_to_string(&path).map_err(|e| format!("{name}: cannot read: {e}"))
+                }
+            };
+            (name, text)
+        })
+        .collect();
+    let report = grade::grade_class(key, &files, skipped);
+    let outputs = report.files();
+    let refs: Vec<(&str, &[u8])> = outputs
+        .iter()
+        .map(|(n, t)| (n.as_str(), t.as_bytes()))
+        .collect();
+    dynbook::fsutil::write_dir_atomic(out, &refs)
+        .with_context(|| format!("--out {}", out.display()))?;
+    let bad = report
+        .submissions
+        .iter()
+        .filter(|s| s.outcome.is_err())
+        .count();
+    super::println(&format!(
+        "graded {} answer files ({bad} malformed) into {}",
+        report.submissions.len(),
+        out.display()
+    ))?;
     Ok(Outcome::Success)
 }

@@ -4,11 +4,13 @@
 //! * symbolic (expressions and matrix entries): the answer is parsed with
 //!   [`crate::symbolic::parse`]; equal normal forms are correct ("exact"). An answer that
 //!   parses, uses only the slot's parameters and q_i, q̇_i (i ≤ n), but is not exactly
-//!   equal is compared numerically at [`GRADE_POINTS`] random points with the slot's
-//!   relative tolerance ("numeric"): this accepts coefficients written as decimals
-//!   rounded to 7 significant digits (e.g. 0.3333333 for 1/3). Matrices get credit per
-//!   entry.
-//! * numbers: the answer must parse to a constant within the slot's absolute tolerance.
+//!   equal is compared numerically at [`GRADE_POINTS`] random points ([`sample_points`])
+//!   with the slot's relative tolerance ("numeric"): |answer − key| ≤ tol · Σ|terms of the
+//!   key| at every point. This accepts coefficients written as decimals rounded to 7
+//!   significant digits (e.g. 0.3333333 for 1/3). Matrices get credit per entry.
+//! * numbers: the answer must parse to a constant within the slot's tolerance, which
+//!   [`crate::exercise::NUMBER_REL_TOL`] (0.1 %) of the key's magnitude: 4 significant
+//!   digits are enough.
 //! * yes/no choices: case-insensitive; joint sets: `q2, q3` in any order, or `none`.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -20,8 +22,60 @@ use serde::Serialize;
 use super::{Expected, Key, KeySlot};
 use crate::symbolic::{Expr, Point, Symbol, parse};
 
-/// Random points of the numeric comparison of a symbolic answer.
+/// Random points of the numeric comparison of a symbolic answer (also embedded in the
+/// practice pages of the book, see [`crate::exercise::practice`]).
+///
+/// Why 6: a wrong answer differs from the key by a nonzero trigonometric polynomial d
+/// in bounded random variables. It is accepted only if |d| ≤ 1e-6 · scale at every
+/// point; for a generic d that is a band of relative width ~1e-6 around its zero set,
+/// hit with probability of order 1e-6 per independent point, so ~1e-36 for all 6. The
+/// points are independent in every variable the answer may use, so no wrong answer
+/// (other than a deliberate change of a coefficient below the tolerance) vanishes at
+/// all of them except on a set of measure zero.
 pub const GRADE_POINTS: usize = 6;
+
+/// One random evaluation point of a slot: configuration, velocity and parameter values.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SamplePoint {
+    pub q: Vec<f64>,
+    pub qd: Vec<f64>,
+    /// Parameter values, in the order of the slot's `symbols`.
+    pub params: Vec<(String, f64)>,
+}
+
+impl SamplePoint {
+    /// The evaluation point (no accelerations).
+    pub fn point(&self) -> Point {
+        let mut p = Point::new(&self.q, &self.qd, &vec![0.0; self.q.len()]);
+        for (name, v) in &self.params {
+            p = p.with_param(name, *v);
+        }
+        p
+    }
+}
+
+/// The [`GRADE_POINTS`] random points at which answers to `slot` are compared with its
+/// key, drawn with [`crate::lagrange::sample`]'s ranges from a seed derived from the slot
+/// id: the same points for `dynbook grade` and for the book's practice pages.
+pub fn sample_points(slot: &KeySlot) -> Vec<SamplePoint> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed_of(&slot.id));
+    (0..GRADE_POINTS)
+        .map(|_| {
+            let (q, qd) = crate::lagrange::sample::random_state(slot.dof, &mut rng);
+            let params = slot
+                .symbols
+                .iter()
+                .map(|s| {
+                    (
+                        s.clone(),
+                        rng.random_range(crate::lagrange::sample::PARAM_RANGE),
+                    )
+                })
+                .collect();
+            SamplePoint { q, qd, params }
+        })
+        .collect()
+}
 
 /// An answer as read from the answer file: one expression, or rows of expressions.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,6 +123,9 @@ pub struct EntryResult {
     pub entry: Option<(usize, usize)>,
     pub verdict: Verdict,
     pub message: String,
+    /// The answer as given, in normal form when it parsed (for class statistics).
+    #[serde(skip)]
+    pub given: Option<String>,
 }
 
 /// Feedback on one slot.
@@ -294,6 +351,7 @@ fn entry(verdict: Verdict, message: impl Into<String>) -> EntryResult {
         entry: None,
         verdict,
         message: message.into(),
+        given: None,
     }
 }
 
@@ -306,21 +364,45 @@ fn seed_of(id: &str) -> u64 {
 
 /// Compares one symbolic answer with the key text.
 pub fn compare_expr(slot: &KeySlot, key_text: &str, answer: &str) -> EntryResult {
+    compare_expr_with(slot, key_text, answer, numerically_equal)
+}
+
+/// [`compare_expr`] with the numeric comparison passed in (tests pass a broken one to
+/// show that the class statistics and the practice pages depend on it).
+pub fn compare_expr_with(
+    slot: &KeySlot,
+    key_text: &str,
+    answer: &str,
+    numeric: fn(&KeySlot, &Expr, &Expr) -> bool,
+) -> EntryResult {
     let Ok(expected) = parse(key_text) else {
         return entry(Verdict::Wrong, "the key entry does not parse");
     };
     let got = match parse(answer) {
         Ok(e) => e,
         Err(e) => {
-            return entry(
+            let mut r = entry(
                 Verdict::DidNotParse,
                 format!(
                     "did not parse at column {}: expected {}",
                     e.column, e.expected
                 ),
             );
+            r.given = Some(answer.trim().to_owned());
+            return r;
         }
     };
+    let mut r = compare_parsed(slot, &expected, &got, numeric);
+    r.given = Some(got.to_text());
+    r
+}
+
+fn compare_parsed(
+    slot: &KeySlot,
+    expected: &Expr,
+    got: &Expr,
+    numeric: fn(&KeySlot, &Expr, &Expr) -> bool,
+) -> EntryResult {
     if got == expected {
         return entry(Verdict::Correct, "");
     }
@@ -338,29 +420,56 @@ pub fn compare_expr(slot: &KeySlot, key_text: &str, answer: &str) -> EntryResult
             );
         }
     }
-    if numerically_equal(slot, &expected, &got) {
+    if numeric(slot, expected, got) {
         entry(
             Verdict::CorrectNumeric,
             "equal within the tolerance at random points",
         )
     } else {
-        entry(Verdict::Wrong, "not equal to the key")
+        entry(Verdict::Wrong, hint(expected, got))
     }
 }
 
-fn numerically_equal(slot: &KeySlot, expected: &Expr, got: &Expr) -> bool {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed_of(&slot.id));
-    let n = slot.dof;
-    for _ in 0..GRADE_POINTS {
-        let (q, qd) = crate::lagrange::sample::random_state(n, &mut rng);
-        let mut p = Point::new(&q, &qd, &vec![0.0; n]);
-        for s in &slot.symbols {
-            p = p.with_param(s, rng.random_range(crate::lagrange::sample::PARAM_RANGE));
-        }
+/// Longest difference from the key shown in the feedback (characters of plain text).
+pub const MAX_HINT_CHARS: usize = 60;
+
+/// Feedback on a wrong symbolic answer: a sign or factor-of-two hint when the answer is
+/// −1×, 2× or ½× the key, else the difference answer − key when it is short.
+fn hint(expected: &Expr, got: &Expr) -> String {
+    if got == &-expected {
+        return "not equal to the key: check the sign (your answer is -1 times the key)".into();
+    }
+    let two = Expr::int(2);
+    if expected.checked_mul(&two).is_ok_and(|e2| &e2 == got) {
+        return "not equal to the key: a factor of 2 (your answer is twice the key)".into();
+    }
+    if got.checked_mul(&two).is_ok_and(|g2| &g2 == expected) {
+        return "not equal to the key: a factor of 2 (your answer is half the key)".into();
+    }
+    let diff = got - expected;
+    let text = diff.to_text();
+    if diff.n_terms() <= 4 && text.chars().count() <= MAX_HINT_CHARS {
+        format!("not equal to the key: off by {text}")
+    } else {
+        "not equal to the key".into()
+    }
+}
+
+/// Whether `got` equals `expected` within the slot's relative tolerance at every point
+/// of [`sample_points`]: |got − expected| ≤ tol · Σ|terms of expected| (the key's scale
+/// at that point; its terms' magnitudes, so cancellation does not shrink it).
+pub fn numerically_equal(slot: &KeySlot, expected: &Expr, got: &Expr) -> bool {
+    for sp in sample_points(slot) {
+        let p = sp.point();
         let (Ok(a), Ok(b)) = (expected.eval(&p), got.eval(&p)) else {
             return false;
         };
-        let scale = 1.0 + expected.eval_magnitude(&p).unwrap_or(a.abs());
+        let mut scale = expected.eval_magnitude(&p).unwrap_or(a.abs());
+        if expected.is_constant() {
+            // A number, like a number slot: relative, with a floor so a zero key
+            // accepts a rounded zero.
+            scale = scale.max(1e-3);
+        }
         let err = (a - b).abs();
         if err.is_nan() || err > slot.tolerance * scale {
             return false;
@@ -435,20 +544,11 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
                         e.column, e.expected
                     ),
                 )],
-                Ok(e) => match e.eval(&Point::new(&[], &[], &[])) {
-                    Ok(v) if (v - value).abs() <= slot.tolerance => {
-                        vec![entry(Verdict::Correct, "")]
-                    }
-                    Ok(v) => vec![entry(
-                        Verdict::Wrong,
-                        format!(
-                            "off by {} (tolerance {})",
-                            crate::page::tex::num(v - value),
-                            crate::page::tex::num(slot.tolerance)
-                        ),
-                    )],
-                    Err(_) => vec![entry(Verdict::Wrong, "expected a number")],
-                },
+                Ok(e) => {
+                    let mut r = number_entry(slot, *value, &e);
+                    r.given = Some(e.to_text());
+                    vec![r]
+                }
             },
         },
         Expected::Choice { value, options } => match one(answer) {
@@ -524,11 +624,366 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
     }
 }
 
+/// A numeric answer against the key `value`: correct within the slot's tolerance; else
+/// the expected value, with a sign or factor-of-two hint.
+fn number_entry(slot: &KeySlot, value: f64, e: &Expr) -> EntryResult {
+    let num = |x: f64| crate::number::format(x, crate::number::Style::Fixed6);
+    match e.eval(&Point::new(&[], &[], &[])) {
+        Ok(v) if (v - value).abs() <= slot.tolerance => entry(Verdict::Correct, ""),
+        Ok(v) => {
+            let close = |x: f64| (x - value).abs() <= slot.tolerance;
+            let why = if value != 0.0 && close(-v) {
+                ": check the sign"
+            } else if value != 0.0 && close(v / 2.0) {
+                ": a factor of 2 (your answer is twice the key)"
+            } else if value != 0.0 && close(2.0 * v) {
+                ": a factor of 2 (your answer is half the key)"
+            } else {
+                ""
+            };
+            entry(
+                Verdict::Wrong,
+                format!(
+                    "expected {} within {}, got {}{why}",
+                    num(value),
+                    num(slot.tolerance),
+                    num(v)
+                ),
+            )
+        }
+        Err(_) => entry(Verdict::Wrong, "expected a number"),
+    }
+}
+
 fn symbol_text(s: &Symbol) -> String {
     match s {
         Symbol::Param(n) => n.clone(),
         Symbol::Q(i) => format!("q{i}"),
         Symbol::Qd(i) => format!("qd{i}"),
         Symbol::Qdd(i) => format!("qdd{i}"),
+    }
+}
+
+/// Largest number of answer files graded in one class run.
+pub const MAX_CLASS_FILES: usize = 10_000;
+/// Largest answer file of a class run (bytes); a bigger one is reported as malformed.
+pub const MAX_ANSWER_BYTES: u64 = 1 << 20;
+
+/// One student's answer file in a class run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Submission {
+    /// The student: the file name without its extension (the whole file name when two
+    /// files share a stem).
+    pub student: String,
+    /// The file name.
+    pub file: String,
+    /// The report, or the one-line reason the file could not be graded.
+    pub outcome: Result<Report, String>,
+}
+
+/// The result of grading a whole class against one key ([`grade_class`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClassReport {
+    pub seed: u64,
+    /// Slot ids with the exercise each belongs to (`e3` for `e3-M`), in key order.
+    pub slots: Vec<(String, String)>,
+    pub submissions: Vec<Submission>,
+    /// Files of the folder that are not answer files (neither `.toml` nor `.json`).
+    pub skipped: Vec<String>,
+}
+
+/// The exercise of a slot id: the part before the first `-` (`e3-M` → `e3`).
+pub fn exercise_of(slot_id: &str) -> &str {
+    slot_id.split('-').next().unwrap_or(slot_id)
+}
+
+/// Grades every answer file of a class: `files` are `(file name, contents)` (contents
+/// `Err` when the file could not be read), graded in the order given. A malformed file
+/// is recorded with its reason, never fatal.
+pub fn grade_class(
+    key: &Key,
+    files: &[(String, Result<String, String>)],
+    skipped: Vec<String>,
+) -> ClassReport {
+    let stem = |f: &str| -> String {
+        match f.rsplit_once('.') {
+            Some((s, _)) if !s.is_empty() => s.to_owned(),
+            _ => f.to_owned(),
+        }
+    };
+    let mut stems: BTreeMap<String, usize> = BTreeMap::new();
+    for (f, _) in files {
+        *stems.entry(stem(f)).or_default() += 1;
+    }
+    let submissions = files
+        .iter()
+        .map(|(file, text)| {
+            let s = stem(file);
+            let student = if stems[&s] > 1 { file.clone() } else { s };
+            let outcome = text.clone().and_then(|text| {
+                read_answers(file, &text)
+                    .and_then(|a| grade(key, &a, file))
+                    .map_err(|e| e.to_string())
+            });
+            Submission {
+                student,
+                file: file.clone(),
+                outcome,
+            }
+        })
+        .collect();
+    ClassReport {
+        seed: key.seed,
+        slots: key
+            .slots
+            .iter()
+            .map(|s| (s.id.clone(), exercise_of(&s.id).to_owned()))
+            .collect(),
+        submissions,
+        skipped,
+    }
+}
+
+/// A CSV field: quoted when it holds a comma, quote or line break; a leading `=`, `+`,
+/// `-`, `@` (a spreadsheet formula) is prefixed with `'`.
+fn csv_field(s: &str) -> String {
+    let s = if s.starts_with(['=', '+', '-', '@', '\t', '\r']) {
+        format!("'{s}")
+    } else {
+        s.to_owned()
+    };
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s
+    }
+}
+
+/// Text for a Markdown table cell: Markdown-escaped, `|`, `*`, `_`, `[`, `]`, `` ` ``
+/// and `#` backslash-escaped, line breaks as spaces.
+fn md_cell(s: &str) -> String {
+    let mut out = String::new();
+    for c in crate::page::prose::escape_markdown(s).chars() {
+        match c {
+            '|' | '*' | '_' | '[' | ']' | '`' | '#' => {
+                out.push('\\');
+                out.push(c);
+            }
+            '\n' | '\r' => out.push(' '),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// An answer as a Markdown code span inside a table cell (at most 40 characters).
+fn md_code(s: &str) -> String {
+    let mut t: String = s
+        .chars()
+        .map(|c| match c {
+            '`' => '\'',
+            c if c.is_control() => ' ',
+            c => c,
+        })
+        .take(40)
+        .collect();
+    if s.chars().count() > 40 {
+        t.push('…');
+    }
+    format!("`{}`", t.replace('|', "\\|"))
+}
+
+fn score_text(x: f64) -> String {
+    format!("{x:.2}")
+}
+
+impl ClassReport {
+    /// The exercises, in key order, each once.
+    pub fn exercises(&self) -> Vec<&str> {
+        let mut out: Vec<&str> = Vec::new();
+        for (_, e) in &self.slots {
+            if !out.contains(&e.as_str()) {
+                out.push(e);
+            }
+        }
+        out
+    }
+
+    /// Score of one exercise in a report (sum of its slots' credit).
+    fn exercise_score(&self, report: &Report, exercise: &str) -> f64 {
+        report
+            .slots
+            .iter()
+            .filter(|s| exercise_of(&s.id) == exercise)
+            .map(|s| s.score)
+            .sum()
+    }
+
+    /// `grades.csv`: `student,file,status,<exercise>...,total,max`, one row per file;
+    /// a malformed file has status `malformed` and empty scores.
+    pub fn csv(&self) -> String {
+        let ex = self.exercises();
+        let mut out = String::from("student,file,status");
+        for e in &ex {
+            out.push(',');
+            out.push_str(&csv_field(e));
+        }
+        out.push_str(",total,max\n");
+        for s in &self.submissions {
+            out.push_str(&csv_field(&s.student));
+            out.push(',');
+            out.push_str(&csv_field(&s.file));
+            match &s.outcome {
+                Ok(r) => {
+                    out.push_str(",graded");
+                    for e in &ex {
+                        out.push(',');
+                        out.push_str(&score_text(self.exercise_score(r, e)));
+                    }
+                    out.push_str(&format!(
+                        ",{},{}\n",
+                        score_text(r.score),
+                        score_text(r.max_score)
+                    ));
+                }
+                Err(_) => {
+                    out.push_str(",malformed");
+                    out.push_str(&",".repeat(ex.len() + 2));
+                    out.push('\n');
+                }
+            }
+        }
+        out
+    }
+
+    /// `summary.md`: the scores table, per-slot statistics (right / wrong / did not
+    /// parse / missing, the three most common wrong answers in normal form), the
+    /// malformed and the skipped files.
+    pub fn summary_md(&self) -> String {
+        let ex = self.exercises();
+        let graded: Vec<(&Submission, &Report)> = self
+            .submissions
+            .iter()
+            .filter_map(|s| s.outcome.as_ref().ok().map(|r| (s, r)))
+            .collect();
+        let malformed: Vec<(&Submission, &String)> = self
+            .submissions
+            .iter()
+            .filter_map(|s| s.outcome.as_ref().err().map(|e| (s, e)))
+            .collect();
+        let max = self.slots.len() as f64;
+        let mut out = format!("# Class results (key seed {})\n\n", self.seed);
+        out.push_str(&format!(
+            "{} answer files: {} graded, {} malformed.",
+            self.submissions.len(),
+            graded.len(),
+            malformed.len()
+        ));
+        if !graded.is_empty() {
+            let mean = graded.iter().map(|(_, r)| r.score).sum::<f64>() / graded.len() as f64;
+            out.push_str(&format!(
+                " Mean total {} / {}.",
+                score_text(mean),
+                score_text(max)
+            ));
+        }
+        out.push_str("\n\n## Scores\n\n| student |");
+        for e in &ex {
+            out.push_str(&format!(" {} |", md_cell(e)));
+        }
+        out.push_str(" total |\n|---|");
+        out.push_str(&"---:|".repeat(ex.len() + 1));
+        out.push('\n');
+        for (s, r) in &graded {
+            out.push_str(&format!("| {} |", md_cell(&s.student)));
+            for e in &ex {
+                out.push_str(&format!(" {} |", score_text(self.exercise_score(r, e))));
+            }
+            out.push_str(&format!(" {} |\n", score_text(r.score)));
+        }
+        out.push_str("\n## Per slot\n\n");
+        out.push_str("| slot | correct | wrong | did not parse | missing | most common wrong answers |\n|---|---:|---:|---:|---:|---|\n");
+        for (k, (id, _)) in self.slots.iter().enumerate() {
+            let mut counts = [0usize; 4];
+            let mut wrong: BTreeMap<(String, String), usize> = BTreeMap::new();
+            for (_, r) in &graded {
+                let Some(slot) = r.slots.get(k) else { continue };
+                let i = match slot.verdict {
+                    Verdict::Correct | Verdict::CorrectNumeric => 0,
+                    Verdict::Wrong => 1,
+                    Verdict::DidNotParse => 2,
+                    Verdict::Missing => 3,
+                };
+                counts[i] += 1;
+                for e in &slot.entries {
+                    if let (Verdict::Wrong | Verdict::DidNotParse, Some(g)) = (&e.verdict, &e.given)
+                    {
+                        let at = e
+                            .entry
+                            .map(|(r, c)| format!("({r},{c}) "))
+                            .unwrap_or_default();
+                        *wrong.entry((at, g.clone())).or_default() += 1;
+                    }
+                }
+            }
+            let mut common: Vec<((String, String), usize)> = wrong.into_iter().collect();
+            common.sort_by(|a, b| b.1.cmp(&a.1).then_with(|| a.0.cmp(&b.0)));
+            let common: Vec<String> = common
+                .iter()
+                .take(3)
+                .map(|((at, g), n)| format!("{at}{} ×{n}", md_code(g)))
+                .collect();
+            out.push_str(&format!(
+                "| {} | {} / {} | {} | {} | {} | {} |\n",
+                md_code(id),
+                counts[0],
+                graded.len(),
+                counts[1],
+                counts[2],
+                counts[3],
+                common.join("; ")
+            ));
+        }
+        if !malformed.is_empty() {
+            out.push_str("\n## Malformed files (not graded)\n\n");
+            for (s, e) in &malformed {
+                out.push_str(&format!("- {}: {}\n", md_code(&s.file), md_cell(e)));
+            }
+        }
+        if !self.skipped.is_empty() {
+            out.push_str("\n## Skipped files (neither .toml nor .json)\n\n");
+            for f in &self.skipped {
+                out.push_str(&format!("- {}\n", md_code(f)));
+            }
+        }
+        out
+    }
+
+    /// The feedback of one student, plain text: the graded table, or why the file could
+    /// not be graded.
+    pub fn feedback(&self, s: &Submission) -> String {
+        let head = format!(
+            "Feedback for {} ({}), exercise sheet {}\n\n",
+            s.student, s.file, self.seed
+        );
+        match &s.outcome {
+            Ok(r) => head + &r.table(),
+            Err(e) => format!(
+                "{head}Your answer file could not be graded: {e}\nFix it and hand it in again.\n"
+            ),
+        }
+    }
+
+    /// The files of the report folder: `grades.csv`, `summary.md` and
+    /// `feedback-<student>.txt` per student.
+    pub fn files(&self) -> Vec<(String, String)> {
+        let mut out = vec![
+            ("grades.csv".to_owned(), self.csv()),
+            ("summary.md".to_owned(), self.summary_md()),
+        ];
+        for s in &self.submissions {
+            out.push((format!("feedback-{}.txt", s.student), self.feedback(s)));
+        }
+        out
     }
 }

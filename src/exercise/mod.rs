@@ -36,8 +36,9 @@ pub const KEY_FORMAT: &str = "dynbook-exercise-key/1";
 /// rejects any changed coefficient, sign or joint index (a change of at least ~1 %).
 pub const SYMBOLIC_TOL: f64 = 1e-6;
 
-/// Relative tolerance of numeric answers (0.1 %): students evaluate by hand or with a
-/// calculator, so three significant digits are asked for.
+/// Relative tolerance of numeric answers (0.1 %), also of matrices of numbers: students
+/// evaluate by hand or with a calculator, so four significant digits are asked for
+/// (rounding to 4 digits errs by at most 0.05 %; to 3 digits, by up to 0.5 %).
 pub const NUMBER_REL_TOL: f64 = 1e-3;
 
 /// The kinds of exercises: the registry of the built-in kinds. What a kind is (its id,

@@ -141,7 +141,13 @@ impl<'a> Ctx<'a> {
                 cols: m.ncols(),
                 entries,
             },
-            tolerance: SYMBOLIC_TOL,
+            // A matrix of numbers (a body's inertia) is graded like a number slot:
+            // 0.1 % of each entry (4 significant digits); a formula to SYMBOLIC_TOL.
+            tolerance: if dof == 0 && m.iter().all(Expr::is_constant) {
+                super::NUMBER_REL_TOL
+            } else {
+                SYMBOLIC_TOL
+            },
             symbols: symbols.to_vec(),
             dof,
         }
