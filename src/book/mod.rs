@@ -11,6 +11,9 @@
 //!   inverse-dynamics or an iterative-learning figure (inline SVG), see
 //!   [`figures::book_directive`].
 //!
+//! * `{{#dynbook practice SEED [kinds...]}}`: the exercises of a sheet with answer boxes
+//!   that check themselves in the browser, see [`crate::exercise::practice`].
+//!
 //! A backslash before the directive (`\{{#dynbook ...}}`) prints it literally.
 //!
 //! The same [`DynbookPreprocessor`] runs in-process in `dynbook book` and as
@@ -129,6 +132,8 @@ impl DynbookPreprocessor {
             ["exercise", ..] => Err(err(
                 "expected `exercise sheet|solutions SEED [kinds...]`".to_owned()
             )),
+            ["practice", seed, kinds @ ..] => practice_page(chapter, seed, kinds).map_err(err),
+            ["practice"] => Err(err("expected `practice SEED [kinds...]`".to_owned())),
             [kind, ..] => Err(err(format!(
                 "unknown directive kind '{kind}' (known: {KINDS})"
             ))),
@@ -189,7 +194,7 @@ impl Preprocessor for DynbookPreprocessor {
 }
 
 /// The directive kinds, for error messages.
-const KINDS: &str = "homework, derive, simulate, inverse, learn, exercise";
+const KINDS: &str = "homework, derive, simulate, inverse, learn, exercise, practice";
 
 /// A simulation, inverse-dynamics or learning figure (inline SVG) for `robot`: a
 /// built-in closed-form model (`builtin:pendulum`, `builtin:rr-planar`) or a robot file.
@@ -332,4 +337,21 @@ fn exercise_page(part: &str, seed: &str, kinds: &[&str]) -> Result<String, Strin
     let sheet = crate::exercise::generate(seed, count, &kinds).map_err(|e| e.to_string())?;
     crate::exercise::render::markdown_fragment(&sheet, part == "solutions")
         .map_err(|e| e.to_string())
+}
+
+/// The practice page of `{{#dynbook practice SEED [kinds...]}}`: the sheet's exercises
+/// with self-checking answer boxes; the script is found relative to the chapter.
+fn practice_page(chapter: &str, seed: &str, kinds: &[&str]) -> Result<String, String> {
+    let seed: u64 = seed
+        .parse()
+        .map_err(|_| format!("seed '{seed}': expected a non-negative integer"))?;
+    let kinds = crate::exercise::parse_kinds(&kinds.join(",")).map_err(|e| e.to_string())?;
+    let count = if kinds.is_empty() {
+        crate::exercise::Kind::ALL.len()
+    } else {
+        kinds.len()
+    };
+    let sheet = crate::exercise::generate(seed, count, &kinds).map_err(|e| e.to_string())?;
+    let depth = Path::new(chapter).components().count().saturating_sub(1);
+    crate::exercise::practice::markdown(&sheet, &"../".repeat(depth)).map_err(|e| e.to_string())
 }

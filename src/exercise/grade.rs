@@ -34,6 +34,12 @@ use crate::symbolic::{Expr, Point, Symbol, parse};
 /// all of them except on a set of measure zero.
 pub const GRADE_POINTS: usize = 6;
 
+/// `x` rounded to 10 significant digits: the points (and the practice pages' values)
+/// print short and read back exactly, and 1e-10 is far below every tolerance.
+pub fn round_sig(x: f64) -> f64 {
+    format!("{x:.9e}").parse().unwrap_or(x)
+}
+
 /// One random evaluation point of a slot: configuration, velocity and parameter values.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SamplePoint {
@@ -66,12 +72,14 @@ pub fn sample_points(slot: &KeySlot) -> Vec<SamplePoint> {
                 .symbols
                 .iter()
                 .map(|s| {
-                    (
-                        s.clone(),
-                        rng.random_range(crate::lagrange::sample::PARAM_RANGE),
-                    )
+                    let v = rng.random_range(crate::lagrange::sample::PARAM_RANGE);
+                    (s.clone(), round_sig(v))
                 })
                 .collect();
+            let (q, qd) = (
+                q.into_iter().map(round_sig).collect(),
+                qd.into_iter().map(round_sig).collect(),
+            );
             SamplePoint { q, qd, params }
         })
         .collect()

@@ -16,6 +16,7 @@
 mod generate;
 pub mod grade;
 pub mod kinds;
+pub mod practice;
 pub mod render;
 mod robot;
 pub mod verify;

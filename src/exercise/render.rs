@@ -145,10 +145,21 @@ fn ascii_tex(s: &str) -> String {
         .replace('≤', "\\ensuremath{\\le}")
 }
 
-/// The statement of one exercise as a Markdown fragment (for the Moodle question text).
-fn statement_markdown(e: &Exercise) -> Result<String, RenderError> {
+/// The statement of one exercise as a Markdown fragment (for the Moodle question text
+/// and the practice pages).
+pub(crate) fn statement_markdown(e: &Exercise) -> Result<String, RenderError> {
+    blocks_markdown(e, &e.statement)
+}
+
+/// The worked solution of one exercise as a Markdown fragment (the practice pages'
+/// "show solution").
+pub(crate) fn solution_markdown(e: &Exercise) -> Result<String, RenderError> {
+    blocks_markdown(e, &e.solution)
+}
+
+fn blocks_markdown(e: &Exercise, blocks: &[Block]) -> Result<String, RenderError> {
     let mut p = Page::new(&e.id, Prose::default(), Prose::default());
-    for b in &e.statement {
+    for b in blocks {
         p.push(page_block(b));
     }
     page::render(&p, Format::Md, false)
