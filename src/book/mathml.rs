@@ -38,6 +38,12 @@ pub fn latex_to_mathml(tex: &str, display: bool) -> Result<String, MathError> {
     })?;
     // pulldown-latex 0.8 writes the no-break space of `~` as an escaped entity.
     let out = out.replace("&amp;nbsp;", "\u{a0}");
+    // `display="inline"` is MathML's default for <math>: dropping it keeps the meaning
+    // and saves 17 bytes per formula (a page of exercises has hundreds).
+    let out = match out.strip_prefix("<math display=\"inline\">") {
+        Some(rest) => format!("<math>{rest}"),
+        None => out,
+    };
     Ok(protect_from_markdown(&out))
 }
 
