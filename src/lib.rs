@@ -24,6 +24,7 @@ pub mod dynamics;
 pub mod symbolic;
 
 pub mod lagrange;
+pub mod regressor;
 
 pub mod page;
 

@@ -46,6 +46,7 @@ mod coeff;
 mod matrix;
 mod parse;
 mod print;
+mod split;
 mod trig;
 
 use std::fmt;
@@ -62,6 +63,7 @@ pub use budget::Budget;
 pub use calculus::{Point, Symbol};
 pub use matrix::{ExprMatrix, eval_matrix, is_skew_symmetric, is_symmetric};
 pub use parse::{ParseError, parse, parse_within};
+pub use split::{AtomName, Monomial};
 pub use trig::PiMultiple;
 
 /// Errors of the symbolic algebra (other than parsing, see [`ParseError`]).

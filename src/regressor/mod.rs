@@ -1,0 +1,67 @@
+//! Linear parametrization of the dynamic model: τ = M(q) q̈ + c(q, q̇) + g(q) is linear in
+//! a set of dynamic coefficients, τ = Y(q, q̇, q̈) a.
+//!
+//! [`parametrize`] finds a minimal set exactly, from the derived model
+//! ([`crate::lagrange::derive`]): the coefficients a_1..a_p are polynomials in the robot
+//! file's parameters, the regressor Y depends on q, q̇, q̈ only, and p is the rank of
+//! τ's coefficient matrix over ℚ. [`check::check`] verifies any proposed parametrization
+//! (also one a student wrote) independently and exactly: τ = Y a, a free of joint
+//! variables, Y free of parameters, columns of Y independent functions and coefficients
+//! independent polynomials, which together prove minimality. A failed check is an error,
+//! never a result. [`page::page`] explains the result as a [`crate::page::Page`].
+
+pub mod check;
+pub mod page;
+pub mod symbolic;
+
+pub use check::{Fault, Proof, check};
+pub use symbolic::{Parametrization, Pivot, parametrize, torque};
+
+use crate::lagrange::Derived;
+use crate::symbolic::{Budget, SymbolicError};
+
+/// Errors of the parametrization.
+#[derive(Debug, thiserror::Error)]
+pub enum RegressorError {
+    /// A value above the size budget.
+    #[error(transparent)]
+    Symbolic(#[from] SymbolicError),
+    /// The parametrization found failed its own exact check (a bug, never output).
+    #[error("{file}: regressor: check failed: {fault}")]
+    CheckFailed { file: String, fault: Fault },
+}
+
+/// A minimal parametrization of a derived model, with the proof of its checks.
+#[derive(Debug, Clone)]
+pub struct Regressor {
+    pub parametrization: Parametrization,
+    pub proof: Proof,
+}
+
+/// The minimal parametrization τ = Y a of the derived model `derived` (of the robot file
+/// `file`, named in errors), verified by [`check()`].
+pub fn regressor(
+    derived: &Derived,
+    file: &str,
+    budget: Budget,
+) -> Result<Regressor, RegressorError> {
+    let tau = torque(&derived.data);
+    let parametrization = parametrize(&tau, budget)?;
+    let proof = check(
+        &parametrization.tau,
+        &parametrization.a,
+        &parametrization.y,
+        budget,
+    )
+    .map_err(|fault| match fault {
+        Fault::Budget(e) => RegressorError::Symbolic(e),
+        fault => RegressorError::CheckFailed {
+            file: file.to_owned(),
+            fault,
+        },
+    })?;
+    Ok(Regressor {
+        parametrization,
+        proof,
+    })
+}
