@@ -22,6 +22,7 @@ mod homework;
 mod inverse;
 mod learn;
 mod preprocessor;
+mod regressor;
 mod simulate;
 
 /// dynbook: the Lagrangian dynamic model of robots as a verified workbook.
@@ -100,6 +101,7 @@ enum Command {
     Learn(learn::Args),
     Exercise(exercise::Args),
     Grade(grade::Args),
+    Regressor(regressor::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
@@ -138,6 +140,7 @@ pub fn main() -> ExitCode {
         Command::Learn(args) => learn::run(args),
         Command::Exercise(args) => exercise::run(args),
         Command::Grade(args) => grade::run(args),
+        Command::Regressor(args) => regressor::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {

@@ -17,8 +17,11 @@ pub mod symbolic;
 pub use check::{Fault, Proof, check};
 pub use symbolic::{Parametrization, Pivot, parametrize, torque};
 
+use num_traits::ToPrimitive;
+
 use crate::lagrange::Derived;
-use crate::symbolic::{Budget, SymbolicError};
+use crate::robot::{Model, Param};
+use crate::symbolic::{Budget, Expr, Symbol, SymbolicError};
 
 /// Errors of the parametrization.
 #[derive(Debug, thiserror::Error)]
@@ -29,6 +32,42 @@ pub enum RegressorError {
     /// The parametrization found failed its own exact check (a bug, never output).
     #[error("{file}: regressor: check failed: {fault}")]
     CheckFailed { file: String, fault: Fault },
+    /// `--numeric` needs a value for every parameter of the coefficients.
+    #[error(
+        "{file}: [values]: no number for '{symbol}', which a coefficient contains (--numeric needs one)"
+    )]
+    MissingValue { file: String, symbol: String },
+}
+
+/// The values of the coefficients `a` from the `[values]` table of `model`: each
+/// parameter replaced by the exact rational of its decimal, so the result is exact up
+/// to the final rounding to `f64`.
+pub fn values(a: &[Expr], model: &Model) -> Result<Vec<f64>, RegressorError> {
+    a.iter()
+        .map(|aj| {
+            let mut e = aj.clone();
+            for s in aj.symbols() {
+                let Symbol::Param(name) = s else { continue };
+                let missing = || RegressorError::MissingValue {
+                    file: model.source.clone(),
+                    symbol: name.clone(),
+                };
+                let v = match model.values.get(&name) {
+                    Some(Param::Number { text, .. }) => {
+                        Expr::from_decimal_str(text).map_err(|_| missing())?
+                    }
+                    _ => return Err(missing()),
+                };
+                e = e.subs(&name, &v);
+            }
+            e.as_rational()
+                .and_then(|r| r.to_f64())
+                .ok_or_else(|| RegressorError::MissingValue {
+                    file: model.source.clone(),
+                    symbol: aj.to_text(),
+                })
+        })
+        .collect()
 }
 
 /// A minimal parametrization of a derived model, with the proof of its checks.
