@@ -13,6 +13,7 @@ use dynbook::regressor::{Fault, check, parametrize, regressor, torque};
 use dynbook::robot::Model;
 use dynbook::symbolic::{Budget, Expr, Point, Symbol, parse};
 use nalgebra::DMatrix;
+use num_rational::BigRational;
 use proptest::prelude::*;
 
 fn root() -> std::path::PathBuf {
@@ -151,4 +152,225 @@ proptest! {
 
 fn tk_eval(e: &Expr, pt: &Point) -> f64 {
     e.eval(pt).unwrap()
+}
+
+/// A deliberately non-minimal "implementation": one coefficient per parameter monomial
+/// (no grouping), Y's column the function that monomial multiplies. It satisfies
+/// τ = Y a, so only the minimality part of the checker can reject it.
+fn ungrouped(tau: &[Expr]) -> (Vec<Expr>, DMatrix<Expr>) {
+    use std::collections::BTreeMap;
+    let mut cols: BTreeMap<dynbook::symbolic::Monomial, Vec<Vec<_>>> = BTreeMap::new();
+    for (k, tk) in tau.iter().enumerate() {
+        for (m, c) in tk.monomials() {
+            let (mu, s) = m.split_params();
+            cols.entry(mu)
+                .or_insert_with(|| vec![Vec::new(); tau.len()])[k]
+                .push((s, c));
+        }
+    }
+    let a: Vec<Expr> = cols.keys().map(|mu| mu.to_expr()).collect();
+    let y = DMatrix::from_fn(tau.len(), a.len(), |k, j| {
+        let col = cols.values().nth(j).unwrap();
+        Expr::from_monomials(col[k].iter().map(|(s, c): &(_, BigRational)| (s, c)))
+    });
+    (a, y)
+}
+
+/// A deliberately wrong grouping: a_1 and a_2 merged into one coefficient a_1 + a_2 that
+/// multiplies Y's first column (what a student does who adds two groups that look alike).
+fn merged(a: &[Expr], y: &DMatrix<Expr>) -> (Vec<Expr>, DMatrix<Expr>) {
+    let mut a2 = a.to_vec();
+    let second = a2.remove(1);
+    a2[0] = &a2[0] + &second;
+    (a2, y.clone().remove_column(1))
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("regressor_faults", 16))]
+
+    /// The checker rejects the ungrouped parametrization whenever grouping was needed
+    /// (as non-minimal, never as a mismatch), and a merged grouping (as a mismatch).
+    #[test]
+    fn wrong_groupings_are_caught(model in derive_strategies::symbolic_robot(1..=3)) {
+        let (tau, a, y) = parametrized(&model);
+        let (ua, uy) = ungrouped(&tau);
+        let verdict = check(&tau, &ua, &uy, Budget::default());
+        if ua.len() > a.len() {
+            prop_assert!(
+                matches!(verdict, Err(Fault::DependentColumns { .. })),
+                "{:?}", verdict
+            );
+        } else {
+            // Nothing to group: then it is a minimal parametrization as well.
+            prop_assert_eq!(ua.len(), a.len());
+            prop_assert!(verdict.is_ok(), "{:?}", verdict);
+        }
+        if a.len() >= 2 {
+            let (ma, my) = merged(&a, &y);
+            let verdict = check(&tau, &ma, &my, Budget::default());
+            prop_assert!(matches!(verdict, Err(Fault::Mismatch { .. })), "{:?}", verdict);
+        }
+    }
+}
+
+/// Each kind of fault on the 2R, built by hand from the correct result.
+#[test]
+fn every_fault_of_the_2r_is_named() {
+    let model = load("rr_planar.toml");
+    let (tau, a, y) = parametrized(&model);
+    let b = Budget::default();
+    // A coefficient with a joint variable in it.
+    let mut bad = a.clone();
+    bad[0] = &bad[0] * Expr::cos_q(1);
+    assert!(matches!(
+        check(&tau, &bad, &y, b),
+        Err(Fault::CoefficientNotConstant { j: 1, .. })
+    ));
+    // A regressor entry with a parameter in it.
+    let mut bady = y.clone();
+    bady[(0, 0)] = &bady[(0, 0)] * expr("m1");
+    assert!(matches!(
+        check(&tau, &a, &bady, b),
+        Err(Fault::RegressorHasParameter { k: 1, j: 1, .. })
+    ));
+    // a_1 split in two coefficients with the same column: exact, but not minimal.
+    let mut split_a = a.clone();
+    split_a[0] = expr("I_c1zz + m1*d_c1^2 + I_c2zz");
+    split_a.push(expr("m2*(l1^2 + d_c2^2)"));
+    let mut split_y = y.clone().insert_column(a.len(), Expr::zero());
+    for k in 0..2 {
+        split_y[(k, a.len())] = y[(k, 0)].clone();
+    }
+    assert!(matches!(
+        check(&tau, &split_a, &split_y, b),
+        Err(Fault::DependentColumns { rank: 5, p: 6 })
+    ));
+    // A duplicated coefficient with a split column: exact, columns independent, but the
+    // coefficients are dependent.
+    let mut dup_a = a.clone();
+    dup_a.push(a[0].clone());
+    let mut dup_y = y.clone().insert_column(a.len(), Expr::zero());
+    // Y_1 a_1 = (Y_1 − q̈_2 e_1) a_1 + (q̈_2 e_1) a_1.
+    dup_y[(0, 0)] = &y[(0, 0)] - Expr::qdd(2);
+    dup_y[(0, a.len())] = Expr::qdd(2);
+    assert!(matches!(
+        check(&tau, &dup_a, &dup_y, b),
+        Err(Fault::DependentCoefficients { rank: 5, p: 6 })
+    ));
+    // The textbook's m_2 l_1^2 moved from a_1 to a_3: Y a no longer equals u.
+    let mut moved = a.clone();
+    moved[0] = &moved[0] - expr("m2*l1^2");
+    moved[2] = &moved[2] + expr("m2*l1^2");
+    assert!(matches!(
+        check(&tau, &moved, &y, b),
+        Err(Fault::Mismatch { .. })
+    ));
+    assert!(check(&tau, &a, &y, b).is_ok());
+}
+
+fn dynbook(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_dynbook"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .unwrap()
+}
+
+fn json_of(args: &[&str]) -> serde_json::Value {
+    let out = dynbook(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn text(v: &serde_json::Value) -> Expr {
+    expr(v["text"].as_str().unwrap())
+}
+
+/// The JSON texts of `regressor` and `derive` (plain-text syntax, `qdd1` for q̈_1),
+/// parsed back: Y a equals M q̈ + c + g as computed from `derive`'s output.
+#[test]
+fn json_y_times_a_equals_the_derive_json() {
+    for robot in [
+        "robots/pr.toml",
+        "robots/rr_planar.toml",
+        "robots/rrr_planar.toml",
+    ] {
+        let r = json_of(&["regressor", robot, "--format", "json"]);
+        let d = json_of(&["derive", robot, "--format", "json", "--points", "1"]);
+        let n = d["dof"].as_u64().unwrap() as usize;
+        let a: Vec<Expr> = r["a"].as_array().unwrap().iter().map(text).collect();
+        assert_eq!(r["p"].as_u64().unwrap() as usize, a.len());
+        for k in 0..n {
+            let row = r["Y"][k].as_array().unwrap();
+            assert_eq!(row.len(), a.len());
+            let ya: Expr = row.iter().zip(&a).map(|(y, aj)| text(y) * aj).sum();
+            let mut u = text(&d["c"][k]) + text(&d["g"][k]);
+            for j in 0..n {
+                u += text(&d["M"][k][j]) * Expr::qdd(j as u32 + 1);
+            }
+            assert_eq!(ya, u, "{robot}: joint {}", k + 1);
+        }
+    }
+}
+
+#[test]
+fn pages_render_and_are_deterministic() {
+    for format in ["md", "tex"] {
+        let one = dynbook(&["regressor", "robots/rr_planar.toml", "--format", format]);
+        let two = dynbook(&["regressor", "robots/rr_planar.toml", "--format", format]);
+        assert!(one.status.success());
+        assert_eq!(one.stdout, two.stdout);
+        let s = String::from_utf8(one.stdout).unwrap();
+        assert!(s.contains("a_{5}") && !s.contains("a_{6}"), "{s}");
+        // Why I_c1xx-type entries never appear: the planar arm's links spin about z only.
+        assert!(s.contains("I_{c1,xx}"), "{s}");
+    }
+    let v = json_of(&[
+        "regressor",
+        "robots/rr_planar.toml",
+        "--format",
+        "json",
+        "--numeric",
+    ]);
+    // a_3 = I_c2zz + m2 d_c2^2 with the file's values 0.02 + 1.5 · 0.2^2 (computed here).
+    let a3 = 0.02 + 1.5 * 0.2f64.powi(2);
+    let values: Vec<f64> = v["values"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    // Exact rationals rounded once: agreement to a few ulps of the value.
+    assert!(
+        values
+            .iter()
+            .any(|x| (x - a3).abs() <= 4.0 * f64::EPSILON * a3),
+        "{values:?}"
+    );
+}
+
+#[test]
+fn bad_input_is_one_line_exit_2_and_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.md");
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "name = \"x\"\n[[joints]]\nkind = \"revolute\"\n").unwrap();
+    for args in [
+        vec!["regressor", "robots/does-not-exist.toml"],
+        vec!["regressor", bad.to_str().unwrap()],
+        vec!["regressor", "robots/puma560.toml", "--max-joints", "3"],
+        vec!["regressor", "robots/rr_planar.toml", "--max-terms", "3"],
+    ] {
+        let mut args = args.clone();
+        args.extend(["--out", out.to_str().unwrap()]);
+        let o = dynbook(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(!out.exists(), "{args:?} wrote a file");
+    }
 }

@@ -16,6 +16,8 @@ use crate::symbolic::{AtomName, Budget, Expr, Monomial};
 type Poly = BTreeMap<Monomial, BigRational>;
 /// Coordinates in the coefficients a_1..a_p found so far: index → rational.
 type Coords = BTreeMap<usize, BigRational>;
+/// The sort key of a candidate column, see [`column_key`].
+type ColumnKey = (usize, u8, Monomial, u32, Monomial);
 
 /// τ = M(q) q̈ + c(q, q̇) + g(q), entry k = Σ_j m_kj q̈_j + c_k + g_k (course notes, the
 /// dynamic model in matrix form; the sizes are those of `data`: M N × N, c and g N).
@@ -63,7 +65,7 @@ pub struct Parametrization {
 /// by the q̈/q̇ factors, then by the degree of the configuration factors, then by names.
 /// The first independent column in this order becomes a coefficient, so a_1 is the
 /// constant part of m_11, as in the course's planar 2R example.
-fn column_key(k: usize, s: &Monomial) -> (usize, u8, Monomial, u32, Monomial) {
+fn column_key(k: usize, s: &Monomial) -> ColumnKey {
     let (rates, config): (Vec<_>, Vec<_>) =
         s.0.iter()
             .cloned()
@@ -137,8 +139,7 @@ fn axpy<K: Ord + Clone>(
 pub fn parametrize(tau: &[Expr], budget: Budget) -> Result<Parametrization, RegressorError> {
     let n = tau.len();
     // Candidate columns: (k, s) → P_ks.
-    let mut columns: BTreeMap<(usize, u8, Monomial, u32, Monomial), (Monomial, Poly)> =
-        BTreeMap::new();
+    let mut columns: BTreeMap<ColumnKey, (Monomial, Poly)> = BTreeMap::new();
     for (k, tk) in tau.iter().enumerate() {
         for (m, c) in tk.monomials() {
             let (mu, s) = m.split_params();
