@@ -7,6 +7,8 @@
 //! * `{{#dynbook homework ID}}`: the worked homework item `ID` (see `dynbook homework --list`);
 //! * `{{#dynbook derive PATH [--numeric]}}`: the verified derivation of the dynamic model
 //!   of the robot file `PATH` (relative to the book folder or to its parent);
+//! * `{{#dynbook regressor PATH}}`: the verified minimal linear parametrization
+//!   u = Y a of the robot file `PATH` ([`crate::regressor`]);
 //! * `{{#dynbook simulate|inverse|learn ROBOT key=value ...}}`: a simulation, an
 //!   inverse-dynamics or an iterative-learning figure (inline SVG), see
 //!   [`figures::book_directive`].
@@ -117,6 +119,11 @@ impl DynbookPreprocessor {
                 derive_page(&path, numeric).map_err(|e| err(format!("{e:#}")))
             }
             ["derive"] => Err(err("expected a robot file: `derive PATH`".to_owned())),
+            ["regressor", path] => {
+                let path = resolve(root, path).map_err(err)?;
+                regressor_page(&path).map_err(|e| err(format!("{e:#}")))
+            }
+            ["regressor", ..] => Err(err("expected `regressor PATH`".to_owned())),
             [kind @ ("simulate" | "inverse" | "learn"), robot, rest @ ..] => {
                 simulation_figure(kind, robot, rest, root).map_err(|e| err(format!("{e:#}")))
             }
@@ -189,7 +196,7 @@ impl Preprocessor for DynbookPreprocessor {
 }
 
 /// The directive kinds, for error messages.
-const KINDS: &str = "homework, derive, simulate, inverse, learn, exercise";
+const KINDS: &str = "homework, derive, regressor, simulate, inverse, learn, exercise";
 
 /// A simulation, inverse-dynamics or learning figure (inline SVG) for `robot`: a
 /// built-in closed-form model (`builtin:pendulum`, `builtin:rr-planar`) or a robot file.
@@ -267,6 +274,16 @@ fn derive_page(path: &Path, numeric: bool) -> anyhow::Result<String> {
     };
     let derived = crate::lagrange::derive(&model, opts)?;
     let page = crate::robot_page::page(&model, &derived);
+    Ok(crate::page::render(&page, Format::Md, false)?)
+}
+
+/// The linear-parametrization page of a robot file, as a Markdown fragment.
+fn regressor_page(path: &Path) -> anyhow::Result<String> {
+    let model = crate::robot::Model::load(path)?;
+    let derived = crate::lagrange::derive(&model, Default::default())?;
+    let budget = crate::symbolic::Budget::current();
+    let r = crate::regressor::regressor(&derived, &model.source, budget)?;
+    let page = crate::regressor::page::page(&model, &derived, &r);
     Ok(crate::page::render(&page, Format::Md, false)?)
 }
 
