@@ -8,6 +8,9 @@ mod proptest_config;
 #[path = "common/derive_strategies.rs"]
 mod derive_strategies;
 
+#[path = "common/robot_strategies.rs"]
+mod robot_strategies;
+
 use dynbook::lagrange::{DeriveOptions, derive};
 use dynbook::regressor::{Fault, check, parametrize, regressor, torque};
 use dynbook::robot::Model;
@@ -372,5 +375,105 @@ fn bad_input_is_one_line_exit_2_and_no_file() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(err.trim_end().lines().count(), 1, "{err}");
         assert!(!out.exists(), "{args:?} wrote a file");
+    }
+}
+
+mod numeric_base_parameters {
+    use super::*;
+    use dynbook::dynamics::{Data, rnea};
+    use dynbook::regressor::numeric::{
+        base_parameters, random_state, standard_parameters, standard_regressor,
+    };
+    use rand::SeedableRng;
+
+    /// |a − b| relative to the scale of the sum that produced them.
+    fn rel(a: f64, b: f64, scale: f64) -> f64 {
+        (a - b).abs() / (scale + a.abs() + b.abs() + f64::MIN_POSITIVE)
+    }
+
+    proptest! {
+        #![proptest_config(proptest_config::config("regressor_numeric", 24))]
+
+        /// W π = RNEA's u for the standard parameters (a second computation of u), and the
+        /// base parameters reproduce u at fresh states to 1e-12 relative (both sides are
+        /// sums of at most 10 N + N rounded products of O(scale) numbers).
+        #[test]
+        fn base_parameters_reproduce_the_torques(model in robot_strategies::robot_with(1..=4)) {
+            let n = model.dof();
+            let bp = base_parameters(&model, 30, 7).unwrap();
+            prop_assert!(bp.base.len() <= bp.standard.len());
+            let pi = standard_parameters(&model);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
+            let mut data = Data::new(&model);
+            for _ in 0..5 {
+                let (q, qd, qdd) = random_state(&mut rng, n);
+                let u = rnea(&model, &mut data, &q, &qd, &qdd).clone();
+                let w = standard_regressor(&model, &q, &qd, &qdd);
+                let yb = bp.regressor(&model, &q, &qd, &qdd);
+                for k in 0..n {
+                    let wpi: f64 = (0..pi.len()).map(|c| w[(k, c)] * pi[c]).sum();
+                    let s1: f64 = (0..pi.len()).map(|c| (w[(k, c)] * pi[c]).abs()).sum();
+                    prop_assert!(rel(wpi, u[k], s1) < 1e-12, "W pi {} vs u {}", wpi, u[k]);
+                    let yb_beta: f64 = (0..bp.beta.len()).map(|j| yb[(k, j)] * bp.beta[j]).sum();
+                    let s2: f64 = (0..bp.beta.len()).map(|j| (yb[(k, j)] * bp.beta[j]).abs()).sum();
+                    prop_assert!(rel(yb_beta, u[k], s2) < 1e-12, "W_B beta {} vs u {}", yb_beta, u[k]);
+                }
+            }
+            // The stacked base regressor has full column rank (well conditioned enough to
+            // identify): its smallest singular value is not negligible.
+            let mut rows = Vec::new();
+            for _ in 0..20 {
+                let (q, qd, qdd) = random_state(&mut rng, n);
+                rows.push(bp.regressor(&model, &q, &qd, &qdd));
+            }
+            let stacked = DMatrix::from_fn(20 * n, bp.base.len(), |r, c| rows[r / n][(r % n, c)]);
+            let sv = stacked.singular_values();
+            prop_assert!(sv.min() > 1e-8 * sv.max(), "{:?}", sv);
+        }
+
+        /// The wrong grouping "β = π_B" (relations forgotten) no longer reproduces u
+        /// whenever some parameter was regrouped with a nonzero value.
+        #[test]
+        fn forgotten_relations_are_caught(model in robot_strategies::robot_with(2..=4)) {
+            let n = model.dof();
+            let bp = base_parameters(&model, 30, 7).unwrap();
+            let moved: f64 = (0..bp.base.len())
+                .map(|j| (bp.beta[j] - bp.standard[bp.base[j]]).abs())
+                .fold(0.0, f64::max);
+            prop_assume!(moved > 1e-6);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+            let mut data = Data::new(&model);
+            let mut worst: f64 = 0.0;
+            for _ in 0..5 {
+                let (q, qd, qdd) = random_state(&mut rng, n);
+                let u = rnea(&model, &mut data, &q, &qd, &qdd).clone();
+                let yb = bp.regressor(&model, &q, &qd, &qdd);
+                for k in 0..n {
+                    let wrong: f64 = (0..bp.base.len()).map(|j| yb[(k, j)] * bp.standard[bp.base[j]]).sum();
+                    worst = worst.max(rel(wrong, u[k], 0.0));
+                }
+            }
+            prop_assert!(worst > 1e-6, "forgotten relations not caught: {}", worst);
+        }
+    }
+
+    /// The planar 2R in a vertical plane with the full ten parameters per link: the
+    /// classical base set (Khalil & Dombre, *Modeling, identification and control of
+    /// robots*, the planar 2R example; Gautier 1990) has six members, ZZR1, MXR1, MY1, ZZ2,
+    /// MX2, MY2 — counted here from the theory, not from the code.
+    #[test]
+    fn planar_2r_has_the_classical_six_base_parameters() {
+        let model = load("rr_planar.toml");
+        let num = model.numeric(&Default::default()).unwrap();
+        let bp = base_parameters(&num, 30, 1).unwrap();
+        assert_eq!(bp.base.len(), 6, "{}", bp.relations_text().join("; "));
+        // m1 and the inertias about x and y never enter a planar motion about z.
+        for name in ["m1", "Ixx1", "Iyy1", "Ixy1", "Ixx2", "Iyy2"] {
+            let k = bp.names.iter().position(|x| x == name).unwrap();
+            assert!(
+                bp.absent.contains(&k) || bp.dependent.contains(&k),
+                "{name}"
+            );
+        }
     }
 }

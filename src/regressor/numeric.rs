@@ -1,0 +1,321 @@
+//! Numeric base parameters (Gautier's method) for any numeric robot, DH or URDF.
+//!
+//! The standard parameters of link i are the ten numbers
+//! π_i = (m, m r_x, m r_y, m r_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz), with r the CoM and I
+//! the inertia about the link frame's origin, both in the link frame; joint k with a motor
+//! adds I_m n_r² (the rotor term of M). The torques u = M q̈ + c + g are linear in them:
+//! u = W(q, q̇, q̈) π. Base parameters are the fewest linear combinations β of π with
+//! u = W_B β: found from W stacked at random states, by QR (Gram–Schmidt) taking the
+//! columns in order and keeping each that is not (to a relative 1e-8) in the span of those
+//! kept, then β = π_B + K π_D with W_D = W_B K (Gautier 1990; Gautier & Khalil 1990).
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use rand::{Rng, SeedableRng};
+
+use crate::dynamics::{Data, rnea};
+use crate::robot::NumericModel;
+
+/// Names of the ten standard parameters of a link, in the order of π_i.
+pub const STANDARD: [&str; 10] = [
+    "m", "mx", "my", "mz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz",
+];
+
+/// Errors of the numeric identification machinery.
+#[derive(Debug, thiserror::Error)]
+pub enum NumericError {
+    #[error("{robot}: {what}")]
+    Invalid { robot: String, what: String },
+    #[error("{robot}: check failed: {what}: relative error {rel:.3e} above {tol:.0e}")]
+    CheckFailed {
+        robot: String,
+        what: String,
+        rel: f64,
+        tol: f64,
+    },
+}
+
+/// The standard parameters of `model`: ten per link, then I_m n_r² of each joint with a
+/// motor (their names in [`standard_names`]).
+pub fn standard_parameters(model: &NumericModel) -> Vec<f64> {
+    let mut p = Vec::with_capacity(10 * model.dof() + model.dof());
+    for l in &model.links {
+        let h = l.com * l.mass;
+        // Steiner: I_o = I_c + m (rᵀr 1 − r rᵀ).
+        let io = l.inertia
+            + (Matrix3::identity() * l.com.dot(&l.com) - l.com * l.com.transpose()) * l.mass;
+        p.extend([
+            l.mass,
+            h.x,
+            h.y,
+            h.z,
+            io[(0, 0)],
+            io[(0, 1)],
+            io[(0, 2)],
+            io[(1, 1)],
+            io[(1, 2)],
+            io[(2, 2)],
+        ]);
+    }
+    for j in &model.joints {
+        if j.motor.is_some() {
+            p.push(j.rotor_inertia);
+        }
+    }
+    p
+}
+
+/// The names of [`standard_parameters`]: `m1`, `mx1`, ..., `Izz1`, ..., `Irot2`.
+pub fn standard_names(model: &NumericModel) -> Vec<String> {
+    let mut names = Vec::new();
+    for i in 1..=model.links.len() {
+        names.extend(STANDARD.iter().map(|s| format!("{s}{i}")));
+    }
+    for (k, j) in model.joints.iter().enumerate() {
+        if j.motor.is_some() {
+            names.push(format!("Irot{}", k + 1));
+        }
+    }
+    names
+}
+
+/// The model with link `i`'s standard parameters set to `pi` (m > 0 required).
+fn with_link(model: &mut NumericModel, i: usize, pi: &[f64; 10]) {
+    let m = pi[0];
+    let h = Vector3::new(pi[1], pi[2], pi[3]);
+    let io = Matrix3::new(
+        pi[4], pi[5], pi[6], pi[5], pi[7], pi[8], pi[6], pi[8], pi[9],
+    );
+    let r = h / m;
+    let l = &mut model.links[i];
+    l.mass = m;
+    l.com = r;
+    l.inertia = io - (Matrix3::identity() * r.dot(&r) - r * r.transpose()) * m;
+}
+
+const UNIT: [f64; 10] = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 1.0];
+
+/// The regressor of the standard parameters at one state: W (N × P) with
+/// u = M q̈ + c + g = W π. Column (i, k) is u(π⁰ + e_k on link i) − u(π⁰) for the reference
+/// parameters π⁰ (unit mass, CoM at the origin, unit inertia on every link): exact by
+/// linearity of the Newton–Euler equations in π, up to the rounding of two RNEA calls.
+/// `q`, `qd`, `qdd`: N entries.
+pub fn standard_regressor(
+    model: &NumericModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> DMatrix<f64> {
+    let n = model.dof();
+    let mut reference = model.clone();
+    for i in 0..model.links.len() {
+        with_link(&mut reference, i, &UNIT);
+    }
+    for j in reference.joints.iter_mut() {
+        j.rotor_inertia = 0.0;
+    }
+    let mut data = Data::new(&reference);
+    let u0 = rnea(&reference, &mut data, q, qd, qdd).clone();
+    let motors: Vec<usize> = (0..n)
+        .filter(|&k| model.joints[k].motor.is_some())
+        .collect();
+    let mut w = DMatrix::zeros(n, 10 * model.links.len() + motors.len());
+    let mut trial = reference.clone();
+    for i in 0..model.links.len() {
+        for k in 0..10 {
+            let mut pi = UNIT;
+            pi[k] += 1.0;
+            with_link(&mut trial, i, &pi);
+            let u = rnea(&trial, &mut data, q, qd, qdd);
+            w.column_mut(10 * i + k).copy_from(&(u - &u0));
+        }
+        with_link(&mut trial, i, &UNIT);
+    }
+    for (c, &k) in motors.iter().enumerate() {
+        w[(k, 10 * model.links.len() + c)] = qdd[k];
+    }
+    w
+}
+
+/// Base parameters: which standard parameters are kept, and how the others regroup.
+#[derive(Debug, Clone)]
+pub struct BaseParameters {
+    /// Names of the standard parameters.
+    pub names: Vec<String>,
+    /// Their values for the model.
+    pub standard: Vec<f64>,
+    /// Indices (into `standard`) of the kept columns, in order.
+    pub base: Vec<usize>,
+    /// Indices of the standard parameters that never enter the model (zero columns).
+    pub absent: Vec<usize>,
+    /// The grouping relations: β_j = π_{base[j]} + Σ_d `relations[(j, d)]` π_{dependent[d]}.
+    pub dependent: Vec<usize>,
+    pub relations: DMatrix<f64>,
+    /// The base parameter values β for the model.
+    pub beta: Vec<f64>,
+    /// The largest relative error of W_B β against RNEA at fresh random states.
+    pub max_rel_err: f64,
+}
+
+impl BaseParameters {
+    /// The regressor of the base parameters at one state (N × p): the kept columns of
+    /// [`standard_regressor`].
+    pub fn regressor(
+        &self,
+        model: &NumericModel,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> DMatrix<f64> {
+        let w = standard_regressor(model, q, qd, qdd);
+        w.select_columns(&self.base)
+    }
+
+    /// The relations as text, one line per base parameter: `beta3 = Izz2 + 0.25 m2 ...`.
+    pub fn relations_text(&self) -> Vec<String> {
+        (0..self.base.len())
+            .map(|j| {
+                let mut s = format!("beta{} = {}", j + 1, self.names[self.base[j]]);
+                for (d, &pd) in self.dependent.iter().enumerate() {
+                    let k = self.relations[(j, d)];
+                    if k != 0.0 {
+                        let sign = if k < 0.0 { " - " } else { " + " };
+                        s.push_str(&format!(
+                            "{sign}{} {}",
+                            crate::page::tex::num(k.abs()),
+                            self.names[pd]
+                        ));
+                    }
+                }
+                s
+            })
+            .collect()
+    }
+}
+
+/// A random state (q, q̇, q̈) with entries in [−π, π], [−2, 2], [−2, 2] (lengths N).
+pub fn random_state(rng: &mut impl Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let q = (0..n)
+        .map(|_| rng.random_range(-std::f64::consts::PI..std::f64::consts::PI))
+        .collect();
+    let qd = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+    let qdd = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+    (q, qd, qdd)
+}
+
+/// Relative threshold of the rank decision: a column whose distance to the span of
+/// the kept ones is below 1e-8 of its norm is dependent (the regressor is accurate to
+/// about 1e-15 relative, and a well-excited independent column is far above 1e-8).
+const RANK_TOL: f64 = 1e-8;
+
+/// The base parameters of `model` from `samples` random states (seeded by `seed`), checked
+/// at as many fresh states: W_B β must equal RNEA's M q̈ + c + g to 1e-12 relative to the
+/// scale Σ_j |W_Bj β_j| + |u| (both sides are sums of that many rounded products).
+pub fn base_parameters(
+    model: &NumericModel,
+    samples: usize,
+    seed: u64,
+) -> Result<BaseParameters, NumericError> {
+    let n = model.dof();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let names = standard_names(model);
+    let pcount = names.len();
+    let samples = samples.max(pcount.div_ceil(n.max(1)) * 2);
+    let mut stacked = DMatrix::zeros(samples * n, pcount);
+    for s in 0..samples {
+        let (q, qd, qdd) = random_state(&mut rng, n);
+        let w = standard_regressor(model, &q, &qd, &qdd);
+        stacked.rows_mut(s * n, n).copy_from(&w);
+    }
+    let max_norm = (0..pcount)
+        .map(|c| stacked.column(c).norm())
+        .fold(0.0, f64::max);
+    let mut basis: Vec<DVector<f64>> = Vec::new();
+    let (mut base, mut dependent, mut absent) = (Vec::new(), Vec::new(), Vec::new());
+    for c in 0..pcount {
+        let w = stacked.column(c).into_owned();
+        let norm = w.norm();
+        if norm <= 1e-12 * max_norm {
+            absent.push(c);
+            continue;
+        }
+        let mut r = w.clone();
+        for _ in 0..2 {
+            for b in &basis {
+                let d = b.dot(&r);
+                r -= b * d;
+            }
+        }
+        let rn = r.norm();
+        if rn > RANK_TOL * norm {
+            basis.push(r / rn);
+            base.push(c);
+        } else {
+            dependent.push(c);
+        }
+    }
+    let wb = stacked.select_columns(&base);
+    let wd = stacked.select_columns(&dependent);
+    let relations = if dependent.is_empty() {
+        DMatrix::zeros(base.len(), 0)
+    } else {
+        let svd = wb.clone().svd(true, true);
+        let mut k = svd.solve(&wd, 1e-12).map_err(|e| NumericError::Invalid {
+            robot: model.name.clone(),
+            what: format!("grouping relations: {e}"),
+        })?;
+        // Relations are exact small numbers; clear the rounding noise of exact zeros.
+        let scale = k.amax().max(1.0);
+        k.apply(|x| {
+            if x.abs() < 1e-10 * scale {
+                *x = 0.0
+            }
+        });
+        k
+    };
+    let standard = standard_parameters(model);
+    let beta: Vec<f64> = (0..base.len())
+        .map(|j| {
+            standard[base[j]]
+                + dependent
+                    .iter()
+                    .enumerate()
+                    .map(|(d, &pd)| relations[(j, d)] * standard[pd])
+                    .sum::<f64>()
+        })
+        .collect();
+    let mut bp = BaseParameters {
+        names,
+        standard,
+        base,
+        absent,
+        dependent,
+        relations,
+        beta,
+        max_rel_err: 0.0,
+    };
+    // Verification at fresh states against RNEA of the model itself.
+    let mut data = Data::new(model);
+    let tol = 1e-12;
+    for _ in 0..samples.min(20) {
+        let (q, qd, qdd) = random_state(&mut rng, n);
+        let yb = bp.regressor(model, &q, &qd, &qdd);
+        let u = rnea(model, &mut data, &q, &qd, &qdd).clone();
+        for k in 0..n {
+            let terms: Vec<f64> = (0..bp.base.len())
+                .map(|j| yb[(k, j)] * bp.beta[j])
+                .collect();
+            let ya: f64 = terms.iter().sum();
+            let scale = terms.iter().map(|t| t.abs()).sum::<f64>() + u[k].abs() + f64::MIN_POSITIVE;
+            bp.max_rel_err = bp.max_rel_err.max((ya - u[k]).abs() / scale);
+        }
+    }
+    if bp.max_rel_err > tol {
+        return Err(NumericError::CheckFailed {
+            robot: model.name.clone(),
+            what: "W_B beta = M qdd + c + g at random states".to_owned(),
+            rel: bp.max_rel_err,
+            tol,
+        });
+    }
+    Ok(bp)
+}
