@@ -382,7 +382,7 @@ mod numeric_base_parameters {
     use super::*;
     use dynbook::dynamics::{Data, rnea};
     use dynbook::regressor::numeric::{
-        base_parameters, random_state, standard_parameters, standard_regressor,
+        base_parameters, random_state, reference_torques, standard_parameters, standard_regressor,
     };
     use rand::SeedableRng;
 
@@ -396,7 +396,8 @@ mod numeric_base_parameters {
 
         /// W π = RNEA's u for the standard parameters (a second computation of u), and the
         /// base parameters reproduce u at fresh states to 1e-12 relative (both sides are
-        /// sums of at most 10 N + N rounded products of O(scale) numbers).
+        /// sums of at most 10 N + N rounded products; each column of W is a difference
+        /// against the reference torques u(π⁰), so the scale includes |u(π⁰)| Σ|π|).
         #[test]
         fn base_parameters_reproduce_the_torques(model in robot_strategies::robot_with(1..=4)) {
             let n = model.dof();
@@ -410,12 +411,17 @@ mod numeric_base_parameters {
                 let u = rnea(&model, &mut data, &q, &qd, &qdd).clone();
                 let w = standard_regressor(&model, &q, &qd, &qdd);
                 let yb = bp.regressor(&model, &q, &qd, &qdd);
+                let u0 = reference_torques(&model, &q, &qd, &qdd);
+                let pi_sum: f64 = pi.iter().map(|x| x.abs()).sum();
+                let beta_sum: f64 = bp.beta.iter().map(|x| x.abs()).sum();
                 for k in 0..n {
                     let wpi: f64 = (0..pi.len()).map(|c| w[(k, c)] * pi[c]).sum();
-                    let s1: f64 = (0..pi.len()).map(|c| (w[(k, c)] * pi[c]).abs()).sum();
+                    let s1: f64 = (0..pi.len()).map(|c| (w[(k, c)] * pi[c]).abs()).sum::<f64>()
+                        + u0[k].abs() * pi_sum;
                     prop_assert!(rel(wpi, u[k], s1) < 1e-12, "W pi {} vs u {}", wpi, u[k]);
                     let yb_beta: f64 = (0..bp.beta.len()).map(|j| yb[(k, j)] * bp.beta[j]).sum();
-                    let s2: f64 = (0..bp.beta.len()).map(|j| (yb[(k, j)] * bp.beta[j]).abs()).sum();
+                    let s2: f64 = (0..bp.beta.len()).map(|j| (yb[(k, j)] * bp.beta[j]).abs()).sum::<f64>()
+                        + u0[k].abs() * beta_sum;
                     prop_assert!(rel(yb_beta, u[k], s2) < 1e-12, "W_B beta {} vs u {}", yb_beta, u[k]);
                 }
             }
@@ -476,4 +482,139 @@ mod numeric_base_parameters {
             );
         }
     }
+}
+
+mod identification {
+    use super::*;
+    use dynbook::dynamics::{Data, rnea};
+    use dynbook::regressor::identify::{Samples, identify, read_samples};
+    use dynbook::regressor::numeric::{base_parameters, random_state};
+    use rand::{Rng, SeedableRng};
+
+    /// `m` samples of the model's own torques at random states, with uniform noise of
+    /// amplitude `noise` (N·m) on u.
+    fn samples(model: &dynbook::robot::NumericModel, m: usize, noise: f64, seed: u64) -> Samples {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut data = Data::new(model);
+        let mut s = Samples::default();
+        for _ in 0..m {
+            let (q, qd, qdd) = random_state(&mut rng, model.dof());
+            let mut u = rnea(model, &mut data, &q, &qd, &qdd).as_slice().to_vec();
+            for x in u.iter_mut() {
+                *x += noise * rng.random_range(-1.0..1.0);
+            }
+            s.q.push(q);
+            s.qd.push(qd);
+            s.qdd.push(qdd);
+            s.u.push(u);
+        }
+        s
+    }
+
+    proptest! {
+        #![proptest_config(proptest_config::config("regressor_identify", 12))]
+
+        /// Noise-free data recovers β to 1e-9 of its scale (the stacked regressor's
+        /// condition number, below 1e5 for random states, times the 1e-15 of the data).
+        #[test]
+        fn noise_free_data_recovers_the_base_parameters(model in robot_strategies::robot_with(1..=4)) {
+            let bp = base_parameters(&model, 30, 3).unwrap();
+            let est = identify(&model, &bp, &samples(&model, 40, 0.0, 11), "<test>").unwrap();
+            let scale = bp.beta.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+            for (x, y) in est.beta.iter().zip(&bp.beta) {
+                prop_assert!((x - y).abs() <= 1e-9 * scale, "{} vs {} (cond {})", x, y, est.condition);
+            }
+            prop_assert!(est.relative_residual < 1e-10);
+        }
+
+        /// With noise of amplitude σ the residual is of the order of σ and the estimate
+        /// error at most about cond · σ / (RMS of u): it degrades gracefully.
+        #[test]
+        fn noisy_data_degrades_gracefully(model in robot_strategies::robot_with(1..=3)) {
+            let bp = base_parameters(&model, 30, 3).unwrap();
+            let clean = samples(&model, 200, 0.0, 11);
+            let rms = (clean.u.iter().flatten().map(|x| x * x).sum::<f64>()
+                / (clean.u.len() * model.dof()) as f64).sqrt();
+            prop_assume!(rms > 1e-6);
+            let sigma = 1e-3 * rms;
+            let est = identify(&model, &bp, &samples(&model, 200, sigma, 11), "<test>").unwrap();
+            // Uniform noise on [−σ, σ] has RMS σ/√3; the fit removes a little of it.
+            prop_assert!(est.residual_rms < sigma && est.residual_rms > 0.3 * sigma / 3f64.sqrt(),
+                "residual {} for sigma {}", est.residual_rms, sigma);
+            let scale = bp.beta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let err = est.beta.iter().zip(&bp.beta).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+            prop_assert!(err <= 10.0 * est.condition * 1e-3 * scale.max(rms),
+                "error {} cond {}", err, est.condition);
+        }
+    }
+
+    /// The CSV format: columns in any order, `qdd` optional (central differences), a
+    /// missing column is a one-line error naming the file and the column.
+    #[test]
+    fn csv_samples_are_read_and_checked() {
+        let text = "t,qd1,q1,u1,E\n0,1,0,0.5,9\n0.5,2,0.1,0.5,9\n1,4,0.2,0.5,9\n";
+        let s = read_samples(text, "run.csv", 1).unwrap();
+        assert_eq!(s.q.len(), 3);
+        // Central difference in the middle, one-sided at the ends (computed by hand).
+        assert_eq!(s.qdd[1][0], (4.0 - 1.0) / 1.0);
+        assert_eq!(s.qdd[0][0], (2.0 - 1.0) / 0.5);
+        let e = read_samples(text, "run.csv", 2).unwrap_err().to_string();
+        assert!(
+            e.starts_with("run.csv:") && e.contains("q2") && !e.contains('\n'),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn identify_cli_reads_a_csv_and_rejects_bad_data() {
+    use dynbook::dynamics::{Data, rnea};
+    use rand::SeedableRng;
+    let dir = tempfile::tempdir().unwrap();
+    let model = load("rr_planar.toml").numeric(&Default::default()).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let mut data = Data::new(&model);
+    let mut csv = String::from("t,q1,q2,qd1,qd2,qdd1,qdd2,u1,u2\n");
+    for i in 0..50 {
+        let (q, qd, qdd) = dynbook::regressor::numeric::random_state(&mut rng, 2);
+        let u = rnea(&model, &mut data, &q, &qd, &qdd).clone();
+        let row: Vec<String> = [q, qd, qdd, u.as_slice().to_vec()]
+            .concat()
+            .iter()
+            .map(|x| format!("{x:e}"))
+            .collect();
+        csv.push_str(&format!("{i},{}\n", row.join(",")));
+    }
+    let path = dir.path().join("run.csv");
+    std::fs::write(&path, csv).unwrap();
+    let v = json_of(&[
+        "identify",
+        "robots/rr_planar.toml",
+        "--data",
+        path.to_str().unwrap(),
+        "--json",
+    ]);
+    let base = v["base"].as_array().unwrap();
+    assert_eq!(base.len(), 6);
+    for b in base {
+        let (e, m) = (
+            b["estimate"].as_f64().unwrap(),
+            b["model"].as_f64().unwrap(),
+        );
+        assert!((e - m).abs() <= 1e-9 * (1.0 + m.abs()), "{b}");
+    }
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "t,q1\n0,1\n").unwrap();
+    let o = dynbook(&[
+        "identify",
+        "robots/rr_planar.toml",
+        "--data",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("bad.csv") && err.contains("q2") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
 }

@@ -19,6 +19,7 @@ mod exercise;
 mod expr;
 mod grade;
 mod homework;
+mod identify;
 mod inverse;
 mod learn;
 mod preprocessor;
@@ -102,6 +103,7 @@ enum Command {
     Exercise(exercise::Args),
     Grade(grade::Args),
     Regressor(regressor::Args),
+    Identify(identify::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
@@ -141,6 +143,7 @@ pub fn main() -> ExitCode {
         Command::Exercise(args) => exercise::run(args),
         Command::Grade(args) => grade::run(args),
         Command::Regressor(args) => regressor::run(args),
+        Command::Identify(args) => identify::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {

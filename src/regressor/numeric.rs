@@ -94,6 +94,28 @@ fn with_link(model: &mut NumericModel, i: usize, pi: &[f64; 10]) {
 
 const UNIT: [f64; 10] = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 1.0];
 
+/// The model with the reference parameters π⁰ on every link and no rotors.
+fn reference_model(model: &NumericModel) -> NumericModel {
+    let mut reference = model.clone();
+    for i in 0..model.links.len() {
+        with_link(&mut reference, i, &UNIT);
+    }
+    for j in reference.joints.iter_mut() {
+        j.rotor_inertia = 0.0;
+    }
+    reference
+}
+
+/// The torques u(π⁰) of the reference parameters at one state: every column of
+/// [`standard_regressor`] is a difference against them, so it carries an absolute rounding
+/// error of a few ε |u(π⁰)|, and W β one of a few ε |u(π⁰)| Σ|β_j|; tolerances use this
+/// scale.
+pub fn reference_torques(model: &NumericModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
+    let reference = reference_model(model);
+    let mut data = Data::new(&reference);
+    rnea(&reference, &mut data, q, qd, qdd).clone()
+}
+
 /// The regressor of the standard parameters at one state: W (N × P) with
 /// u = M q̈ + c + g = W π. Column (i, k) is u(π⁰ + e_k on link i) − u(π⁰) for the reference
 /// parameters π⁰ (unit mass, CoM at the origin, unit inertia on every link): exact by
@@ -209,7 +231,8 @@ const RANK_TOL: f64 = 1e-8;
 
 /// The base parameters of `model` from `samples` random states (seeded by `seed`), checked
 /// at as many fresh states: W_B β must equal RNEA's M q̈ + c + g to 1e-12 relative to the
-/// scale Σ_j |W_Bj β_j| + |u| (both sides are sums of that many rounded products).
+/// scale Σ_j |W_Bj β_j| + |u| + |u(π⁰)| Σ_j |β_j| (both sides are sums of that many
+/// rounded products, and the columns carry the rounding of [`reference_torques`]).
 pub fn base_parameters(
     model: &NumericModel,
     samples: usize,
@@ -259,10 +282,16 @@ pub fn base_parameters(
         DMatrix::zeros(base.len(), 0)
     } else {
         let svd = wb.clone().svd(true, true);
-        let mut k = svd.solve(&wd, 1e-12).map_err(|e| NumericError::Invalid {
-            robot: model.name.clone(),
-            what: format!("grouping relations: {e}"),
-        })?;
+        let solve = |rhs: &DMatrix<f64>| {
+            svd.solve(rhs, 1e-12).map_err(|e| NumericError::Invalid {
+                robot: model.name.clone(),
+                what: format!("grouping relations: {e}"),
+            })
+        };
+        let mut k = solve(&wd)?;
+        // One step of iterative refinement: K += W_B⁺ (W_D − W_B K).
+        let correction = solve(&(&wd - &wb * &k))?;
+        k += correction;
         // Relations are exact small numbers; clear the rounding noise of exact zeros.
         let scale = k.amax().max(1.0);
         k.apply(|x| {

@@ -1,0 +1,100 @@
+//! `dynbook identify`: least-squares estimate of a robot's base parameters from samples.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use dynbook::regressor::identify::{identify, read_samples};
+use dynbook::regressor::numeric::base_parameters;
+use dynbook::robot::Model;
+use serde_json::json;
+
+use super::Outcome;
+
+/// Estimate the base (identifiable) dynamic parameters of a robot from measured samples.
+///
+/// The torques u = M q̈ + c + g are linear in the ten standard parameters of every link
+/// (m, m r_c, and the inertia about the link frame) and the rotor terms I_m n_r²: u = W π.
+/// Only some combinations β of them (the base parameters) are identifiable; they are found
+/// from W at random states (Gautier's method: QR of the stacked regressor), with the
+/// relations printed. The samples then give β̂ = argmin ‖W_B β − u‖ by least squares, with
+/// the condition number of the (column-scaled) stacked regressor and the residual.
+///
+/// The CSV has a header `t,...` and the columns q1..qN, qd1..qdN, u1..uN and, optionally,
+/// qdd1..qddN (without them q̈ is the central difference of q̇); other columns are
+/// ignored. The CSV of `dynbook simulate` is accepted as it is. Friction and tip forces
+/// are not part of the model identified.
+///
+/// Examples:
+///   dynbook simulate robots/rr_planar.toml --out run.csv
+///   dynbook identify robots/rr_planar.toml --data run.csv
+///   dynbook identify robots/rr_planar.toml --data run.csv --json
+#[derive(Debug, clap::Args)]
+#[command(verbatim_doc_comment)]
+pub struct Args {
+    /// The robot file (TOML or URDF).
+    robot: PathBuf,
+    /// The samples (CSV).
+    #[arg(long, value_name = "FILE.csv")]
+    data: PathBuf,
+    /// Random states used to find the base parameters.
+    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(1..=100000))]
+    states: u32,
+    /// Seed of those states.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Machine-readable output.
+    #[arg(long)]
+    json: bool,
+    /// Write to FILE instead of standard output (atomically).
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    let model = Model::load(&args.robot)?;
+    let numeric = model.numeric(&Default::default())?;
+    let file = args.data.display().to_string();
+    let text =
+        std::fs::read_to_string(&args.data).with_context(|| format!("{file}: cannot read"))?;
+    let samples = read_samples(&text, &file, numeric.dof())?;
+    let bp = base_parameters(&numeric, args.states as usize, args.seed)?;
+    let est = identify(&numeric, &bp, &samples, &file)?;
+    let relations = bp.relations_text();
+    let out = if args.json {
+        let mut s = serde_json::to_string_pretty(&json!({
+            "robot": model.name,
+            "base": relations.iter().enumerate().map(|(j, r)| json!({
+                "relation": r,
+                "model": bp.beta[j],
+                "estimate": est.beta[j],
+            })).collect::<Vec<_>>(),
+            "condition": est.condition,
+            "residual_rms": est.residual_rms,
+            "relative_residual": est.relative_residual,
+            "samples": est.samples,
+        }))
+        .context("encoding JSON")?;
+        s.push('\n');
+        s
+    } else {
+        let mut s = format!(
+            "{}: {} base parameters from {} samples\n",
+            model.name,
+            bp.base.len(),
+            est.samples
+        );
+        s.push_str(&format!(
+            "condition number {:.3e}, residual RMS {:.3e}, relative residual {:.3e}\n",
+            est.condition, est.residual_rms, est.relative_residual
+        ));
+        s.push_str("estimate        model           relation\n");
+        for (j, r) in relations.iter().enumerate() {
+            s.push_str(&format!(
+                "{:<15.8e} {:<15.8e} {r}\n",
+                est.beta[j], bp.beta[j]
+            ));
+        }
+        s
+    };
+    super::emit(args.out.as_deref(), &out)
+}

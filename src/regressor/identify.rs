@@ -1,0 +1,160 @@
+//! Least-squares identification of the base parameters from measured samples
+//! (q, q̇, q̈, u): β̂ = argmin ‖W̄_B β − ū‖ over the stacked regressor W̄_B.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::numeric::BaseParameters;
+use crate::robot::NumericModel;
+use crate::sim::TimeSeries;
+
+/// Errors of the identification.
+#[derive(Debug, thiserror::Error)]
+pub enum IdentifyError {
+    #[error("{file}: {rule}")]
+    Data { file: String, rule: String },
+    #[error(
+        "{file}: the stacked regressor is rank deficient ({rank} of {p}): the data does not excite every base parameter"
+    )]
+    Unexcited { file: String, rank: usize, p: usize },
+}
+
+/// Samples of one trajectory, one entry per sample, each of N values.
+#[derive(Debug, Clone, Default)]
+pub struct Samples {
+    pub q: Vec<Vec<f64>>,
+    pub qd: Vec<Vec<f64>>,
+    pub qdd: Vec<Vec<f64>>,
+    pub u: Vec<Vec<f64>>,
+}
+
+/// Reads samples from CSV text (`file` names it in errors): a header `t,...` with the
+/// columns `q1..qN`, `qd1..qdN`, `u1..uN` and optionally `qdd1..qddN` (any order, other
+/// columns ignored, e.g. `T,U,E` of `dynbook simulate`). Without `qdd` columns, q̈ is
+/// the central difference of q̇ over t (one-sided at the ends).
+pub fn read_samples(text: &str, file: &str, n: usize) -> Result<Samples, IdentifyError> {
+    let ts = TimeSeries::from_csv(text, file).map_err(|e| IdentifyError::Data {
+        file: file.to_owned(),
+        rule: e.to_string(),
+    })?;
+    let col = |name: String| -> Result<Option<Vec<f64>>, IdentifyError> {
+        Ok(ts
+            .names
+            .iter()
+            .position(|x| *x == name)
+            .map(|j| ts.column(j)))
+    };
+    let need = |prefix: &str| -> Result<Vec<Vec<f64>>, IdentifyError> {
+        (1..=n)
+            .map(|i| {
+                col(format!("{prefix}{i}"))?.ok_or_else(|| IdentifyError::Data {
+                    file: file.to_owned(),
+                    rule: format!("no column {prefix}{i} (the robot has {n} joints)"),
+                })
+            })
+            .collect()
+    };
+    let (q, qd, u) = (need("q")?, need("qd")?, need("u")?);
+    let m = ts.t.len();
+    let qdd = if col("qdd1".to_owned())?.is_some() {
+        need("qdd")?
+    } else {
+        if m < 2 {
+            return Err(IdentifyError::Data {
+                file: file.to_owned(),
+                rule: "at least two samples are needed to differentiate qd (or give qdd columns)"
+                    .to_owned(),
+            });
+        }
+        qd.iter()
+            .map(|v| {
+                (0..m)
+                    .map(|i| {
+                        let (a, b) = (i.saturating_sub(1), (i + 1).min(m - 1));
+                        (v[b] - v[a]) / (ts.t[b] - ts.t[a])
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let by_sample = |cols: &Vec<Vec<f64>>| -> Vec<Vec<f64>> {
+        (0..m)
+            .map(|s| cols.iter().map(|c| c[s]).collect())
+            .collect()
+    };
+    Ok(Samples {
+        q: by_sample(&q),
+        qd: by_sample(&qd),
+        qdd: by_sample(&qdd),
+        u: by_sample(&u),
+    })
+}
+
+/// The estimate and how well the data determines it.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Estimate {
+    /// β̂, one value per base parameter.
+    pub beta: Vec<f64>,
+    /// σ_max / σ_min of the stacked regressor (after scaling each column to unit norm).
+    pub condition: f64,
+    /// ‖W̄_B β̂ − ū‖ / √(rows): the RMS torque residual.
+    pub residual_rms: f64,
+    /// ‖W̄_B β̂ − ū‖ / ‖ū‖.
+    pub relative_residual: f64,
+    pub samples: usize,
+}
+
+/// β̂ = argmin ‖W̄_B β − ū‖₂ (Gautier's least squares), by the SVD of the stacked
+/// regressor with columns scaled to unit norm (so that the condition number measures the
+/// excitation, not the units). Sizes: every sample has N values.
+pub fn identify(
+    model: &NumericModel,
+    base: &BaseParameters,
+    samples: &Samples,
+    file: &str,
+) -> Result<Estimate, IdentifyError> {
+    let n = model.dof();
+    let p = base.base.len();
+    let m = samples.q.len();
+    let mut a = DMatrix::zeros(m * n, p);
+    let mut b = DVector::zeros(m * n);
+    for s in 0..m {
+        let w = base.regressor(model, &samples.q[s], &samples.qd[s], &samples.qdd[s]);
+        a.rows_mut(s * n, n).copy_from(&w);
+        for k in 0..n {
+            b[s * n + k] = samples.u[s][k];
+        }
+    }
+    let scale: Vec<f64> = (0..p)
+        .map(|j| {
+            let c = a.column(j).norm();
+            if c > 0.0 { c } else { 1.0 }
+        })
+        .collect();
+    let mut scaled = a.clone();
+    for (j, sc) in scale.iter().enumerate() {
+        scaled.column_mut(j).scale_mut(1.0 / sc);
+    }
+    let svd = scaled.svd(true, true);
+    let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
+    if smin.is_nan() || smin <= 1e-12 * smax {
+        let rank = svd.rank(1e-12 * smax);
+        return Err(IdentifyError::Unexcited {
+            file: file.to_owned(),
+            rank,
+            p,
+        });
+    }
+    let x = svd.solve(&b, 0.0).map_err(|e| IdentifyError::Data {
+        file: file.to_owned(),
+        rule: e.to_string(),
+    })?;
+    let beta: Vec<f64> = (0..p).map(|j| x[j] / scale[j]).collect();
+    let r = &a * DVector::from_vec(beta.clone()) - &b;
+    Ok(Estimate {
+        beta,
+        condition: smax / smin,
+        residual_rms: r.norm() / ((m * n).max(1) as f64).sqrt(),
+        relative_residual: r.norm() / b.norm().max(f64::MIN_POSITIVE),
+        samples: m,
+    })
+}
