@@ -30,5 +30,35 @@ fn bench_regressor(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, bench_regressor);
+/// Identification of the 7-DoF Panda (numeric) from 10,000 samples of its own torques,
+/// the base parameters found once beforehand (also measured).
+fn bench_identify(c: &mut Criterion) {
+    use dynbook::dynamics::{Data, rnea};
+    use dynbook::regressor::identify::{Samples, identify};
+    use dynbook::regressor::numeric::{base_parameters, random_state};
+    use rand::SeedableRng;
+    let model = load("panda.toml").numeric(&Default::default()).unwrap();
+    let bp = base_parameters(&model, 60, 1).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut data = Data::new(&model);
+    let mut s = Samples::default();
+    for _ in 0..10_000 {
+        let (q, qd, qdd) = random_state(&mut rng, model.dof());
+        s.u.push(rnea(&model, &mut data, &q, &qd, &qdd).as_slice().to_vec());
+        s.q.push(q);
+        s.qd.push(qd);
+        s.qdd.push(qdd);
+    }
+    let mut group = c.benchmark_group("identify");
+    group.sample_size(10);
+    group.bench_function("panda base parameters (60 states)", |b| {
+        b.iter(|| base_parameters(&model, 60, 1).unwrap())
+    });
+    group.bench_function("panda from 10000 samples", |b| {
+        b.iter(|| identify(&model, &bp, &s, "bench").unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_regressor, bench_identify);
 criterion_main!(benches);

@@ -124,6 +124,14 @@ pub fn identify(
             b[s * n + k] = samples.u[s][k];
         }
     }
+    if b.amax() == 0.0 {
+        return Err(IdentifyError::Data {
+            file: file.to_owned(),
+            rule: "every torque u is zero: a free motion fits beta = 0 (and every multiple of \
+                   the true beta) exactly, so it determines nothing; record an excited motion"
+                .to_owned(),
+        });
+    }
     let scale: Vec<f64> = (0..p)
         .map(|j| {
             let c = a.column(j).norm();

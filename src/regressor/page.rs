@@ -136,7 +136,7 @@ pub fn page(model: &Model, derived: &Derived, r: &Regressor) -> Page {
             .collect();
         let why = format!(
             "$a_{{{jj}}}$ is the coefficient of ${}$ in $u_{{{}}}${scale}. It groups the \
-             parameters of {}; it multiplies the column $Y_{{\\cdot {jj}}}$ shown on the right.",
+             parameters of {}; it multiplies the column $Y_{{\\cdot {jj}}}$ of the regressor.",
             state_latex(&pv.state),
             pv.joint,
             if grouped.is_empty() {
@@ -146,15 +146,16 @@ pub fn page(model: &Model, derived: &Derived, r: &Regressor) -> Page {
             },
             jj = j + 1,
         );
-        page.step(
-            format!(
-                "a_{{{}}} = {}, \\qquad Y_{{\\cdot {}}} = {col}",
-                j + 1,
-                latex(aj),
-                j + 1
-            ),
-            why,
-        );
+        // a_j broken at top-level signs when long, and its column on a row of its own.
+        let lhs = format!("a_{{{}}}", j + 1);
+        let eq = tex::equation(&lhs, &latex(aj));
+        let mut rows = if eq.aligned {
+            eq.rows
+        } else {
+            vec![format!("{lhs} = {{}} & {}", latex(aj))]
+        };
+        rows.push(format!("Y_{{\\cdot {}}} = {{}} & {col}", j + 1));
+        page.step(crate::page::Display::aligned(rows), why);
     }
     // Parameters of the file that no coefficient contains.
     let used: BTreeSet<String> = par.a.iter().flat_map(params_of).collect();
