@@ -19,9 +19,11 @@ mod exercise;
 mod expr;
 mod grade;
 mod homework;
+mod identify;
 mod inverse;
 mod learn;
 mod preprocessor;
+mod regressor;
 mod simulate;
 
 /// dynbook: the Lagrangian dynamic model of robots as a verified workbook.
@@ -100,6 +102,8 @@ enum Command {
     Learn(learn::Args),
     Exercise(exercise::Args),
     Grade(grade::Args),
+    Regressor(regressor::Args),
+    Identify(identify::Args),
     #[command(name = "mdbook-preprocessor")]
     MdbookPreprocessor(preprocessor::Args),
 }
@@ -138,6 +142,8 @@ pub fn main() -> ExitCode {
         Command::Learn(args) => learn::run(args),
         Command::Exercise(args) => exercise::run(args),
         Command::Grade(args) => grade::run(args),
+        Command::Regressor(args) => regressor::run(args),
+        Command::Identify(args) => identify::run(args),
         Command::MdbookPreprocessor(args) => preprocessor::run(args),
     };
     match result {
