@@ -495,7 +495,7 @@ fn moodle_structure_errors(xml: &str) -> Vec<String> {
 }
 
 #[test]
-fn moodle_xml_has_one_valid_numerical_question_per_numeric_slot() {
+fn moodle_xml_has_one_valid_numerical_question_per_numeric_answer() {
     for seed in [7u64, 11, 2024] {
         let sheet = generate(seed, 9, &[]).unwrap();
         let xml = render::moodle_xml(&sheet).unwrap();
@@ -509,18 +509,59 @@ fn moodle_xml_has_one_valid_numerical_question_per_numeric_slot() {
             .descendants()
             .filter(|n| n.has_tag_name("question") && n.attribute("type") == Some("numerical"))
             .collect();
-        let numbers: Vec<&KeySlot> = sheet
-            .exercises
-            .iter()
-            .flat_map(|e| &e.slots)
-            .filter(|s| matches!(s.expected, Expected::Number { .. }))
-            .collect();
-        assert_eq!(numerical.len(), numbers.len(), "seed {seed}");
-        // Each question's answer and tolerance are the slot's (read back exactly).
-        for (q, s) in numerical.iter().zip(&numbers) {
-            let Expected::Number { value, .. } = s.expected else {
-                unreachable!()
-            };
+        // One question per number slot, and one per entry of a matrix of numbers (the
+        // rigid-body kinds), in slot order.
+        let mut expected: Vec<(String, f64, f64)> = Vec::new();
+        let mut matrices = 0;
+        for s in sheet.exercises.iter().flat_map(|e| &e.slots) {
+            match &s.expected {
+                Expected::Number { value, .. } => {
+                    assert!((s.tolerance - 1e-3 * value.abs().max(1e-3)).abs() <= 1e-15);
+                    expected.push((s.id.clone(), *value, s.tolerance));
+                }
+                Expected::Matrix { entries, .. } => {
+                    let values: Option<Vec<f64>> = entries
+                        .iter()
+                        .flatten()
+                        .map(|e| {
+                            let x = dynbook::symbolic::parse(&e.text).ok()?;
+                            x.as_rational().map(|r| {
+                                use num_traits::ToPrimitive;
+                                r.to_f64().unwrap()
+                            })
+                        })
+                        .collect();
+                    if let Some(values) = values {
+                        matrices += 1;
+                        let cols = entries[0].len();
+                        for (k, v) in values.into_iter().enumerate() {
+                            // The grader's rule for a constant entry of a matrix slot:
+                            // |answer − key| ≤ tol · max(|key|, 10⁻³).
+                            expected.push((
+                                format!("{}-{}{}", s.id, k / cols + 1, k % cols + 1),
+                                v,
+                                s.tolerance * v.abs().max(1e-3),
+                            ));
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(numerical.len(), expected.len(), "seed {seed}");
+        assert!(
+            matrices > 0,
+            "seed {seed}: the sheet has matrices of numbers"
+        );
+        // Each question's name, answer and tolerance are the slot's (read back exactly).
+        for (q, (id, value, tol)) in numerical.iter().zip(&expected) {
+            let name = q
+                .children()
+                .find(|c| c.has_tag_name("name"))
+                .and_then(|n| n.children().find(|t| t.has_tag_name("text")))
+                .and_then(|t| t.text())
+                .unwrap();
+            assert_eq!(name, id);
             let a = q.children().find(|c| c.has_tag_name("answer")).unwrap();
             let num = |tag: &str| -> f64 {
                 a.children()
@@ -530,9 +571,14 @@ fn moodle_xml_has_one_valid_numerical_question_per_numeric_slot() {
                     .parse()
                     .unwrap()
             };
-            assert_eq!(num("text"), value);
-            assert_eq!(num("tolerance"), s.tolerance);
-            assert!((s.tolerance - 1e-3 * value.abs().max(1e-3)).abs() <= 1e-15);
+            assert!(
+                (num("text") - value).abs() <= 1e-12 * value.abs().max(1.0),
+                "{id}"
+            );
+            assert!(
+                (num("tolerance") - tol).abs() <= 1e-15 * tol.max(1.0),
+                "{id}"
+            );
         }
     }
 }

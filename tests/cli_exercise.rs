@@ -190,11 +190,39 @@ fn exercise_writes_six_identical_files_per_seed_and_they_are_valid() {
         std::fs::read(a.path().join("key.json")).unwrap(),
         std::fs::read(c.path().join("key.json")).unwrap()
     );
-    // Moodle: well-formed, one numerical question per numeric slot.
+    // Moodle: well-formed, one numerical question per numeric answer.
     let key: Value =
         serde_json::from_str(&std::fs::read_to_string(a.path().join("key.json")).unwrap()).unwrap();
     let slots = key["slots"].as_array().unwrap();
-    let numeric = slots.iter().filter(|s| s["type"] == "number").count();
+    // A number slot is one question; a matrix of numbers (the rigid-body kinds: every
+    // entry a decimal) one question per entry.
+    let is_number = |t: &str| {
+        t.trim_start_matches('-').parse::<f64>().is_ok()
+            || t.contains('/')
+                && t.split('/')
+                    .all(|x| x.trim_start_matches('-').parse::<f64>().is_ok())
+    };
+    let numeric: usize = slots
+        .iter()
+        .map(|s| match s["type"].as_str() {
+            Some("number") => 1,
+            Some("matrix") => {
+                let entries: Vec<&str> = s["entries"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .flat_map(|r| r.as_array().unwrap())
+                    .map(|e| e["text"].as_str().unwrap())
+                    .collect();
+                if entries.iter().all(|t| is_number(t)) {
+                    entries.len()
+                } else {
+                    0
+                }
+            }
+            _ => 0,
+        })
+        .sum();
     assert!(numeric > 3);
     for s in slots {
         assert!(s["id"].is_string() && s["kind"].is_string() && s["tolerance"].is_number());

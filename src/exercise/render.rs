@@ -3,9 +3,10 @@
 
 use serde::Serialize;
 
-use super::{Block, Exercise, Expected, Sheet};
+use super::{Block, Exercise, Expected, KeySlot, Sheet};
 use crate::number::{Style, format};
 use crate::page::{self, Display, Format, Page, Prose, RenderError};
+use crate::symbolic::Expr;
 
 /// An exercise block as a page block: dynbook's own prose, display math, a table.
 fn page_block(b: &Block) -> page::Block {
@@ -192,26 +193,77 @@ struct MoodleQuestion {
 /// slot, with its absolute tolerance. The question text is the exercise statement
 /// (Markdown through pulldown-cmark: HTML with `\(..\)` math for Moodle's MathJax
 /// filter) followed by what the slot asks; every text is XML-escaped.
+/// The numeric answers of a slot as Moodle "numerical" questions: (id, prompt, value, key
+/// text, absolute tolerance). A number slot gives one; a matrix of numbers (the rigid-body
+/// kinds) one per entry, `ID-rc`, with the absolute tolerance the grader applies to that
+/// entry, `tol · max(|value|, 10⁻³)`; symbolic slots give none.
+pub fn numeric_answers(s: &KeySlot) -> Vec<(String, String, f64, String, f64)> {
+    match &s.expected {
+        Expected::Number { value, text, .. } => {
+            vec![(
+                s.id.clone(),
+                s.prompt.clone(),
+                *value,
+                text.clone(),
+                s.tolerance,
+            )]
+        }
+        Expected::Matrix { entries, .. } => {
+            let values: Option<Vec<Vec<f64>>> = entries
+                .iter()
+                .map(|row| {
+                    row.iter()
+                        .map(|e| {
+                            crate::symbolic::parse(&e.text)
+                                .ok()
+                                .filter(Expr::is_constant)
+                                .and_then(|x| {
+                                    x.eval(&crate::symbolic::Point::new(&[], &[], &[])).ok()
+                                })
+                        })
+                        .collect()
+                })
+                .collect();
+            let Some(values) = values else {
+                return Vec::new();
+            };
+            let mut out = Vec::new();
+            for (r, row) in values.iter().enumerate() {
+                for (c, v) in row.iter().enumerate() {
+                    out.push((
+                        format!("{}-{}{}", s.id, r + 1, c + 1),
+                        format!("{}: entry ({}, {})", s.prompt, r + 1, c + 1),
+                        *v,
+                        entries[r][c].text.clone(),
+                        s.tolerance * v.abs().max(1e-3),
+                    ));
+                }
+            }
+            out
+        }
+        _ => Vec::new(),
+    }
+}
+
 pub fn moodle_xml(sheet: &Sheet) -> Result<String, RenderError> {
     let mut questions = Vec::new();
     for e in &sheet.exercises {
         let html = md_to_moodle_html(&statement_markdown(e)?);
         for s in &e.slots {
-            let Expected::Number { value, text, .. } = &s.expected else {
-                continue;
-            };
-            let body = format!(
-                "{html}<p><b>{}</b>: {}</p>",
-                escape_xml(&s.id),
-                escape_xml(&s.prompt)
-            );
-            questions.push(MoodleQuestion {
-                name: escape_xml(&s.id),
-                text: escape_xml(&body),
-                answer: format(*value, Style::RoundTrip),
-                tolerance: format(s.tolerance, Style::RoundTrip),
-                feedback: escape_xml(&format!("key: {text}")),
-            });
+            for (id, prompt, value, text, tolerance) in numeric_answers(s) {
+                let body = format!(
+                    "{html}<p><b>{}</b>: {}</p>",
+                    escape_xml(&id),
+                    escape_xml(&prompt)
+                );
+                questions.push(MoodleQuestion {
+                    name: escape_xml(&id),
+                    text: escape_xml(&body),
+                    answer: format(value, Style::RoundTrip),
+                    tolerance: format(tolerance, Style::RoundTrip),
+                    feedback: escape_xml(&format!("key: {text}")),
+                });
+            }
         }
     }
     let mut ctx = tera::Context::new();
