@@ -650,9 +650,9 @@ fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     }
     for k in 0..n {
         p.step_checked_by(
-            equation(&format!("c_{}", k + 1), &tex(&d.c[k])),
+            equation(&format!("c_{}(q,\\dot q)", k + 1), &tex(&d.c[k])),
             format!(
-                "Centrifugal and Coriolis terms at joint {}: $c_{} = \\dot q^T C_{} \\dot q$.",
+                "Centrifugal and Coriolis terms at joint {}: $c_{}(q,\\dot q) = \\dot q^T C_{}(q) \\dot q$.",
                 k + 1,
                 k + 1,
                 k + 1
@@ -723,7 +723,7 @@ fn euler_lagrange(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     p.step(
         Display::aligned(vec![
             "\\sum_{i,j}\\frac{\\partial m_{kj}}{\\partial q_i}\\dot q_i\\dot q_j &= \\frac12\\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j}\\right)\\dot q_i\\dot q_j".to_owned(),
-            "\\Rightarrow\\quad c_k &= \\sum_{i,j} c_{kij}\\,\\dot q_i\\dot q_j, \\quad c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)".to_owned(),
+            "\\Rightarrow\\quad c_k(q,\\dot q) &= \\sum_{i,j} c_{kij}\\,\\dot q_i\\dot q_j, \\quad c_{kij} = \\frac12\\left(\\frac{\\partial m_{kj}}{\\partial q_i} + \\frac{\\partial m_{ki}}{\\partial q_j} - \\frac{\\partial m_{ij}}{\\partial q_k}\\right)".to_owned(),
         ]),
         "The indices $i$ and $j$ of the double sum are mute: renaming one as the other does not change the sum, so it equals the average of the two orderings. With the $-\\frac12\\partial m_{ij}/\\partial q_k$ term this gives the Christoffel symbols of the first kind, symmetric in $i$ and $j$.",
     );
@@ -743,7 +743,7 @@ fn euler_lagrange(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     } else {
         p.step_checked_by(
             Display::aligned(rows),
-            "The equations of this robot, $\\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} - \\frac{\\partial L}{\\partial q_k} = u_k$; grouped as inertial, centrifugal and Coriolis, and gravity terms they are $\\sum_j m_{kj}\\ddot q_j + c_k + g_k = u_k$, with the entries of the next sections.",
+            "The equations of this robot, $\\frac{d}{dt}\\frac{\\partial L}{\\partial \\dot q_k} - \\frac{\\partial L}{\\partial q_k} = u_k$; grouped as inertial, centrifugal and Coriolis, and gravity terms they are $\\sum_j m_{kj}\\ddot q_j + c_k(q,\\dot q) + g_k(q) = u_k$, with the entries of the next sections.",
             checks.at(Place::EulerLagrange),
         );
     }
@@ -813,7 +813,7 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
             if total_len(s_alt) + total_len(&n_alt) < 700 {
                 p.step_checked_by(
                     format!("S'(q,\\dot q) = {}, \\qquad \\dot M - 2S' = {}", matrix(s_alt), matrix(&n_alt)),
-                    "Another factorization, read off the scalar form $c_k = \\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} - \\frac12\\frac{\\partial m_{ij}}{\\partial q_k}\\right)\\dot q_i\\dot q_j$ before the indices are symmetrized: it gives the same $c = S'\\dot q$, but $\\dot M - 2S'$ is not skew-symmetric. The factorization is not unique, and only the Christoffel one has the structural property.",
+                    "Another factorization, read off the scalar form $c_k(q,\\dot q) = \\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} - \\frac12\\frac{\\partial m_{ij}}{\\partial q_k}\\right)\\dot q_i\\dot q_j$ before the indices are symmetrized: it gives the same $c = S'\\dot q$, but $\\dot M - 2S'$ is not skew-symmetric. The factorization is not unique, and only the Christoffel one has the structural property.",
                     checks.at(Place::AltNotSkew),
                 );
             } else {

@@ -247,6 +247,52 @@ fn validation_errors_name_file_item_and_rule() {
     ));
 }
 
+/// Two links whose mass and CoM distance are the given symbol names.
+fn two_names(mass: &str, com: &str) -> String {
+    format!(
+        "name = \"x\"\n[[joints]]\nkind = \"revolute\"\n[[links]]\nmass = \"{mass}\"\ncom = [\"{com}\", 0, 0]\ninertia = {{ shape = \"point\" }}\n"
+    )
+}
+
+#[test]
+fn parameter_names_that_print_alike_are_refused() {
+    // Names that print like the pages' shorthand c_i = cos q_i, s_ij = sin(q_i + q_j), or
+    // a joint variable.
+    for (name, meaning) in [
+        ("c2", "prints as c_2, the pages' shorthand for cos(q_2)"),
+        ("s_12", "prints as s_12, the pages' shorthand for sin(q_1 + q_2)"),
+        ("c123", "for cos(q_1 + q_2 + q_3)"),
+        ("q1", "the joint variable q_1"),
+    ] {
+        let e = err_of(&two_names("m1", name));
+        assert!(
+            e.starts_with(&format!("robots/x.toml: parameter `{name}`: ")) && e.contains(meaning),
+            "{name}: {e}"
+        );
+        assert!(!e.contains('\n'));
+    }
+    // Two names that print alike: both are named.
+    for (a, b, shown) in [
+        ("m1", "m_1", "m_1"),
+        ("I_c2_zz", "I_c2zz", "I_c2,zz"),
+        ("alpha_1", "alpha1", "\\alpha_1"),
+    ] {
+        let e = err_of(&two_names(a, b));
+        let (x, y) = if a < b { (a, b) } else { (b, a) };
+        assert_eq!(
+            e,
+            format!("robots/x.toml: parameters `{x}` and `{y}`: both print as {shown}; rename one of them")
+        );
+    }
+    // Names that only look similar in plain text are fine: c_x, cs2, s, sc1, m12 with m1.
+    for (a, b) in [("c_x", "d_c1"), ("cs2", "s"), ("m12", "m1"), ("sc1", "l1")] {
+        assert!(
+            Model::from_toml_str(&two_names(a, b), "robots/x.toml").is_ok(),
+            "{a}, {b}"
+        );
+    }
+}
+
 // ---------------------------------------------------------------- URDF vs Pinocchio
 
 fn json_matrix(v: &serde_json::Value) -> DMatrix<f64> {

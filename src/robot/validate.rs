@@ -27,8 +27,67 @@ pub(crate) fn validate_model(model: &Model) -> Result<(), ModelError> {
             ),
         ));
     }
+    check_names(model)?;
     if model.symbols().iter().all(|s| model.values.contains_key(s)) {
         model.numeric(&BTreeMap::new())?;
+    }
+    Ok(())
+}
+
+/// What a parameter name looks like on a page: its LaTeX without braces and `\mathrm`
+/// (`I_c2zz` → `I_c2,zz`, `m_1` and `m1` → `m_1`).
+fn printed(name: &str) -> String {
+    crate::symbolic::param_latex(name)
+        .replace("\\mathrm", "")
+        .replace(['{', '}'], "")
+}
+
+/// The page's shorthand a printed name would be mistaken for: `c_2` (cos q_2), `s_12`
+/// (sin(q_1 + q_2)) or a joint variable `q_3`.
+fn shorthand(printed: &str) -> Option<&'static str> {
+    let (base, sub) = printed.split_once('_')?;
+    if sub.is_empty() || !sub.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    match base {
+        "c" => Some("cos"),
+        "s" => Some("sin"),
+        "q" => Some("joint variable"),
+        _ => None,
+    }
+}
+
+/// Parameter names must print unambiguously: not like the trigonometric shorthand of
+/// the pages (`c2` would read as cos q_2), and no two alike (`m1` and `m_1` both print
+/// as m_1). Both are refused when the file is read, naming the parameters.
+fn check_names(model: &Model) -> Result<(), ModelError> {
+    let file = &model.source;
+    let mut seen: BTreeMap<String, String> = BTreeMap::new();
+    for name in model.symbols() {
+        let shown = printed(&name);
+        if let Some(what) = shorthand(&shown) {
+            let joints = &shown[2..];
+            let meaning = match what {
+                "joint variable" => format!("the joint variable q_{joints}"),
+                f => {
+                    let angles: Vec<String> = joints.chars().map(|d| format!("q_{d}")).collect();
+                    format!("the pages' shorthand for {f}({})", angles.join(" + "))
+                }
+            };
+            return Err(ModelError::invalid(
+                file,
+                format!("parameter `{name}`"),
+                format!("prints as {shown}, {meaning}; choose another name (e.g. `{name}x`)"),
+            ));
+        }
+        if let Some(other) = seen.get(&shown) {
+            return Err(ModelError::invalid(
+                file,
+                format!("parameters `{other}` and `{name}`"),
+                format!("both print as {shown}; rename one of them"),
+            ));
+        }
+        seen.insert(shown, name);
     }
     Ok(())
 }

@@ -66,6 +66,12 @@ pub use parse::{ParseError, parse, parse_within};
 pub use split::{AtomName, Monomial};
 pub use trig::PiMultiple;
 
+/// How a parameter name prints in LaTeX: `I_c2zz` → `I_{c2,zz}`, `m2` → `m_2`,
+/// `theta` → `\theta` (the notation of the course notes).
+pub fn param_latex(name: &str) -> String {
+    print::latex_param(name)
+}
+
 /// Errors of the symbolic algebra (other than parsing, see [`ParseError`]).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum SymbolicError {

@@ -309,13 +309,23 @@ pub fn entry_lines(name: &str, m: &DMatrix<Expr>, symmetric: bool) -> Vec<Block>
                 continue;
             }
             out.push(Block::Math(format!(
-                "{name}_{{{}}} = {}",
-                entry_sub(m, r, c),
+                "{} = {}",
+                entry_label(name, &entry_sub(m, r, c)),
                 m[(r, c)].to_latex()
             )));
         }
     }
     out
+}
+
+/// The LaTeX name of an entry: `m_{12}`, `g_{2}`, and `c_{2}(q,\dot q)` for the velocity
+/// terms, so that they never read like the shorthand `c_2 = \cos q_2` of the same formula.
+pub fn entry_label(name: &str, sub: &str) -> String {
+    if name == "c" {
+        format!("c_{{{sub}}}(q,\\dot q)")
+    } else {
+        format!("{name}_{{{sub}}}")
+    }
 }
 
 /// The subscript of entry `(r, c)` (0-based): `2` in a vector, `12` in a matrix.

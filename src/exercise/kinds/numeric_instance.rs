@@ -7,7 +7,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::robot::draw_robot;
-use super::{Ctx, Draw, ExerciseKind, Variant, column, entry_sub, number_text};
+use super::{Ctx, Draw, ExerciseKind, Variant, column, entry_label, entry_sub, number_text};
 use crate::dynamics::{Data, NumericModel};
 use crate::exercise::robot::{decimal_text, describe};
 use crate::exercise::verify::{self, Quantity};
@@ -81,7 +81,8 @@ impl ExerciseKind for NumericInstance {
                         ));
                     }
                     solution.push(Block::Math(format!(
-                        "{name}_{{{sub}}} = {} \\approx {}",
+                        "{} = {} \\approx {}",
+                        entry_label(name, &sub),
                         m[(r, c)].to_latex(),
                         number_text(v)
                     )));
@@ -222,7 +223,7 @@ fn christoffel_route(
             }
         });
         out.push(Block::Math(format!(
-            "C_{{{}}}(q) \\approx {m}, \\qquad c_{{{}}} = \\dot q^T C_{{{}}}\\,\\dot q \\approx {}",
+            "C_{{{}}}(q) \\approx {m}, \\qquad c_{{{}}}(q,\\dot q) = \\dot q^T C_{{{}}}\\,\\dot q \\approx {}",
             k + 1,
             k + 1,
             k + 1,
