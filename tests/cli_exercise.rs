@@ -3,6 +3,9 @@
 //! question per numeric slot whose text is HTML without Markdown, grading and its
 //! errors (exit 2, one line).
 
+#[path = "common/decimalize.rs"]
+mod decimalize;
+use decimalize::decimalize;
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -392,9 +395,40 @@ fn non_blank(s: &str) -> Vec<&str> {
     s.lines().filter(|l| !l.trim().is_empty()).collect()
 }
 
+#[test]
+fn old_snapshots_are_decimalized_by_the_rule_only() {
+    assert_eq!(decimalize("-\\frac{981}{100} c_2"), "-9.81 c_2");
+    assert_eq!(decimalize("\"\\\\frac{24}{25}\""), "\"0.96\"");
+    assert_eq!(
+        decimalize("\\frac{1}{2} m + \\frac{1}{75}"),
+        "\\frac{1}{2} m + \\frac{1}{75}"
+    );
+    assert_eq!(
+        decimalize("69/200*m1 + 1/2*m2 + pi/2 + q_1/5"),
+        "0.345*m1 + 1/2*m2 + pi/2 + q_1/5"
+    );
+}
+
+/// A key answer is listed as `$latex$ (`text`)`, or as `$text$` alone when the two are
+/// the same, which decimals made common (issue 11): old lines mapped to that form.
+fn same_key_once(s: &str) -> String {
+    s.lines()
+        .map(|l| {
+            if let Some((head, tail)) = l.split_once(": $")
+                && let Some((math, text)) = tail.split_once("$ (`")
+                && text.strip_suffix("`)") == Some(math)
+            {
+                return format!("{head}: ${math}$\n");
+            }
+            format!("{l}\n")
+        })
+        .collect()
+}
+
 fn snapshot_differs(name: &str, got: &str) -> Option<String> {
     let path = format!("{}/tests/snapshots/{name}", env!("CARGO_MANIFEST_DIR"));
-    let want = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let want =
+        decimalize(&std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}")));
     if got == want {
         return None;
     }
@@ -411,6 +445,29 @@ fn snapshot_differs(name: &str, got: &str) -> Option<String> {
     ))
 }
 
+/// Issue 11: the velocity terms are labelled c_k(q, q̇) so that they never read like the
+/// shorthand c_k = cos q_k; mapped back to the old labels, so every other byte is compared.
+fn old_velocity_labels(s: &str) -> String {
+    let mut s = s.to_owned();
+    for k in 1..=9 {
+        for (new, old) in [
+            (
+                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
+                format!("c_{k} = \\dot q^T C_{k} \\dot q"),
+            ),
+            (format!("c_{k}(q,\\dot q) ="), format!("c_{k} =")),
+            (format!("c_{{{k}}}(q,\\dot q) ="), format!("c_{{{k}}} =")),
+            (
+                format!("c_{{{k}}}(q,\\dot q) = \\dot q^T"),
+                format!("c_{{{k}}} = \\dot q^T"),
+            ),
+        ] {
+            s = s.replace(&new, &old);
+        }
+    }
+    s
+}
+
 #[test]
 fn sheets_and_keys_keep_their_snapshot_content() {
     // Seed 7 with 9 exercises has every kind once; seed 11 with 18 has every kind twice.
@@ -419,7 +476,7 @@ fn sheets_and_keys_keep_their_snapshot_content() {
         let o = exercise(d.path(), seed, &["--count", count]);
         assert!(o.status.success(), "{}", err(&o));
         for f in SNAPSHOT_FILES {
-            let got = std::fs::read_to_string(d.path().join(f)).unwrap();
+            let got = old_velocity_labels(&std::fs::read_to_string(d.path().join(f)).unwrap());
             // Issue 12: the Q3 slot's prompt names (M⁻¹)_21, not m_12; mapped back so that
             // every other byte is still compared.
             let got = got.replace(
@@ -434,11 +491,13 @@ fn sheets_and_keys_keep_their_snapshot_content() {
             }
         }
         let snap = |f: &str| {
-            std::fs::read_to_string(format!(
-                "{}/tests/snapshots/exercise-seed{seed}-{f}",
-                env!("CARGO_MANIFEST_DIR")
-            ))
-            .unwrap()
+            decimalize(
+                &std::fs::read_to_string(format!(
+                    "{}/tests/snapshots/exercise-seed{seed}-{f}",
+                    env!("CARGO_MANIFEST_DIR")
+                ))
+                .unwrap(),
+            )
         };
         let got_sheet = std::fs::read_to_string(d.path().join("sheet.md")).unwrap();
         // Issue 15: the sheet says how many significant digits are needed.
@@ -449,11 +508,11 @@ fn sheets_and_keys_keep_their_snapshot_content() {
             "i.e. is $(M^{-1})_{21} \\neq 0$?",
         );
         assert_eq!(non_blank(&got_sheet), non_blank(&want_sheet), "seed {seed}");
-        let got = std::fs::read_to_string(d.path().join("solutions.md"))
-            .unwrap()
-            .replace(ISSUE15_TOLERANCE_NOTE, "");
+        let got =
+            old_velocity_labels(&std::fs::read_to_string(d.path().join("solutions.md")).unwrap())
+                .replace(ISSUE15_TOLERANCE_NOTE, "");
         // Issue 12: Q3 through M⁻¹ (statement and answer reworded).
-        let want = snap("solutions.md")
+        let want = same_key_once(&snap("solutions.md"))
             .replace(
                 "i.e. is $m_{12} \\neq 0$?",
                 "i.e. is $(M^{-1})_{21} \\neq 0$?",
@@ -492,7 +551,7 @@ fn a_changed_sheet_is_caught_by_the_snapshot_comparison() {
     // The comparison itself must be able to fail: one changed character is reported.
     let name = "exercise-seed7-key.json";
     let path = format!("{}/tests/snapshots/{name}", env!("CARGO_MANIFEST_DIR"));
-    let mut text = std::fs::read_to_string(path).unwrap();
+    let mut text = decimalize(&std::fs::read_to_string(path).unwrap());
     assert!(snapshot_differs(name, &text).is_none());
     text = text.replacen("\"e1-", "\"e2-", 1);
     assert!(snapshot_differs(name, &text).unwrap().contains("line"));

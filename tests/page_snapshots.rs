@@ -11,6 +11,9 @@
 //! the new page in the same order (step numbers aside), every old check is still shown,
 //! and the JSON keeps every old value and check.
 
+#[path = "common/decimalize.rs"]
+mod decimalize;
+use decimalize::decimalize;
 use std::process::Command;
 
 fn dynbook(args: &[&str]) -> String {
@@ -29,7 +32,7 @@ fn dynbook(args: &[&str]) -> String {
 
 fn snapshot(name: &str) -> String {
     let path = format!("{}/tests/snapshots/{name}", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+    decimalize(&std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}")))
 }
 
 fn assert_same(name: &str, got: &str) {
@@ -81,6 +84,9 @@ fn without_step_number(line: &str) -> String {
 
 /// Old lines reworded on purpose, each with the reason.
 const REWORDED: &[&str] = &[
+    // Issue 11: c_k(q, q̇) in the scalar form of S' makes the TeX paragraph wrap elsewhere.
+    "Another factorization, read off the scalar form \\(c_k",
+    "indices are symmetrized: it gives the same",
     // Issue 12: "positive definite for every q" is now worded as what was verified.
     "The robot inertia matrix: symmetric and positive definite for every $q$.",
     "The robot inertia matrix: symmetric and positive definite for every \\(q\\).",
@@ -126,6 +132,33 @@ fn pr_as_snapshotted() -> (tempfile::TempDir, String) {
     (dir, path)
 }
 
+/// Issue 11: the velocity terms are labelled c_k(q, q̇) so that they never read like the
+/// shorthand c_k = cos q_k; mapped back to the old labels, so every other byte is compared.
+fn old_velocity_labels(s: &str) -> String {
+    let mut s = s.to_owned();
+    for k in 1..=9 {
+        for (new, old) in [
+            (
+                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
+                format!("c_{k} = \\dot q^T C_{k} \\dot q"),
+            ),
+            (format!("c_{k}(q,\\dot q) ="), format!("c_{k} =")),
+            (
+                "c_k(q,\\dot q) = \\sum_{i,j}\\left(".to_owned(),
+                "c_k = \\sum_{i,j}\\left(".to_owned(),
+            ),
+            (format!("c_{{{k}}}(q,\\dot q) ="), format!("c_{{{k}}} =")),
+            (
+                format!("c_{{{k}}}(q,\\dot q) = \\dot q^T"),
+                format!("c_{{{k}}} = \\dot q^T"),
+            ),
+        ] {
+            s = s.replace(&new, &old);
+        }
+    }
+    s
+}
+
 #[test]
 fn pr_robot_page_keeps_its_layout_and_every_check() {
     let (_dir, pr) = pr_as_snapshotted();
@@ -141,7 +174,7 @@ fn pr_robot_page_keeps_its_layout_and_every_check() {
         assert!(got_checks.contains(c), "JSON check dropped: {c}");
     }
     for format in ["md", "tex"] {
-        let got = dynbook(&["derive", pr, "--format", format]);
+        let got = old_velocity_labels(&dynbook(&["derive", pr, "--format", format]));
         let want = snapshot(&format!("derive-pr.{format}"));
         let (got_layout, got_checks, got_summary) = split_checks(&got);
         let (want_layout, want_checks, _) = split_checks(&want);

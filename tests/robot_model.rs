@@ -260,7 +260,10 @@ fn parameter_names_that_print_alike_are_refused() {
     // a joint variable.
     for (name, meaning) in [
         ("c2", "prints as c_2, the pages' shorthand for cos(q_2)"),
-        ("s_12", "prints as s_12, the pages' shorthand for sin(q_1 + q_2)"),
+        (
+            "s_12",
+            "prints as s_12, the pages' shorthand for sin(q_1 + q_2)",
+        ),
         ("c123", "for cos(q_1 + q_2 + q_3)"),
         ("q1", "the joint variable q_1"),
     ] {
@@ -281,7 +284,9 @@ fn parameter_names_that_print_alike_are_refused() {
         let (x, y) = if a < b { (a, b) } else { (b, a) };
         assert_eq!(
             e,
-            format!("robots/x.toml: parameters `{x}` and `{y}`: both print as {shown}; rename one of them")
+            format!(
+                "robots/x.toml: parameters `{x}` and `{y}`: both print as {shown}; rename one of them"
+            )
         );
     }
     // Names that only look similar in plain text are fine: c_x, cs2, s, sc1, m12 with m1.

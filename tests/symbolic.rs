@@ -708,3 +708,83 @@ fn naive_reference_catches_missing_sine_rule() {
     assert_eq!(to_ref(&(&a * &b)), want);
     assert_ne!(to_ref(&a.mul_without_sine_reduction(&b)), want);
 }
+
+// ------------------------------------------------- decimals and rounded coefficients
+
+/// The coefficient `n / (2^a 5^b)` times `m1`.
+fn decimal_term(n: i64, a: u32, b: u32) -> Expr {
+    Expr::ratio(n, 2i64.pow(a) * 5i64.pow(b)) * Expr::param("m1")
+}
+
+/// The check of a rounded expression: at the point, the printed (rounded) value is
+/// within `½·10^(1−digits)` of the sum of the absolute values of the exact terms. The
+/// slack `1e-12 · scale` covers the f64 evaluation of both sides (a few ulps per term).
+fn within_rounding_bound(exact: &Expr, printed: &Expr, digits: u32, p: &Point) -> bool {
+    let (x, y) = (exact.eval(p).unwrap(), printed.eval(p).unwrap());
+    let scale = exact.eval_magnitude(p).unwrap();
+    (x - y).abs() <= 0.5 * 10f64.powi(1 - digits as i32) * scale + 1e-12 * (1.0 + scale)
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// A coefficient that came from decimals (denominator 2^a 5^b with b ≥ 1) prints as
+    /// an exact decimal in text and LaTeX, and reads back as the same value; Rust's own
+    /// f64 parser, an independent route, reads the same number.
+    #[test]
+    fn decimals_print_as_decimals(n in -100000i64..100000, a in 0u32..6, b in 1u32..6) {
+        prop_assume!(n % 5 != 0);
+        let e = decimal_term(n, a, b);
+        let text = e.to_text();
+        let coeff = text.strip_suffix("*m1").unwrap_or(&text);
+        let exact = n as f64 / (2f64.powi(a as i32) * 5f64.powi(b as i32));
+        prop_assert!(coeff.contains('.') || exact.fract() == 0.0, "{text}");
+        prop_assert!(!coeff.contains('/'), "{text}");
+        let read: f64 = coeff.parse().unwrap();
+        prop_assert!((read - exact).abs() <= 1e-15 * exact.abs(), "{coeff} vs {exact}");
+        prop_assert_eq!(parse(&text).unwrap(), e.clone());
+        prop_assert_eq!(parse(&e.to_display_text()).unwrap(), e.clone());
+        prop_assert!(!e.to_latex().contains("\\frac"), "{}", e.to_latex());
+    }
+
+    /// Fractions of the formulas keep their form: halves, quarters, thirds, twelfths.
+    #[test]
+    fn other_fractions_stay_fractions(n in 1i64..1000, d in prop::sample::select(vec![2i64, 4, 8, 3, 12, 6, 7])) {
+        prop_assume!(n % d != 0);
+        let e = Expr::ratio(n, d) * Expr::param("m1");
+        prop_assert!(e.to_text().contains('/'), "{}", e.to_text());
+        prop_assert!(e.to_latex().contains("\\frac"), "{}", e.to_latex());
+    }
+
+    /// Rounded coefficients stay within the stated bound at random points, for random
+    /// expressions with random rational coefficients.
+    #[test]
+    fn rounded_coefficients_stay_within_the_bound(e in expr(), k in 1i64..1000, p in point(), digits in 1u32..9) {
+        let e = &e * &Expr::ratio(k, 7);
+        let r = e.round_coefficients(digits);
+        nf(&r);
+        prop_assert!(within_rounding_bound(&e, &r, digits, &p));
+        prop_assert!(r.n_terms() <= e.n_terms());
+    }
+}
+
+#[test]
+fn decimal_examples_of_the_issue() {
+    // SCARA: m_11 = 0.96 c_2 + 1.7616, g_0 = 9.81 (issue 11).
+    let e = parse("24/25*cos(q2) + 1101/625").unwrap();
+    assert_eq!(e.to_latex(), "0.96 c_2 + 1.7616");
+    assert_eq!(parse("-981/100").unwrap().to_text(), "-9.81");
+    assert_eq!(parse("1/2*m1").unwrap().to_text(), "1/2*m1");
+}
+
+/// The bound check can fail: coefficients rounded to fewer digits than claimed, or
+/// truncated one digit short, are caught at some point.
+#[test]
+fn rounding_check_catches_a_wrong_rounding() {
+    let e = parse("2/3*m1*cos(q1) + 5/7*qd1^2").unwrap();
+    let p = Point::new(&[0.3], &[0.7], &[0.0]).with_param("m1", 1.3);
+    assert!(within_rounding_bound(&e, &e.round_coefficients(6), 6, &p));
+    assert!(!within_rounding_bound(&e, &e.round_coefficients(4), 6, &p));
+    let truncated = parse("0.66666*m1*cos(q1) + 0.71428*qd1^2").unwrap();
+    assert!(!within_rounding_bound(&e, &truncated, 6, &p));
+}

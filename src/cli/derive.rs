@@ -57,6 +57,15 @@ pub struct Args {
     /// Substitute the file's [values] first (exact rationals from the decimals).
     #[arg(long)]
     numeric: bool,
+    /// With --numeric and --format json: print every coefficient rounded to N
+    /// significant digits (0 keeps the exact values). The default 6 is as many digits as
+    /// the inertial data of a real arm carries (identified parameters are given with 4–7
+    /// digits and are uncertain in the second or third); the printed entry is then within
+    /// 5e-6 of the sum of the absolute values of its terms, and every check is made on
+    /// the exact values before rounding. A coefficient with at most N digits (0.96,
+    /// 1.7616) is printed exactly.
+    #[arg(long, value_name = "N", default_value_t = 6, value_parser = clap::value_parser!(u32).range(0..=40))]
+    digits: u32,
     /// Random points of the numeric verification.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
     points: u32,
@@ -121,8 +130,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     report_progress("page");
     let text = match args.format {
         DeriveFormat::Json => {
-            let mut s = serde_json::to_string_pretty(&to_json(&model.name, &derived))
-                .context("encoding JSON")?;
+            let mut s = serde_json::to_string_pretty(&to_json(
+                &model.name,
+                &derived,
+                (args.numeric && args.digits > 0).then_some(args.digits),
+            ))
+            .context("encoding JSON")?;
             s.push('\n');
             s
         }

@@ -209,6 +209,36 @@ impl Coeff {
         }
     }
 
+    /// The value as an exact terminating decimal (`0.96`, `9.81`, `1.7616`) when it came
+    /// from decimals: the reduced denominator is `2^a 5^b` with `b ≥ 1`. Fractions with a
+    /// power of two alone (`1/2`, `3/4`, from the formulas) and every other denominator
+    /// (`1/3`, `1/12`) keep the fraction form; integers return `None`.
+    pub(crate) fn terminating_decimal(&self) -> Option<String> {
+        let r = self.to_big();
+        let mut d = r.denom().clone();
+        let (two, five) = (BigInt::from(2), BigInt::from(5));
+        let (mut a, mut b) = (0usize, 0usize);
+        while (&d % &two).is_zero() {
+            d /= &two;
+            a += 1;
+        }
+        while (&d % &five).is_zero() {
+            d /= &five;
+            b += 1;
+        }
+        if b == 0 || !d.is_one() {
+            return None;
+        }
+        // n / (2^a 5^b) = n 2^(k-a) 5^(k-b) / 10^k with k = max(a, b).
+        let k = a.max(b);
+        let scaled = r.numer().abs() * num_traits::pow(two, k - a) * num_traits::pow(five, k - b);
+        let digits = scaled.to_string();
+        let digits = format!("{digits:0>width$}", width = k + 1);
+        let (int, frac) = digits.split_at(digits.len() - k);
+        let sign = if r.is_negative() { "-" } else { "" };
+        Some(format!("{sign}{int}.{frac}"))
+    }
+
     /// Checks the canonical-form invariant (used by tests).
     pub(crate) fn is_canonical(&self) -> bool {
         match self {

@@ -46,6 +46,7 @@ mod coeff;
 mod matrix;
 mod parse;
 mod print;
+mod round;
 mod split;
 mod trig;
 
@@ -63,6 +64,7 @@ pub use budget::Budget;
 pub use calculus::{Point, Symbol};
 pub use matrix::{ExprMatrix, eval_matrix, is_skew_symmetric, is_symmetric};
 pub use parse::{ParseError, parse, parse_within};
+pub use round::round_significant;
 pub use split::{AtomName, Monomial};
 pub use trig::PiMultiple;
 

@@ -545,8 +545,13 @@ fn factors_str<S: Syntax>(syn: &S, fs: &[DFactor]) -> String {
 /// A term without its sign.
 fn term_str<S: Syntax>(syn: &S, t: &DTerm) -> String {
     let c = t.coeff.abs();
-    let (n, d) = c.parts();
-    let coeff = if d == "1" { n } else { syn.fraction(&n, &d) };
+    let coeff = match c.terminating_decimal() {
+        Some(decimal) => decimal,
+        None => {
+            let (n, d) = c.parts();
+            if d == "1" { n } else { syn.fraction(&n, &d) }
+        }
+    };
     if t.factors.is_empty() {
         coeff
     } else if c.is_one() {
