@@ -147,6 +147,77 @@ fn numeric_flag_substitutes_values() {
     );
 }
 
+/// The SCARA of the issue prints decimals as decimals (m_11 = 0.96 c_2 + 1.7616, the
+/// issue's numbers; by hand the c_2 coefficient is 2 a_1 (m_2 d_c2 + (m_3 + m_4) a_2) =
+/// 2 · 0.4 · (5 · 0.15 + 1.5 · 0.3) = 0.96, and g_0 = 9.81), and the rounded
+/// JSON of a robot with long coefficients stays within its stated bound of the exact one.
+#[test]
+fn numeric_json_prints_decimals_and_rounds_within_its_bound() {
+    use dynbook::symbolic::{Point, parse};
+    let json = |args: &[&str]| -> serde_json::Value {
+        let o = dynbook(args);
+        assert!(o.status.success(), "{}", err(&o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let scara = robot("scara");
+    let v = json(&["derive", &scara, "--numeric", "--format", "json"]);
+    assert_eq!(v["M"][0][0]["latex"], "0.96 c_2 + 1.7616");
+    assert_eq!(v["rounded"]["digits"], 6);
+    let page = dynbook(&["derive", &scara]);
+    assert!(String::from_utf8_lossy(&page.stdout).contains("-9.81"));
+    // Without --numeric nothing is rounded.
+    let v = json(&["derive", &scara, "--format", "json"]);
+    assert!(v.get("rounded").is_none());
+
+    // The anthropomorphic arm with its values: coefficients are products of several
+    // decimals, longer than 3 digits, so --digits 3 really rounds.
+    let arm = robot("anthropomorphic");
+    let exact = json(&[
+        "derive",
+        &arm,
+        "--numeric",
+        "--format",
+        "json",
+        "--digits",
+        "0",
+    ]);
+    let rounded = json(&[
+        "derive",
+        &arm,
+        "--numeric",
+        "--format",
+        "json",
+        "--digits",
+        "3",
+    ]);
+    assert!(exact.get("rounded").is_none());
+    let mut changed = 0;
+    let p = Point::new(&[0.3, -1.1, 2.0], &[0.7, -0.4, 1.3], &[0.0; 3]);
+    for (a, b) in [("M", 3), ("c", 1), ("g", 1)]
+        .iter()
+        .flat_map(|&(k, cols)| (0..3).flat_map(move |r| (0..cols).map(move |c| (k, r, c))))
+        .map(|(k, r, c)| {
+            let at = |v: &serde_json::Value| {
+                let e = if k == "M" { &v[k][r][c] } else { &v[k][r] };
+                parse(e["text"].as_str().unwrap()).unwrap()
+            };
+            (at(&exact), at(&rounded))
+        })
+    {
+        let (x, y) = (a.eval(&p).unwrap(), b.eval(&p).unwrap());
+        let scale = a.eval_magnitude(&p).unwrap();
+        // The stated bound ½·10^(1−3) of the sum of |terms|; 1e-12 covers f64 evaluation.
+        assert!(
+            (x - y).abs() <= 0.5e-2 * scale + 1e-12 * (1.0 + scale),
+            "{x} vs {y}"
+        );
+        changed += usize::from(a != b);
+    }
+    assert!(changed > 0, "--digits 3 rounded nothing");
+    let o = dynbook(&["derive", &arm, "--numeric", "--digits", "41"]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
 fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
