@@ -31,11 +31,14 @@ fn bench_regressor(c: &mut Criterion) {
 }
 
 /// Identification of the 7-DoF Panda (numeric) from 10,000 samples of its own torques,
-/// the base parameters found once beforehand (also measured).
+/// the base parameters found once beforehand (also measured); and one standard regressor
+/// by the direct Newton–Euler construction and by 10 N + 1 RNEA calls.
 fn bench_identify(c: &mut Criterion) {
     use dynbook::dynamics::{Data, rnea};
     use dynbook::regressor::identify::{Samples, identify};
-    use dynbook::regressor::numeric::{base_parameters, random_state};
+    use dynbook::regressor::numeric::{
+        base_parameters, newton_euler_regressor, random_state, rnea_column_regressor,
+    };
     use rand::SeedableRng;
     let model = load("panda.toml").numeric(&Default::default()).unwrap();
     let bp = base_parameters(&model, 60, 1).unwrap();
@@ -56,6 +59,13 @@ fn bench_identify(c: &mut Criterion) {
     });
     group.bench_function("panda from 10000 samples", |b| {
         b.iter(|| identify(&model, &bp, &s, "bench").unwrap())
+    });
+    let (q, qd, qdd) = (&s.q[0], &s.qd[0], &s.qdd[0]);
+    group.bench_function("panda standard regressor, one state (Newton-Euler)", |b| {
+        b.iter(|| newton_euler_regressor(&model, &mut data, q, qd, qdd))
+    });
+    group.bench_function("panda standard regressor, one state (RNEA columns)", |b| {
+        b.iter(|| rnea_column_regressor(&model, q, qd, qdd))
     });
     group.finish();
 }

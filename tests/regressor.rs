@@ -380,10 +380,16 @@ fn bad_input_is_one_line_exit_2_and_no_file() {
 
 mod numeric_base_parameters {
     use super::*;
+    use dynbook::dynamics::spatial::Motion;
     use dynbook::dynamics::{Data, rnea};
     use dynbook::regressor::numeric::{
-        base_parameters, random_state, reference_torques, standard_parameters, standard_regressor,
+        LinkBlock, LinkRegressor, base_parameters, link_regressor, newton_euler_regressor_with,
+        random_state, reference_torques, rnea_column_regressor, standard_parameters,
+        standard_regressor,
     };
+    use dynbook::rigid_body::skew;
+    use dynbook::robot::NumericModel;
+    use nalgebra::{Matrix3x6, Vector3};
     use rand::SeedableRng;
 
     /// |a − b| relative to the scale of the sum that produced them.
@@ -463,6 +469,90 @@ mod numeric_base_parameters {
         }
     }
 
+    /// A wrong link block: the classical acceleration of the frame origin taken as
+    /// a_O − ω × v_O (the sign of the cross-product term flipped), otherwise the formula
+    /// of `link_regressor` written out again.
+    fn flipped_link_regressor(v: &Motion, a: &Motion) -> LinkBlock {
+        let (w, wd) = (v.w, a.w);
+        let alpha = a.v - w.cross(&v.v);
+        let l = |x: &Vector3<f64>| {
+            Matrix3x6::new(
+                x.x, x.y, x.z, 0.0, 0.0, 0.0, 0.0, x.x, 0.0, x.y, x.z, 0.0, 0.0, 0.0, x.x, 0.0,
+                x.y, x.z,
+            )
+        };
+        let sw = skew(&w);
+        let mut y = LinkBlock::zeros();
+        y.fixed_view_mut::<3, 1>(3, 0).copy_from(&alpha);
+        y.fixed_view_mut::<3, 3>(0, 1).copy_from(&(-skew(&alpha)));
+        y.fixed_view_mut::<3, 3>(3, 1)
+            .copy_from(&(skew(&wd) + sw * sw));
+        y.fixed_view_mut::<3, 6>(0, 4)
+            .copy_from(&(l(&wd) + sw * l(&w)));
+        y
+    }
+
+    /// The largest disagreement, at `states` random states, between the direct regressor
+    /// with the link block `link` and the RNEA-column construction (an independent second
+    /// computation: 10 N + 1 RNEA calls), relative to s = max |u(π⁰)| + max |W|. Both are
+    /// sums of O(10 N) rounded products of numbers of size s (the RNEA columns are
+    /// differences against u(π⁰), an absolute error of a few ε |u(π⁰)|), so agreement is
+    /// a few hundred ε·s at N ≤ 7: 1e-11 leaves a margin of ten.
+    fn disagreement(model: &NumericModel, link: LinkRegressor, states: usize) -> f64 {
+        let n = model.dof();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let mut data = Data::new(model);
+        let mut worst: f64 = 0.0;
+        for _ in 0..states {
+            let (q, qd, qdd) = random_state(&mut rng, n);
+            let direct = newton_euler_regressor_with(model, &mut data, &q, &qd, &qdd, link);
+            let columns = rnea_column_regressor(model, &q, &qd, &qdd);
+            let u0 = reference_torques(model, &q, &qd, &qdd);
+            let s = u0.amax() + columns.amax() + f64::MIN_POSITIVE;
+            worst = worst.max((direct - columns).amax() / s);
+        }
+        worst
+    }
+
+    /// The largest |ω × v_p| over the link frame origins p at the first state of
+    /// [`disagreement`] (the same seed): the term the flipped block gets wrong.
+    fn cross_term(model: &NumericModel) -> f64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let (q, qd, _) = random_state(&mut rng, model.dof());
+        let mut data = Data::new(model);
+        dynbook::dynamics::kinematics(model, &mut data, &q);
+        let mut v = Motion::ZERO;
+        let mut worst: f64 = 0.0;
+        for i in 0..model.dof() {
+            v = v.add(&data.motion[i].scale(qd[i]));
+            let vp = v.v + v.w.cross(&data.origin[i]);
+            worst = worst.max(v.w.cross(&vp).norm());
+        }
+        worst
+    }
+
+    proptest! {
+        #![proptest_config(proptest_config::config("regressor_newton_euler", 32))]
+
+        /// The direct Newton–Euler regressor equals the RNEA-column construction.
+        #[test]
+        fn newton_euler_regressor_equals_the_rnea_columns(model in robot_strategies::robot_with(1..=7)) {
+            let d = disagreement(&model, link_regressor, 4);
+            prop_assert!(d < 1e-11, "relative disagreement {}", d);
+        }
+
+        /// The same check rejects the block with the cross-product sign flipped whenever
+        /// the flip changes anything: the term ω × v_O of some link frame origin is not
+        /// negligible (it vanishes for a chain of prismatic joints, or of revolute joints
+        /// whose frame origins stay on the axes; those robots are skipped).
+        #[test]
+        fn a_flipped_cross_product_is_caught(model in robot_strategies::robot_with(2..=7)) {
+            prop_assume!(cross_term(&model) > 1e-3);
+            let d = disagreement(&model, flipped_link_regressor, 4);
+            prop_assert!(d > 1e-6, "wrong block not caught: {}", d);
+        }
+    }
+
     /// The planar 2R in a vertical plane with the full ten parameters per link: the
     /// classical base set (Khalil & Dombre, *Modeling, identification and control of
     /// robots*, the planar 2R example; Gautier 1990) has six members, ZZR1, MXR1, MY1, ZZ2,
@@ -481,6 +571,85 @@ mod numeric_base_parameters {
                 "{name}"
             );
         }
+    }
+}
+
+/// The standard regressor against Pinocchio's `computeJointTorqueRegressor` on
+/// `tests/fixtures/arm_chain.urdf` (rotated joint frames, unaligned axes, a continuous
+/// and a prismatic joint, fixed joints merged): the fixture
+/// `tests/fixtures/arm_chain_regressor.json` was written by
+/// `tests/fixtures/pinocchio_reference.py arm_chain_regressor` (Pinocchio 4.1; not run in
+/// CI, Pinocchio is not needed to test).
+mod pinocchio_regressor {
+    use dynbook::regressor::numeric::{standard_parameters, standard_regressor};
+    use dynbook::robot::{LoadOptions, Model};
+    use std::collections::BTreeMap;
+
+    /// Pinocchio's column, within a link's ten, of each of ours. Ours is
+    /// (m, m r_x, m r_y, m r_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz) (`numeric::STANDARD`);
+    /// Pinocchio's `toDynamicParameters` is (m, mc_x, mc_y, mc_z, I_xx, I_xy, I_yy, I_xz,
+    /// I_yz, I_zz): the same quantities (first moment and inertia about the joint frame
+    /// origin = our link frame, in that frame), with I_yy and I_xz swapped.
+    const PINOCCHIO_COLUMN: [usize; 10] = [0, 1, 2, 3, 4, 5, 7, 6, 8, 9];
+
+    /// The largest difference between ours and Pinocchio's regressor and parameters under
+    /// the column mapping `map`, relative to the largest entry of each.
+    fn difference(map: &[usize; 10]) -> f64 {
+        let text = std::fs::read_to_string("tests/fixtures/arm_chain_regressor.json").unwrap();
+        let fx: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let g: Vec<f64> = serde_json::from_value(fx["gravity"].clone()).unwrap();
+        let options = LoadOptions {
+            tip: None,
+            gravity: Some([g[0], g[1], g[2]]),
+        };
+        let urdf = format!("tests/fixtures/{}", fx["urdf"].as_str().unwrap());
+        let model = Model::load_with(&urdf, &options)
+            .unwrap()
+            .numeric(&BTreeMap::new())
+            .unwrap();
+        let n = model.dof();
+        let ours = standard_parameters(&model);
+        let theirs: Vec<f64> = serde_json::from_value(fx["parameters"].clone()).unwrap();
+        assert_eq!(ours.len(), 10 * n, "no rotor columns in a URDF");
+        assert_eq!(theirs.len(), 10 * n);
+        let col = |c: usize| 10 * (c / 10) + map[c % 10];
+        let scale = theirs.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let mut worst = (0..10 * n)
+            .map(|c| (ours[c] - theirs[col(c)]).abs() / scale)
+            .fold(0.0, f64::max);
+        let samples = fx["samples"].as_array().unwrap();
+        assert!(!samples.is_empty());
+        for s in samples {
+            let get = |k: &str| -> Vec<f64> { serde_json::from_value(s[k].clone()).unwrap() };
+            let (q, qd, qdd) = (get("q"), get("qd"), get("qdd"));
+            let y: Vec<Vec<f64>> = serde_json::from_value(s["Y"].clone()).unwrap();
+            let w = standard_regressor(&model, &q, &qd, &qdd);
+            assert_eq!((w.nrows(), w.ncols()), (y.len(), y[0].len()));
+            let scale = y.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (r, row) in y.iter().enumerate() {
+                for c in 0..10 * n {
+                    worst = worst.max((w[(r, c)] - row[col(c)]).abs() / scale);
+                }
+            }
+        }
+        worst
+    }
+
+    /// Both regressors are exact up to rounding (sums of a few dozen products of numbers
+    /// of the size of the largest entry; the URDF's rpy angles are turned into rotations
+    /// by both): 1e-12 of the largest entry, the tolerance of the other Pinocchio
+    /// comparisons (tests/robot_model.rs).
+    #[test]
+    fn standard_regressor_matches_pinocchio() {
+        let d = difference(&PINOCCHIO_COLUMN);
+        assert!(d < 1e-12, "relative difference {d:e}");
+    }
+
+    /// Reading Pinocchio's order as ours (I_yy and I_xz not swapped) is caught.
+    #[test]
+    fn a_wrong_parameter_order_is_caught() {
+        let d = difference(&[0, 1, 2, 3, 4, 5, 6, 7, 8, 9]);
+        assert!(d > 1e-6, "identity order not caught: {d:e}");
     }
 }
 
@@ -617,4 +786,85 @@ fn identify_cli_reads_a_csv_and_rejects_bad_data() {
         err.contains("bad.csv") && err.contains("q2") && err.trim_end().lines().count() == 1,
         "{err}"
     );
+}
+
+/// The worked identification experiment of the book (`regressor::example`).
+mod worked_example {
+    use super::*;
+    use dynbook::page::{Format, render};
+    use dynbook::regressor::example::experiment;
+    use dynbook::regressor::page::identification_page;
+
+    /// Noise-free samples of the excitation recover β to 1e-9 of max |β| (the stacked
+    /// regressor's condition number, a few hundred here, times the 1e-16 rounding of
+    /// the torques leaves six digits of margin); with Gaussian noise σ the residual RMS
+    /// is σ up to the fit's few degrees of freedom and sampling, and the error stays
+    /// below the bound cond · σ/RMS(u) · max |β| (times a margin of 10). The same seed
+    /// gives the same numbers and the same page, byte for byte.
+    #[test]
+    fn the_experiment_recovers_the_truth_and_is_deterministic() {
+        for robot in ["rr_planar.toml", "panda.toml"] {
+            let model = load(robot).numeric(&Default::default()).unwrap();
+            let e = experiment(&model, 7, 0.01).unwrap();
+            let beta = &e.base.beta;
+            let scale = beta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (x, y) in e.clean.estimate.beta.iter().zip(beta) {
+                assert!((x - y).abs() <= 1e-9 * scale, "{robot}: {x} vs {y}");
+            }
+            let sigma = e.noisy.sigma;
+            assert!(sigma > 0.0);
+            let r = e.noisy.estimate.residual_rms;
+            assert!(
+                r > 0.8 * sigma && r < 1.2 * sigma,
+                "{robot}: residual {r} for sigma {sigma}"
+            );
+            let err = e
+                .noisy
+                .estimate
+                .beta
+                .iter()
+                .zip(beta)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            let bound = 10.0 * e.noisy.estimate.condition * 0.01 * scale;
+            assert!(
+                err > 0.0 && err < bound,
+                "{robot}: error {err}, bound {bound}"
+            );
+            let again = experiment(&model, 7, 0.01).unwrap();
+            assert_eq!(again.noisy.estimate.beta, e.noisy.estimate.beta);
+            let page = |e| {
+                render(
+                    &identification_page(&model.name, e, 7, 0.01).unwrap(),
+                    Format::Md,
+                    false,
+                )
+                .unwrap()
+            };
+            let md = page(&e);
+            assert_eq!(md, page(&again));
+            assert!(
+                md.contains("rel. error") && md.contains("condition number"),
+                "{md}"
+            );
+            let other = experiment(&model, 8, 0.01).unwrap();
+            assert_ne!(
+                other.noisy.estimate.beta, e.noisy.estimate.beta,
+                "the seed matters"
+            );
+        }
+    }
+
+    /// A noise level outside [0, 1] is a one-line error naming the robot.
+    #[test]
+    fn a_bad_noise_level_is_rejected() {
+        let model = load("rr_planar.toml").numeric(&Default::default()).unwrap();
+        for noise in [-0.1, 2.0, f64::NAN] {
+            let e = experiment(&model, 1, noise).unwrap_err().to_string();
+            assert!(
+                e.contains(&model.name) && e.contains("noise") && !e.contains('\n'),
+                "{e}"
+            );
+        }
+    }
 }

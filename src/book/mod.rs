@@ -9,6 +9,9 @@
 //!   of the robot file `PATH` (relative to the book folder or to its parent);
 //! * `{{#dynbook regressor PATH}}`: the verified minimal linear parametrization
 //!   u = Y a of the robot file `PATH` ([`crate::regressor`]);
+//! * `{{#dynbook identify PATH SEED NOISE}}`: a worked identification of the robot file's
+//!   base parameters from a simulated excitation with Gaussian torque noise of
+//!   NOISE × RMS(u), seeded by SEED ([`crate::regressor::example`]);
 //! * `{{#dynbook simulate|inverse|learn ROBOT key=value ...}}`: a simulation, an
 //!   inverse-dynamics or an iterative-learning figure (inline SVG), see
 //!   [`figures::book_directive`].
@@ -122,11 +125,28 @@ impl DynbookPreprocessor {
                 derive_page(&path, numeric).map_err(|e| err(format!("{e:#}")))
             }
             ["derive"] => Err(err("expected a robot file: `derive PATH`".to_owned())),
-            ["regressor", path] => {
+            [kind @ ("regressor" | "identify"), path, rest @ ..] => {
                 let path = resolve(root, path).map_err(err)?;
-                regressor_page(&path).map_err(|e| err(format!("{e:#}")))
+                let page = match (*kind, rest) {
+                    ("regressor", []) => regressor_page(&path),
+                    ("identify", [seed, noise]) => {
+                        let (Ok(seed), Ok(noise)) = (seed.parse::<u64>(), noise.parse::<f64>())
+                        else {
+                            return Err(err(
+                                "expected `identify PATH SEED NOISE` (an integer seed, the noise \
+                                 level as a fraction of the RMS torque)"
+                                    .to_owned(),
+                            ));
+                        };
+                        identification_page(&path, seed, noise)
+                    }
+                    _ => return Err(err(format!("expected `{}`", usage(kind)))),
+                };
+                page.map_err(|e| err(format!("{e:#}")))
             }
-            ["regressor", ..] => Err(err("expected `regressor PATH`".to_owned())),
+            [kind @ ("regressor" | "identify"), ..] => {
+                Err(err(format!("expected `{}`", usage(kind))))
+            }
             [kind @ ("simulate" | "inverse" | "learn"), robot, rest @ ..] => {
                 simulation_figure(kind, robot, rest, root).map_err(|e| err(format!("{e:#}")))
             }
@@ -201,7 +221,8 @@ impl Preprocessor for DynbookPreprocessor {
 }
 
 /// The directive kinds, for error messages.
-const KINDS: &str = "homework, derive, regressor, simulate, inverse, learn, exercise, practice";
+const KINDS: &str =
+    "homework, derive, regressor, identify, simulate, inverse, learn, exercise, practice";
 
 /// A simulation, inverse-dynamics or learning figure (inline SVG) for `robot`: a
 /// built-in closed-form model (`builtin:pendulum`, `builtin:rr-planar`) or a robot file.
@@ -289,6 +310,24 @@ fn regressor_page(path: &Path) -> anyhow::Result<String> {
     let budget = crate::symbolic::Budget::current();
     let r = crate::regressor::regressor(&derived, &model.source, budget)?;
     let page = crate::regressor::page::page(&model, &derived, &r);
+    Ok(crate::page::render(&page, Format::Md, false)?)
+}
+
+/// The usage of the directives on robot files with arguments.
+fn usage(kind: &str) -> &'static str {
+    match kind {
+        "identify" => "identify PATH SEED NOISE",
+        _ => "regressor PATH",
+    }
+}
+
+/// The worked identification experiment on a robot file (numeric values required), as a
+/// Markdown fragment: [`crate::regressor::example::experiment`] with `seed` and `noise`.
+fn identification_page(path: &Path, seed: u64, noise: f64) -> anyhow::Result<String> {
+    let model = crate::robot::Model::load(path)?;
+    let numeric = model.numeric(&Default::default())?;
+    let e = crate::regressor::example::experiment(&numeric, seed, noise)?;
+    let page = crate::regressor::page::identification_page(&model.name, &e, seed, noise)?;
     Ok(crate::page::render(&page, Format::Md, false)?)
 }
 

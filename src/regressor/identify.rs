@@ -4,6 +4,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::numeric::BaseParameters;
+use crate::dynamics::Data;
 use crate::robot::NumericModel;
 use crate::sim::TimeSeries;
 
@@ -103,9 +104,13 @@ pub struct Estimate {
     pub samples: usize,
 }
 
-/// β̂ = argmin ‖W̄_B β − ū‖₂ (Gautier's least squares), by the SVD of the stacked
-/// regressor with columns scaled to unit norm (so that the condition number measures the
-/// excitation, not the units). Sizes: every sample has N values.
+/// β̂ = argmin ‖W̄_B β − ū‖₂ (Gautier's least squares) over the stacked regressor W̄_B
+/// (rows: the N joints of each sample; built by [`super::numeric::newton_euler_regressor`]),
+/// with the columns scaled to unit norm (so that the condition number measures the
+/// excitation, not the units), by the Householder QR W̄_B = Q R: R β̂ = (Qᵀū)_{1..p}, the
+/// residual norm is ‖(Qᵀū)_{p+1..}‖ and the condition number is that of R (σ of the p × p
+/// R, the same as W̄_B's). Golub & Van Loan, *Matrix Computations* §5.3. Sizes: every
+/// sample has N values.
 pub fn identify(
     model: &NumericModel,
     base: &BaseParameters,
@@ -115,10 +120,18 @@ pub fn identify(
     let n = model.dof();
     let p = base.base.len();
     let m = samples.q.len();
-    let mut a = DMatrix::zeros(m * n, p);
-    let mut b = DVector::zeros(m * n);
+    let rows = m * n;
+    let mut a = DMatrix::zeros(rows, p);
+    let mut b = DVector::zeros(rows);
+    let mut data = Data::new(model);
     for s in 0..m {
-        let w = base.regressor(model, &samples.q[s], &samples.qd[s], &samples.qdd[s]);
+        let w = base.regressor_with(
+            model,
+            &mut data,
+            &samples.q[s],
+            &samples.qd[s],
+            &samples.qdd[s],
+        );
         a.rows_mut(s * n, n).copy_from(&w);
         for k in 0..n {
             b[s * n + k] = samples.u[s][k];
@@ -138,31 +151,39 @@ pub fn identify(
             if c > 0.0 { c } else { 1.0 }
         })
         .collect();
-    let mut scaled = a.clone();
     for (j, sc) in scale.iter().enumerate() {
-        scaled.column_mut(j).scale_mut(1.0 / sc);
+        a.column_mut(j).scale_mut(1.0 / sc);
     }
-    let svd = scaled.svd(true, true);
-    let (smax, smin) = (svd.singular_values.max(), svd.singular_values.min());
-    if smin.is_nan() || smin <= 1e-12 * smax {
-        let rank = svd.rank(1e-12 * smax);
-        return Err(IdentifyError::Unexcited {
-            file: file.to_owned(),
-            rank,
-            p,
-        });
-    }
-    let x = svd.solve(&b, 0.0).map_err(|e| IdentifyError::Data {
+    let unexcited = |rank| IdentifyError::Unexcited {
         file: file.to_owned(),
-        rule: e.to_string(),
-    })?;
+        rank,
+        p,
+    };
+    if rows < p {
+        let sv = a.singular_values();
+        return Err(unexcited(
+            sv.iter().filter(|&&x| x > 1e-12 * sv.max()).count(),
+        ));
+    }
+    let qr = a.qr();
+    let r = qr.r();
+    let mut qtb = b.clone();
+    qr.q_tr_mul(&mut qtb);
+    let sv = r.singular_values();
+    let (smax, smin) = (sv.max(), sv.min());
+    if smin.is_nan() || smin <= 1e-12 * smax {
+        return Err(unexcited(sv.iter().filter(|&&x| x > 1e-12 * smax).count()));
+    }
+    let x = r
+        .solve_upper_triangular(&qtb.rows(0, p).into_owned())
+        .ok_or_else(|| unexcited(p.saturating_sub(1)))?;
     let beta: Vec<f64> = (0..p).map(|j| x[j] / scale[j]).collect();
-    let r = &a * DVector::from_vec(beta.clone()) - &b;
+    let residual = qtb.rows(p, rows - p).norm();
     Ok(Estimate {
         beta,
         condition: smax / smin,
-        residual_rms: r.norm() / ((m * n).max(1) as f64).sqrt(),
-        relative_residual: r.norm() / b.norm().max(f64::MIN_POSITIVE),
+        residual_rms: residual / (rows.max(1) as f64).sqrt(),
+        relative_residual: residual / b.norm().max(f64::MIN_POSITIVE),
         samples: m,
     })
 }

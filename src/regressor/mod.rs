@@ -11,6 +11,7 @@
 //! never a result. [`page::page`] explains the result as a [`crate::page::Page`].
 
 pub mod check;
+pub mod example;
 pub mod identify;
 pub mod numeric;
 pub mod page;

@@ -9,10 +9,12 @@
 //! columns in order and keeping each that is not (to a relative 1e-8) in the span of those
 //! kept, then β = π_B + K π_D with W_D = W_B K (Gautier 1990; Gautier & Khalil 1990).
 
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Matrix3x6, SMatrix, Vector3};
 use rand::{Rng, SeedableRng};
 
-use crate::dynamics::{Data, rnea};
+use crate::dynamics::spatial::{Force, Motion};
+use crate::dynamics::{Data, kinematics, rnea};
+use crate::rigid_body::skew;
 use crate::robot::NumericModel;
 
 /// Names of the ten standard parameters of a link, in the order of π_i.
@@ -107,21 +109,151 @@ fn reference_model(model: &NumericModel) -> NumericModel {
 }
 
 /// The torques u(π⁰) of the reference parameters at one state: every column of
-/// [`standard_regressor`] is a difference against them, so it carries an absolute rounding
-/// error of a few ε |u(π⁰)|, and W β one of a few ε |u(π⁰)| Σ|β_j|; tolerances use this
-/// scale.
+/// [`rnea_column_regressor`] is a difference against them, so it carries an absolute
+/// rounding error of a few ε |u(π⁰)|, and W β one of a few ε |u(π⁰)| Σ|β_j|. |u(π⁰)| is
+/// also the size of the entries of W itself (unit parameters), so tolerances use this
+/// scale for either construction.
 pub fn reference_torques(model: &NumericModel, q: &[f64], qd: &[f64], qdd: &[f64]) -> DVector<f64> {
     let reference = reference_model(model);
     let mut data = Data::new(&reference);
     rnea(&reference, &mut data, q, qd, qdd).clone()
 }
 
+/// The 6 × 10 Newton–Euler block of one link, f = A(v, a) π_i: the spatial force
+/// f = (n, f) the link needs (moment about its frame origin, in its frame) for the spatial
+/// velocity v = (ω, v_O) and spatial acceleration a = (ω̇, a_O) of its frame (gravity
+/// included in a as a_0 = (0, −g)), linear in its ten standard parameters
+/// π_i = (m, h = m r, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz) (I about the frame origin):
+///
+/// f = m α + ω̇ × h + ω × (ω × h),  n = h × α + I ω̇ + ω × (I ω),  α = a_O + ω × v_O,
+///
+/// α being the classical acceleration of the frame origin. This is Featherstone's
+/// f = I a + v ×* I v (2008, §2.13) with the ω × (h × v) + v × (ω × h) = h × (ω × v)
+/// (Jacobi identity) collected; Atkeson, An & Hollerbach (1986), Khalil & Dombre (2002) §14.3.
+/// Columns in the order of [`STANDARD`], rows (n, f).
+pub fn link_regressor(v: &Motion, a: &Motion) -> LinkBlock {
+    let (w, wd) = (v.w, a.w);
+    let alpha = a.v + w.cross(&v.v);
+    // I x = L(x) (I_xx, I_xy, I_xz, I_yy, I_yz, I_zz)ᵀ.
+    let l = |x: &Vector3<f64>| {
+        Matrix3x6::new(
+            x.x, x.y, x.z, 0.0, 0.0, 0.0, //
+            0.0, x.x, 0.0, x.y, x.z, 0.0, //
+            0.0, 0.0, x.x, 0.0, x.y, x.z,
+        )
+    };
+    let sw = skew(&w);
+    let mut y = LinkBlock::zeros();
+    y.fixed_view_mut::<3, 1>(3, 0).copy_from(&alpha);
+    y.fixed_view_mut::<3, 3>(0, 1).copy_from(&(-skew(&alpha)));
+    y.fixed_view_mut::<3, 3>(3, 1)
+        .copy_from(&(skew(&wd) + sw * sw));
+    y.fixed_view_mut::<3, 6>(0, 4)
+        .copy_from(&(l(&wd) + sw * l(&w)));
+    y
+}
+
+/// The block of one link's spatial force in its ten parameters (6 × 10, rows (n, f)).
+pub type LinkBlock = SMatrix<f64, 6, 10>;
+
+/// A link block algorithm, (v, a) ↦ A(v, a): [`link_regressor`], or another one under test.
+pub type LinkRegressor = fn(&Motion, &Motion) -> LinkBlock;
+
+/// The regressor of the standard parameters at one state by the direct Newton–Euler
+/// construction: W (N × P) with u = M q̈ + c + g = W π. A forward pass gives each link's
+/// spatial velocity and acceleration (v_i = v_{i−1} + S_i q̇_i, a_i = a_{i−1} + S_i q̈_i +
+/// v_i × S_i q̇_i, a_0 = (0, −g), base coordinates), moved into the link frame
+/// (ω_L = Rᵀω, v_L = Rᵀ(v_O + ω × p)); its block A_i = `link`(v_L, a_L) (6 × 10) is moved back
+/// to base coordinates (n_O = R n + p × R f) and projected on the joint axes by the backward
+/// pass u_k = S_kᵀ Σ_{i ≥ k} f_i: W[k, 10 i + j] = S_kᵀ X_iᵀ A_i e_j for k ≤ i, 0 above.
+/// The rotor column of joint k is q̈_k in row k. Atkeson, An & Hollerbach (1986); Khalil &
+/// Dombre (2002) §14.3. `q`, `qd`, `qdd`: N entries; `data` a workspace for `model`.
+pub fn newton_euler_regressor_with(
+    model: &NumericModel,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    link: LinkRegressor,
+) -> DMatrix<f64> {
+    let n = model.dof();
+    assert!(
+        qd.len() == n && qdd.len() == n,
+        "qd and qdd must have {n} entries"
+    );
+    kinematics(model, data, q);
+    let motors = model.joints.iter().filter(|j| j.motor.is_some()).count();
+    let mut w = DMatrix::zeros(n, 10 * n + motors);
+    let mut v = Motion::ZERO;
+    let mut a = Motion {
+        w: Vector3::zeros(),
+        v: -model.gravity,
+    };
+    for i in 0..n {
+        let s = data.motion[i];
+        let sqd = s.scale(qd[i]);
+        v = v.add(&sqd);
+        a = a.add(&v.cross(&sqd)).add(&s.scale(qdd[i]));
+        let (r, p) = (&data.rotation[i], &data.origin[i]);
+        let rt = r.transpose();
+        let to_link = |m: &Motion| Motion {
+            w: rt * m.w,
+            v: rt * (m.v + m.w.cross(p)),
+        };
+        let block = link(&to_link(&v), &to_link(&a));
+        for j in 0..10 {
+            let f = r * block.fixed_view::<3, 1>(3, j);
+            let force = Force {
+                n: r * block.fixed_view::<3, 1>(0, j) + p.cross(&f),
+                f,
+            };
+            for k in 0..=i {
+                w[(k, 10 * i + j)] = data.motion[k].dot(&force);
+            }
+        }
+    }
+    let mut c = 10 * n;
+    for k in 0..n {
+        if model.joints[k].motor.is_some() {
+            w[(k, c)] = qdd[k];
+            c += 1;
+        }
+    }
+    w
+}
+
+/// [`newton_euler_regressor_with`] the block [`link_regressor`]: the standard regressor
+/// W (N × P) at one state, u = W π.
+pub fn newton_euler_regressor(
+    model: &NumericModel,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> DMatrix<f64> {
+    newton_euler_regressor_with(model, data, q, qd, qdd, link_regressor)
+}
+
 /// The regressor of the standard parameters at one state: W (N × P) with
-/// u = M q̈ + c + g = W π. Column (i, k) is u(π⁰ + e_k on link i) − u(π⁰) for the reference
-/// parameters π⁰ (unit mass, CoM at the origin, unit inertia on every link): exact by
-/// linearity of the Newton–Euler equations in π, up to the rounding of two RNEA calls.
-/// `q`, `qd`, `qdd`: N entries.
+/// u = M q̈ + c + g = W π, by [`newton_euler_regressor`] (a fresh workspace; loops should
+/// call that with one). `q`, `qd`, `qdd`: N entries.
 pub fn standard_regressor(
+    model: &NumericModel,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> DMatrix<f64> {
+    let mut data = Data::new(model);
+    newton_euler_regressor(model, &mut data, q, qd, qdd)
+}
+
+/// The same regressor by 10 N + 1 RNEA calls (the independent second computation of the
+/// tests; slow): column (i, k) is u(π⁰ + e_k on link i) − u(π⁰) for the reference
+/// parameters π⁰ (unit mass, CoM at the origin, unit inertia on every link), exact by
+/// linearity of the Newton–Euler equations in π up to the rounding of two RNEA calls
+/// (an absolute error of a few ε |u(π⁰)|, see [`reference_torques`]).
+/// `q`, `qd`, `qdd`: N entries.
+pub fn rnea_column_regressor(
     model: &NumericModel,
     q: &[f64],
     qd: &[f64],
@@ -188,8 +320,19 @@ impl BaseParameters {
         qd: &[f64],
         qdd: &[f64],
     ) -> DMatrix<f64> {
-        let w = standard_regressor(model, q, qd, qdd);
-        w.select_columns(&self.base)
+        self.regressor_with(model, &mut Data::new(model), q, qd, qdd)
+    }
+
+    /// [`BaseParameters::regressor`] with the workspace `data` (for loops over samples).
+    pub fn regressor_with(
+        &self,
+        model: &NumericModel,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+    ) -> DMatrix<f64> {
+        newton_euler_regressor(model, data, q, qd, qdd).select_columns(&self.base)
     }
 
     /// The relations as text, one line per base parameter: `beta3 = Izz2 + 0.25 m2 ...`.
@@ -244,9 +387,10 @@ pub fn base_parameters(
     let pcount = names.len();
     let samples = samples.max(pcount.div_ceil(n.max(1)) * 2);
     let mut stacked = DMatrix::zeros(samples * n, pcount);
+    let mut data = Data::new(model);
     for s in 0..samples {
         let (q, qd, qdd) = random_state(&mut rng, n);
-        let w = standard_regressor(model, &q, &qd, &qdd);
+        let w = newton_euler_regressor(model, &mut data, &q, &qd, &qdd);
         stacked.rows_mut(s * n, n).copy_from(&w);
     }
     let max_norm = (0..pcount)
@@ -323,11 +467,10 @@ pub fn base_parameters(
         max_rel_err: 0.0,
     };
     // Verification at fresh states against RNEA of the model itself.
-    let mut data = Data::new(model);
     let tol = 1e-12;
     for _ in 0..samples.min(20) {
         let (q, qd, qdd) = random_state(&mut rng, n);
-        let yb = bp.regressor(model, &q, &qd, &qdd);
+        let yb = bp.regressor_with(model, &mut data, &q, &qd, &qdd);
         let u = rnea(model, &mut data, &q, &qd, &qdd).clone();
         for k in 0..n {
             let terms: Vec<f64> = (0..bp.base.len())

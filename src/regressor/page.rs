@@ -237,3 +237,169 @@ pub fn page(model: &Model, derived: &Derived, r: &Regressor) -> Page {
     page.push(Block::Verified { checks: ids });
     page
 }
+
+/// The relative error of `estimate` against `truth`, against the largest |β| when the
+/// true value is (numerically) zero; the text says which.
+fn relative_error(estimate: f64, truth: f64, scale: f64) -> String {
+    let err = (estimate - truth).abs();
+    if truth.abs() > 1e-9 * scale {
+        format!("${}$", tex::sci(err / truth.abs()))
+    } else {
+        format!("${}$ (of $\\max_j|\\beta_j|$)", tex::sci(err / scale))
+    }
+}
+
+/// The worked identification experiment `e` on the robot named `robot` (from a user
+/// file, escaped): the base parameters with their grouping relations, the truth, the
+/// estimates without and with noise and their relative errors, the condition number
+/// and the residuals. The noise-free estimate is checked against the truth to 1e-9 of
+/// max |β| (a failed check is an error, never a page).
+pub fn identification_page(
+    robot: &str,
+    e: &super::example::Experiment,
+    seed: u64,
+    noise: f64,
+) -> Result<Page, crate::page::PageError> {
+    use super::example::{HARMONICS, OMEGA_F};
+    let bp = &e.base;
+    let p = bp.base.len();
+    let mut page = Page::new(
+        "identify",
+        Prose::plain("Identification: ").then(Prose::user(robot)),
+        Prose::trusted(&format!(
+            "The torques are linear in the base parameters, $u = W_B(q,\\dot q,\\ddot q)\\,\\beta$, \
+             so measured samples of $(q, \\dot q, \\ddot q, u)$ give $\\beta$ by least squares: \
+             $\\hat\\beta = \\arg\\min_\\beta \\|\\bar W_B \\beta - \\bar u\\|$ over the stacked \
+             regressor $\\bar W_B$. Here the measurement is simulated: {} samples of an \
+             excitation trajectory, the torques computed by inverse dynamics, then Gaussian \
+             noise added (seed {seed}). This robot has $p = {p}$ base parameters.",
+            e.samples
+        )),
+    );
+    page.section(
+        "The experiment",
+        Some(
+            "Each joint follows a finite Fourier series (Swevers et al., 1997), periodic so \
+             that one period excites the robot evenly:",
+        ),
+    );
+    page.step(
+        format!(
+            "q_i(t) = q_{{i0}} + \\sum_{{l=1}}^{{{HARMONICS}}} \\frac{{a_{{il}} \\sin(l\\omega_f t) - \
+             b_{{il}} \\cos(l\\omega_f t)}}{{l\\,\\omega_f}}, \\quad \\omega_f = {}\\,\\mathrm{{rad/s}}",
+            tex::num(OMEGA_F)
+        ),
+        "The coefficients $a_{il}$, $b_{il}$, $q_{i0}$ are drawn from the seeded generator; \
+         $\\dot q$ and $\\ddot q$ are the exact derivatives, sampled evenly over one period.",
+    );
+    page.step(
+        format!(
+            "u_s = M(q_s)\\ddot q_s + c(q_s,\\dot q_s) + g(q_s) + \\varepsilon_s, \\quad \
+             \\varepsilon_s \\sim \\mathcal N(0, \\sigma^2), \\quad \\sigma = {}\\cdot \
+             \\mathrm{{RMS}}(u) = {}",
+            tex::num(noise),
+            tex::num(e.noisy.sigma)
+        ),
+        "The torques by the recursive Newton–Euler algorithm; the noise is independent \
+         on every joint and sample. The run without noise uses $\\varepsilon_s = 0$.",
+    );
+    page.section(
+        "Base parameters",
+        Some(
+            "The base parameters are the combinations of the standard ones (per link $m$, \
+             $m r_x, m r_y, m r_z$ and the inertia about the link frame, written mx2, Izz2, \
+             ... below) that the torques determine, found by QR of the regressor stacked \
+             at random states:",
+        ),
+    );
+    let relations: Vec<Prose> = bp
+        .relations_text()
+        .iter()
+        .map(|r| Prose::plain(r))
+        .collect();
+    page.push(Block::List { items: relations });
+    let scale = bp.beta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    page.section("Estimates", None);
+    let rows: Vec<Vec<Prose>> = (0..p)
+        .map(|j| {
+            let (t, c, n) = (
+                bp.beta[j],
+                e.clean.estimate.beta[j],
+                e.noisy.estimate.beta[j],
+            );
+            vec![
+                Prose::trusted(&format!("$\\beta_{{{}}}$", j + 1)),
+                Prose::trusted(&format!("${}$", tex::num(t))),
+                Prose::trusted(&format!("${}$", tex::num(c))),
+                Prose::trusted(&relative_error(c, t, scale)),
+                Prose::trusted(&format!("${}$", tex::num(n))),
+                Prose::trusted(&relative_error(n, t, scale)),
+            ]
+        })
+        .collect();
+    page.push(Block::Table {
+        table: crate::page::Table {
+            header: [
+                "base parameter",
+                "truth",
+                "no noise",
+                "rel. error",
+                "with noise",
+                "rel. error",
+            ]
+            .iter()
+            .map(|h| Prose::plain(h))
+            .collect(),
+            rows,
+        },
+    });
+    let quality = |label: &str, r: &super::example::Run| {
+        vec![
+            Prose::plain(label),
+            Prose::trusted(&format!("${}$", tex::num(r.sigma))),
+            Prose::trusted(&format!("${}$", tex::num(r.estimate.condition))),
+            Prose::trusted(&format!("${}$", tex::sci(r.estimate.residual_rms))),
+            Prose::trusted(&format!("${}$", tex::sci(r.estimate.relative_residual))),
+        ]
+    };
+    page.push(Block::Table {
+        table: crate::page::Table {
+            header: [
+                "run",
+                "noise σ",
+                "condition number",
+                "residual RMS",
+                "relative residual",
+            ]
+            .iter()
+            .map(|h| Prose::plain(h))
+            .collect(),
+            rows: vec![
+                quality("no noise", &e.clean),
+                quality("with noise", &e.noisy),
+            ],
+        },
+    });
+    page.push(Block::Prose {
+        text: Prose::trusted(
+            "The condition number is that of $\\bar W_B$ with its columns scaled to unit \
+             norm: the estimate error is at most about the condition number times the \
+             relative noise. Without noise the residual is rounding; with noise the residual \
+             RMS is close to $\\sigma$, the part of the noise no choice of $\\beta$ can fit.",
+        ),
+    });
+    page.section("Checks", None);
+    page.checked_step(
+        "\\hat\\beta_{\\text{no noise}} = \\beta",
+        "Noise-free samples recover the base parameters up to rounding.",
+        crate::page::Comparison::new(
+            "the noise-free estimate equals the true base parameters to $10^{-9}$ of \
+             $\\max_j|\\beta_j|$",
+            &e.clean.estimate.beta,
+            &bp.beta,
+            scale,
+            1e-9,
+        ),
+    )?;
+    Ok(page)
+}
