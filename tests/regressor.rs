@@ -523,8 +523,8 @@ mod numeric_base_parameters {
         dynbook::dynamics::kinematics(model, &mut data, &q);
         let mut v = Motion::ZERO;
         let mut worst: f64 = 0.0;
-        for i in 0..model.dof() {
-            v = v.add(&data.motion[i].scale(qd[i]));
+        for (i, qdi) in qd.iter().enumerate() {
+            v = v.add(&data.motion[i].scale(*qdi));
             let vp = v.v + v.w.cross(&data.origin[i]);
             worst = worst.max(v.w.cross(&vp).norm());
         }
