@@ -11,6 +11,7 @@ use crate::page::{Block, CheckId, Display, LagrangeCheck, Page, Prose, tex};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
 use crate::symbolic::Expr;
 
+use crate::page::layout;
 use tex::equation;
 
 /// Longest expression (in LaTeX characters) printed in full; a longer one is replaced
@@ -881,22 +882,38 @@ fn full_model(p: &mut Page, model: &Model, d: &SymbolicData, checks: &Checks) {
     } else {
         Vec::new()
     };
-    if total_len(&d.m) + c.iter().chain(&g).map(|e| tex(e).len()).sum::<usize>() < 700 {
-        let g_part = if g.iter().all(Expr::is_zero) {
+    let g_zero = g.iter().all(Expr::is_zero);
+    let matrix_form = |m: String, c: String, g: String| {
+        let g_part = if g_zero {
             String::new()
         } else {
-            format!(" + {}", column(&g))
+            format!(" + {g}")
         };
+        format!(
+            "{m} \\begin{{pmatrix}} {} \\end{{pmatrix}} + {c}{g_part} = \\begin{{pmatrix}} {} \\end{{pmatrix}}",
+            qdd.join(" \\\\ "),
+            us.join(" \\\\ ")
+        )
+    };
+    // The entries themselves when the whole model fits the column; else the matrix
+    // form with the entries by name (m_kj, c_k, g_k, derived above); else by the
+    // names of the matrices alone.
+    let full = matrix_form(matrix(&d.m), column(&c), column(&g));
+    let named = matrix_form(
+        tex::pmatrix(n, n, |r, c| format!("m_{{{}{}}}", r + 1, c + 1)),
+        tex::pmatrix(n, 1, |r, _| format!("c_{}", r + 1)),
+        tex::pmatrix(n, 1, |r, _| format!("g_{}", r + 1)),
+    );
+    if layout::width_em(&full) <= layout::LINE_EM {
+        p.step_checked_by(full, "The model in matrix form.", model_checks.clone());
+    } else if layout::width_em(&named) <= layout::LINE_EM {
         p.step_checked_by(
-            format!(
-                "{} \\begin{{pmatrix}} {} \\end{{pmatrix}} + {}{} = \\begin{{pmatrix}} {} \\end{{pmatrix}}",
-                matrix(&d.m),
-                qdd.join(" \\\\ "),
-                column(&c),
-                g_part,
-                us.join(" \\\\ ")
-            ),
-            "The model in matrix form.",
+            named,
+            if g_zero {
+                "The model in matrix form, with the elements $m_{kj}$ of $M(q)$ and the velocity terms $c_k$ derived above."
+            } else {
+                "The model in matrix form, with the elements $m_{kj}$ of $M(q)$, the velocity terms $c_k$ and the gravity terms $g_k$ derived above."
+            },
             model_checks.clone(),
         );
     } else {

@@ -4,6 +4,9 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+#[path = "common/latex.rs"]
+mod latex;
+
 const ROBOTS: &[&str] = &[
     "pendulum",
     "pr",
@@ -38,10 +41,7 @@ fn err(o: &Output) -> String {
 
 #[test]
 fn every_robot_renders_in_every_format_and_the_latex_compiles() {
-    let pdflatex = Command::new("pdflatex").arg("--version").output().is_ok();
-    if !pdflatex && std::env::var_os("DYNBOOK_SKIP_LATEX").is_none() {
-        panic!("pdflatex not found: install texlive (see .ci/run) or set DYNBOOK_SKIP_LATEX=1");
-    }
+    let pdflatex = latex::have_pdflatex();
     let dir = tempfile::tempdir().unwrap();
     for name in ROBOTS {
         let path = robot(name);
@@ -86,20 +86,39 @@ fn every_robot_renders_in_every_format_and_the_latex_compiles() {
         ]);
         assert!(o.status.success(), "{name}: {}", err(&o));
         if pdflatex {
-            let o = Command::new("pdflatex")
-                .current_dir(dir.path())
-                .args(["-interaction=nonstopmode", "-halt-on-error"])
-                .arg(&tex)
-                .output()
-                .unwrap();
-            let log = String::from_utf8_lossy(&o.stdout);
-            assert!(
-                o.status.success(),
-                "{name}: pdflatex failed:\n{}",
-                &log[log.len().saturating_sub(1500)..]
-            );
+            // Compiles, and nothing sticks out into the margin (long sums are broken,
+            // wide matrices shown entry by entry: `page::layout`).
+            latex::compile_and_check(dir.path(), &format!("{name}.tex"));
         }
     }
+}
+
+/// The overfull check of the test above catches a line that sticks out: the same
+/// preamble with one formula no layout pass has broken.
+#[test]
+fn an_overfull_formula_is_caught() {
+    if !latex::have_pdflatex() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let terms: Vec<String> = (1..=40).map(|i| format!("a_{{{i}}} b_{{{i}}}")).collect();
+    let doc = format!(
+        "\\documentclass[11pt,a4paper]{{article}}\n\\usepackage{{amsmath}}\n\\usepackage[margin=2.5cm]{{geometry}}\n\\begin{{document}}\n\\[ x = {} \\]\n\\end{{document}}\n",
+        terms.join(" + ")
+    );
+    std::fs::write(dir.path().join("wide.tex"), doc).unwrap();
+    let caught = std::panic::catch_unwind(|| latex::compile_and_check(dir.path(), "wide.tex"));
+    let message = caught
+        .expect_err("an unbroken 40-term sum must be reported")
+        .downcast::<String>()
+        .map(|s| *s)
+        .unwrap_or_default();
+    assert!(message.contains("wider than the text block"), "{message}");
+    assert!(latex::overfull("Overfull \\hbox (4.9pt too wide) in paragraph").is_empty());
+    assert_eq!(
+        latex::overfull("Overfull \\hbox (12.5pt too wide) detected at line 3")[0].0,
+        12.5
+    );
 }
 
 #[test]

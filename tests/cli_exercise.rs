@@ -8,6 +8,9 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+#[path = "common/latex.rs"]
+mod latex;
+
 fn dynbook(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))
         .args(args)
@@ -235,18 +238,10 @@ fn exercise_writes_six_identical_files_per_seed_and_they_are_valid() {
     let xml = std::fs::read_to_string(a.path().join("moodle.xml")).unwrap();
     assert_eq!(moodle_questions(&xml).len(), numeric);
     assert_eq!(xml.matches("<tolerance>").count(), numeric);
-    if std::env::var_os("DYNBOOK_SKIP_LATEX").is_none() {
+    if latex::have_pdflatex() {
         for f in ["sheet.tex", "solutions.tex"] {
-            let o = Command::new("pdflatex")
-                .args(["-interaction=nonstopmode", "-halt-on-error", f])
-                .current_dir(a.path())
-                .output()
-                .expect("pdflatex (set DYNBOOK_SKIP_LATEX to skip)");
-            assert!(
-                o.status.success(),
-                "{f}: {}",
-                String::from_utf8_lossy(&o.stdout)
-            );
+            // Compiles with no line overfull by more than 5 pt.
+            latex::compile_and_check(a.path(), f);
         }
     }
 }

@@ -1,6 +1,8 @@
 //! The homework generators: every item derives for random physically valid instances,
 //! its checks are able to fail, and its LaTeX compiles.
 
+#[path = "common/latex.rs"]
+mod latex;
 #[path = "common/proptest_config.rs"]
 mod proptest_config;
 
@@ -148,21 +150,14 @@ fn quadrature_matches_closed_forms_of_all_primitives() {
     }
 }
 
-/// Every item's LaTeX is a standalone document that pdflatex compiles without errors.
+/// Every item's LaTeX is a standalone document that pdflatex compiles without errors
+/// and without lines sticking out into the margin.
 /// pdflatex is installed by `.ci/run`; on a machine without it, set
 /// DYNBOOK_SKIP_LATEX=1 to skip this test explicitly.
 #[test]
 fn every_item_compiles_with_pdflatex() {
-    let have = std::process::Command::new("pdflatex")
-        .arg("--version")
-        .output()
-        .is_ok();
-    if !have {
-        if std::env::var_os("DYNBOOK_SKIP_LATEX").is_some() {
-            eprintln!("pdflatex not found: skipped because DYNBOOK_SKIP_LATEX is set");
-            return;
-        }
-        panic!("pdflatex not found: install texlive (see .ci/run) or set DYNBOOK_SKIP_LATEX=1");
+    if !latex::have_pdflatex() {
+        return;
     }
     let catalog = Catalog::embedded().unwrap();
     let dir = tempfile::tempdir().unwrap();
@@ -170,19 +165,8 @@ fn every_item_compiles_with_pdflatex() {
         let tex = render(&it.page().unwrap(), Format::Tex, true).unwrap();
         let file = dir.path().join(format!("{}.tex", it.id));
         std::fs::write(&file, tex).unwrap();
-        let o = std::process::Command::new("pdflatex")
-            .current_dir(dir.path())
-            .args(["-interaction=nonstopmode", "-halt-on-error"])
-            .arg(&file)
-            .output()
-            .unwrap();
-        let log = String::from_utf8_lossy(&o.stdout);
-        assert!(
-            o.status.success(),
-            "{}: pdflatex failed:\n{}",
-            it.id,
-            &log[log.len().saturating_sub(2000)..]
-        );
+        // Compiles with no line overfull by more than 5 pt.
+        latex::compile_and_check(dir.path(), &format!("{}.tex", it.id));
         assert!(dir.path().join(format!("{}.pdf", it.id)).is_file());
     }
 }

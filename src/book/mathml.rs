@@ -44,7 +44,47 @@ pub fn latex_to_mathml(tex: &str, display: bool) -> Result<String, MathError> {
         Some(rest) => format!("<math>{rest}"),
         None => out,
     };
-    Ok(protect_from_markdown(&out))
+    Ok(protect_from_markdown(&script_bases(&out)))
+}
+
+/// pulldown-latex 0.8 sets an operator name after other math as `<mspace/><mi>cos</mi>`
+/// and, given a script (`\cos^2\varphi`), puts both into the `<msup>`: three children,
+/// so the browser shows the thin space as the base and "cos" raised with the 2. This
+/// moves the space in front of the script element, leaving `<msup><mi>cos</mi>..`.
+fn script_bases(mathml: &str) -> String {
+    let mut out = String::with_capacity(mathml.len());
+    let mut rest = mathml;
+    while let Some(k) = rest.find("<ms") {
+        out.push_str(&rest[..k]);
+        rest = &rest[k..];
+        let open = ["<msup>", "<msub>", "<msubsup>"]
+            .into_iter()
+            .find(|t| rest.starts_with(t));
+        let moved = open.and_then(|t| {
+            let after = rest[t.len()..].strip_prefix("<mspace")?;
+            let end = after.find("/>")? + 2;
+            after[end..].starts_with("<mi>").then(|| {
+                (
+                    t,
+                    format!("<mspace{}", &after[..end]),
+                    t.len() + "<mspace".len() + end,
+                )
+            })
+        });
+        match moved {
+            Some((tag, space, used)) => {
+                out.push_str(&space);
+                out.push_str(tag);
+                rest = &rest[used..];
+            }
+            None => {
+                out.push_str("<ms");
+                rest = &rest[3..];
+            }
+        }
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Replaces, outside tags, the characters Markdown would act on by character
@@ -142,6 +182,31 @@ mod tests {
         let html = latex_to_mathml("1~\\mathrm{J}", false).unwrap();
         assert!(!html.contains("&amp;nbsp;"), "{html}");
         assert!(html.contains('\u{a0}'), "{html}");
+    }
+
+    #[test]
+    fn an_operator_name_with_a_power_is_the_base_of_its_script() {
+        for (tex, name) in [
+            ("\\int_0^{2\\pi} \\cos^2\\varphi \\, d\\varphi", "cos"),
+            ("a \\sin^2 q_2", "sin"),
+            ("m \\cos^2 q_2 + \\sin_{k}^2 x", "cos"),
+            ("\\cos^2\\varphi", "cos"),
+        ] {
+            let html = latex_to_mathml(tex, true).unwrap();
+            for tag in ["<msup>", "<msub>", "<msubsup>"] {
+                assert!(!html.contains(&format!("{tag}<mspace")), "{tex}: {html}");
+            }
+            assert!(
+                html.contains(&format!("<msup><mi>{name}</mi><mn>2</mn></msup>")),
+                "{tex}: {html}"
+            );
+        }
+        // Scripts that never had the space are left as they were.
+        let plain = latex_to_mathml("x^2 + {}^0 R_1", false).unwrap();
+        assert!(
+            plain.contains("<msup><mi>x</mi><mn>2</mn></msup>"),
+            "{plain}"
+        );
     }
 
     #[test]

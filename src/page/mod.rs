@@ -13,6 +13,7 @@
 //! on a whitelist ([`prose::SAFE_COMMANDS`]).
 
 pub mod check;
+pub mod layout;
 pub mod prose;
 pub mod render;
 pub mod tex;

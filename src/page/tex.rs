@@ -124,8 +124,10 @@ pub fn too_long(terms: usize) -> String {
     )
 }
 
-/// The LaTeX of display math: a line as it is, aligned rows as an `aligned` block.
+/// The LaTeX of display math, laid out to fit the column first
+/// ([`super::layout::fit`]): a line as it is, aligned rows as an `aligned` block.
 pub fn display(d: &Display) -> String {
+    let d = super::layout::fit(d);
     match d.rows.as_slice() {
         [one] if !d.aligned => one.clone(),
         rows => format!(
@@ -135,70 +137,10 @@ pub fn display(d: &Display) -> String {
     }
 }
 
-/// Longest right-hand side (in LaTeX characters) kept on one line by [`equation`].
-pub const LINE: usize = 130;
-
-/// `lhs = rhs`, with a long sum broken at top-level `+`/`-` signs into aligned rows of
-/// at most [`LINE`] characters.
+/// `lhs = rhs`, with a sum too wide for the column broken at its `+`/`-` signs into
+/// aligned rows (see [`super::layout`] for the width model).
 pub fn equation(lhs: &str, rhs: &str) -> Display {
-    if rhs.len() <= LINE {
-        return Display::line(format!("{lhs} = {rhs}"));
-    }
-    let mut parts: Vec<String> = Vec::new();
-    let mut depth = 0i32;
-    let mut cur = String::new();
-    let chars: Vec<char> = rhs.chars().collect();
-    let mut k = 0;
-    while k < chars.len() {
-        let ch = chars[k];
-        match ch {
-            '{' | '(' | '[' => depth += 1,
-            '}' | ')' | ']' => depth -= 1,
-            _ => {}
-        }
-        // `\left(` and `\right)` count through their brackets above.
-        if depth == 0
-            && ch == ' '
-            && k + 2 < chars.len()
-            && (chars[k + 1] == '+' || chars[k + 1] == '-')
-            && chars[k + 2] == ' '
-        {
-            parts.push(std::mem::take(&mut cur));
-            cur.push(chars[k + 1]);
-            cur.push(' ');
-            k += 3;
-            continue;
-        }
-        cur.push(ch);
-        k += 1;
-    }
-    parts.push(cur);
-    let mut lines: Vec<String> = Vec::new();
-    for p in parts {
-        match lines.last_mut() {
-            Some(last) if last.len() + p.len() < LINE => {
-                last.push(' ');
-                last.push_str(&p);
-            }
-            _ => lines.push(p),
-        }
-    }
-    if lines.len() == 1 {
-        return Display::line(format!("{lhs} = {rhs}"));
-    }
-    Display::aligned(
-        lines
-            .iter()
-            .enumerate()
-            .map(|(i, l)| {
-                if i == 0 {
-                    format!("{lhs} = {{}} & {l}")
-                } else {
-                    format!("& \\quad {l}")
-                }
-            })
-            .collect(),
-    )
+    super::layout::fit(&Display::line(format!("{lhs} = {rhs}")))
 }
 
 #[cfg(test)]
@@ -211,7 +153,7 @@ mod tests {
         let rhs = rhs.join(" + ");
         let d = equation("x", &rhs);
         assert!(d.rows.len() > 1);
-        assert!(d.rows.iter().all(|r| r.len() < LINE + 20));
+        assert!(super::super::layout::display_width_em(&d) <= super::super::layout::LINE_EM);
         let joined: String = d
             .rows
             .iter()

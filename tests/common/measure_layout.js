@@ -1,0 +1,45 @@
+// Loaded by tests/book.rs into a harness page next to the built book: opens every page
+// of PAGES in an iframe of a 1280 px wide window (the book's column is then 750 px),
+// and writes what it found as JSON into <pre id="MEASURE">.
+// - wide: display formulas whose content is wider than their box (scrollWidth >
+//   clientWidth; the box has overflow-x: auto) or whose box is wider than the column;
+// - bad_scripts: msup/msub/msubsup elements without exactly one base and their scripts,
+//   or whose base is a space (what a misplaced operator name gives);
+// - operator_powers: the width of every operator-name base (cos, sin, ...) of a script.
+(async () => {
+  const out = { pages: 0, formulas: 0, max_width: 0, column: 0, wide: [], bad_scripts: [], operator_powers: [] };
+  for (const p of PAGES) {
+    const f = document.createElement('iframe');
+    f.style.width = '1280px';
+    f.style.height = '1000px';
+    await new Promise((r) => { f.onload = r; f.src = p; document.body.appendChild(f); });
+    const d = f.contentDocument;
+    if (d.fonts) { await d.fonts.ready; }
+    out.pages++;
+    const main = d.querySelector('main');
+    const column = main ? main.clientWidth : 0;
+    out.column = Math.max(out.column, column);
+    d.querySelectorAll('math[display="block"]').forEach((m, i) => {
+      out.formulas++;
+      const w = m.scrollWidth;
+      out.max_width = Math.max(out.max_width, w);
+      if (w > m.clientWidth + 1 || m.clientWidth > column + 1) {
+        out.wide.push({ page: p, index: i, width: w, column: column, text: m.textContent.slice(0, 60) });
+      }
+    });
+    d.querySelectorAll('msup, msub, msubsup').forEach((s) => {
+      const want = s.localName === 'msubsup' ? 3 : 2;
+      const base = s.firstElementChild;
+      if (s.children.length !== want || (base && base.localName === 'mspace')) {
+        out.bad_scripts.push({ page: p, text: s.textContent.slice(0, 40), children: s.children.length });
+      } else if (base.localName === 'mi' && base.textContent.length > 1 && /^[a-z]+$/.test(base.textContent)) {
+        out.operator_powers.push({ page: p, base: base.textContent, width: base.getBoundingClientRect().width });
+      }
+    });
+    f.remove();
+  }
+  const pre = document.createElement('pre');
+  pre.id = 'MEASURE';
+  pre.textContent = JSON.stringify(out);
+  document.body.appendChild(pre);
+})();
