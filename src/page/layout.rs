@@ -488,6 +488,11 @@ struct TopLevel {
 }
 
 fn top_level(row: &str) -> TopLevel {
+    top_level_from(row, false)
+}
+
+/// [`top_level`]; with `whole`, the signs on both sides of the `=` count.
+fn top_level_from(row: &str, whole: bool) -> TopLevel {
     let b = row.as_bytes();
     let mut t = TopLevel::default();
     let mut brace = 0i32;
@@ -536,7 +541,7 @@ fn top_level(row: &str) -> TopLevel {
                         }
                         continue;
                     }
-                    "qquad" if env == 0 && parens.is_empty() => {
+                    "qquad" | "quad" if env == 0 && parens.is_empty() => {
                         let before = row[..start].trim_end();
                         if before.ends_with(',') {
                             t.separators.push((before.len() - 1, i));
@@ -570,7 +575,7 @@ fn top_level(row: &str) -> TopLevel {
                 b')' | b']' => {
                     parens.pop();
                 }
-                b'+' | b'-' if prev_operand && t.after_eq.is_some_and(|k| k <= i) => {
+                b'+' | b'-' if prev_operand && (whole || t.after_eq.is_some_and(|k| k <= i)) => {
                     let lefts = parens.iter().flatten().cloned().collect();
                     t.signs.push((i, lefts, parens.len()));
                 }
@@ -594,6 +599,21 @@ pub fn fit(d: &Display) -> Display {
     let mut rows = Vec::new();
     for r in &d.rows {
         fit_row(r, &mut rows, 0);
+    }
+    // Rows that fit one by one can still be too wide together, aligned at their `&`
+    // (a long left side above a long right side): then every row starts at the left
+    // edge, its own `&` dropped, and continuation rows keep their indent.
+    let aligned = Display::aligned(rows.clone());
+    if rows.len() > 1 && display_width_em(&aligned) > LINE_EM {
+        for r in &mut rows {
+            if r.starts_with('&') {
+                continue;
+            }
+            if let Some(a) = top_level(r).amp {
+                r.remove(a);
+            }
+            r.insert_str(0, "& ");
+        }
     }
     if rows.len() == 1 && !d.aligned {
         Display::line(rows.pop().unwrap_or_default())
@@ -623,7 +643,30 @@ fn fit_row(row: &str, out: &mut Vec<String>, depth: usize) {
         }
         return;
     }
-    match break_sum(row, &t) {
+    // A sum on the right of `=`, or (when that leaves rows too wide, as in
+    // `I_1 \ddot q_1 + ... = u_1`) the whole row broken at its signs.
+    let widest = |rows: &Option<Vec<String>>| {
+        rows.as_ref().map_or(f64::INFINITY, |r| {
+            r.iter().map(|x| width_em(x)).fold(0.0, f64::max)
+        })
+    };
+    let mut best = break_sum(row, &t, false);
+    if widest(&best) > LINE_EM {
+        // Without its alignment point: the rows of the whole row align among
+        // themselves.
+        let bare = match t.amp {
+            Some(a) => format!("{}{}", &row[..a], &row[a + 1..]),
+            None => row.to_owned(),
+        };
+        let whole = break_sum(&bare, &top_level_from(&bare, true), true);
+        if widest(&whole) < widest(&best) {
+            best = whole;
+        }
+    }
+    if best.is_none() && row.contains(AND) {
+        best = break_list(row);
+    }
+    match best {
         Some(rows) => out.extend(rows),
         None => out.push(row.to_owned()),
     }
@@ -637,7 +680,8 @@ fn matrix_entries(row: &str, t: &TopLevel) -> Option<Vec<String>> {
     // The matrix is the last member of a chain `v = J \dot q = (..)`.
     let k = rhs.find("\\begin{pmatrix}")?;
     let before = &rhs[..k];
-    if !(k == 0 || before.trim_end().ends_with('='))
+    let before_bare = before.replace("{}", "").replace('&', "");
+    if !(before_bare.trim().is_empty() || before_bare.trim_end().ends_with('='))
         || before.matches('{').count() != before.matches('}').count()
     {
         return None;
@@ -681,6 +725,28 @@ fn matrix_entries(row: &str, t: &TopLevel) -> Option<Vec<String>> {
     Some(rows)
 }
 
+/// The word joining the items of a list in math (`q_2 = 0 \text{ and } q_2 = \pi`).
+const AND: &str = " \\text{ and } ";
+
+/// A row listing items joined by [`AND`], as rows of as many items as fit, each
+/// continuation starting with "and".
+fn break_list(row: &str) -> Option<Vec<String>> {
+    let items: Vec<&str> = row.split(AND).collect();
+    let mut rows: Vec<String> = Vec::new();
+    let mut cur = items[0].to_owned();
+    for it in &items[1..] {
+        let longer = format!("{cur}{AND}{it}");
+        if width_em(&longer) <= LINE_EM {
+            cur = longer;
+        } else {
+            rows.push(std::mem::take(&mut cur));
+            cur = format!("\\quad \\text{{and }} {it}");
+        }
+    }
+    rows.push(cur);
+    (rows.len() > 1).then_some(rows)
+}
+
 /// Splits `s` at top-level (brace depth 0) occurrences of `sep`.
 fn split_top(s: &str, sep: &str) -> Vec<String> {
     let mut parts = Vec::new();
@@ -718,13 +784,15 @@ fn split_top(s: &str, sep: &str) -> Vec<String> {
 
 /// Breaks `lhs = t_1 + t_2 + ...` into aligned rows at the signs found by
 /// [`top_level`]; `None` when there is no sign to break at.
-fn break_sum(row: &str, t: &TopLevel) -> Option<Vec<String>> {
-    let eq = t.after_eq?;
+fn break_sum(row: &str, t: &TopLevel, whole: bool) -> Option<Vec<String>> {
     if t.signs.is_empty() {
         return None;
     }
-    // The left column: up to the `&` if the row has one, else `lhs = {}`.
+    let eq = if whole { 0 } else { t.after_eq? };
+    // The left column: up to the `&` if the row has one, else `lhs = {}`; nothing
+    // when the whole row is broken.
     let (left, rhs_start) = match t.amp {
+        _ if whole => ("& ".to_owned(), 0),
         Some(a) if a < eq => (format!("{} ", row[..eq].trim_end()), eq),
         Some(a) => (format!("{} ", row[..=a].trim_end()), a + 1),
         None => (format!("{} {{}} &", row[..eq].trim_end()), eq),
@@ -739,6 +807,9 @@ fn break_sum(row: &str, t: &TopLevel) -> Option<Vec<String>> {
     // `\left` openers still open there.
     let mut bounds = vec![rhs_start];
     bounds.extend(cuts.iter().map(|c| c.0));
+    if whole && row.contains('&') {
+        return None;
+    }
     bounds.push(row.len());
     let n = bounds.len() - 1;
     let opens = |k: usize| -> &[String] {
@@ -865,6 +936,16 @@ mod tests {
         assert_eq!(d.rows.len(), 4, "{d:?}");
         assert!(d.rows[0].starts_with("\\left[v\\right]_{11} &= a_1"));
         assert_eq!(d.rows[3], "w = 1");
+    }
+
+    #[test]
+    fn a_long_left_side_breaks_too() {
+        let terms: Vec<String> = (0..30).map(|i| format!("m_{{{i}}} \\ddot q_1")).collect();
+        let row = format!("{} = u_1", terms.join(" + "));
+        let d = fit(&Display::line(row));
+        assert!(d.rows.len() > 1, "{d:?}");
+        assert!(d.rows.iter().all(|r| width_em(r) <= LINE_EM), "{d:?}");
+        assert!(d.rows.last().unwrap().ends_with("= u_1"));
     }
 
     #[test]
