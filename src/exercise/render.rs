@@ -109,10 +109,26 @@ fn key_md(e: &Expected) -> String {
             rows,
             cols,
             entries,
-        } => format!(
-            "${}$",
-            crate::page::tex::pmatrix(*rows, *cols, |r, c| entries[r][c].latex.clone())
-        ),
+        } => {
+            let matrix =
+                crate::page::tex::pmatrix(*rows, *cols, |r, c| entries[r][c].latex.clone());
+            // A matrix too wide for a list item (the item's indent and label take
+            // about 4 em) is given entry by entry, so the line can break between them.
+            if crate::page::layout::width_em(&matrix) <= crate::page::layout::LINE_EM - 4.0 {
+                format!("${matrix}$")
+            } else {
+                let mut parts = Vec::new();
+                for (r, row) in entries.iter().enumerate() {
+                    for (c, e) in row.iter().enumerate() {
+                        // Plain parentheses: TeX breaks an inline formula only at
+                        // its top level, and `\left( .. \right)` is one unbreakable box.
+                        let latex = e.latex.replace("\\left(", "(").replace("\\right)", ")");
+                        parts.push(format!("entry $({},{})$: ${latex}$", r + 1, c + 1));
+                    }
+                }
+                parts.join("; ")
+            }
+        }
         Expected::Number { latex, text, .. } => {
             if latex == text {
                 format!("${latex}$")

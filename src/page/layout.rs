@@ -483,7 +483,10 @@ struct TopLevel {
     /// Binary `+`/`-` signs: (byte position of the sign, the `\left..` openers around
     /// it, outermost first; parenthesis depth).
     signs: Vec<(usize, Vec<String>, usize)>,
-    /// `, \qquad` separators between equations: (start of `,`, end of `\qquad`).
+    /// Where a chain `a = b \overset{..}{=} c` continues: the `\overset` commands.
+    chain: Vec<usize>,
+    /// `, \qquad` (or `, \quad`) separators between equations: (start of `,`, end
+    /// of the space).
     separators: Vec<(usize, usize)>,
 }
 
@@ -540,6 +543,9 @@ fn top_level_from(row: &str, whole: bool) -> TopLevel {
                             prev_operand = true;
                         }
                         continue;
+                    }
+                    "overset" if env == 0 && parens.is_empty() && t.after_eq.is_some() => {
+                        t.chain.push(start);
                     }
                     "qquad" | "quad" if env == 0 && parens.is_empty() => {
                         let before = row[..start].trim_end();
@@ -635,6 +641,24 @@ fn fit_row(row: &str, out: &mut Vec<String>, depth: usize) {
             start = end;
         }
         fit_row(row[start..].trim(), out, depth + 1);
+        return;
+    }
+    if !t.chain.is_empty() && t.amp.is_none() {
+        // `lhs = a \overset{..}{=} b`: one row per member, aligned at the relations.
+        let eq = t.after_eq.unwrap_or(0);
+        let mut start = 0;
+        let mut first = true;
+        for &k in t.chain.iter().chain(std::iter::once(&row.len())) {
+            let part = row[start..k].trim();
+            let part = if first {
+                format!("{} &{}", row[..eq - 1].trim_end(), &row[eq - 1..k])
+            } else {
+                format!("& {part}")
+            };
+            fit_row(part.trim_end(), out, depth + 1);
+            first = false;
+            start = k;
+        }
         return;
     }
     if let Some(rows) = matrix_entries(row, &t) {
