@@ -253,14 +253,27 @@ impl Meter<'_> {
                 *operand = n.ends_with('r') || n == "right";
                 self.delimiter(scale)
             }
-            "quad" => scale,
-            "qquad" => 2.0 * scale,
-            "," => 0.167 * scale,
-            ":" | ">" => 0.222 * scale,
-            ";" => 0.278 * scale,
-            "!" => -0.167 * scale,
-            " " => 0.333 * scale,
-            "enspace" => 0.5 * scale,
+            // Spaces leave the class of the previous atom as it was.
+            "quad" => {
+                *operand = was_operand;
+                scale
+            }
+            "qquad" => {
+                *operand = was_operand;
+                2.0 * scale
+            }
+            "," | ":" | ">" | ";" | "!" | " " | "enspace" => {
+                *operand = was_operand;
+                scale
+                    * match n {
+                        "," => 0.167,
+                        ":" | ">" => 0.222,
+                        ";" => 0.278,
+                        "!" => -0.167,
+                        " " => 0.333,
+                        _ => 0.5,
+                    }
+            }
             "hspace" | "hskip" => {
                 self.raw_group();
                 scale
@@ -952,7 +965,7 @@ mod tests {
 
     #[test]
     fn wide_matrices_go_entry_by_entry_and_chains_split() {
-        let e = "a_1 b_2 c_3 d_4 + a_5 b_6 c_7 d_8 + a_9 b_1 c_2";
+        let e = "a_1 b_2 c_3 d_4 + a_5 b_6 c_7 d_8 + a_9 b_1 c_2 d_3 + a_4 b_5 c_6 d_7";
         let row = format!(
             "v = \\begin{{pmatrix}} {e} & 0 \\\\ {e} & {e} \\end{{pmatrix}}, \\qquad w = 1"
         );
