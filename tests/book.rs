@@ -228,7 +228,7 @@ fn measure(build: &Path) -> Option<Layout> {
         .output()
         .unwrap();
     let dom = String::from_utf8_lossy(&o.stdout);
-    let start = dom.find("<pre id=\"MEASURE\">").unwrap_or_else(|| {
+    let start = dom.rfind("<pre id=\"MEASURE\">").unwrap_or_else(|| {
         panic!(
             "no measurements in the harness page (script not run?): {}",
             String::from_utf8_lossy(&o.stderr)

@@ -10,6 +10,8 @@ use serde_json::Value;
 
 #[path = "common/latex.rs"]
 mod latex;
+#[path = "common/relayout.rs"]
+mod relayout;
 
 fn dynbook(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))
@@ -383,6 +385,24 @@ fn relabel_number_matrix_tolerance(key: &str) -> String {
     out
 }
 
+/// The snapshot as the page layer lays it out since issue 11: each display formula
+/// through `page::layout` (broken into aligned rows when too wide), and a key matrix
+/// too wide for its list item given entry by entry (the old line is dropped when the
+/// new page has the slot's entry-by-entry line).
+fn relayout(old: &str, new: &str) -> String {
+    let mut out = Vec::new();
+    for line in relayout::relayout(old).lines() {
+        if let Some(rest) = line.strip_prefix("- `")
+            && let Some((slot, _)) = rest.split_once("`: $\\begin{pmatrix}")
+            && new.contains(&format!("- `{slot}`: entry $(1,1)$"))
+        {
+            continue;
+        }
+        out.push(line.to_owned());
+    }
+    out.join("\n")
+}
+
 fn non_blank(s: &str) -> Vec<&str> {
     s.lines().filter(|l| !l.trim().is_empty()).collect()
 }
@@ -439,7 +459,7 @@ fn sheets_and_keys_keep_their_snapshot_content() {
         // Issue 15: the sheet says how many significant digits are needed.
         let got_sheet = got_sheet.replace(ISSUE15_TOLERANCE_NOTE, "");
         // Issue 12: Q3 of the structure exercise is asked through M⁻¹, not m_12.
-        let want_sheet = snap("sheet.md").replace(
+        let want_sheet = relayout(&snap("sheet.md"), &got_sheet).replace(
             "i.e. is $m_{12} \\neq 0$?",
             "i.e. is $(M^{-1})_{21} \\neq 0$?",
         );
@@ -448,7 +468,7 @@ fn sheets_and_keys_keep_their_snapshot_content() {
             .unwrap()
             .replace(ISSUE15_TOLERANCE_NOTE, "");
         // Issue 12: Q3 through M⁻¹ (statement and answer reworded).
-        let want = snap("solutions.md")
+        let want = relayout(&snap("solutions.md"), &got)
             .replace(
                 "i.e. is $m_{12} \\neq 0$?",
                 "i.e. is $(M^{-1})_{21} \\neq 0$?",

@@ -13,6 +13,9 @@
 
 use std::process::Command;
 
+#[path = "common/relayout.rs"]
+mod relayout;
+
 fn dynbook(args: &[&str]) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_dynbook"))
         .args(args)
@@ -33,7 +36,8 @@ fn snapshot(name: &str) -> String {
 }
 
 fn assert_same(name: &str, got: &str) {
-    let want = snapshot(name);
+    // Issue 11: display formulas are laid out to fit the column.
+    let want = relayout::relayout(&snapshot(name));
     if got != want {
         let line = got
             .lines()
@@ -142,7 +146,8 @@ fn pr_robot_page_keeps_its_layout_and_every_check() {
     }
     for format in ["md", "tex"] {
         let got = dynbook(&["derive", pr, "--format", format]);
-        let want = snapshot(&format!("derive-pr.{format}"));
+        // Issue 11: display formulas are laid out to fit the column.
+        let want = relayout::relayout(&snapshot(&format!("derive-pr.{format}")));
         let (got_layout, got_checks, got_summary) = split_checks(&got);
         let (want_layout, want_checks, _) = split_checks(&want);
         let norm = |v: Vec<&str>| -> Vec<String> {

@@ -240,6 +240,17 @@ impl Meter<'_> {
                 }
                 self.atom(scale) + 0.85 * scale
             }
+            // The label under (over) the brace is centred: the wider of the two.
+            "underbrace" | "overbrace" => {
+                let body = self.atom(scale);
+                self.skip_spaces();
+                if matches!(self.peek(), Some('_' | '^')) {
+                    self.i += 1;
+                    body.max(self.atom(0.7 * scale))
+                } else {
+                    body
+                }
+            }
             "dot" | "ddot" | "hat" | "bar" | "vec" | "tilde" | "widehat" | "widetilde"
             | "overline" | "underline" | "mathbf" | "mathit" | "mathcal" | "boldsymbol" | "bm"
             | "mathsf" | "mathrm" | "operatorname" | "mathbb" => self.atom(scale),
@@ -920,6 +931,8 @@ mod tests {
         assert!(width_em("a + b") > width_em("a") + width_em("b") + 1.0);
         assert!((width_em("x_1^2") - width_em("x_1")).abs() < 1e-12);
         assert!(width_em("\\frac{a}{bcd}") < width_em("abcd"));
+        let brace = "\\underbrace{x + y}_{\\text{a long label}}";
+        assert!((width_em(brace) - width_em("\\text{a long label}") * 0.7).abs() < 1e-12);
         let m = "\\begin{pmatrix} a & b \\\\ c & dddd \\end{pmatrix}";
         assert!(width_em(m) > width_em("a dddd") && width_em(m) < width_em("ab cdddd") + 3.0);
         // A formula about 750 px wide in Chromium at 16 px (the rr_planar c_1 of
