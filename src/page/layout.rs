@@ -40,7 +40,7 @@ enum End {
     Brace,
     Amp,
     Row,
-    EndEnv,
+    Close,
 }
 
 struct Meter<'a> {
@@ -138,11 +138,11 @@ impl Meter<'_> {
         while self.peek().is_some_and(|c| c.is_ascii_alphabetic()) {
             self.i += 1;
         }
-        if self.i == start {
-            if let Some(c) = self.peek() {
-                self.i += 1;
-                return c.to_string();
-            }
+        if self.i == start
+            && let Some(c) = self.peek()
+        {
+            self.i += 1;
+            return c.to_string();
         }
         self.s[start..self.i].iter().collect()
     }
@@ -226,7 +226,7 @@ impl Meter<'_> {
         let was_operand = *operand;
         *operand = true;
         let n = name;
-        let w = match n {
+        match n {
             "frac" | "dfrac" | "cfrac" => self.atom(scale).max(self.atom(scale)) + 0.24 * scale,
             "tfrac" => self.atom(0.7 * scale).max(self.atom(0.7 * scale)) + 0.24 * scale,
             "binom" => self.atom(scale).max(self.atom(scale)) + 0.8 * scale,
@@ -335,8 +335,7 @@ impl Meter<'_> {
                 self.env(&env, scale)
             }
             _ => scale,
-        };
-        w
+        }
     }
 
     /// The body of `\begin{env} .. \end{env}` (the `\begin{env}` already read).
@@ -360,7 +359,7 @@ impl Meter<'_> {
             match end {
                 End::Amp => j += 1,
                 End::Row => j = 0,
-                End::EndEnv | End::Eof | End::Brace => break,
+                End::Close | End::Eof | End::Brace => break,
             }
         }
         let n = cols.len() as f64;
@@ -427,7 +426,7 @@ impl Meter<'_> {
                         }
                         "end" => {
                             self.raw_group();
-                            return (w, End::EndEnv);
+                            return (w, End::Close);
                         }
                         _ => w += self.cmd(&name, scale, &mut operand),
                     }
