@@ -11,6 +11,11 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+#[path = "common/latex.rs"]
+mod latex;
+#[path = "common/relayout.rs"]
+mod relayout;
+
 fn dynbook(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))
         .args(args)
@@ -238,18 +243,10 @@ fn exercise_writes_six_identical_files_per_seed_and_they_are_valid() {
     let xml = std::fs::read_to_string(a.path().join("moodle.xml")).unwrap();
     assert_eq!(moodle_questions(&xml).len(), numeric);
     assert_eq!(xml.matches("<tolerance>").count(), numeric);
-    if std::env::var_os("DYNBOOK_SKIP_LATEX").is_none() {
+    if latex::have_pdflatex() {
         for f in ["sheet.tex", "solutions.tex"] {
-            let o = Command::new("pdflatex")
-                .args(["-interaction=nonstopmode", "-halt-on-error", f])
-                .current_dir(a.path())
-                .output()
-                .expect("pdflatex (set DYNBOOK_SKIP_LATEX to skip)");
-            assert!(
-                o.status.success(),
-                "{f}: {}",
-                String::from_utf8_lossy(&o.stdout)
-            );
+            // Compiles with no line overfull by more than 5 pt.
+            latex::compile_and_check(a.path(), f);
         }
     }
 }
@@ -391,6 +388,24 @@ fn relabel_number_matrix_tolerance(key: &str) -> String {
     out
 }
 
+/// The snapshot as the page layer lays it out since issue 11: each display formula
+/// through `page::layout` (broken into aligned rows when too wide), and a key matrix
+/// too wide for its list item given entry by entry (the old line is dropped when the
+/// new page has the slot's entry-by-entry line).
+fn relayout(old: &str, new: &str) -> String {
+    let mut out = Vec::new();
+    for line in relayout::relayout(old).lines() {
+        if let Some(rest) = line.strip_prefix("- `")
+            && let Some((slot, _)) = rest.split_once("`: $\\begin{pmatrix}")
+            && new.contains(&format!("- `{slot}`: entry $(1,1)$"))
+        {
+            continue;
+        }
+        out.push(line.to_owned());
+    }
+    out.join("\n")
+}
+
 fn non_blank(s: &str) -> Vec<&str> {
     s.lines().filter(|l| !l.trim().is_empty()).collect()
 }
@@ -427,8 +442,9 @@ fn same_key_once(s: &str) -> String {
 
 fn snapshot_differs(name: &str, got: &str) -> Option<String> {
     let path = format!("{}/tests/snapshots/{name}", env!("CARGO_MANIFEST_DIR"));
-    let want =
-        decimalize(&std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}")));
+    let want = new_velocity_labels(&decimalize(
+        &std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}")),
+    ));
     if got == want {
         return None;
     }
@@ -446,23 +462,23 @@ fn snapshot_differs(name: &str, got: &str) -> Option<String> {
 }
 
 /// Issue 11: the velocity terms are labelled c_k(q, q̇) so that they never read like the
-/// shorthand c_k = cos q_k; mapped back to the old labels, so every other byte is compared.
-fn old_velocity_labels(s: &str) -> String {
-    let mut s = s.to_owned();
+/// shorthand c_k = cos q_k; the old snapshot's labels are renamed so, before its formulas
+/// are laid out, and every other byte is compared.
+fn new_velocity_labels(s: &str) -> String {
+    let mut s = s.replace(
+        "c_k = \\sum_{i,j}\\left(",
+        "c_k(q,\\dot q) = \\sum_{i,j}\\left(",
+    );
     for k in 1..=9 {
-        for (new, old) in [
+        for (old, new) in [
             (
-                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
                 format!("c_{k} = \\dot q^T C_{k} \\dot q"),
+                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
             ),
-            (format!("c_{k}(q,\\dot q) ="), format!("c_{k} =")),
-            (format!("c_{{{k}}}(q,\\dot q) ="), format!("c_{{{k}}} =")),
-            (
-                format!("c_{{{k}}}(q,\\dot q) = \\dot q^T"),
-                format!("c_{{{k}}} = \\dot q^T"),
-            ),
+            (format!("c_{k} ="), format!("c_{k}(q,\\dot q) =")),
+            (format!("c_{{{k}}} ="), format!("c_{{{k}}}(q,\\dot q) =")),
         ] {
-            s = s.replace(&new, &old);
+            s = s.replace(&old, &new);
         }
     }
     s
@@ -476,7 +492,7 @@ fn sheets_and_keys_keep_their_snapshot_content() {
         let o = exercise(d.path(), seed, &["--count", count]);
         assert!(o.status.success(), "{}", err(&o));
         for f in SNAPSHOT_FILES {
-            let got = old_velocity_labels(&std::fs::read_to_string(d.path().join(f)).unwrap());
+            let got = std::fs::read_to_string(d.path().join(f)).unwrap();
             // Issue 12: the Q3 slot's prompt names (M⁻¹)_21, not m_12; mapped back so that
             // every other byte is still compared.
             let got = got.replace(
@@ -491,28 +507,28 @@ fn sheets_and_keys_keep_their_snapshot_content() {
             }
         }
         let snap = |f: &str| {
-            decimalize(
+            new_velocity_labels(&decimalize(
                 &std::fs::read_to_string(format!(
                     "{}/tests/snapshots/exercise-seed{seed}-{f}",
                     env!("CARGO_MANIFEST_DIR")
                 ))
                 .unwrap(),
-            )
+            ))
         };
         let got_sheet = std::fs::read_to_string(d.path().join("sheet.md")).unwrap();
         // Issue 15: the sheet says how many significant digits are needed.
         let got_sheet = got_sheet.replace(ISSUE15_TOLERANCE_NOTE, "");
         // Issue 12: Q3 of the structure exercise is asked through M⁻¹, not m_12.
-        let want_sheet = snap("sheet.md").replace(
+        let want_sheet = relayout(&snap("sheet.md"), &got_sheet).replace(
             "i.e. is $m_{12} \\neq 0$?",
             "i.e. is $(M^{-1})_{21} \\neq 0$?",
         );
         assert_eq!(non_blank(&got_sheet), non_blank(&want_sheet), "seed {seed}");
-        let got =
-            old_velocity_labels(&std::fs::read_to_string(d.path().join("solutions.md")).unwrap())
-                .replace(ISSUE15_TOLERANCE_NOTE, "");
+        let got = std::fs::read_to_string(d.path().join("solutions.md"))
+            .unwrap()
+            .replace(ISSUE15_TOLERANCE_NOTE, "");
         // Issue 12: Q3 through M⁻¹ (statement and answer reworded).
-        let want = same_key_once(&snap("solutions.md"))
+        let want = relayout(&same_key_once(&snap("solutions.md")), &got)
             .replace(
                 "i.e. is $m_{12} \\neq 0$?",
                 "i.e. is $(M^{-1})_{21} \\neq 0$?",
@@ -551,7 +567,7 @@ fn a_changed_sheet_is_caught_by_the_snapshot_comparison() {
     // The comparison itself must be able to fail: one changed character is reported.
     let name = "exercise-seed7-key.json";
     let path = format!("{}/tests/snapshots/{name}", env!("CARGO_MANIFEST_DIR"));
-    let mut text = decimalize(&std::fs::read_to_string(path).unwrap());
+    let mut text = new_velocity_labels(&decimalize(&std::fs::read_to_string(path).unwrap()));
     assert!(snapshot_differs(name, &text).is_none());
     text = text.replacen("\"e1-", "\"e2-", 1);
     assert!(snapshot_differs(name, &text).unwrap().contains("line"));

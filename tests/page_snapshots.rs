@@ -16,6 +16,9 @@ mod decimalize;
 use decimalize::decimalize;
 use std::process::Command;
 
+#[path = "common/relayout.rs"]
+mod relayout;
+
 fn dynbook(args: &[&str]) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_dynbook"))
         .args(args)
@@ -36,7 +39,8 @@ fn snapshot(name: &str) -> String {
 }
 
 fn assert_same(name: &str, got: &str) {
-    let want = snapshot(name);
+    // Issue 11: display formulas are laid out to fit the column.
+    let want = relayout::relayout(&snapshot(name));
     if got != want {
         let line = got
             .lines()
@@ -133,27 +137,23 @@ fn pr_as_snapshotted() -> (tempfile::TempDir, String) {
 }
 
 /// Issue 11: the velocity terms are labelled c_k(q, q̇) so that they never read like the
-/// shorthand c_k = cos q_k; mapped back to the old labels, so every other byte is compared.
-fn old_velocity_labels(s: &str) -> String {
-    let mut s = s.to_owned();
+/// shorthand c_k = cos q_k; the old snapshot's labels are renamed so, before its formulas
+/// are laid out, and every other byte is compared.
+fn new_velocity_labels(s: &str) -> String {
+    let mut s = s.replace(
+        "c_k = \\sum_{i,j}\\left(",
+        "c_k(q,\\dot q) = \\sum_{i,j}\\left(",
+    );
     for k in 1..=9 {
-        for (new, old) in [
+        for (old, new) in [
             (
-                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
                 format!("c_{k} = \\dot q^T C_{k} \\dot q"),
+                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
             ),
-            (format!("c_{k}(q,\\dot q) ="), format!("c_{k} =")),
-            (
-                "c_k(q,\\dot q) = \\sum_{i,j}\\left(".to_owned(),
-                "c_k = \\sum_{i,j}\\left(".to_owned(),
-            ),
-            (format!("c_{{{k}}}(q,\\dot q) ="), format!("c_{{{k}}} =")),
-            (
-                format!("c_{{{k}}}(q,\\dot q) = \\dot q^T"),
-                format!("c_{{{k}}} = \\dot q^T"),
-            ),
+            (format!("c_{k} ="), format!("c_{k}(q,\\dot q) =")),
+            (format!("c_{{{k}}} ="), format!("c_{{{k}}}(q,\\dot q) =")),
         ] {
-            s = s.replace(&new, &old);
+            s = s.replace(&old, &new);
         }
     }
     s
@@ -174,8 +174,11 @@ fn pr_robot_page_keeps_its_layout_and_every_check() {
         assert!(got_checks.contains(c), "JSON check dropped: {c}");
     }
     for format in ["md", "tex"] {
-        let got = old_velocity_labels(&dynbook(&["derive", pr, "--format", format]));
-        let want = snapshot(&format!("derive-pr.{format}"));
+        let got = dynbook(&["derive", pr, "--format", format]);
+        // Issue 11: display formulas are laid out to fit the column.
+        let want = relayout::relayout(&new_velocity_labels(&snapshot(&format!(
+            "derive-pr.{format}"
+        ))));
         let (got_layout, got_checks, got_summary) = split_checks(&got);
         let (want_layout, want_checks, _) = split_checks(&want);
         let norm = |v: Vec<&str>| -> Vec<String> {
