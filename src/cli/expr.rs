@@ -40,6 +40,14 @@ pub struct Args {
     /// Print the partial derivative with respect to VAR (q2, qd2, qdd2 or a parameter).
     #[arg(long, value_name = "VAR")]
     diff: Option<String>,
+    /// Print the display form (angle sums, common factors, collected masses) in the
+    /// plain-text syntax instead of the normal form.
+    #[arg(long, conflicts_with = "latex")]
+    display: bool,
+    /// Print the number of operations of the display form, counted as SymPy's
+    /// count_ops does (one per +, -, *, /, power and sin/cos).
+    #[arg(long, conflicts_with_all = ["latex", "display"])]
+    count_ops: bool,
     /// Exit 0 when A and B are equal, 1 (printing A - B) when they are not.
     #[arg(long, num_args = 2, value_names = ["A", "B"], conflicts_with = "diff")]
     equal: Option<Vec<String>>,
@@ -66,6 +74,16 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     if let Some(var) = &args.diff {
         let s: Symbol = var.parse().with_context(|| format!("--diff {var:?}"))?;
         e = e.diff(&s);
+    }
+    if args.display || args.count_ops {
+        let t = e.display()?;
+        let out = if args.count_ops {
+            t.count_ops().to_string()
+        } else {
+            t.to_text()
+        };
+        super::println(&out)?;
+        return Ok(Outcome::Success);
     }
     super::println(&show(&e, args.latex))?;
     Ok(Outcome::Success)

@@ -1,4 +1,6 @@
-//! The derived model as JSON: every entry as `{"text": <plain-text syntax>, "latex": ...}`.
+//! The derived model as JSON: every entry as `{"text": <plain-text syntax>, "latex": ...,
+//! "display": ...}`, `display` being the display form (angle sums, common factors,
+//! collected masses) in the plain-text syntax, checked to equal `text`.
 
 use serde_json::{Value, json};
 
@@ -6,7 +8,12 @@ use super::Derived;
 use crate::symbolic::Expr;
 
 fn entry(e: &Expr) -> Value {
-    json!({ "text": e.to_text(), "latex": e.to_latex() })
+    // One display pass gives both the LaTeX and the display text.
+    let (latex, display) = match e.display() {
+        Ok(t) => (t.to_latex(), t.to_text()),
+        Err(_) => (e.to_latex(), e.to_display_text()),
+    };
+    json!({ "text": e.to_text(), "latex": latex, "display": display })
 }
 
 fn matrix(m: &nalgebra::DMatrix<Expr>) -> Value {

@@ -43,6 +43,7 @@ mod atom;
 mod budget;
 mod calculus;
 mod coeff;
+mod display;
 mod matrix;
 mod parse;
 mod print;
@@ -61,6 +62,7 @@ use coeff::Coeff;
 
 pub use budget::Budget;
 pub use calculus::{Point, Symbol};
+pub use display::{DisplayError, DisplayTree, WORK_LIMIT as DISPLAY_WORK_LIMIT};
 pub use matrix::{ExprMatrix, eval_matrix, is_skew_symmetric, is_symmetric};
 pub use parse::{ParseError, parse, parse_within};
 pub use split::{AtomName, Monomial};

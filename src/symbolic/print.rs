@@ -16,7 +16,7 @@ use super::atom::{self, Kind, f_atom, f_exp, kind};
 use super::coeff::Coeff;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
-enum DAtom {
+pub(super) enum DAtom {
     Param(Arc<str>),
     Q(u32),
     /// cos of the sum of the listed joint angles (sorted).
@@ -76,6 +76,11 @@ impl DAtom {
     }
 }
 
+/// Masses and inertias: the factors terms are collected by.
+pub(super) fn is_collected(a: &DAtom) -> bool {
+    a.is_collected()
+}
+
 impl Ord for DAtom {
     fn cmp(&self, other: &Self) -> Ordering {
         let (a, b) = (self.key(), other.key());
@@ -90,9 +95,9 @@ impl PartialOrd for DAtom {
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
-struct DFactor {
-    atom: DAtom,
-    exp: u32,
+pub(super) struct DFactor {
+    pub(super) atom: DAtom,
+    pub(super) exp: u32,
 }
 
 /// By atom, then higher powers first.
@@ -332,16 +337,18 @@ fn collect(terms: Vec<DTerm>) -> Vec<DGroup> {
 }
 
 /// The two output syntaxes.
-trait Syntax {
+pub(super) trait Syntax {
     fn atom(&self, a: &DAtom) -> String;
     fn power(&self, base: String, exp: u32) -> String;
     fn times(&self) -> &'static str;
     fn fraction(&self, n: &str, d: &str) -> String;
     fn group(&self, key: String, inner: String) -> String;
+    /// `(inner)`, sized to its content in LaTeX.
+    fn paren(&self, inner: String) -> String;
 }
 
-struct Text;
-struct Latex;
+pub(super) struct Text;
+pub(super) struct Latex;
 
 fn joint_list(v: &[u32], sep: &str) -> String {
     v.iter()
@@ -372,6 +379,9 @@ impl Syntax for Text {
     }
     fn group(&self, key: String, inner: String) -> String {
         format!("{key}*({inner})")
+    }
+    fn paren(&self, inner: String) -> String {
+        format!("({inner})")
     }
 }
 
@@ -500,6 +510,9 @@ impl Syntax for NamedLatex<'_> {
     fn group(&self, key: String, inner: String) -> String {
         Latex.group(key, inner)
     }
+    fn paren(&self, inner: String) -> String {
+        Latex.paren(inner)
+    }
 }
 
 impl Syntax for Latex {
@@ -529,6 +542,9 @@ impl Syntax for Latex {
     }
     fn group(&self, key: String, inner: String) -> String {
         format!("{key} \\left({inner}\\right)")
+    }
+    fn paren(&self, inner: String) -> String {
+        format!("\\left({inner}\\right)")
     }
 }
 
@@ -611,21 +627,30 @@ impl Expr {
     /// inertias) in the plain-text syntax, e.g. `l1*cos(q1) + l2*cos(q1+q2)`.
     /// It parses back to the same value.
     pub fn to_display_text(&self) -> String {
-        render(&Text, &display_groups(self))
+        match self.display() {
+            Ok(t) => t.to_text(),
+            Err(_) => render(&Text, &display_groups(self)),
+        }
     }
 
     /// LaTeX with joint variables given their own names: `names[i]` (LaTeX, e.g.
     /// `\theta`) replaces `q_{i+1}`, so `c_1` prints `\cos\theta`, `\dot q_1` prints
     /// `\dot\theta`; joints without a name, and angle sums, print as in [`Expr::to_latex`].
     pub fn to_latex_named(&self, names: &[Option<String>]) -> String {
-        render(&NamedLatex { names }, &display_groups(self))
+        match self.display() {
+            Ok(t) => t.print_with(&NamedLatex { names }),
+            Err(_) => render(&NamedLatex { names }, &display_groups(self)),
+        }
     }
 
     /// LaTeX in the course notes' notation: `c_2`, `s_{12}`, `m_2`, `d_{c2}`,
     /// `I_{c2,zz}`, `\dot q_2`, with angle sums recombined where that shortens the
     /// expression and terms collected by masses and inertias.
     pub fn to_latex(&self) -> String {
-        render(&Latex, &display_groups(self))
+        match self.display() {
+            Ok(t) => t.to_latex(),
+            Err(_) => render(&Latex, &display_groups(self)),
+        }
     }
 }
 

@@ -1,0 +1,951 @@
+//! Display simplification: a short, textbook-like form of a value, checked to be
+//! exactly equal to it before it is printed.
+//!
+//! The normal form (module doc of [`super`]) is right for deciding equality and
+//! wrong for reading: `s_{23}^2` is stored as `c_2^2 + c_3^2 − 2c_2^2c_3^2 +
+//! 2c_2c_3s_2s_3`. This pass chooses, among forms equal to the normal form, a
+//! short one, and represents it as a small display tree ([`DisplayTree`]: sum, product,
+//! power, atom, number) that prints to LaTeX and to the plain-text syntax:
+//!
+//! 1. *Trigonometric fitting.* The value is split by its non-trigonometric
+//!    monomials (parameters, `q`, `q̇`, `q̈`); each coefficient `T`, a polynomial in
+//!    `c_i, s_i`, is rewritten greedily as a sum of products of angle-sum atoms
+//!    `c_S = cos(Σ_{j∈S} q_j)`, `s_S` for any joint set `S` (not only consecutive
+//!    joints), their squares and pairwise products (`s_{23}^2`, `c_2c_{23}`) and
+//!    `s_j^2 = 1 − c_j^2` (Pythagoras, the normal form's rule read backwards):
+//!    a candidate `r·C` (a monomial `r` of `T` times a candidate `C`) replaces
+//!    the terms of its expansion when that removes at least two terms. Each step
+//!    subtracts an exact expansion, so the rewritten sum equals `T`.
+//! 2. *Factoring.* Common factors are pulled out of sums (monomial content with
+//!    its rational gcd, e.g. `g_0` or `m_2 l_1 d_{c2} s_2`), terms are collected by
+//!    the inertial parameters (`m_i`, `I_{ci,..}`) as textbooks do, perfect
+//!    squares `A^2 ± 2AB + B^2 → (A ± B)^2` are recognised, and inside a group a
+//!    factor shared by several terms is collected.
+//! 3. *Check.* The tree is printed in the plain-text syntax, parsed back and
+//!    compared with the normal form; a mismatch is a [`DisplayError`], never a
+//!    printed formula.
+//!
+//! The pass is bounded: the fitting stops after [`WORK_LIMIT`] units of work
+//! (terms of candidate expansions examined) per value and keeps the terms it has
+//! not rewritten as they are, so its cost does not grow with the size of the
+//! search, only with the size of the value.
+//!
+//! Operation counts ([`DisplayTree::count_ops`]) follow SymPy's `count_ops`: one per
+//! `+`, `−`, `×`, `/`, power and function application.
+
+use std::collections::{BTreeMap, HashMap};
+
+use num_integer::Integer;
+use num_rational::BigRational;
+use num_traits::{One, Signed, Zero};
+
+use super::Expr;
+use super::accum::Acc;
+use super::atom::{self, Factor, Kind, f_atom, f_exp, kind};
+use super::coeff::Coeff;
+use super::print::{DAtom, DFactor, Latex, Syntax, Text};
+
+/// Work bound of the trigonometric fitting per value: terms of candidate
+/// expansions examined. Past it the remaining terms are displayed as they are.
+pub const WORK_LIMIT: u64 = 400_000;
+
+/// Candidates per joint set of a coefficient (angle sums, squares, products).
+const MAX_CANDIDATES: usize = 400;
+
+/// Joint sets of any size up to this are candidates; longer ones only as runs of
+/// consecutive joints (the angle sums of planar chains).
+const MAX_SUBSET: usize = 3;
+const MAX_RUN: usize = 8;
+
+/// The displayed form did not normalise back to the value (a bug in a rewrite
+/// rule); the formula is not printed.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("display form {display:?} is not equal to the value {value:?}")]
+pub struct DisplayError {
+    pub display: String,
+    pub value: String,
+}
+
+/// A display tree: what is printed, exactly equal to the value it shows.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DisplayTree(pub(super) N);
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(super) enum N {
+    Num(Coeff),
+    Atom(DAtom),
+    Pow(Box<N>, u32),
+    /// A product; a number, if any, comes first.
+    Prod(Vec<N>),
+    Sum(Vec<N>),
+}
+
+/// The rewrite rules the pass uses: the expansions of `cos` and `sin` of an
+/// angle sum. A test injects a wrong one to show that the check catches it.
+#[derive(Clone, Copy)]
+pub(super) struct Rules {
+    pub(super) cos_sin_of_sum: fn(&[u32]) -> (Expr, Expr),
+}
+
+/// `(cos Σ_{j∈S} q_j, sin Σ_{j∈S} q_j)` by the addition theorems.
+fn true_sum(s: &[u32]) -> (Expr, Expr) {
+    let (mut c, mut sn) = (Expr::one(), Expr::zero());
+    for &j in s {
+        let (cj, sj) = (Expr::cos_q(j), Expr::sin_q(j));
+        let nc = &(&c * &cj) - &(&sn * &sj);
+        let ns = &(&sn * &cj) + &(&c * &sj);
+        c = nc;
+        sn = ns;
+    }
+    (c, sn)
+}
+
+/// A deliberately wrong rule for tests: `cos(a + b) = cos a cos b + sin a sin b`.
+fn wrong_sum(s: &[u32]) -> (Expr, Expr) {
+    let (mut c, mut sn) = (Expr::one(), Expr::zero());
+    for &j in s {
+        let (cj, sj) = (Expr::cos_q(j), Expr::sin_q(j));
+        let nc = &(&c * &cj) + &(&sn * &sj);
+        let ns = &(&sn * &cj) + &(&c * &sj);
+        c = nc;
+        sn = ns;
+    }
+    (c, sn)
+}
+
+pub(super) const TRUE_RULES: Rules = Rules {
+    cos_sin_of_sum: true_sum,
+};
+
+// ---------------------------------------------------------------------------
+// Display terms
+
+/// A term `coeff · Π factors` over display atoms, factors sorted.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct DT {
+    coeff: BigRational,
+    f: Vec<DFactor>,
+}
+
+fn datom_of(a: atom::Atom) -> DAtom {
+    let i = atom::index(a);
+    match kind(a) {
+        Kind::Param => DAtom::Param(atom::param_name(a)),
+        Kind::Q => DAtom::Q(i),
+        Kind::Cos => DAtom::Cos(vec![i]),
+        Kind::Sin => DAtom::Sin(vec![i]),
+        Kind::Qd => DAtom::Qd(i),
+        Kind::Qdd => DAtom::Qdd(i),
+    }
+}
+
+fn is_trig(a: atom::Atom) -> bool {
+    matches!(kind(a), Kind::Cos | Kind::Sin)
+}
+
+/// Multiplies sorted factor lists (adding exponents of equal atoms).
+fn mul_factors(a: &[DFactor], b: &[DFactor]) -> Vec<DFactor> {
+    let mut out: Vec<DFactor> = a.to_vec();
+    for g in b {
+        match out.iter_mut().find(|x| x.atom == g.atom) {
+            Some(x) => x.exp += g.exp,
+            None => out.push(g.clone()),
+        }
+    }
+    out.sort();
+    out
+}
+
+fn expr_from(terms: &[(Vec<Factor>, Coeff)]) -> Expr {
+    let mut acc = Acc::with_capacity(terms.len());
+    for (f, c) in terms {
+        acc.add_raw(atom::hash_of(f), f, c.clone());
+    }
+    acc.finish()
+}
+
+// ---------------------------------------------------------------------------
+// Trigonometric fitting
+
+struct Cand {
+    /// The display factors of the candidate (e.g. `s_{23}^2`).
+    f: Vec<DFactor>,
+    /// Its normal form.
+    exp: Expr,
+    /// The term of `exp` used as anchor: factors and coefficient.
+    lead: (Vec<Factor>, Coeff),
+}
+
+fn trig_atom(is_sin: bool, s: &[u32]) -> DAtom {
+    if is_sin {
+        DAtom::Sin(s.to_vec())
+    } else {
+        DAtom::Cos(s.to_vec())
+    }
+}
+
+/// Joint sets for the candidates of a coefficient over the joints `j`.
+fn joint_sets(j: &[u32]) -> Vec<Vec<u32>> {
+    let n = j.len();
+    let mut sets: Vec<Vec<u32>> = Vec::new();
+    if n <= 16 {
+        for size in 2..=MAX_SUBSET.min(n) {
+            for mask in 0u32..(1 << n) {
+                if mask.count_ones() as usize == size {
+                    sets.push(
+                        (0..n)
+                            .filter(|&k| mask & (1 << k) != 0)
+                            .map(|k| j[k])
+                            .collect(),
+                    );
+                }
+            }
+        }
+    }
+    for len in (MAX_SUBSET + 1)..=MAX_RUN.min(n) {
+        for w in j.windows(len) {
+            if w.windows(2).all(|p| p[1] == p[0] + 1) {
+                sets.push(w.to_vec());
+            }
+        }
+    }
+    sets
+}
+
+fn candidates(j: &[u32], rules: &Rules) -> Vec<Cand> {
+    let sets = joint_sets(j);
+    let mut sums: Vec<(Vec<u32>, Expr, Expr)> = Vec::new();
+    for s in &sets {
+        let (c, sn) = (rules.cos_sin_of_sum)(s);
+        sums.push((s.clone(), c, sn));
+    }
+    let singles: Vec<(Vec<u32>, Expr, Expr)> = j
+        .iter()
+        .map(|&i| (vec![i], Expr::cos_q(i), Expr::sin_q(i)))
+        .collect();
+    let mut out: Vec<(Vec<DFactor>, Expr)> = Vec::new();
+    // Degree 1: the angle sums.
+    for (s, c, sn) in &sums {
+        out.push((vec![f1(trig_atom(false, s), 1)], c.clone()));
+        out.push((vec![f1(trig_atom(true, s), 1)], sn.clone()));
+    }
+    // Pythagoras: s_j^2 = 1 − c_j^2.
+    for (s, _, sn) in &singles {
+        out.push((vec![f1(trig_atom(true, s), 2)], sn * sn));
+    }
+    // Squares and c_S s_S of the sums.
+    for (s, c, sn) in &sums {
+        out.push((vec![f1(trig_atom(false, s), 2)], c * c));
+        out.push((vec![f1(trig_atom(true, s), 2)], sn * sn));
+        out.push((
+            vec![f1(trig_atom(false, s), 1), f1(trig_atom(true, s), 1)],
+            c * sn,
+        ));
+    }
+    // A single joint times a sum, then two sums.
+    'outer: for (a, b) in [(&singles, &sums), (&sums, &sums)] {
+        for (x, (sa, ca, sna)) in a.iter().enumerate() {
+            for (y, (sb, cb, snb)) in b.iter().enumerate() {
+                if std::ptr::eq(a, b) && y <= x {
+                    continue;
+                }
+                for (ia, ea) in [(false, ca), (true, sna)] {
+                    for (ib, eb) in [(false, cb), (true, snb)] {
+                        if out.len() >= MAX_CANDIDATES {
+                            break 'outer;
+                        }
+                        let mut f = vec![f1(trig_atom(ia, sa), 1), f1(trig_atom(ib, sb), 1)];
+                        f.sort();
+                        out.push((f, ea * eb));
+                    }
+                }
+            }
+        }
+    }
+    out.truncate(MAX_CANDIDATES);
+    out.into_iter()
+        .filter(|(_, e)| e.n_terms() >= 2)
+        .map(|(f, exp)| {
+            let lead = exp
+                .iter()
+                .max_by_key(|(m, _)| m.factors().len())
+                .map(|(m, c)| (m.factors().to_vec(), c.clone()))
+                .unwrap_or((Vec::new(), Coeff::ONE));
+            Cand { f, exp, lead }
+        })
+        .collect()
+}
+
+fn f1(atom: DAtom, exp: u32) -> DFactor {
+    DFactor { atom, exp }
+}
+
+/// `m / l` when the monomial `l` divides `m`.
+fn divide(m: &[Factor], l: &[Factor]) -> Option<Vec<Factor>> {
+    let mut out = Vec::with_capacity(m.len());
+    let mut k = 0;
+    for &f in m {
+        if k < l.len() && f_atom(l[k]) == f_atom(f) {
+            let (e, d) = (f_exp(f), f_exp(l[k]));
+            if d > e {
+                return None;
+            }
+            if e > d {
+                out.push(atom::factor(f_atom(f), e - d));
+            }
+            k += 1;
+        } else if k < l.len() && f_atom(l[k]) < f_atom(f) {
+            return None;
+        } else {
+            out.push(f);
+        }
+    }
+    (k == l.len()).then_some(out)
+}
+
+fn mono_expr(f: &[Factor]) -> Expr {
+    expr_from(&[(f.to_vec(), Coeff::ONE)])
+}
+
+fn dfactors_of(f: &[Factor]) -> Vec<DFactor> {
+    let mut v: Vec<DFactor> = f
+        .iter()
+        .map(|&x| f1(datom_of(f_atom(x)), f_exp(x)))
+        .collect();
+    v.sort();
+    v
+}
+
+/// Rewrites the trigonometric polynomial `t` as a short sum of display terms
+/// (see the module doc, step 1); `work` counts against [`WORK_LIMIT`].
+fn fit(t: &Expr, rules: &Rules, work: &mut u64) -> Vec<DT> {
+    let mut out: Vec<DT> = Vec::new();
+    let mut t = t.clone();
+    if t.n_terms() >= 2 {
+        let mut joints: Vec<u32> = t
+            .iter()
+            .flat_map(|(m, _)| m.factors().iter().map(|&f| atom::index(f_atom(f))))
+            .collect();
+        joints.sort_unstable();
+        joints.dedup();
+        let cands = candidates(&joints, rules);
+        loop {
+            if *work > WORK_LIMIT || t.n_terms() < 2 {
+                break;
+            }
+            let map: HashMap<Vec<Factor>, Coeff> = t
+                .iter()
+                .map(|(m, c)| (m.factors().to_vec(), c.clone()))
+                .collect();
+            let mut order: Vec<(Vec<Factor>, Coeff)> = t
+                .iter()
+                .map(|(m, c)| (m.factors().to_vec(), c.clone()))
+                .collect();
+            order.sort_by_cached_key(|a| dfactors_of(&a.0));
+            let mut best: Option<(i64, Expr, Vec<DFactor>, Coeff)> = None;
+            'search: for (m, cm) in &order {
+                for cand in &cands {
+                    let Some(r) = divide(m, &cand.lead.0) else {
+                        continue;
+                    };
+                    *work += cand.exp.n_terms() as u64;
+                    if *work > WORK_LIMIT {
+                        break 'search;
+                    }
+                    let alpha = cm.mul(&cand.lead.1.recip().unwrap_or(Coeff::ONE));
+                    let rc = if r.is_empty() {
+                        cand.exp.clone()
+                    } else {
+                        &mono_expr(&r) * &cand.exp
+                    };
+                    let (mut matched, mut absent) = (0i64, 0i64);
+                    for (mm, c) in rc.iter() {
+                        match map.get(mm.factors()) {
+                            Some(have) if *have == alpha.mul(c) => matched += 1,
+                            Some(_) => {}
+                            None => absent += 1,
+                        }
+                    }
+                    let gain = matched - absent - 1;
+                    if gain >= 1 && best.as_ref().is_none_or(|b| gain > b.0) {
+                        let f = mul_factors(&dfactors_of(&r), &cand.f);
+                        best = Some((gain, rc, f, alpha));
+                    }
+                }
+            }
+            let Some((_, rc, f, alpha)) = best else {
+                break;
+            };
+            t -= &rc.scale(&alpha);
+            out.push(DT {
+                coeff: alpha.to_big(),
+                f,
+            });
+        }
+    }
+    for (m, c) in t.iter() {
+        out.push(DT {
+            coeff: c.to_big(),
+            f: dfactors_of(m.factors()),
+        });
+    }
+    merge(out)
+}
+
+/// Adds up terms with equal factors, drops zeros, sorts.
+fn merge(terms: Vec<DT>) -> Vec<DT> {
+    let mut map: BTreeMap<Vec<DFactor>, BigRational> = BTreeMap::new();
+    for t in terms {
+        *map.entry(t.f).or_insert_with(BigRational::zero) += t.coeff;
+    }
+    let mut v: Vec<DT> = map
+        .into_iter()
+        .filter(|(_, c)| !c.is_zero())
+        .map(|(f, coeff)| DT { coeff, f })
+        .collect();
+    sort_terms(&mut v);
+    v
+}
+
+/// Display order of terms: by factors, constants last.
+fn sort_terms(v: &mut [DT]) {
+    v.sort_by(|a, b| match (a.f.is_empty(), b.f.is_empty()) {
+        (true, true) => std::cmp::Ordering::Equal,
+        (true, false) => std::cmp::Ordering::Greater,
+        (false, true) => std::cmp::Ordering::Less,
+        _ => a.f.cmp(&b.f),
+    });
+}
+
+/// The trigonometric parts of the terms sharing a non-trigonometric monomial.
+type TrigTerms = Vec<(Vec<Factor>, Coeff)>;
+
+/// Step 1 for the whole value: the display terms.
+fn fitted_terms(e: &Expr, rules: &Rules) -> Vec<DT> {
+    let mut by_key: BTreeMap<Vec<Factor>, TrigTerms> = BTreeMap::new();
+    for (m, c) in e.iter() {
+        let (trig, rest): (Vec<Factor>, Vec<Factor>) =
+            m.factors().iter().partition(|&&f| is_trig(f_atom(f)));
+        by_key.entry(rest).or_default().push((trig, c.clone()));
+    }
+    // Parameter ids are process-local: order the keys by their display factors.
+    let mut keyed: Vec<(Vec<DFactor>, TrigTerms)> = by_key
+        .into_iter()
+        .map(|(k, v)| (dfactors_of(&k), v))
+        .collect();
+    keyed.sort_by(|a, b| a.0.cmp(&b.0));
+    let mut work = 0u64;
+    let mut out = Vec::new();
+    for (key, trig) in keyed {
+        for t in fit(&expr_from(&trig), rules, &mut work) {
+            out.push(DT {
+                coeff: t.coeff,
+                f: mul_factors(&key, &t.f),
+            });
+        }
+    }
+    merge(out)
+}
+
+// ---------------------------------------------------------------------------
+// Factoring into a tree
+
+fn is_collected(a: &DAtom) -> bool {
+    super::print::is_collected(a)
+}
+
+fn num(c: &BigRational) -> N {
+    N::Num(Coeff::from_big(c.clone()))
+}
+
+/// A term as a tree node.
+fn term_node(t: &DT) -> N {
+    let mut v: Vec<N> = Vec::new();
+    if !t.coeff.is_one() || t.f.is_empty() {
+        v.push(num(&t.coeff));
+    }
+    for f in &t.f {
+        v.push(factor_node(f));
+    }
+    prod(v)
+}
+
+fn factor_node(f: &DFactor) -> N {
+    let a = N::Atom(f.atom.clone());
+    if f.exp == 1 {
+        a
+    } else {
+        N::Pow(Box::new(a), f.exp)
+    }
+}
+
+/// A product, flattened: `Prod([x])` is `x`.
+fn prod(mut v: Vec<N>) -> N {
+    let mut flat = Vec::with_capacity(v.len());
+    for x in v.drain(..) {
+        match x {
+            N::Prod(inner) => flat.extend(inner),
+            x => flat.push(x),
+        }
+    }
+    // Numbers first, multiplied together.
+    let mut c = BigRational::one();
+    let mut rest = Vec::with_capacity(flat.len());
+    for x in flat {
+        match x {
+            N::Num(k) => c *= k.to_big(),
+            x => rest.push(x),
+        }
+    }
+    if c.is_zero() {
+        return N::Num(Coeff::from_big(c));
+    }
+    if !c.is_one() || rest.is_empty() {
+        rest.insert(0, num(&c));
+    }
+    if rest.len() == 1 {
+        rest.pop().unwrap_or(N::Num(Coeff::ONE))
+    } else {
+        N::Prod(rest)
+    }
+}
+
+fn sum(v: Vec<N>) -> N {
+    let mut flat = Vec::with_capacity(v.len());
+    for x in v {
+        match x {
+            N::Sum(inner) => flat.extend(inner),
+            x => flat.push(x),
+        }
+    }
+    match flat.len() {
+        0 => N::Num(Coeff::from_big(BigRational::zero())),
+        1 => flat.pop().unwrap_or(N::Num(Coeff::ONE)),
+        _ => N::Sum(flat),
+    }
+}
+
+fn rat_gcd(a: &BigRational, b: &BigRational) -> BigRational {
+    BigRational::new(a.numer().gcd(b.numer()), a.denom().lcm(b.denom()))
+}
+
+/// The common factor of the terms: atoms with their least exponent, and the
+/// rational gcd of the coefficients (negative when every term is).
+fn content(terms: &[DT]) -> DT {
+    let mut f: Vec<DFactor> = terms[0].f.clone();
+    for t in &terms[1..] {
+        f.retain_mut(|x| match t.f.iter().find(|y| y.atom == x.atom) {
+            Some(y) => {
+                x.exp = x.exp.min(y.exp);
+                true
+            }
+            None => false,
+        });
+    }
+    let mut g = terms[0].coeff.abs();
+    for t in &terms[1..] {
+        g = rat_gcd(&g, &t.coeff);
+    }
+    if terms.iter().all(|t| t.coeff.is_negative()) {
+        g = -g;
+    }
+    DT { coeff: g, f }
+}
+
+fn divide_term(t: &DT, c: &DT) -> DT {
+    let mut f = Vec::with_capacity(t.f.len());
+    for x in &t.f {
+        match c.f.iter().find(|y| y.atom == x.atom) {
+            Some(y) if y.exp == x.exp => {}
+            Some(y) => f.push(f1(x.atom.clone(), x.exp - y.exp)),
+            None => f.push(x.clone()),
+        }
+    }
+    DT {
+        coeff: &t.coeff / &c.coeff,
+        f,
+    }
+}
+
+/// `√t` when `t` is the square of a monomial with positive rational coefficient.
+fn sqrt_term(t: &DT) -> Option<DT> {
+    if !t.coeff.is_positive() || t.f.iter().any(|x| x.exp % 2 != 0) {
+        return None;
+    }
+    let root = |n: &num_bigint::BigInt| {
+        let r = n.sqrt();
+        (&r * &r == *n).then_some(r)
+    };
+    let (p, q) = (root(t.coeff.numer())?, root(t.coeff.denom())?);
+    Some(DT {
+        coeff: BigRational::new(p, q),
+        f: t.f.iter().map(|x| f1(x.atom.clone(), x.exp / 2)).collect(),
+    })
+}
+
+fn mul_terms(a: &DT, b: &DT) -> DT {
+    DT {
+        coeff: &a.coeff * &b.coeff,
+        f: mul_factors(&a.f, &b.f),
+    }
+}
+
+/// `±(A ± B)^2` when the three terms are `±(A^2 ± 2AB + B^2)`.
+fn perfect_square(terms: &[DT]) -> Option<N> {
+    if terms.len() != 3 {
+        return None;
+    }
+    if terms.iter().filter(|t| t.coeff.is_negative()).count() >= 2 {
+        let neg: Vec<DT> = terms
+            .iter()
+            .map(|t| DT {
+                coeff: -t.coeff.clone(),
+                f: t.f.clone(),
+            })
+            .collect();
+        return positive_square(&neg).map(|sq| prod(vec![N::Num(Coeff::int(-1)), sq]));
+    }
+    positive_square(terms)
+}
+
+fn positive_square(terms: &[DT]) -> Option<N> {
+    for k in 0..3 {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let (Some(a), Some(b)) = (sqrt_term(&terms[i]), sqrt_term(&terms[j])) else {
+            continue;
+        };
+        let mut ab = mul_terms(&a, &b);
+        ab.coeff *= BigRational::from_integer(2.into());
+        let cross = &terms[k];
+        if ab.f != cross.f || ab.coeff.abs() != cross.coeff.abs() {
+            continue;
+        }
+        let mut b = b;
+        if cross.coeff.is_negative() {
+            b.coeff = -b.coeff;
+        }
+        let (a, b) = if a.f <= b.f || a.f.is_empty() {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        let (a, b) = if b.f.is_empty() || !a.f.is_empty() {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        // (−A + B)^2 reads better as (A − B)^2.
+        let (a, b) = if a.coeff.is_negative() {
+            (
+                DT {
+                    coeff: -a.coeff,
+                    f: a.f,
+                },
+                DT {
+                    coeff: -b.coeff,
+                    f: b.f,
+                },
+            )
+        } else {
+            (a, b)
+        };
+        return Some(N::Pow(Box::new(sum(vec![term_node(&a), term_node(&b)])), 2));
+    }
+    None
+}
+
+/// The tree of a sum of terms: content first, then the inertial groups.
+fn build_top(mut terms: Vec<DT>) -> N {
+    if terms.is_empty() {
+        return N::Num(Coeff::from_big(BigRational::zero()));
+    }
+    if terms.len() == 1 {
+        return term_node(&terms[0]);
+    }
+    sort_terms(&mut terms);
+    let c = content(&terms);
+    if !c.f.is_empty() {
+        let inner: Vec<DT> = terms.iter().map(|t| divide_term(t, &c)).collect();
+        return prod(vec![term_node(&c), build_groups(inner)]);
+    }
+    build_groups(terms)
+}
+
+/// Collects by the inertial parameters (`m_i`, `I_..`) in display order.
+fn build_groups(terms: Vec<DT>) -> N {
+    let mut map: BTreeMap<Vec<DFactor>, Vec<DT>> = BTreeMap::new();
+    for t in terms {
+        let (key, rest): (Vec<DFactor>, Vec<DFactor>) =
+            t.f.into_iter().partition(|f| is_collected(&f.atom));
+        map.entry(key).or_default().push(DT {
+            coeff: t.coeff,
+            f: rest,
+        });
+    }
+    let mut items: Vec<(Vec<DFactor>, N)> = Vec::new();
+    for (key, inner) in map {
+        if key.is_empty() || inner.len() == 1 {
+            for t in inner {
+                let full = DT {
+                    coeff: t.coeff,
+                    f: mul_factors(&key, &t.f),
+                };
+                items.push((full.f.clone(), term_node(&full)));
+            }
+        } else {
+            let k = DT {
+                coeff: BigRational::one(),
+                f: key.clone(),
+            };
+            items.push((key, prod(vec![term_node(&k), build_inner(inner, 0)])));
+        }
+    }
+    items.sort_by(|a, b| match (a.0.is_empty(), b.0.is_empty()) {
+        (true, true) => std::cmp::Ordering::Equal,
+        (true, false) => std::cmp::Ordering::Greater,
+        (false, true) => std::cmp::Ordering::Less,
+        _ => a.0.cmp(&b.0),
+    });
+    sum(items.into_iter().map(|(_, n)| n).collect())
+}
+
+/// A sum inside a group: content, perfect square, then collection by the factor
+/// shared by most terms (at least two).
+fn build_inner(mut terms: Vec<DT>, depth: usize) -> N {
+    if terms.len() == 1 {
+        return term_node(&terms[0]);
+    }
+    sort_terms(&mut terms);
+    let c = content(&terms);
+    if !c.f.is_empty() {
+        let inner: Vec<DT> = terms.iter().map(|t| divide_term(t, &c)).collect();
+        return prod(vec![term_node(&c), build_inner(inner, depth + 1)]);
+    }
+    if let Some(sq) = perfect_square(&terms) {
+        return sq;
+    }
+    if depth < 8 {
+        // The atom in most terms (ties: display order), among atoms with the same
+        // exponent in every term that has them (collecting `l_1` out of `l_1^2 +
+        // 2l_1d_{c2}c_2` would split a power, which no textbook does).
+        let mut counts: BTreeMap<DAtom, (usize, Option<u32>)> = BTreeMap::new();
+        for t in &terms {
+            for f in &t.f {
+                let e = counts.entry(f.atom.clone()).or_insert((0, Some(f.exp)));
+                e.0 += 1;
+                if e.1 != Some(f.exp) {
+                    e.1 = None;
+                }
+            }
+        }
+        let best = counts
+            .iter()
+            .filter(|&(_, &(n, e))| n >= 2 && e.is_some())
+            .max_by(|a, b| a.1.0.cmp(&b.1.0).then(b.0.cmp(a.0)))
+            .map(|(a, _)| a.clone());
+        if let Some(a) = best {
+            let (with, without): (Vec<DT>, Vec<DT>) = terms
+                .into_iter()
+                .partition(|t| t.f.iter().any(|f| f.atom == a));
+            // Everything the terms with `a` share, sign included.
+            let k = content(&with);
+            let inner: Vec<DT> = with.iter().map(|t| divide_term(t, &k)).collect();
+            let collected = prod(vec![term_node(&k), build_inner(inner, depth + 1)]);
+            let rest = if without.is_empty() {
+                Vec::new()
+            } else {
+                vec![build_inner(without, depth + 1)]
+            };
+            let mut v = vec![collected];
+            v.extend(rest);
+            return sum(v);
+        }
+    }
+    sum(terms.iter().map(term_node).collect())
+}
+
+// ---------------------------------------------------------------------------
+// Printing and counting
+
+impl N {
+    /// True when the node prints with a leading minus sign.
+    fn is_negative(&self) -> bool {
+        match self {
+            N::Num(c) => c.is_negative(),
+            N::Prod(v) => matches!(v.first(), Some(N::Num(c)) if c.is_negative()),
+            _ => false,
+        }
+    }
+
+    /// The node without its sign.
+    fn abs(&self) -> N {
+        match self {
+            N::Num(c) => N::Num(c.abs()),
+            N::Prod(v) => prod(
+                v.iter()
+                    .map(|x| match x {
+                        N::Num(c) => N::Num(c.abs()),
+                        x => x.clone(),
+                    })
+                    .collect(),
+            ),
+            x => x.clone(),
+        }
+    }
+
+    fn print<S: Syntax>(&self, syn: &S) -> String {
+        match self {
+            N::Num(c) => {
+                let (n, d) = c.parts();
+                let s = if d == "1" {
+                    n.trim_start_matches('-').to_string()
+                } else {
+                    syn.fraction(n.trim_start_matches('-'), &d)
+                };
+                if c.is_negative() { format!("-{s}") } else { s }
+            }
+            N::Atom(a) => syn.atom(a),
+            N::Pow(b, e) => match &**b {
+                N::Atom(a) => syn.power(syn.atom(a), *e),
+                b => syn.power(syn.paren(b.print(syn)), *e),
+            },
+            N::Prod(v) => {
+                let mut parts: Vec<String> = Vec::new();
+                let mut sign = "";
+                for (k, x) in v.iter().enumerate() {
+                    match x {
+                        N::Num(c) if k == 0 => {
+                            if c.is_negative() {
+                                sign = "-";
+                            }
+                            let a = c.abs();
+                            if !a.is_one() {
+                                parts.push(N::Num(a).print(syn));
+                            }
+                        }
+                        N::Sum(_) => parts.push(syn.paren(x.print(syn))),
+                        x => parts.push(x.print(syn)),
+                    }
+                }
+                format!("{sign}{}", parts.join(syn.times()))
+            }
+            N::Sum(v) => {
+                let mut out = String::new();
+                for (k, x) in v.iter().enumerate() {
+                    let neg = x.is_negative();
+                    match (k, neg) {
+                        (0, true) => out.push('-'),
+                        (0, false) => {}
+                        (_, true) => out.push_str(" - "),
+                        (_, false) => out.push_str(" + "),
+                    }
+                    out.push_str(&x.abs().print(syn));
+                }
+                out
+            }
+        }
+    }
+
+    /// Operations in SymPy's `count_ops` convention (see [`DisplayTree::count_ops`]).
+    fn ops(&self) -> usize {
+        match self {
+            N::Num(c) => {
+                let (_, d) = c.parts();
+                usize::from(c.is_negative()) + usize::from(d != "1")
+            }
+            N::Atom(DAtom::Cos(v) | DAtom::Sin(v)) => v.len(),
+            N::Atom(_) => 0,
+            N::Pow(b, _) => 1 + b.ops(),
+            N::Prod(v) => {
+                let (c, rest): (Option<&Coeff>, &[N]) = match v.split_first() {
+                    Some((N::Num(c), rest)) => (Some(c), rest),
+                    _ => (None, v.as_slice()),
+                };
+                let mut n: usize = rest.iter().map(N::ops).sum();
+                let mut args = rest.len();
+                if let Some(c) = c {
+                    n += usize::from(c.is_negative());
+                    let (p, d) = c.abs().parts();
+                    if d != "1" {
+                        n += 1;
+                    }
+                    if p != "1" {
+                        args += 1;
+                    }
+                }
+                n + args.saturating_sub(1)
+            }
+            N::Sum(v) => {
+                let all_neg = v.iter().all(N::is_negative);
+                v.len() - 1 + usize::from(all_neg) + v.iter().map(|x| x.abs().ops()).sum::<usize>()
+            }
+        }
+    }
+}
+
+impl DisplayTree {
+    /// The plain-text syntax read by [`parse`](super::parse).
+    pub fn to_text(&self) -> String {
+        self.0.print(&Text)
+    }
+
+    /// LaTeX in the course notes' notation.
+    pub fn to_latex(&self) -> String {
+        self.0.print(&Latex)
+    }
+
+    pub(super) fn print_with<S: Syntax>(&self, syn: &S) -> String {
+        self.0.print(syn)
+    }
+
+    /// The number of operations in the sense of SymPy's `count_ops`
+    /// (`sympy.count_ops(expr)`, visual=False): one per `+` or `−` between terms,
+    /// `×` between factors, `/` of a fraction, power, function application
+    /// (`cos(q2 + q3)` is two: the cosine and the `+`) and unary minus (a leading
+    /// negative coefficient). `scripts/count-ops-sympy` checks this against SymPy
+    /// on the printed text.
+    pub fn count_ops(&self) -> usize {
+        self.0.ops()
+    }
+}
+
+/// The display tree of `e` with the given rules, checked against `e`.
+pub(super) fn display_with(e: &Expr, rules: &Rules) -> Result<DisplayTree, DisplayError> {
+    let node = DisplayTree(build_top(fitted_terms(e, rules)));
+    let text = node.to_text();
+    // The check: the printed text normalises back to the value. Parsing cannot
+    // exceed the budget that produced `e` by more than the terms of `e` times
+    // the expansions of the fitted atoms; a parse failure is a mismatch too.
+    let unbounded = super::Budget {
+        max_terms: u64::MAX / 128,
+        max_exponent: u64::MAX / 2,
+        max_coeff_bits: u64::MAX / 2,
+    };
+    match super::parse_within(&text, unbounded) {
+        Ok(back) if back == *e => Ok(node),
+        _ => Err(DisplayError {
+            display: text,
+            value: e.to_text(),
+        }),
+    }
+}
+
+impl Expr {
+    /// The display form (see [`mod@self`]): a short form checked to equal `self`.
+    pub fn display(&self) -> Result<DisplayTree, DisplayError> {
+        display_with(self, &TRUE_RULES)
+    }
+
+    /// Test hook: the display pass with a deliberately wrong angle-sum rule
+    /// (`cos(a + b)` expanded with `+ sin a sin b`), so that suites can show that
+    /// the check catches a wrong rewrite. Not for use outside tests.
+    #[doc(hidden)]
+    pub fn display_with_wrong_rule(&self) -> Result<DisplayTree, DisplayError> {
+        display_with(
+            self,
+            &Rules {
+                cos_sin_of_sum: wrong_sum,
+            },
+        )
+    }
+}
