@@ -203,3 +203,61 @@ fn bad_inputs_are_one_line_errors_with_exit_2() {
     let o = dynbook(&["derive", &missing]);
     assert!(o.status.success(), "{}", err(&o));
 }
+
+/// The JSON's third field per entry, `display`, is the display form in the plain-text
+/// syntax: `dynbook expr` parses it, `dynbook expr --equal` confirms it equals `text`.
+#[test]
+fn json_display_field_equals_text() {
+    let o = dynbook(&["derive", &robot("rr_planar"), "--format", "json"]);
+    assert!(o.status.success(), "{}", err(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let mut entries: Vec<&serde_json::Value> = Vec::new();
+    for key in ["M", "S"] {
+        for row in v[key].as_array().unwrap() {
+            entries.extend(row.as_array().unwrap());
+        }
+    }
+    entries.extend(v["c"].as_array().unwrap());
+    entries.extend(v["g"].as_array().unwrap());
+    assert!(entries.len() >= 12);
+    for e in entries {
+        let (text, display) = (e["text"].as_str().unwrap(), e["display"].as_str().unwrap());
+        let eq = dynbook(&["expr", "--equal", display, text]);
+        assert!(eq.status.success(), "{display} vs {text}: {}", err(&eq));
+        assert!(dynbook(&["expr", "--", display]).status.success());
+    }
+    // The short form of the course notes: m12 = I_c2zz + m2 d_c2 (l1 c2 + d_c2).
+    assert_eq!(
+        v["M"][0][1]["display"].as_str().unwrap(),
+        "I_c2zz + m2*d_c2*(l1*cos(q2) + d_c2)"
+    );
+}
+
+/// The op counts of the displayed M and c (SymPy's count_ops convention, summed over
+/// all entries) are no larger than SymPy's trigsimp reaches (numbers from issue 11).
+#[test]
+fn display_op_counts_within_the_sympy_targets() {
+    for (name, m_target, c_target) in [
+        ("rr_planar", 29, 15),
+        ("rrr_planar", 139, 136),
+        ("elbow3r", 62, 192),
+    ] {
+        let o = dynbook(&["derive", &robot(name), "--format", "json"]);
+        assert!(o.status.success(), "{}", err(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let ops = |e: &serde_json::Value| {
+            let x = dynbook::symbolic::parse(e["text"].as_str().unwrap()).unwrap();
+            x.display().unwrap().count_ops()
+        };
+        let m: usize = v["M"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|r| r.as_array().unwrap())
+            .map(ops)
+            .sum();
+        let c: usize = v["c"].as_array().unwrap().iter().map(ops).sum();
+        assert!(m <= m_target, "{name}: M has {m} ops, SymPy {m_target}");
+        assert!(c <= c_target, "{name}: c has {c} ops, SymPy {c_target}");
+    }
+}

@@ -708,3 +708,137 @@ fn naive_reference_catches_missing_sine_rule() {
     assert_eq!(to_ref(&(&a * &b)), want);
     assert_ne!(to_ref(&a.mul_without_sine_reduction(&b)), want);
 }
+
+// ---------------------------------------------------------------------------
+// Display simplification (issue 11): a short form, checked to equal the value.
+
+#[path = "common/derive_strategies.rs"]
+mod derive_strategies;
+
+/// `cos`, `sin` of the sum of the joints in `set` times a random rational, summed:
+/// values whose short form uses angle sums of any joint set and their products.
+fn angle_sum_expr() -> impl Strategy<Value = Expr> {
+    let atom = (
+        prop::collection::btree_set(1..=4u32, 1..=3),
+        any::<bool>(),
+        -3i64..=3,
+    )
+        .prop_map(|(set, sin, k)| {
+            let angle: Vec<String> = set.iter().map(|j| format!("q{j}")).collect();
+            let f = if sin { "sin" } else { "cos" };
+            parse(&format!("{k}*{f}({})", angle.join("+"))).unwrap()
+        });
+    (
+        prop::collection::vec((atom.clone(), atom), 1..=3),
+        prop::sample::select(&["m2", "I_c3xx", "l1*d_c2", "qd1*qd2"][..]),
+    )
+        .prop_map(|(pairs, p)| {
+            let p = parse(p).unwrap();
+            pairs.into_iter().map(|(a, b)| &p * &a * &b).sum::<Expr>()
+        })
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("symbolic-display", 64))]
+
+    /// The display form of random values and random angle-sum products normalises back
+    /// to the value (the check inside `display` passes), in both printed syntaxes.
+    #[test]
+    fn display_form_parses_back_equal(e in expr(), f in angle_sum_expr()) {
+        for v in [&e, &f] {
+            let t = v.display().unwrap();
+            prop_assert_eq!(&parse(&t.to_text()).unwrap(), v);
+            prop_assert_eq!(t.to_latex(), v.to_latex());
+            prop_assert_eq!(t.to_text(), v.to_display_text());
+        }
+    }
+
+    /// A second computation: the display text evaluates like the value in floating point.
+    #[test]
+    fn display_form_evaluates_like_the_value(f in angle_sum_expr(), p in point()) {
+        let direct = f.eval(&p).unwrap();
+        let text = f.to_display_text();
+        let v = f64_eval::eval(&text, &p);
+        // Both sum O(terms) products of factors of magnitude <= 2: rounding ~ ε·scale.
+        prop_assert!(close(v, direct, 1e-9, f.eval_magnitude(&p).unwrap()), "{text}: {v} vs {direct}");
+    }
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("symbolic-display-robots", 12))]
+
+    /// Every entry of M, c and g of random robots (N <= 4) has a display form that
+    /// normalises back to it.
+    #[test]
+    fn robot_entries_display_equal(model in derive_strategies::symbolic_robot(1..=4)) {
+        let d = dynbook::lagrange::derive(&model, dynbook::lagrange::DeriveOptions::default()).unwrap();
+        let m = &d.data;
+        for e in m.m.iter().chain(m.c.iter()).chain(m.g.iter()) {
+            let t = e.display().unwrap();
+            prop_assert_eq!(&parse(&t.to_text()).unwrap(), e);
+        }
+    }
+}
+
+/// The reproducers of issue 11 print in the short, textbook form (strings written by
+/// hand from the course notes' notation).
+#[test]
+fn display_reproducers_print_short() {
+    let latex = |s: &str| parse(s).unwrap().to_latex();
+    assert_eq!(latex("I_c3xx*sin(q2+q3)^2"), "I_{c3,xx} s_{23}^2");
+    assert_eq!(latex("I_c2xx*sin(q2)^2"), "I_{c2,xx} s_2^2");
+    assert_eq!(
+        latex("-m2*l1*d_c2*sin(q2)*(qd1 + qd2)"),
+        "-m_2 l_1 d_{c2} s_2 \\left(\\dot q_1 + \\dot q_2\\right)"
+    );
+    assert_eq!(
+        latex("m1*(a1 - d_c1)^2"),
+        "m_1 \\left(a_1 - d_{c1}\\right)^2"
+    );
+    // Angle sums of any joint set, their squares and products.
+    assert_eq!(latex("l1*cos(q1+q3)"), "l_1 c_{13}");
+    assert_eq!(latex("sin(q1+q2+q3)*qd1"), "s_{123} \\dot q_1");
+    assert_eq!(latex("d_c3*cos(q2)*cos(q2+q3)"), "d_{c3} c_2 c_{23}");
+    assert_eq!(
+        latex("m3*(l1 + d_c2*cos(q2))^2"),
+        "m_3 \\left(l_1 + d_{c2} c_2\\right)^2"
+    );
+    // g0 factored, terms collected by the masses.
+    assert_eq!(
+        latex("g0*(m1*d_c1*cos(q1) + m2*(l1*cos(q1) + d_c2*cos(q1+q2)))"),
+        "g_0 \\left(m_1 d_{c1} c_1 + m_2 \\left(l_1 c_1 + d_{c2} c_{12}\\right)\\right)"
+    );
+    // Pythagoras both ways: 1 − c² is s², 1 − s² is c².
+    assert_eq!(latex("1 - cos(q2)^2"), "s_2^2");
+    assert_eq!(latex("m2*(1 - sin(q2+q3)^2)"), "m_2 c_{23}^2");
+}
+
+/// Operation counts in SymPy's `count_ops` convention, counted by hand:
+/// m1*(a1 - d_c1)^2 is ×, power, −; −m2*x/2 is −(unary), /, ×; cos(q2+q3) is cos, +.
+#[test]
+fn display_op_counts_follow_sympy() {
+    let ops = |s: &str| parse(s).unwrap().display().unwrap().count_ops();
+    assert_eq!(ops("m1*(a1 - d_c1)^2"), 3);
+    assert_eq!(ops("-m2*l1/2"), 3);
+    assert_eq!(ops("cos(q2+q3)"), 2);
+    assert_eq!(ops("sin(q2)"), 1);
+    assert_eq!(ops("-l1 - l2"), 2);
+    assert_eq!(ops("3/2*l1*l2"), 3);
+    assert_eq!(ops("m2"), 0);
+}
+
+/// A deliberately wrong rewrite rule (cos(a + b) expanded with + sin a sin b), injected
+/// into the pass, is caught by the check: cos(q1 − q2) = c1 c2 + s1 s2 would be printed
+/// as c_{12}. With the true rule the same value displays fine.
+#[test]
+fn wrong_display_rule_is_caught() {
+    let e = parse("m2*cos(q1 - q2)").unwrap();
+    let err = e.display_with_wrong_rule().unwrap_err();
+    assert!(err.display.contains("cos(q1+q2)"), "{}", err.display);
+    assert_eq!(parse(&e.display().unwrap().to_text()).unwrap(), e);
+    // The printers fall back to a correct form, never the wrong one.
+    assert_eq!(parse(&e.to_display_text()).unwrap(), e);
+    // The wrong rule is not caught when it is not used: a value without angle sums.
+    let plain = parse("m2*cos(q1)").unwrap();
+    assert!(plain.display_with_wrong_rule().is_ok());
+}

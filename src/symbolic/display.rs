@@ -25,8 +25,8 @@
 //!    compared with the normal form; a mismatch is a [`DisplayError`], never a
 //!    printed formula.
 //!
-//! The pass is bounded: the fitting stops after [`WORK_LIMIT`] units of work
-//! (terms of candidate expansions examined) per value and keeps the terms it has
+//! The pass is bounded: the fitting stops after [`WORK_LIMIT`] + [`WORK_PER_TERM`]·terms
+//! units of work (terms of candidate expansions examined) per value and keeps the terms it has
 //! not rewritten as they are, so its cost does not grow with the size of the
 //! search, only with the size of the value.
 //!
@@ -46,8 +46,15 @@ use super::coeff::Coeff;
 use super::print::{DAtom, DFactor, Latex, Syntax, Text};
 
 /// Work bound of the trigonometric fitting per value: terms of candidate
-/// expansions examined. Past it the remaining terms are displayed as they are.
-pub const WORK_LIMIT: u64 = 400_000;
+/// expansions examined, at most this many plus [`WORK_PER_TERM`] per term of the
+/// value. Past it the remaining terms are displayed as they are.
+pub const WORK_LIMIT: u64 = 20_000;
+/// See [`WORK_LIMIT`].
+pub const WORK_PER_TERM: u64 = 200;
+
+fn work_limit(e: &Expr) -> u64 {
+    WORK_LIMIT + WORK_PER_TERM * e.n_terms() as u64
+}
 
 /// Candidates per joint set of a coefficient (angle sums, squares, products).
 const MAX_CANDIDATES: usize = 400;
@@ -172,8 +179,24 @@ struct Cand {
     f: Vec<DFactor>,
     /// Its normal form.
     exp: Expr,
+    /// The terms of `exp`.
+    terms: Vec<(Vec<Factor>, Coeff)>,
     /// The term of `exp` used as anchor: factors and coefficient.
     lead: (Vec<Factor>, Coeff),
+}
+
+/// The candidates of a joint set, indexed by their anchor monomial.
+struct CandSet {
+    cands: Vec<Cand>,
+    by_lead: HashMap<Vec<Factor>, Vec<usize>>,
+}
+
+fn cand_set(cands: Vec<Cand>) -> CandSet {
+    let mut by_lead: HashMap<Vec<Factor>, Vec<usize>> = HashMap::new();
+    for (i, c) in cands.iter().enumerate() {
+        by_lead.entry(c.lead.0.clone()).or_default().push(i);
+    }
+    CandSet { cands, by_lead }
 }
 
 fn trig_atom(is_sin: bool, s: &[u32]) -> DAtom {
@@ -271,36 +294,22 @@ fn candidates(j: &[u32], rules: &Rules) -> Vec<Cand> {
                 .max_by_key(|(m, _)| m.factors().len())
                 .map(|(m, c)| (m.factors().to_vec(), c.clone()))
                 .unwrap_or((Vec::new(), Coeff::ONE));
-            Cand { f, exp, lead }
+            let terms = exp
+                .iter()
+                .map(|(m, c)| (m.factors().to_vec(), c.clone()))
+                .collect();
+            Cand {
+                f,
+                exp,
+                terms,
+                lead,
+            }
         })
         .collect()
 }
 
 fn f1(atom: DAtom, exp: u32) -> DFactor {
     DFactor { atom, exp }
-}
-
-/// `m / l` when the monomial `l` divides `m`.
-fn divide(m: &[Factor], l: &[Factor]) -> Option<Vec<Factor>> {
-    let mut out = Vec::with_capacity(m.len());
-    let mut k = 0;
-    for &f in m {
-        if k < l.len() && f_atom(l[k]) == f_atom(f) {
-            let (e, d) = (f_exp(f), f_exp(l[k]));
-            if d > e {
-                return None;
-            }
-            if e > d {
-                out.push(atom::factor(f_atom(f), e - d));
-            }
-            k += 1;
-        } else if k < l.len() && f_atom(l[k]) < f_atom(f) {
-            return None;
-        } else {
-            out.push(f);
-        }
-    }
-    (k == l.len()).then_some(out)
 }
 
 fn mono_expr(f: &[Factor]) -> Expr {
@@ -316,9 +325,36 @@ fn dfactors_of(f: &[Factor]) -> Vec<DFactor> {
     v
 }
 
+thread_local! {
+    /// Candidates by joint set and rule, shared by all values a thread displays
+    /// (a handful of joint sets per robot).
+    static CANDIDATES: std::cell::RefCell<HashMap<(usize, Vec<u32>), std::rc::Rc<CandSet>>> =
+        std::cell::RefCell::new(HashMap::new());
+}
+
+fn cached_candidates(joints: &[u32], rules: &Rules) -> std::rc::Rc<CandSet> {
+    let key = (rules.cos_sin_of_sum as usize, joints.to_vec());
+    if let Some(c) = CANDIDATES.with(|m| m.borrow().get(&key).cloned()) {
+        return c;
+    }
+    let c = std::rc::Rc::new(cand_set(candidates(joints, rules)));
+    CANDIDATES.with(|m| {
+        let mut m = m.borrow_mut();
+        // Bounded: joint sets of one robot are few; start afresh past 256.
+        if m.len() >= 256 {
+            m.clear();
+        }
+        m.insert(key, c.clone());
+    });
+    c
+}
+
+/// The candidates of each joint set met while displaying one value.
+type CandCache = HashMap<Vec<u32>, std::rc::Rc<CandSet>>;
+
 /// Rewrites the trigonometric polynomial `t` as a short sum of display terms
-/// (see the module doc, step 1); `work` counts against [`WORK_LIMIT`].
-fn fit(t: &Expr, rules: &Rules, work: &mut u64) -> Vec<DT> {
+/// (see the module doc, step 1); `work` counts against `limit`.
+fn fit(t: &Expr, rules: &Rules, cache: &mut CandCache, work: &mut u64, limit: u64) -> Vec<DT> {
     let mut out: Vec<DT> = Vec::new();
     let mut t = t.clone();
     if t.n_terms() >= 2 {
@@ -328,9 +364,13 @@ fn fit(t: &Expr, rules: &Rules, work: &mut u64) -> Vec<DT> {
             .collect();
         joints.sort_unstable();
         joints.dedup();
-        let cands = candidates(&joints, rules);
+        let cands = cache
+            .entry(joints.clone())
+            .or_insert_with(|| cached_candidates(&joints, rules))
+            .clone();
+        let mut buf: Vec<Factor> = Vec::new();
         loop {
-            if *work > WORK_LIMIT || t.n_terms() < 2 {
+            if *work > limit || t.n_terms() < 2 {
                 break;
             }
             let map: HashMap<Vec<Factor>, Coeff> = t
@@ -341,45 +381,85 @@ fn fit(t: &Expr, rules: &Rules, work: &mut u64) -> Vec<DT> {
                 .iter()
                 .map(|(m, c)| (m.factors().to_vec(), c.clone()))
                 .collect();
-            order.sort_by_cached_key(|a| dfactors_of(&a.0));
-            let mut best: Option<(i64, Expr, Vec<DFactor>, Coeff)> = None;
+            // Trigonometric atom ids are fixed (kind, joint): a deterministic order.
+            order.sort_unstable_by(|a, b| a.0.cmp(&b.0));
+            // (gain, multiplier, candidate, alpha)
+            let mut best: Option<(i64, Vec<Factor>, usize, Coeff)> = None;
             'search: for (m, cm) in &order {
-                for cand in &cands {
-                    let Some(r) = divide(m, &cand.lead.0) else {
+                // Every divisor d of m that anchors a candidate: r = m / d.
+                let exps: Vec<u32> = m.iter().map(|&f| f_exp(f)).collect();
+                let n_div: u64 = exps.iter().map(|&e| u64::from(e) + 1).product();
+                if n_div > 1024 {
+                    continue;
+                }
+                let mut divisor_exps = vec![0u32; m.len()];
+                for _ in 0..n_div {
+                    // Next exponent vector (mixed radix), d = Π f^divisor_exps.
+                    *work += 1;
+                    let d: Vec<Factor> = m
+                        .iter()
+                        .zip(&divisor_exps)
+                        .filter(|&(_, &k)| k > 0)
+                        .map(|(&f, &k)| atom::factor(f_atom(f), k))
+                        .collect();
+                    let r: Vec<Factor> = m
+                        .iter()
+                        .zip(&divisor_exps)
+                        .filter(|&(&f, &k)| f_exp(f) > k)
+                        .map(|(&f, &k)| atom::factor(f_atom(f), f_exp(f) - k))
+                        .collect();
+                    for k in 0..divisor_exps.len() {
+                        if divisor_exps[k] < exps[k] {
+                            divisor_exps[k] += 1;
+                            break;
+                        }
+                        divisor_exps[k] = 0;
+                    }
+                    let Some(idx) = cands.by_lead.get(&d) else {
                         continue;
                     };
-                    *work += cand.exp.n_terms() as u64;
-                    if *work > WORK_LIMIT {
-                        break 'search;
-                    }
-                    let alpha = cm.mul(&cand.lead.1.recip().unwrap_or(Coeff::ONE));
-                    let rc = if r.is_empty() {
-                        cand.exp.clone()
-                    } else {
-                        &mono_expr(&r) * &cand.exp
-                    };
-                    let (mut matched, mut absent) = (0i64, 0i64);
-                    for (mm, c) in rc.iter() {
-                        match map.get(mm.factors()) {
-                            Some(have) if *have == alpha.mul(c) => matched += 1,
-                            Some(_) => {}
-                            None => absent += 1,
+                    for &ci in idx {
+                        let cand = &cands.cands[ci];
+                        *work += cand.terms.len() as u64;
+                        if *work > limit {
+                            break 'search;
                         }
-                    }
-                    let gain = matched - absent - 1;
-                    if gain >= 1 && best.as_ref().is_none_or(|b| gain > b.0) {
-                        let f = mul_factors(&dfactors_of(&r), &cand.f);
-                        best = Some((gain, rc, f, alpha));
+                        let alpha = cm.mul(&cand.lead.1.recip().unwrap_or(Coeff::ONE));
+                        let (mut matched, mut absent) = (0i64, 0i64);
+                        let mut reduced = false;
+                        for (f, c) in &cand.terms {
+                            let merged = atom::merge_into(&r, f, &mut buf);
+                            if merged.sin || merged.overflow {
+                                // r·C has sin² to reduce: not compared term by term.
+                                reduced = true;
+                                break;
+                            }
+                            match map.get(buf.as_slice()) {
+                                Some(have) if *have == alpha.mul(c) => matched += 1,
+                                Some(_) => {}
+                                None => absent += 1,
+                            }
+                        }
+                        let gain = matched - absent - 1;
+                        if !reduced && gain >= 1 && best.as_ref().is_none_or(|b| gain > b.0) {
+                            best = Some((gain, r.clone(), ci, alpha));
+                        }
                     }
                 }
             }
-            let Some((_, rc, f, alpha)) = best else {
+            let Some((_, r, ci, alpha)) = best else {
                 break;
+            };
+            let cand = &cands.cands[ci];
+            let rc = if r.is_empty() {
+                cand.exp.clone()
+            } else {
+                &mono_expr(&r) * &cand.exp
             };
             t -= &rc.scale(&alpha);
             out.push(DT {
                 coeff: alpha.to_big(),
-                f,
+                f: mul_factors(&dfactors_of(&r), &cand.f),
             });
         }
     }
@@ -435,9 +515,11 @@ fn fitted_terms(e: &Expr, rules: &Rules) -> Vec<DT> {
         .collect();
     keyed.sort_by(|a, b| a.0.cmp(&b.0));
     let mut work = 0u64;
+    let limit = work_limit(e);
+    let mut cache = CandCache::new();
     let mut out = Vec::new();
     for (key, trig) in keyed {
-        for t in fit(&expr_from(&trig), rules, &mut work) {
+        for t in fit(&expr_from(&trig), rules, &mut cache, &mut work, limit) {
             out.push(DT {
                 coeff: t.coeff,
                 f: mul_factors(&key, &t.f),

@@ -62,7 +62,7 @@ use coeff::Coeff;
 
 pub use budget::Budget;
 pub use calculus::{Point, Symbol};
-pub use display::{DisplayError, DisplayTree, WORK_LIMIT as DISPLAY_WORK_LIMIT};
+pub use display::{DisplayError, DisplayTree};
 pub use matrix::{ExprMatrix, eval_matrix, is_skew_symmetric, is_symmetric};
 pub use parse::{ParseError, parse, parse_within};
 pub use split::{AtomName, Monomial};

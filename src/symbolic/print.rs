@@ -38,14 +38,25 @@ fn is_inertia(name: &str) -> bool {
     name.starts_with('I')
 }
 
-/// The first run of digits in a name (the link it belongs to), for ordering.
+/// The first run of digits in a name (the link it belongs to), for ordering
+/// (`u64::MAX` when there is none or it overflows). No allocation: this runs in
+/// every comparison of display atoms.
 fn link_of(name: &str) -> u64 {
-    let digits: String = name
-        .chars()
-        .skip_while(|c| !c.is_ascii_digit())
-        .take_while(|c| c.is_ascii_digit())
-        .collect();
-    digits.parse().unwrap_or(u64::MAX)
+    let b = name.as_bytes();
+    let Some(start) = b.iter().position(|c| c.is_ascii_digit()) else {
+        return u64::MAX;
+    };
+    let mut v: u64 = 0;
+    for &c in b[start..].iter().take_while(|c| c.is_ascii_digit()) {
+        match v
+            .checked_mul(10)
+            .and_then(|x| x.checked_add(u64::from(c - b'0')))
+        {
+            Some(x) => v = x,
+            None => return u64::MAX,
+        }
+    }
+    v
 }
 
 impl DAtom {
