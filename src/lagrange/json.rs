@@ -9,9 +9,9 @@ use crate::symbolic::Expr;
 
 fn entry(e: &Expr) -> Value {
     // One display pass gives both the LaTeX and the display text.
-    let (latex, display) = match e.display() {
-        Ok(t) => (t.to_latex(), t.to_text()),
-        Err(_) => (e.to_latex(), e.to_display_text()),
+    let (latex, display) = match e.display_bounded() {
+        Ok(Some(t)) => (t.to_latex(), t.to_text()),
+        _ => (e.to_latex(), e.to_display_text()),
     };
     json!({ "text": e.to_text(), "latex": latex, "display": display })
 }

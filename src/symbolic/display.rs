@@ -25,7 +25,8 @@
 //!    compared with the normal form; a mismatch is a [`DisplayError`], never a
 //!    printed formula.
 //!
-//! The pass is bounded: the fitting stops after [`WORK_LIMIT`] + [`WORK_PER_TERM`]·terms
+//! The pass is bounded: values above [`MAX_TERMS`] terms print in the plain form,
+//! and the fitting stops after [`WORK_LIMIT`] + [`WORK_PER_TERM`]·terms
 //! units of work (terms of candidate expansions examined) per value and keeps the terms it has
 //! not rewritten as they are, so its cost does not grow with the size of the
 //! search, only with the size of the value.
@@ -51,6 +52,11 @@ use super::print::{DAtom, DFactor, Latex, Syntax, Text};
 pub const WORK_LIMIT: u64 = 20_000;
 /// See [`WORK_LIMIT`].
 pub const WORK_PER_TERM: u64 = 200;
+
+/// Values with more terms than this are displayed in the plain form (angle sums
+/// of consecutive joints recombined, terms collected by masses and inertias),
+/// without fitting, factoring or the parse-back check.
+pub const MAX_TERMS: usize = 400;
 
 fn work_limit(e: &Expr) -> u64 {
     WORK_LIMIT + WORK_PER_TERM * e.n_terms() as u64
@@ -764,6 +770,11 @@ fn build_groups(terms: Vec<DT>) -> N {
             f: rest,
         });
     }
+    if map.len() == 1 && map.keys().all(Vec::is_empty) {
+        // No mass or inertia to collect by (e.g. inside g_0 or m_1 already pulled out).
+        let inner = map.into_values().next().unwrap_or_default();
+        return build_inner(inner, 0);
+    }
     let mut items: Vec<(Vec<DFactor>, N)> = Vec::new();
     for (key, inner) in map {
         if key.is_empty() || inner.len() == 1 {
@@ -1013,7 +1024,17 @@ pub(super) fn display_with(e: &Expr, rules: &Rules) -> Result<DisplayTree, Displ
 }
 
 impl Expr {
-    /// The display form (see [`mod@self`]): a short form checked to equal `self`.
+    /// The display form (see [`mod@self`]): a short form checked to equal `self`;
+    /// `Ok(None)` for a value above [`MAX_TERMS`] terms, which prints in the plain form.
+    pub fn display_bounded(&self) -> Result<Option<DisplayTree>, DisplayError> {
+        if self.n_terms() > MAX_TERMS {
+            return Ok(None);
+        }
+        display_with(self, &TRUE_RULES).map(Some)
+    }
+
+    /// The display form (see [`mod@self`]): a short form checked to equal `self`,
+    /// whatever its size (see [`Expr::display_bounded`] for the bounded pass).
     pub fn display(&self) -> Result<DisplayTree, DisplayError> {
         display_with(self, &TRUE_RULES)
     }

@@ -638,9 +638,9 @@ impl Expr {
     /// inertias) in the plain-text syntax, e.g. `l1*cos(q1) + l2*cos(q1+q2)`.
     /// It parses back to the same value.
     pub fn to_display_text(&self) -> String {
-        match self.display() {
-            Ok(t) => t.to_text(),
-            Err(_) => render(&Text, &display_groups(self)),
+        match self.display_bounded() {
+            Ok(Some(t)) => t.to_text(),
+            _ => render(&Text, &display_groups(self)),
         }
     }
 
@@ -648,9 +648,9 @@ impl Expr {
     /// `\theta`) replaces `q_{i+1}`, so `c_1` prints `\cos\theta`, `\dot q_1` prints
     /// `\dot\theta`; joints without a name, and angle sums, print as in [`Expr::to_latex`].
     pub fn to_latex_named(&self, names: &[Option<String>]) -> String {
-        match self.display() {
-            Ok(t) => t.print_with(&NamedLatex { names }),
-            Err(_) => render(&NamedLatex { names }, &display_groups(self)),
+        match self.display_bounded() {
+            Ok(Some(t)) => t.print_with(&NamedLatex { names }),
+            _ => render(&NamedLatex { names }, &display_groups(self)),
         }
     }
 
@@ -658,9 +658,9 @@ impl Expr {
     /// `I_{c2,zz}`, `\dot q_2`, with angle sums recombined where that shortens the
     /// expression and terms collected by masses and inertias.
     pub fn to_latex(&self) -> String {
-        match self.display() {
-            Ok(t) => t.to_latex(),
-            Err(_) => render(&Latex, &display_groups(self)),
+        match self.display_bounded() {
+            Ok(Some(t)) => t.to_latex(),
+            _ => render(&Latex, &display_groups(self)),
         }
     }
 }
