@@ -126,6 +126,23 @@ fn pr_as_snapshotted() -> (tempfile::TempDir, String) {
     (dir, path)
 }
 
+/// Removes the `display` field of every entry after checking it equals `text`.
+fn strip_display(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            if let (Some(d), Some(t)) = (m.get("display"), m.get("text")) {
+                let (d, t) = (d.as_str().unwrap(), t.as_str().unwrap());
+                let parse = |s: &str| dynbook::symbolic::parse(s).unwrap();
+                assert_eq!(parse(d), parse(t), "display {d} is not text {t}");
+                m.remove("display");
+            }
+            m.values_mut().for_each(strip_display);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(strip_display),
+        _ => {}
+    }
+}
+
 #[test]
 fn pr_robot_page_keeps_its_layout_and_every_check() {
     let (_dir, pr) = pr_as_snapshotted();
@@ -133,6 +150,10 @@ fn pr_robot_page_keeps_its_layout_and_every_check() {
     let got: serde_json::Value =
         serde_json::from_str(&dynbook(&["derive", pr, "--format", "json"])).unwrap();
     let want: serde_json::Value = serde_json::from_str(&snapshot("derive-pr.json")).unwrap();
+    // Issue 11 added a third field per entry, `display` (the display form in the plain
+    // syntax); the snapshot predates it. It must equal `text`; the rest is compared as is.
+    let mut got = got;
+    strip_display(&mut got);
     for key in ["robot", "dof", "M", "c", "g", "C", "S", "T"] {
         assert_eq!(got[key], want[key], "JSON {key} changed");
     }
