@@ -719,7 +719,7 @@ mod derive_strategies;
 /// values whose short form uses angle sums of any joint set and their products.
 fn angle_sum_expr() -> impl Strategy<Value = Expr> {
     let atom = (
-        prop::collection::btree_set(1..=4u32, 1..=3),
+        prop::collection::btree_set(1..=JOINTS, 1..=3),
         any::<bool>(),
         -3i64..=3,
     )
@@ -730,7 +730,7 @@ fn angle_sum_expr() -> impl Strategy<Value = Expr> {
         });
     (
         prop::collection::vec((atom.clone(), atom), 1..=3),
-        prop::sample::select(&["m2", "I_c3xx", "l1*d_c2", "qd1*qd2"][..]),
+        prop::sample::select(&["m2", "I_c2zz", "l1*d_c2", "qd1*qd2"][..]),
     )
         .prop_map(|(pairs, p)| {
             let p = parse(p).unwrap();
