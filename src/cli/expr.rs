@@ -49,7 +49,7 @@ pub struct Args {
     #[arg(long, conflicts_with_all = ["latex", "display"])]
     count_ops: bool,
     /// Exit 0 when A and B are equal, 1 (printing A - B) when they are not.
-    #[arg(long, num_args = 2, value_names = ["A", "B"], conflicts_with = "diff")]
+    #[arg(long, num_args = 2, value_names = ["A", "B"], conflicts_with = "diff", allow_hyphen_values = true)]
     equal: Option<Vec<String>>,
 }
 
