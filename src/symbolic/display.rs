@@ -331,10 +331,13 @@ fn dfactors_of(f: &[Factor]) -> Vec<DFactor> {
     v
 }
 
+/// Candidates by (rule, joint set).
+type GlobalCache = HashMap<(usize, Vec<u32>), std::rc::Rc<CandSet>>;
+
 thread_local! {
     /// Candidates by joint set and rule, shared by all values a thread displays
     /// (a handful of joint sets per robot).
-    static CANDIDATES: std::cell::RefCell<HashMap<(usize, Vec<u32>), std::rc::Rc<CandSet>>> =
+    static CANDIDATES: std::cell::RefCell<GlobalCache> =
         std::cell::RefCell::new(HashMap::new());
 }
 
