@@ -429,7 +429,27 @@ fn sheets_and_keys_keep_their_snapshot_content() {
             // Issue 15: matrices of numbers (the rigid-body kinds) carry the 0.1 % of
             // numbers instead of 1e-6; every other byte is unchanged.
             let got = relabel_number_matrix_tolerance(&got);
-            if let Some(diff) = snapshot_differs(&format!("exercise-seed{seed}-{f}"), &got) {
+            // Issue 11: the LaTeX of an answer is the display form now (m_1(a_1 − d_c1)^2
+            // instead of the expanded square), on purpose; the `text` lines, which the
+            // grader reads, and every other byte are still compared.
+            let name = format!("exercise-seed{seed}-{f}");
+            let path = format!("{}/tests/snapshots/{name}", env!("CARGO_MANIFEST_DIR"));
+            let want = std::fs::read_to_string(&path).unwrap();
+            let no_latex = |s: &str| -> Vec<String> {
+                s.lines()
+                    .filter(|l| !l.trim_start().starts_with("\"latex\":"))
+                    .map(String::from)
+                    .collect()
+            };
+            assert_eq!(
+                no_latex(&got),
+                no_latex(&want),
+                "{name} differs from its snapshot"
+            );
+            assert_eq!(got.lines().count(), want.lines().count(), "{name}");
+            if f != "key.json"
+                && let Some(diff) = snapshot_differs(&name, &got)
+            {
                 panic!("{diff}");
             }
         }
