@@ -1,4 +1,6 @@
-//! The derived model as JSON: every entry as `{"text": <plain-text syntax>, "latex": ...}`.
+//! The derived model as JSON: every entry as `{"text": <plain-text syntax>, "latex": ...,
+//! "display": ...}`, `display` being the display form (angle sums, common factors,
+//! collected masses) in the plain-text syntax, checked to equal `text`.
 
 use serde_json::{Value, json};
 
@@ -15,7 +17,12 @@ fn entry(e: &Expr, digits: Option<u32>) -> Value {
         }
         None => e,
     };
-    json!({ "text": e.to_text(), "latex": e.to_latex() })
+    // One display pass gives both the LaTeX and the display text.
+    let (latex, display) = match e.display_bounded() {
+        Ok(Some(t)) => (t.to_latex(), t.to_text()),
+        _ => (e.to_latex(), e.to_display_text()),
+    };
+    json!({ "text": e.to_text(), "latex": latex, "display": display })
 }
 
 fn matrix(m: &nalgebra::DMatrix<Expr>, digits: Option<u32>) -> Value {

@@ -16,7 +16,7 @@ use super::atom::{self, Kind, f_atom, f_exp, kind};
 use super::coeff::Coeff;
 
 #[derive(Clone, Debug, PartialEq, Eq)]
-enum DAtom {
+pub(super) enum DAtom {
     Param(Arc<str>),
     Q(u32),
     /// cos of the sum of the listed joint angles (sorted).
@@ -38,14 +38,25 @@ fn is_inertia(name: &str) -> bool {
     name.starts_with('I')
 }
 
-/// The first run of digits in a name (the link it belongs to), for ordering.
+/// The first run of digits in a name (the link it belongs to), for ordering
+/// (`u64::MAX` when there is none or it overflows). No allocation: this runs in
+/// every comparison of display atoms.
 fn link_of(name: &str) -> u64 {
-    let digits: String = name
-        .chars()
-        .skip_while(|c| !c.is_ascii_digit())
-        .take_while(|c| c.is_ascii_digit())
-        .collect();
-    digits.parse().unwrap_or(u64::MAX)
+    let b = name.as_bytes();
+    let Some(start) = b.iter().position(|c| c.is_ascii_digit()) else {
+        return u64::MAX;
+    };
+    let mut v: u64 = 0;
+    for &c in b[start..].iter().take_while(|c| c.is_ascii_digit()) {
+        match v
+            .checked_mul(10)
+            .and_then(|x| x.checked_add(u64::from(c - b'0')))
+        {
+            Some(x) => v = x,
+            None => return u64::MAX,
+        }
+    }
+    v
 }
 
 impl DAtom {
@@ -76,6 +87,11 @@ impl DAtom {
     }
 }
 
+/// Masses and inertias: the factors terms are collected by.
+pub(super) fn is_collected(a: &DAtom) -> bool {
+    a.is_collected()
+}
+
 impl Ord for DAtom {
     fn cmp(&self, other: &Self) -> Ordering {
         let (a, b) = (self.key(), other.key());
@@ -90,9 +106,9 @@ impl PartialOrd for DAtom {
 }
 
 #[derive(Clone, Debug, PartialEq, Eq)]
-struct DFactor {
-    atom: DAtom,
-    exp: u32,
+pub(super) struct DFactor {
+    pub(super) atom: DAtom,
+    pub(super) exp: u32,
 }
 
 /// By atom, then higher powers first.
@@ -332,16 +348,18 @@ fn collect(terms: Vec<DTerm>) -> Vec<DGroup> {
 }
 
 /// The two output syntaxes.
-trait Syntax {
+pub(super) trait Syntax {
     fn atom(&self, a: &DAtom) -> String;
     fn power(&self, base: String, exp: u32) -> String;
     fn times(&self) -> &'static str;
     fn fraction(&self, n: &str, d: &str) -> String;
     fn group(&self, key: String, inner: String) -> String;
+    /// `(inner)`, sized to its content in LaTeX.
+    fn paren(&self, inner: String) -> String;
 }
 
-struct Text;
-struct Latex;
+pub(super) struct Text;
+pub(super) struct Latex;
 
 fn joint_list(v: &[u32], sep: &str) -> String {
     v.iter()
@@ -372,6 +390,9 @@ impl Syntax for Text {
     }
     fn group(&self, key: String, inner: String) -> String {
         format!("{key}*({inner})")
+    }
+    fn paren(&self, inner: String) -> String {
+        format!("({inner})")
     }
 }
 
@@ -500,6 +521,9 @@ impl Syntax for NamedLatex<'_> {
     fn group(&self, key: String, inner: String) -> String {
         Latex.group(key, inner)
     }
+    fn paren(&self, inner: String) -> String {
+        Latex.paren(inner)
+    }
 }
 
 impl Syntax for Latex {
@@ -529,6 +553,9 @@ impl Syntax for Latex {
     }
     fn group(&self, key: String, inner: String) -> String {
         format!("{key} \\left({inner}\\right)")
+    }
+    fn paren(&self, inner: String) -> String {
+        format!("\\left({inner}\\right)")
     }
 }
 
@@ -616,21 +643,30 @@ impl Expr {
     /// inertias) in the plain-text syntax, e.g. `l1*cos(q1) + l2*cos(q1+q2)`.
     /// It parses back to the same value.
     pub fn to_display_text(&self) -> String {
-        render(&Text, &display_groups(self))
+        match self.display_bounded() {
+            Ok(Some(t)) => t.to_text(),
+            _ => render(&Text, &display_groups(self)),
+        }
     }
 
     /// LaTeX with joint variables given their own names: `names[i]` (LaTeX, e.g.
     /// `\theta`) replaces `q_{i+1}`, so `c_1` prints `\cos\theta`, `\dot q_1` prints
     /// `\dot\theta`; joints without a name, and angle sums, print as in [`Expr::to_latex`].
     pub fn to_latex_named(&self, names: &[Option<String>]) -> String {
-        render(&NamedLatex { names }, &display_groups(self))
+        match self.display_bounded() {
+            Ok(Some(t)) => t.print_with(&NamedLatex { names }),
+            _ => render(&NamedLatex { names }, &display_groups(self)),
+        }
     }
 
     /// LaTeX in the course notes' notation: `c_2`, `s_{12}`, `m_2`, `d_{c2}`,
     /// `I_{c2,zz}`, `\dot q_2`, with angle sums recombined where that shortens the
     /// expression and terms collected by masses and inertias.
     pub fn to_latex(&self) -> String {
-        render(&Latex, &display_groups(self))
+        match self.display_bounded() {
+            Ok(Some(t)) => t.to_latex(),
+            _ => render(&Latex, &display_groups(self)),
+        }
     }
 }
 
