@@ -37,6 +37,16 @@ fn answers(key: &Key, rng: &mut ChaCha8Rng) -> String {
             Expected::Number { value, .. } => (value * rng.random_range(0.998..1.002)).into(),
             Expected::Choice { value, .. } => value.clone().into(),
             Expected::Joints { text, .. } => text.clone().into(),
+            Expected::Coefficients { entries, .. } => entries
+                .iter()
+                .map(|e| e.text.clone())
+                .collect::<Vec<_>>()
+                .into(),
+            Expected::Regressor { entries, .. } => entries
+                .iter()
+                .map(|r| r.iter().map(|e| e.text.clone()).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
+                .into(),
         };
         out.insert(s.id.clone(), v);
     }

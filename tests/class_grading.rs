@@ -50,6 +50,24 @@ fn key_answer(slot: &KeySlot) -> toml::Value {
         Expected::Number { value, .. } => toml::Value::Float(*value),
         Expected::Choice { value, .. } => toml::Value::String(value.clone()),
         Expected::Joints { text, .. } => toml::Value::String(text.clone()),
+        Expected::Coefficients { entries, .. } => toml::Value::Array(
+            entries
+                .iter()
+                .map(|e| toml::Value::String(e.text.clone()))
+                .collect(),
+        ),
+        Expected::Regressor { entries, .. } => toml::Value::Array(
+            entries
+                .iter()
+                .map(|r| {
+                    toml::Value::Array(
+                        r.iter()
+                            .map(|e| toml::Value::String(e.text.clone()))
+                            .collect(),
+                    )
+                })
+                .collect(),
+        ),
     }
 }
 

@@ -261,6 +261,15 @@ fn answers_from_key(key: &Key) -> BTreeMap<String, Answer> {
                         .collect::<Vec<_>>()
                         .join(","),
                 ),
+                Expected::Coefficients { entries, .. } => {
+                    Answer::Rows(vec![entries.iter().map(|e| e.text.clone()).collect()])
+                }
+                Expected::Regressor { entries, .. } => Answer::Rows(
+                    entries
+                        .iter()
+                        .map(|r| r.iter().map(|e| e.text.clone()).collect())
+                        .collect(),
+                ),
             };
             (s.id.clone(), a)
         })

@@ -176,6 +176,13 @@ fn key_rows(e: &Expected) -> Vec<Vec<String>> {
         Expected::Number { value, .. } => vec![vec![format!("{value}")]],
         Expected::Choice { value, .. } => vec![vec![value.clone()]],
         Expected::Joints { text, .. } => vec![vec![text.clone()]],
+        Expected::Coefficients { entries, .. } => {
+            entries.iter().map(|x| vec![x.text.clone()]).collect()
+        }
+        Expected::Regressor { entries, .. } => entries
+            .iter()
+            .map(|r| r.iter().map(|x| x.text.clone()).collect())
+            .collect(),
     }
 }
 

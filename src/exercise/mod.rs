@@ -57,6 +57,7 @@ pub enum Kind {
     Factorization,
     Structure,
     NumericInstance,
+    Parametrization,
     /// The worked example of the "add an exercise kind" recipe (unit tests only).
     #[cfg(test)]
     Demo,
@@ -64,7 +65,7 @@ pub enum Kind {
 
 impl Kind {
     /// All kinds, in the order of the course notes.
-    pub const ALL: [Kind; 9] = [
+    pub const ALL: [Kind; 10] = [
         Kind::PrimitiveInertia,
         Kind::Steiner,
         Kind::Koenig,
@@ -74,6 +75,7 @@ impl Kind {
         Kind::Factorization,
         Kind::Structure,
         Kind::NumericInstance,
+        Kind::Parametrization,
     ];
 
     /// The definition of the kind (exhaustive: a new variant does not compile until its
@@ -89,6 +91,7 @@ impl Kind {
             Kind::Factorization => &kinds::factorization::Factorization,
             Kind::Structure => &kinds::structure::Structure,
             Kind::NumericInstance => &kinds::numeric_instance::NumericInstance,
+            Kind::Parametrization => &kinds::parametrization::Parametrization,
             #[cfg(test)]
             Kind::Demo => &kinds::demo::Demo,
         }
@@ -193,6 +196,24 @@ pub enum Expected {
     Choice { value: String, options: Vec<String> },
     /// A set of joint variables, e.g. `q2, q3` (`none` for the empty set).
     Joints { joints: Vec<u32>, text: String },
+    /// The coefficients `a` of a linear parametrization u = Y a (a column of any
+    /// length: the student chooses p). Graded together with the slot `regressor`
+    /// ([`Expected::Regressor`]); `entries` is the key's `a`.
+    Coefficients {
+        regressor: String,
+        entries: Vec<Entry>,
+    },
+    /// The regressor Y (N rows, any number of columns) of a linear parametrization
+    /// u = Y a, graded together with the slot `coefficients` ([`Expected::Coefficients`]):
+    /// any (Y, a) with Y a = `tau` exactly, Y in q, q̇, q̈ only, a in the parameters only,
+    /// `p` coefficients (the minimal number) and independent columns is correct
+    /// ([`grade::grade`]). `entries` is the key's Y.
+    Regressor {
+        coefficients: String,
+        tau: Vec<Entry>,
+        p: usize,
+        entries: Vec<Vec<Entry>>,
+    },
 }
 
 /// One entry of a matrix answer.

@@ -28,7 +28,8 @@ pub const SCRIPT: &str = "practice/practice.js";
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PracticeSlot {
     pub id: String,
-    /// `expr`, `matrix`, `number`, `choice` or `joints`.
+    /// `expr`, `matrix`, `number`, `choice`, `joints` or `free` (no boxes: a
+    /// parametrization, checked by `dynbook grade` only).
     #[serde(rename = "type")]
     pub kind: &'static str,
     pub rows: usize,
@@ -102,6 +103,14 @@ pub fn slot_data(slot: &KeySlot) -> PracticeSlot {
             d.answer = Some(text.clone());
             return d;
         }
+        // A parametrization (shape chosen by the student, any valid one correct) needs
+        // the exact checker: no boxes, `dynbook grade` checks it.
+        Expected::Coefficients { .. } | Expected::Regressor { .. } => {
+            d.kind = "free";
+            d.rows = 0;
+            d.cols = 0;
+            return d;
+        }
     };
     d.points = grade::sample_points(slot);
     for t in texts {
@@ -151,6 +160,9 @@ fn slot_html(slot: &KeySlot, d: &PracticeSlot) -> String {
             " <small>(may use {})</small>",
             escape_html(&uses.join(", "))
         )),
+        "free" => out.push_str(
+            " <small>(its shape is yours to choose and any valid answer is correct, so this page cannot check it: write it in an answer file for <code>dynbook grade</code>, or compare with the solution)</small>",
+        ),
         "number" => out.push_str(&format!(
             " <small>(a number, within {} of the key: 4 significant digits)</small>",
             escape_html(&crate::number::format(

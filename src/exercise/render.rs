@@ -122,6 +122,14 @@ fn key_md(e: &Expected) -> String {
         }
         Expected::Choice { value, .. } => format!("**{value}**"),
         Expected::Joints { text, .. } => format!("**{text}**"),
+        Expected::Coefficients { entries, .. } => format!(
+            "$a = {}$ (or any other valid minimal parametrization)",
+            crate::page::tex::pmatrix(entries.len(), 1, |r, _| entries[r].latex.clone())
+        ),
+        Expected::Regressor { entries, p, .. } => format!(
+            "$Y = {}$ (or any other valid minimal parametrization)",
+            crate::page::tex::pmatrix(entries.len(), *p, |r, c| entries[r][c].latex.clone())
+        ),
     }
 }
 
@@ -196,7 +204,8 @@ struct MoodleQuestion {
 /// The numeric answers of a slot as Moodle "numerical" questions: (id, prompt, value, key
 /// text, absolute tolerance). A number slot gives one; a matrix of numbers (the rigid-body
 /// kinds) one per entry, `ID-rc`, with the absolute tolerance the grader applies to that
-/// entry, `tol · max(|value|, 10⁻³)`; symbolic slots give none.
+/// entry, `tol · max(|value|, 10⁻³)`; symbolic slots give none (so the kind
+/// `parametrization`, whose answer is symbolic and of free shape, is not exported).
 pub fn numeric_answers(s: &KeySlot) -> Vec<(String, String, f64, String, f64)> {
     match &s.expected {
         Expected::Number { value, text, .. } => {

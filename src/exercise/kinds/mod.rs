@@ -15,6 +15,7 @@ pub mod gravity;
 pub mod inertia_matrix;
 pub mod koenig;
 pub mod numeric_instance;
+pub mod parametrization;
 pub mod primitive_inertia;
 pub mod robot;
 pub mod steiner;
