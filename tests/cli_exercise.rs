@@ -259,8 +259,9 @@ fn list_kinds_and_bad_usage() {
     let o = dynbook(&["exercise", "--list-kinds"]);
     assert!(o.status.success());
     let out = String::from_utf8(o.stdout).unwrap();
-    assert_eq!(out.lines().count(), 9);
+    assert_eq!(out.lines().count(), 10);
     assert!(out.contains("numeric-instance"));
+    assert!(out.contains("parametrization"));
     let d = tempfile::tempdir().unwrap();
     let out = d.path().join("x");
     let o = exercise(&out, "1", &["--kinds", "steiner,nope"]);
@@ -356,6 +357,90 @@ fn grade_scores_answers_and_reports_bad_files() {
         assert_eq!(err(&o).lines().count(), 1, "{}", err(&o));
         assert!(err(&o).contains(needle), "{}", err(&o));
     }
+}
+
+#[test]
+fn grade_a_parametrization_answer_file() {
+    let d = tempfile::tempdir().unwrap();
+    assert!(
+        exercise(d.path(), "4", &["--kinds", "parametrization"])
+            .status
+            .success()
+    );
+    let key_path = d.path().join("key.json");
+    let keyp = key_path.to_str().unwrap();
+    let key: Value = serde_json::from_str(&std::fs::read_to_string(&key_path).unwrap()).unwrap();
+    let slots = key["slots"].as_array().unwrap();
+    assert_eq!(slots[0]["type"], "coefficients");
+    assert_eq!(slots[1]["type"], "regressor");
+    let text = |v: &Value| v["text"].as_str().unwrap().to_owned();
+    let a: Vec<String> = slots[0]["entries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(text)
+        .collect();
+    let y: Vec<Vec<String>> = slots[1]["entries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r.as_array().unwrap().iter().map(text).collect())
+        .collect();
+    // The key with its first coefficient doubled and the first column of Y halved: a
+    // different, equally valid parametrization, written as TOML.
+    let mut a2 = a.clone();
+    a2[0] = format!("2*({})", a[0]);
+    let mut y2 = y.clone();
+    for row in &mut y2 {
+        row[0] = format!("1/2*({})", row[0]);
+    }
+    let toml_list = |v: &[String]| {
+        format!(
+            "[{}]",
+            v.iter()
+                .map(|x| format!("{x:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let rows = |m: &[Vec<String>]| {
+        format!(
+            "[{}]",
+            m.iter()
+                .map(|r| toml_list(r))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    };
+    let good = write(
+        d.path(),
+        "good.toml",
+        &format!("e1-a = {}\ne1-Y = {}\n", toml_list(&a2), rows(&y2)),
+    );
+    let o = dynbook(&["grade", "--key", keyp, "--answers", &good]);
+    assert!(o.status.success(), "{}", err(&o));
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(table.contains("total: 2.00 / 2"), "{table}");
+    // Only a doubled: Y a is no longer the model, said on the Y slot.
+    let bad = write(
+        d.path(),
+        "bad.toml",
+        &format!("e1-a = {}\ne1-Y = {}\n", toml_list(&a2), rows(&y)),
+    );
+    let o = dynbook(&["grade", "--key", keyp, "--answers", &bad]);
+    assert!(o.status.success(), "grading is not a failure");
+    let table = String::from_utf8(o.stdout).unwrap();
+    assert!(table.contains("total: 0.00 / 2"), "{table}");
+    assert!(table.contains("Y a is not the model"), "{table}");
+    // A key whose regressor slot names a missing partner: exit 2, one line.
+    let broken = std::fs::read_to_string(&key_path)
+        .unwrap()
+        .replace("\"coefficients\": \"e1-a\"", "\"coefficients\": \"e9-a\"");
+    let bk = write(d.path(), "broken-key.json", &broken);
+    let o = dynbook(&["grade", "--key", &bk, "--answers", &good]);
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert_eq!(err(&o).lines().count(), 1, "{}", err(&o));
+    assert!(err(&o).contains("e9-a"), "{}", err(&o));
 }
 
 /// The files of a sheet that must not change when the exercise code is restructured

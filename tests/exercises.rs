@@ -551,3 +551,269 @@ fn structure_solutions_list_the_coriolis_symbols_and_work_q3() {
         "the seeds should include a robot with Coriolis terms"
     );
 }
+
+// ---------------------------------------------------------------- parametrization
+
+/// The key's coefficients a and regressor Y of the parametrization exercise `e1`.
+fn param_key(key: &Key) -> (Vec<Expr>, DMatrix<Expr>) {
+    let a = match &key.slots[0].expected {
+        Expected::Coefficients { entries, .. } => {
+            entries.iter().map(|e| parse(&e.text).unwrap()).collect()
+        }
+        other => panic!("not a coefficients slot: {other:?}"),
+    };
+    let y = match &key.slots[1].expected {
+        Expected::Regressor { entries, .. } => {
+            DMatrix::from_fn(entries.len(), entries[0].len(), |r, c| {
+                parse(&entries[r][c].text).unwrap()
+            })
+        }
+        other => panic!("not a regressor slot: {other:?}"),
+    };
+    (a, y)
+}
+
+fn param_answers(key: &Key, a: &[Expr], y: &DMatrix<Expr>) -> BTreeMap<String, Answer> {
+    let mut m = BTreeMap::new();
+    m.insert(
+        key.slots[0].id.clone(),
+        Answer::Rows(vec![a.iter().map(Expr::to_text).collect()]),
+    );
+    m.insert(
+        key.slots[1].id.clone(),
+        Answer::Rows(
+            (0..y.nrows())
+                .map(|r| (0..y.ncols()).map(|c| y[(r, c)].to_text()).collect())
+                .collect(),
+        ),
+    );
+    m
+}
+
+/// The feedback lines of the Y slot, and the total score.
+fn param_grade(key: &Key, a: &[Expr], y: &DMatrix<Expr>) -> (String, f64) {
+    let r = grade(key, &param_answers(key, a, y), "a.json").unwrap();
+    (
+        r.slots[1]
+            .entries
+            .iter()
+            .map(|e| e.message.clone())
+            .collect::<Vec<_>>()
+            .join("\n"),
+        r.score,
+    )
+}
+
+fn rat(n: i64, d: i64) -> num_rational::BigRational {
+    num_rational::BigRational::new(n.into(), d.into())
+}
+
+/// A random invertible rational p×p matrix T and its inverse, as a product of random
+/// elementary matrices (row swaps, scalings by a nonzero rational, additions of a
+/// multiple of one row to another) and the product of their inverses in reverse order:
+/// T⁻¹ is exact by construction, not computed by an inversion that could be wrong.
+fn random_t(p: usize, rng: &mut ChaCha8Rng) -> (DMatrix<Expr>, DMatrix<Expr>) {
+    let id = || DMatrix::from_fn(p, p, |r, c| Expr::int((r == c) as i64));
+    let mul = |x: &DMatrix<Expr>, y: &DMatrix<Expr>| {
+        DMatrix::from_fn(x.nrows(), y.ncols(), |r, c| {
+            (0..x.ncols())
+                .map(|k| x[(r, k)].checked_mul(&y[(k, c)]).unwrap())
+                .sum()
+        })
+    };
+    let (mut t, mut ti) = (id(), id());
+    for _ in 0..3 * p {
+        let (i, j) = (rng.random_range(0..p), rng.random_range(0..p));
+        let (mut e, mut ei) = (id(), id());
+        match rng.random_range(0..3) {
+            0 => {
+                e.swap_rows(i, j);
+                ei.swap_rows(i, j);
+            }
+            1 => {
+                let (n, d) = (rng.random_range(1..6i64), rng.random_range(1..6i64));
+                let s = if rng.random_bool(0.5) { -1 } else { 1 };
+                e[(i, i)] = Expr::rational(rat(s * n, d));
+                ei[(i, i)] = Expr::rational(rat(s * d, n));
+            }
+            _ if i != j => {
+                let c = rat(rng.random_range(-4..=4i64), rng.random_range(1..4i64));
+                e[(i, j)] = Expr::rational(c.clone());
+                ei[(i, j)] = Expr::rational(-c);
+            }
+            _ => {}
+        }
+        t = mul(&e, &t);
+        ti = mul(&ti, &ei);
+    }
+    assert_eq!(mul(&t, &ti), id(), "T T^-1 = I");
+    (t, ti)
+}
+
+#[test]
+fn parametrization_key_passes_and_each_wrong_property_is_named() {
+    for seed in [1u64, 2, 3, 4] {
+        let key = key_of(seed, &[Kind::Parametrization]);
+        let (a, y) = param_key(&key);
+        let p = a.len();
+        let (msg, score) = param_grade(&key, &a, &y);
+        assert_eq!(score, 2.0, "seed {seed}: the key: {msg}");
+        // Non-minimal: a_1 split in two coefficients over a repeated column.
+        let half = Expr::rational(rat(1, 2));
+        let h = a[0].checked_mul(&half).unwrap();
+        let mut a2 = vec![h.clone(), h];
+        a2.extend(a[1..].iter().cloned());
+        let y2 = y.clone().insert_column(0, Expr::zero());
+        let mut y2 = y2;
+        for k in 0..y.nrows() {
+            y2[(k, 0)] = y[(k, 0)].clone();
+        }
+        let (msg, score) = param_grade(&key, &a2, &y2);
+        assert_eq!(score, 0.0, "{msg}");
+        assert!(
+            msg.contains(&format!(
+                "p = {} coefficients, but the minimal number is {p}",
+                p + 1
+            )),
+            "{msg}"
+        );
+        assert!(msg.contains("columns of Y are linearly dependent"), "{msg}");
+        assert!(
+            !msg.contains("not the model"),
+            "Y a is still the model: {msg}"
+        );
+        // Wrong grouping: one coefficient altered by a parameter of the robot.
+        let extra = Expr::try_param(&key.slots[0].symbols[0]).unwrap();
+        let mut a3 = a.clone();
+        a3[0] = &a3[0] + &extra;
+        let (msg, score) = param_grade(&key, &a3, &y);
+        assert_eq!(score, 0.0, "{msg}");
+        assert!(msg.contains("Y a is not the model M qdd + c + g"), "{msg}");
+        assert!(!msg.contains("minimal number"), "{msg}");
+        // Y depending on a parameter (and a compensating division is impossible, so Y a
+        // is then wrong as well).
+        let mut y4 = y.clone();
+        y4[(0, 0)] = y4[(0, 0)].checked_mul(&extra).unwrap();
+        let (msg, _) = param_grade(&key, &a, &y4);
+        assert!(
+            msg.contains(&format!(
+                "Y_1,1 depends on the parameter {}",
+                key.slots[0].symbols[0]
+            )),
+            "{msg}"
+        );
+        // a depending on a joint variable.
+        let mut a5 = a.clone();
+        a5[p - 1] = a5[p - 1].checked_mul(&parse("cos(q1)").unwrap()).unwrap();
+        let (msg, _) = param_grade(&key, &a5, &y);
+        assert!(msg.contains(&format!("a_{p} depends on q1")), "{msg}");
+    }
+}
+
+#[test]
+fn parametrization_bad_shapes_and_texts_are_messages_not_panics() {
+    let key = key_of(2, &[Kind::Parametrization]);
+    let (a, y) = param_key(&key);
+    let n = y.nrows();
+    let (aid, yid) = (key.slots[0].id.clone(), key.slots[1].id.clone());
+    let good = param_answers(&key, &a, &y);
+    let cases: Vec<(Answer, Answer, &str)> = vec![
+        // Y with one row too few.
+        (
+            good[&aid].clone(),
+            Answer::Rows(vec![vec!["q1".into()]; n - 1]),
+            "rows of p =",
+        ),
+        // Y rows of unequal length.
+        (
+            good[&aid].clone(),
+            Answer::Rows(
+                vec![vec!["1".into()]; n]
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, mut r)| {
+                        if i == 0 {
+                            r.push("2".into())
+                        }
+                        r
+                    })
+                    .collect(),
+            ),
+            "rows of p =",
+        ),
+        // a as a matrix.
+        (
+            Answer::Rows(vec![vec!["1".into(), "2".into()]; 2]),
+            good[&yid].clone(),
+            "must be a list",
+        ),
+        // An entry that does not parse.
+        (
+            Answer::Rows(vec![vec!["m1 +".into(); a.len()]]),
+            good[&yid].clone(),
+            "did not parse",
+        ),
+        // A huge product: over the term budget, a message.
+        (
+            Answer::Rows(vec![vec![
+                "(m1+m2+g0+a1+a2+d_c1+d_c2+I_c1zz)^40".into();
+                a.len()
+            ]]),
+            good[&yid].clone(),
+            "",
+        ),
+    ];
+    for (ans_a, ans_y, needle) in cases {
+        let mut m = BTreeMap::new();
+        m.insert(aid.clone(), ans_a);
+        m.insert(yid.clone(), ans_y);
+        let r = grade(&key, &m, "a.json").unwrap();
+        assert_eq!(r.score, 0.0, "{}", r.table());
+        assert!(r.table().contains(needle), "{needle}: {}", r.table());
+    }
+    // Only one of the two slots answered: no credit, and it says why.
+    let mut m = good.clone();
+    m.remove(&aid);
+    let r = grade(&key, &m, "a.json").unwrap();
+    assert_eq!(r.score, 0.0);
+    assert!(
+        r.table()
+            .contains(&format!("graded with {aid}, which has no answer")),
+        "{}",
+        r.table()
+    );
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("exercises-parametrization", 6))]
+
+    /// Any other minimal basis a' = T a, Y' = Y T⁻¹ (T random, invertible, rational:
+    /// rescaled, permuted and recombined coefficients) is accepted; the same T with one
+    /// entry of T⁻¹ changed (a wrong recombination) is not.
+    #[test]
+    fn parametrization_accepts_any_recombined_basis(seed in 1u64..40, t_seed in any::<u64>()) {
+        let key = key_of(seed, &[Kind::Parametrization]);
+        let (a, y) = param_key(&key);
+        let p = a.len();
+        let mut rng = ChaCha8Rng::seed_from_u64(t_seed);
+        let (t, ti) = random_t(p, &mut rng);
+        let a2: Vec<Expr> = (0..p)
+            .map(|i| (0..p).map(|j| t[(i, j)].checked_mul(&a[j]).unwrap()).sum())
+            .collect();
+        let y2 = DMatrix::from_fn(y.nrows(), p, |k, j| {
+            (0..p).map(|i| y[(k, i)].checked_mul(&ti[(i, j)]).unwrap()).sum::<Expr>()
+        });
+        let (msg, score) = param_grade(&key, &a2, &y2);
+        prop_assert_eq!(score, 2.0, "{}", msg);
+        // A wrong recombination: Y' with one more multiple of column 1 in the last one.
+        let mut y3 = y2.clone();
+        for k in 0..y.nrows() {
+            y3[(k, p - 1)] = &y3[(k, p - 1)] + &y2[(k, 0)];
+        }
+        if p > 1 {
+            let (msg, score) = param_grade(&key, &a2, &y3);
+            prop_assert_eq!(score, 0.0, "{}", msg);
+            prop_assert!(msg.contains("Y a is not the model"), "{}", msg);
+        }
+    }
+}
