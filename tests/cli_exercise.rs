@@ -440,7 +440,11 @@ fn grade_a_parametrization_answer_file() {
     let o = dynbook(&["grade", "--key", &bk, "--answers", &good]);
     assert_eq!(o.status.code(), Some(2), "{}", err(&o));
     assert_eq!(err(&o).lines().count(), 1, "{}", err(&o));
-    assert!(err(&o).contains("e9-a"), "{}", err(&o));
+    assert!(
+        err(&o).contains("broken-key.json") && err(&o).contains("does not name it back"),
+        "{}",
+        err(&o)
+    );
 }
 
 /// The files of a sheet that must not change when the exercise code is restructured

@@ -386,7 +386,7 @@ fn exercise_page(part: &str, seed: &str, kinds: &[&str]) -> Result<String, Strin
         .map_err(|_| format!("seed '{seed}': expected a non-negative integer"))?;
     let kinds = crate::exercise::parse_kinds(&kinds.join(",")).map_err(|e| e.to_string())?;
     let count = if kinds.is_empty() {
-        crate::exercise::Kind::ALL.len()
+        crate::exercise::Kind::DEFAULT.len()
     } else {
         kinds.len()
     };
@@ -403,7 +403,7 @@ fn practice_page(chapter: &str, seed: &str, kinds: &[&str]) -> Result<String, St
         .map_err(|_| format!("seed '{seed}': expected a non-negative integer"))?;
     let kinds = crate::exercise::parse_kinds(&kinds.join(",")).map_err(|e| e.to_string())?;
     let count = if kinds.is_empty() {
-        crate::exercise::Kind::ALL.len()
+        crate::exercise::Kind::DEFAULT.len()
     } else {
         kinds.len()
     };

@@ -17,8 +17,8 @@ use super::Outcome;
 /// for rigid bodies) before anything is written, and the files appear all together or
 /// not at all.
 ///
-/// Without --kinds the sheet cycles through every kind; --count defaults to the number of
-/// kinds chosen.
+/// Without --kinds the sheet cycles through every kind but parametrization (ask for it by
+/// name: --kinds parametrization); --count defaults to the number of kinds chosen.
 ///
 /// Examples:
 ///   dynbook exercise --list-kinds
@@ -61,7 +61,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         None => Vec::new(),
     };
     let count = args.count.unwrap_or(if kinds.is_empty() {
-        Kind::ALL.len()
+        Kind::DEFAULT.len()
     } else {
         kinds.len()
     });

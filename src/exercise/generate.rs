@@ -16,7 +16,7 @@ pub const MAX_COUNT: usize = 200;
 const MAX_TRIES: usize = 40;
 
 /// Generates a verified sheet of `count` exercises; kind `i` of the sheet is
-/// `kinds[i % kinds.len()]` (all kinds when `kinds` is empty).
+/// `kinds[i % kinds.len()]` ([`Kind::DEFAULT`] when `kinds` is empty).
 pub fn generate(seed: u64, count: usize, kinds: &[Kind]) -> Result<Sheet, ExerciseError> {
     if count == 0 || count > MAX_COUNT {
         return Err(ExerciseError::Count {
@@ -25,7 +25,7 @@ pub fn generate(seed: u64, count: usize, kinds: &[Kind]) -> Result<Sheet, Exerci
         });
     }
     let kinds: Vec<Kind> = if kinds.is_empty() {
-        Kind::ALL.to_vec()
+        Kind::DEFAULT.to_vec()
     } else {
         kinds.to_vec()
     };

@@ -78,6 +78,21 @@ impl Kind {
         Kind::Parametrization,
     ];
 
+    /// The kinds a sheet without `--kinds` cycles through: every kind but
+    /// `parametrization`, which is asked for by name (so the default sheets of a seed,
+    /// and their snapshots, are those of the nine kinds before it).
+    pub const DEFAULT: [Kind; 9] = [
+        Kind::PrimitiveInertia,
+        Kind::Steiner,
+        Kind::Koenig,
+        Kind::InertiaMatrix,
+        Kind::Christoffel,
+        Kind::Gravity,
+        Kind::Factorization,
+        Kind::Structure,
+        Kind::NumericInstance,
+    ];
+
     /// The definition of the kind (exhaustive: a new variant does not compile until its
     /// file is registered here).
     pub fn definition(self) -> &'static dyn ExerciseKind {
