@@ -417,8 +417,9 @@ fn keys_written_before_the_kinds_were_typed_still_read_and_grade() {
     let text = std::fs::read_to_string(path).unwrap();
     let key: Key = serde_json::from_str(&text).unwrap();
     assert_eq!(key.slots.len(), 46);
-    // Every kind occurs, each slot reads as the kind the generator gives it today.
-    for kind in Kind::ALL {
+    // Every kind of the default rotation occurs (the snapshot predates
+    // `parametrization`), each slot reads as the kind the generator gives it today.
+    for kind in Kind::DEFAULT {
         assert!(key.slots.iter().any(|s| s.kind == kind), "{}", kind.id());
     }
     let fresh = generate(11, 18, &[]).unwrap().key();
