@@ -5,7 +5,7 @@
 
 #[path = "common/decimalize.rs"]
 mod decimalize;
-use decimalize::decimalize;
+use decimalize::{decimalize, new_velocity_labels};
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -577,29 +577,6 @@ fn snapshot_differs(name: &str, got: &str) -> Option<String> {
         got.lines().nth(line),
         want.lines().nth(line)
     ))
-}
-
-/// Issue 11: the velocity terms are labelled c_k(q, q̇) so that they never read like the
-/// shorthand c_k = cos q_k; the old snapshot's labels are renamed so, before its formulas
-/// are laid out, and every other byte is compared.
-fn new_velocity_labels(s: &str) -> String {
-    let mut s = s.replace(
-        "c_k = \\sum_{i,j}\\left(",
-        "c_k(q,\\dot q) = \\sum_{i,j}\\left(",
-    );
-    for k in 1..=9 {
-        for (old, new) in [
-            (
-                format!("c_{k} = \\dot q^T C_{k} \\dot q"),
-                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
-            ),
-            (format!("c_{k} ="), format!("c_{k}(q,\\dot q) =")),
-            (format!("c_{{{k}}} ="), format!("c_{{{k}}}(q,\\dot q) =")),
-        ] {
-            s = s.replace(&old, &new);
-        }
-    }
-    s
 }
 
 #[test]

@@ -13,7 +13,7 @@
 
 #[path = "common/decimalize.rs"]
 mod decimalize;
-use decimalize::decimalize;
+use decimalize::{decimalize, new_velocity_labels};
 use std::process::Command;
 
 #[path = "common/relayout.rs"]
@@ -134,29 +134,6 @@ fn pr_as_snapshotted() -> (tempfile::TempDir, String) {
     std::fs::write(&path, text).unwrap();
     let path = path.display().to_string();
     (dir, path)
-}
-
-/// Issue 11: the velocity terms are labelled c_k(q, q̇) so that they never read like the
-/// shorthand c_k = cos q_k; the old snapshot's labels are renamed so, before its formulas
-/// are laid out, and every other byte is compared.
-fn new_velocity_labels(s: &str) -> String {
-    let mut s = s.replace(
-        "c_k = \\sum_{i,j}\\left(",
-        "c_k(q,\\dot q) = \\sum_{i,j}\\left(",
-    );
-    for k in 1..=9 {
-        for (old, new) in [
-            (
-                format!("c_{k} = \\dot q^T C_{k} \\dot q"),
-                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
-            ),
-            (format!("c_{k} ="), format!("c_{k}(q,\\dot q) =")),
-            (format!("c_{{{k}}} ="), format!("c_{{{k}}}(q,\\dot q) =")),
-        ] {
-            s = s.replace(&old, &new);
-        }
-    }
-    s
 }
 
 /// Removes the `display` field of every entry after checking it equals `text`.

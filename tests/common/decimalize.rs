@@ -2,7 +2,8 @@
 //! with a factor 5 in its reduced denominator (one that came from the robot file's
 //! decimals) prints as a decimal. `decimalize` applies that rule to an old snapshot,
 //! independently of the code under test (u128 arithmetic on the digits), so that the
-//! snapshot tests still compare every other byte.
+//! snapshot tests still compare every other byte. `new_velocity_labels` renames the old
+//! labels of the velocity terms the same way.
 
 fn gcd(a: u128, b: u128) -> u128 {
     if b == 0 { a } else { gcd(b, a % b) }
@@ -94,4 +95,27 @@ pub fn decimalize(s: &str) -> String {
         i += run;
     }
     out
+}
+
+/// Issue 11: the velocity terms are labelled c_k(q, q̇) so that they never read like the
+/// shorthand c_k = cos q_k; the old snapshot's labels are renamed so, before its formulas
+/// are laid out, and every other byte is compared.
+pub fn new_velocity_labels(s: &str) -> String {
+    let mut s = s.replace(
+        "c_k = \\sum_{i,j}\\left(",
+        "c_k(q,\\dot q) = \\sum_{i,j}\\left(",
+    );
+    for k in 1..=9 {
+        for (old, new) in [
+            (
+                format!("c_{k} = \\dot q^T C_{k} \\dot q"),
+                format!("c_{k}(q,\\dot q) = \\dot q^T C_{k}(q) \\dot q"),
+            ),
+            (format!("c_{k} ="), format!("c_{k}(q,\\dot q) =")),
+            (format!("c_{{{k}}} ="), format!("c_{{{k}}}(q,\\dot q) =")),
+        ] {
+            s = s.replace(&old, &new);
+        }
+    }
+    s
 }
