@@ -914,7 +914,7 @@ pub fn parametrization_faults(
     a: &[Expr],
     y: &nalgebra::DMatrix<Expr>,
 ) -> Vec<String> {
-    use crate::regressor::check::rank;
+    use crate::regressor::check::{column_rows, rank};
     use crate::symbolic::Monomial;
     use num_rational::BigRational;
     let budget = crate::symbolic::Budget::current();
@@ -1008,18 +1008,7 @@ pub fn parametrization_faults(
     // (iv) independence, exactly (ranks of the coefficient vectors, as in
     // crate::regressor::check).
     if y_ok {
-        let rows_y: Vec<BTreeMap<(usize, Monomial), BigRational>> = (0..p)
-            .map(|j| {
-                let mut row = BTreeMap::new();
-                for k in 0..n {
-                    for (m, c) in y[(k, j)].monomials() {
-                        row.insert((k, m), c);
-                    }
-                }
-                row
-            })
-            .collect();
-        let r = rank(&rows_y);
+        let r = rank(&column_rows(y));
         if r < p {
             lines.push(format!(
                 "the {p} columns of Y are linearly dependent (rank {r}): fewer coefficients suffice"

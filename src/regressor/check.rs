@@ -118,18 +118,7 @@ pub fn check(tau: &[Expr], a: &[Expr], y: &DMatrix<Expr>, budget: Budget) -> Res
         }
     }
     // C: row j = column j of Y, over the keys (k, state monomial).
-    let rows_y: Vec<BTreeMap<(usize, Monomial), BigRational>> = (0..p)
-        .map(|j| {
-            let mut row = BTreeMap::new();
-            for k in 0..n {
-                for (m, c) in y[(k, j)].monomials() {
-                    row.insert((k, m), c);
-                }
-            }
-            row
-        })
-        .collect();
-    let rank_y = rank(&rows_y);
+    let rank_y = rank(&column_rows(y));
     if rank_y < p {
         return Err(Fault::DependentColumns { rank: rank_y, p });
     }
@@ -142,6 +131,22 @@ pub fn check(tau: &[Expr], a: &[Expr], y: &DMatrix<Expr>, budget: Budget) -> Res
         return Err(Fault::DependentCoefficients { rank: rank_a, p });
     }
     Ok(Proof { p, rank_y, rank_a })
+}
+
+/// The columns of Y as coefficient vectors over the keys (row k, state monomial): the
+/// columns are linearly independent functions exactly when these vectors have rank p.
+pub fn column_rows(y: &DMatrix<Expr>) -> Vec<BTreeMap<(usize, Monomial), BigRational>> {
+    (0..y.ncols())
+        .map(|j| {
+            let mut row = BTreeMap::new();
+            for k in 0..y.nrows() {
+                for (m, c) in y[(k, j)].monomials() {
+                    row.insert((k, m), c);
+                }
+            }
+            row
+        })
+        .collect()
 }
 
 /// The exact rank of the rows (sparse rational vectors over the keys `K`).
