@@ -834,3 +834,29 @@ fn a_wrong_closed_form_is_caught_by_the_grid() {
     let bad = facts::harmonic_extremes(&wrong, &base, false).unwrap();
     assert!(!dense_grid_confirms(e, &base, 1, false, &bad));
 }
+
+proptest! {
+    #![proptest_config(proptest_config::config("lagrange_basis", 12))]
+
+    /// The derivation with absolute angles for the planar sub-chains (the default) and
+    /// the derivation over cos q_i, sin q_i give exactly the same M, g, C_k, c and S
+    /// (an independent second computation of every entry: the two share only the
+    /// algorithm, not the representation of the angles).
+    #[test]
+    fn absolute_angles_agree_with_joint_angles(model in derive_strategies::symbolic_robot_with_blocks(2..=5)) {
+        let blocks = derive(&model, DeriveOptions { points: 1, ..Default::default() }).unwrap().data;
+        let joints = derive(
+            &model,
+            DeriveOptions { points: 1, absolute_angles: false, ..Default::default() },
+        )
+        .unwrap()
+        .data;
+        prop_assert_eq!(&blocks.m, &joints.m);
+        prop_assert_eq!(&blocks.g, &joints.g);
+        prop_assert_eq!(&blocks.c, &joints.c);
+        prop_assert_eq!(&blocks.s, &joints.s);
+        for (a, b) in blocks.christoffel.iter().zip(&joints.christoffel) {
+            prop_assert_eq!(a, b);
+        }
+    }
+}

@@ -922,3 +922,119 @@ fn wrong_display_rule_is_caught() {
     let plain = parse("m2*cos(q1)").unwrap();
     assert!(plain.display_with_wrong_rule().is_ok());
 }
+
+// ---------------------------------------------------------------------------
+// Angle bases: absolute angles of blocks of joints (`AngleBasis`).
+
+use dynbook::symbolic::AngleBasis;
+
+/// The block bases over the strategy's joints: {1,2}, {2,3}, {1,2,3}.
+fn block_basis() -> impl Strategy<Value = AngleBasis> {
+    prop::sample::select(vec![(1u32, 2u32), (2, 3), (1, 3)])
+        .prop_map(|b| AngleBasis::with_blocks(&[b]).unwrap())
+}
+
+/// The joint derivative computed in a basis, taken back to the default basis.
+fn diff_in(e: &Expr, b: &AngleBasis, i: u32, chain_rule: bool) -> Expr {
+    let x = e.to_basis(b);
+    nf(&x);
+    let d = if chain_rule {
+        x.diff_q(i)
+    } else {
+        x.diff_q_without_chain_rule(i)
+    };
+    d.to_basis(&AngleBasis::joint_angles())
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("symbolic-basis", 128))]
+
+    /// Converting into a block basis and back is exact, keeps the normal form, and the
+    /// value in the block basis evaluates to the same number (the absolute angles
+    /// evaluated independently, as sums of the joint values).
+    #[test]
+    fn basis_round_trip_and_evaluation(a in expr(), b in block_basis(), p in point()) {
+        let x = a.to_basis(&b);
+        nf(&x);
+        let back = x.to_basis(&AngleBasis::joint_angles());
+        nf(&back);
+        prop_assert_eq!(&back, &a);
+        prop_assert_eq!(&x, &a, "equality across bases");
+        let (va, vx) = (a.eval(&p).unwrap(), x.eval(&p).unwrap());
+        // Both are sums of at most a few hundred rounded products of magnitude
+        // `eval_magnitude`: 1e-12 of that scale is loose for rounding, tight for a
+        // wrong angle.
+        prop_assert!(close(va, vx, 1e-12, a.eval_magnitude(&p).unwrap()), "{va} vs {vx}");
+    }
+
+    /// Ring operations commute with the change of basis, also between operands in
+    /// different bases (one converted on the fly).
+    #[test]
+    fn basis_ring_operations(a in expr(), c in expr(), b in block_basis()) {
+        let (xa, xc) = (a.to_basis(&b), c.to_basis(&b));
+        let joint = AngleBasis::joint_angles();
+        prop_assert_eq!((&xa * &xc).to_basis(&joint), &a * &c);
+        prop_assert_eq!((&xa + &xc).to_basis(&joint), &a + &c);
+        prop_assert_eq!((&xa - &c).to_basis(&joint), &a - &c);
+        prop_assert_eq!(&xa * &c, &a * &c);
+        nf(&(&xa * &c));
+    }
+
+    /// The chain rule through the absolute angles: ∂/∂q_i in the block basis equals the
+    /// derivative in the default basis; dependency queries and the time derivative agree.
+    #[test]
+    fn basis_derivatives(a in expr_with(false), b in block_basis()) {
+        let x = a.to_basis(&b);
+        for i in 1..=JOINTS {
+            prop_assert_eq!(diff_in(&a, &b, i, true), a.diff_q(i), "d/dq{}", i);
+            prop_assert_eq!(x.depends_on_q(i), a.depends_on_q(i), "depends on q{}", i);
+        }
+        prop_assert_eq!(x.symbols(), a.symbols());
+        prop_assert_eq!(
+            x.time_derivative().unwrap().to_basis(&AngleBasis::joint_angles()),
+            a.time_derivative().unwrap()
+        );
+    }
+
+    /// The printed forms of a value in a block basis parse back (in the default basis)
+    /// to the same value, flat and displayed.
+    #[test]
+    fn basis_printing_parses_back(a in expr(), b in block_basis()) {
+        let x = a.to_basis(&b);
+        prop_assert_eq!(&parse(&x.to_text()).unwrap(), &a);
+        prop_assert_eq!(&parse(&x.to_display_text()).unwrap(), &a);
+    }
+}
+
+/// A derivative without the chain rule through the absolute angles is caught by the
+/// comparison with the default basis (the test must be able to fail).
+#[test]
+fn basis_wrong_chain_rule_is_caught() {
+    let b = AngleBasis::with_blocks(&[(1, 3)]).unwrap();
+    // m1 cos(q2 + q3): in the block basis cos(φ3 − φ1), which depends on q2 through φ3.
+    let a = expr_of("m1*cos(q2+q3) + l1*sin(q1)*cos(q3)");
+    assert_eq!(diff_in(&a, &b, 2, true), a.diff_q(2));
+    assert_ne!(diff_in(&a, &b, 2, false), a.diff_q(2));
+}
+
+fn expr_of(s: &str) -> Expr {
+    parse(s).unwrap_or_else(|e| panic!("{s}: {e}"))
+}
+
+/// An angle sum of consecutive joints of a block is two terms in the block basis
+/// (2^(k−1) in the default one), prints as the textbook's c_{234}, and a value that
+/// only looks like it depends on q_1 does not.
+#[test]
+fn basis_keeps_angle_sums_short() {
+    let b = AngleBasis::with_blocks(&[(1, 6)]).unwrap();
+    let e = expr_of("cos(q2+q3+q4+q5+q6)");
+    assert_eq!(e.n_terms(), 16);
+    let x = e.to_basis(&b);
+    assert_eq!(x.n_terms(), 2);
+    assert!(!x.depends_on_q(1));
+    assert!(x.depends_on_q(4));
+    let y = &x * &expr_of("m2*l1");
+    assert_eq!(y.to_latex(), "m_2 l_1 c_{23456}");
+    assert_eq!(parse(&y.to_text()).unwrap(), y);
+    assert!(AngleBasis::with_blocks(&[(1, 3), (3, 4)]).is_err(), "overlapping blocks");
+}

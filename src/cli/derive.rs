@@ -125,6 +125,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         seed: args.seed,
         max_terms: dynbook::symbolic::Budget::current().max_terms,
         progress: Some(report_progress),
+        ..DeriveOptions::default()
     };
     let derived = derive(&model, opts)?;
     report_progress("page");

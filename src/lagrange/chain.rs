@@ -6,8 +6,8 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::DeriveError;
 use crate::dynamics::{ChainValues, JointValues, LinkValues};
-use crate::robot::{JointFrame, JointKind, Model, Param, inertia_tensor};
-use crate::symbolic::{Expr, PiMultiple};
+use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param, inertia_tensor};
+use crate::symbolic::{AngleBasis, Expr, PiMultiple};
 
 /// How parameters become expressions.
 pub struct Resolver<'a> {
@@ -98,9 +98,70 @@ pub struct SymbolicRobot {
     pub tip: Option<(Vector3<Expr>, Vector3<Expr>)>,
 }
 
+/// The blocks of consecutive revolute joints with parallel axes (a planar sub-chain):
+/// the twist between their axes is zero. In the standard convention joint `i` turns
+/// about `z_(i−1)` and row `i`'s α is the twist from `z_(i−1)` to `z_i`, so joints `i`,
+/// `i + 1` are parallel when α_i = 0; in the modified convention joint `i` turns about
+/// `z_i` and row `i`'s α is the twist from `z_(i−1)` to `z_i`, so joints `i − 1`, `i` are
+/// parallel when α_i = 0. The blocks only choose the representation of the angles
+/// ([`AngleBasis`]): any choice gives the same exact values, a good one keeps the angle
+/// sums of planar sub-chains as single terms.
+pub fn parallel_blocks(model: &Model, res: &Resolver) -> Vec<(u32, u32)> {
+    let n = model.joints.len();
+    let parallel_to_next = |k: usize| -> bool {
+        // joints k and k + 1 (0-based)
+        let row = match model.convention {
+            DhConvention::Standard => k,
+            DhConvention::Modified => k + 1,
+        };
+        let revolute = |j: usize| model.joints[j].kind == JointKind::Revolute;
+        if !(revolute(k) && revolute(k + 1)) {
+            return false;
+        }
+        match &model.joints[row].frame {
+            JointFrame::Dh(r) => res
+                .angle("alpha", &r.alpha)
+                .is_ok_and(|a| *a.ratio() == num_rational::BigRational::from_integer(0.into())),
+            _ => false,
+        }
+    };
+    let mut blocks = Vec::new();
+    let mut k = 0;
+    while k + 1 < n {
+        if parallel_to_next(k) {
+            let first = k;
+            while k + 1 < n && parallel_to_next(k) {
+                k += 1;
+            }
+            blocks.push((first as u32 + 1, k as u32 + 1));
+        }
+        k += 1;
+    }
+    blocks
+}
+
 /// The exact symbolic description of `model` (`numeric`: substitute `[values]` first).
+///
+/// Angles of planar sub-chains are kept as absolute angles ([`parallel_blocks`]), which
+/// keeps the model of a long planar arm polynomial in size.
 pub fn symbolic_robot(model: &Model, numeric: bool) -> Result<SymbolicRobot, DeriveError> {
+    symbolic_robot_in(model, numeric, true)
+}
+
+/// [`symbolic_robot`], with `absolute_angles: false` keeping every angle in the default
+/// basis of `cos q_i`, `sin q_i`.
+pub fn symbolic_robot_in(
+    model: &Model,
+    numeric: bool,
+    absolute_angles: bool,
+) -> Result<SymbolicRobot, DeriveError> {
     let res = Resolver::new(model, numeric);
+    let basis = if absolute_angles {
+        AngleBasis::with_blocks(&parallel_blocks(model, &res))
+            .unwrap_or_else(|_| AngleBasis::joint_angles())
+    } else {
+        AngleBasis::joint_angles()
+    };
     let mut joints = Vec::with_capacity(model.joints.len());
     let mut motors = Vec::with_capacity(model.joints.len());
     let mut damping = Vec::with_capacity(model.joints.len());
@@ -122,14 +183,9 @@ pub fn symbolic_robot(model: &Model, numeric: bool) -> Result<SymbolicRobot, Der
         let (cos_theta, sin_theta, d) = match joint.kind {
             JointKind::Revolute => {
                 let theta = theta?;
-                let trig = |r: Result<Expr, _>| {
-                    r.map_err(|e: crate::symbolic::SymbolicError| res.err(&item, e.to_string()))
-                };
-                (
-                    trig(Expr::cos_angle(i, &theta))?,
-                    trig(Expr::sin_angle(i, &theta))?,
-                    res.scalar(&format!("{item}: d"), &row.d)?,
-                )
+                let (c, s) = Expr::trig_angle_in(&basis, i, &theta)
+                    .map_err(|e| res.err(&item, e.to_string()))?;
+                (c, s, res.scalar(&format!("{item}: d"), &row.d)?)
             }
             JointKind::Prismatic => {
                 let theta = theta?;

@@ -65,6 +65,11 @@ pub struct DeriveOptions {
     /// Called with the name of each stage as it starts (the command line reports them on
     /// stderr when a derivation runs longer than a second).
     pub progress: Option<fn(&str)>,
+    /// Write the angles of planar sub-chains (consecutive revolute joints with parallel
+    /// axes) as absolute angles ([`crate::symbolic::AngleBasis`], default), which keeps
+    /// long planar arms polynomial in size; `false` computes everything over `cos q_i`,
+    /// `sin q_i` (the same exact values, compared in the test suites).
+    pub absolute_angles: bool,
 }
 
 impl Default for DeriveOptions {
@@ -75,6 +80,7 @@ impl Default for DeriveOptions {
             seed: 1,
             max_terms: crate::symbolic::Budget::current().max_terms,
             progress: None,
+            absolute_angles: true,
         }
     }
 }
@@ -89,7 +95,7 @@ pub struct Derived {
 
 /// Derives the exact model of the robot `model` and verifies it.
 pub fn derive(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError> {
-    let robot = symbolic_robot(model, opts.numeric)?;
+    let robot = chain::symbolic_robot_in(model, opts.numeric, opts.absolute_angles)?;
     let mut report = |stage: &str| {
         if let Some(p) = opts.progress {
             p(stage)

@@ -339,7 +339,11 @@ impl Acc {
         // The arena stays in insertion order (rearranging it is a random gather,
         // as slow as the product itself for large results); see
         // `Expr::arena_order`. Only drop it when it is mostly garbage.
-        let mut e = Expr { terms, arena };
+        let mut e = Expr {
+            terms,
+            arena,
+            basis: 0,
+        };
         if e.arena.len() > 2 * e.terms.iter().map(|t| t.len as usize).sum::<usize>() + 64 {
             e.compact();
         }

@@ -5,6 +5,7 @@ use std::fmt;
 
 use super::accum::Acc;
 use super::atom::{self, Atom, Kind, atom, f_atom, f_exp, kind};
+use super::basis::{self, block_of, start_in};
 use super::coeff::Coeff;
 use super::{Expr, SymbolicError};
 
@@ -76,8 +77,23 @@ impl Point {
         self
     }
 
-    fn value(&self, a: Atom) -> Result<f64, SymbolicError> {
+    /// The value of the atom `a` of a value whose basis has the given blocks.
+    fn value(&self, a: Atom, blocks: &[(u32, u32)]) -> Result<f64, SymbolicError> {
         let i = atom::index(a) as usize;
+        // The angle of a trigonometric atom: φ_i = q_start + ⋯ + q_i.
+        let angle = || -> Result<f64, SymbolicError> {
+            let mut sum = 0.0;
+            for j in start_in(blocks, i as u32)..=i as u32 {
+                sum += self
+                    .q
+                    .get((j as usize).wrapping_sub(1))
+                    .copied()
+                    .ok_or(SymbolicError::MissingValue {
+                        symbol: Symbol::Q(j).to_string(),
+                    })?;
+            }
+            Ok(sum)
+        };
         let get = |v: &[f64], s: Symbol| {
             v.get(i.wrapping_sub(1))
                 .copied()
@@ -100,14 +116,8 @@ impl Point {
                 )
             }
             Kind::Q => (get(&self.q, Symbol::Q(i as u32))?, Symbol::Q(i as u32)),
-            Kind::Cos => (
-                get(&self.q, Symbol::Q(i as u32))?.cos(),
-                Symbol::Q(i as u32),
-            ),
-            Kind::Sin => (
-                get(&self.q, Symbol::Q(i as u32))?.sin(),
-                Symbol::Q(i as u32),
-            ),
+            Kind::Cos => (angle()?.cos(), Symbol::Q(i as u32)),
+            Kind::Sin => (angle()?.sin(), Symbol::Q(i as u32)),
             Kind::Qd => (get(&self.qd, Symbol::Qd(i as u32))?, Symbol::Qd(i as u32)),
             Kind::Qdd => (
                 get(&self.qdd, Symbol::Qdd(i as u32))?,
@@ -155,12 +165,40 @@ impl Expr {
                 acc.add_raw(m.hash.wrapping_sub(w), &buf, c.mul(&Coeff::int(e as i64)));
             }
         }
-        acc.finish()
+        acc.finish().relabel(self.basis)
     }
 
     /// `∂/∂q_i`, acting on `q_i`, `cos q_i` (→ `−sin q_i`) and `sin q_i` (→ `cos q_i`).
+    ///
+    /// In a basis with absolute angles ([`super::AngleBasis`]) `q_i` enters every
+    /// `φ_j = q_a + ⋯ + q_j` of its block with `j ≥ i`, each with `∂φ_j/∂q_i = 1`:
+    /// the chain rule sums the derivatives by those angles.
     pub fn diff_q(&self, i: u32) -> Expr {
-        let (aq, ac, as_) = (atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i));
+        if self.basis == 0 {
+            return self.diff_atoms(i, i);
+        }
+        let bl = basis::blocks(self.basis);
+        let mut out = self.diff_atoms(i, i);
+        if let Some((_, last)) = block_of(&bl, i) {
+            for j in i + 1..=last {
+                out += self.diff_atoms(0, j);
+            }
+        }
+        out
+    }
+
+    /// Test hook: `∂/∂q_i` *without* the chain rule through the absolute angles (only
+    /// the atoms of index `i` are differentiated), a deliberately wrong derivative in a
+    /// block basis, so that suites can show they catch it. Not for use outside tests.
+    #[doc(hidden)]
+    pub fn diff_q_without_chain_rule(&self, i: u32) -> Expr {
+        self.diff_atoms(i, i)
+    }
+
+    /// `∂/∂q_i` acting on the atom `q_i` (none for `i == 0`) plus `∂/∂θ` acting on the
+    /// trigonometric atoms of index `j` as functions of their angle θ.
+    fn diff_atoms(&self, i: u32, j: u32) -> Expr {
+        let (aq, ac, as_) = (atom(Kind::Q, i), atom(Kind::Cos, j), atom(Kind::Sin, j));
         let (wq, wc, ws) = (atom::weight(aq), atom::weight(ac), atom::weight(as_));
         let len = self.arena.len() / self.terms.len().max(1) + 1;
         let mut acc = Acc::with_capacity_factors(self.terms.len(), 2 * self.terms.len(), len);
@@ -196,7 +234,7 @@ impl Expr {
                 });
             }
         }
-        acc.finish()
+        acc.finish().relabel(self.basis)
     }
 
     /// `∂/∂q̇_i`.
@@ -235,6 +273,7 @@ impl Expr {
     pub fn time_derivative(&self) -> Result<Expr, SymbolicError> {
         let mut joints = BTreeSet::new();
         let mut qds = BTreeSet::new();
+        let bl = basis::blocks(self.basis);
         for (m, _) in self.iter() {
             for a in m.atoms() {
                 match kind(a) {
@@ -243,8 +282,12 @@ impl Expr {
                             joint: atom::index(a),
                         });
                     }
-                    Kind::Q | Kind::Cos | Kind::Sin => {
+                    Kind::Q => {
                         joints.insert(atom::index(a));
+                    }
+                    Kind::Cos | Kind::Sin => {
+                        let j = atom::index(a);
+                        joints.extend(start_in(&bl, j)..=j);
                     }
                     Kind::Qd => {
                         qds.insert(atom::index(a));
@@ -289,7 +332,7 @@ impl Expr {
                 pow = &pow * value;
                 pow_e += 1;
             }
-            out += terms.finish() * &pow;
+            out += terms.finish().relabel(self.basis) * &pow;
         }
         out
     }
@@ -299,9 +342,10 @@ impl Expr {
         let mut atoms: Vec<Atom> = self.iter().flat_map(|(m, _)| m.atoms()).collect();
         atoms.sort_unstable();
         atoms.dedup();
+        let bl = basis::blocks(self.basis);
         atoms
             .into_iter()
-            .map(|a| Ok((a, point.value(a)?)))
+            .map(|a| Ok((a, point.value(a, &bl)?)))
             .collect()
     }
 
@@ -335,14 +379,56 @@ impl Expr {
         let mut atoms: Vec<Atom> = self.iter().flat_map(|(m, _)| m.atoms()).collect();
         atoms.sort_unstable();
         atoms.dedup();
-        atoms.into_iter().map(symbol_of).collect()
+        let bl = basis::blocks(self.basis);
+        let mut out = BTreeSet::new();
+        let mut angles = BTreeSet::new();
+        for a in atoms {
+            match kind(a) {
+                Kind::Cos | Kind::Sin => {
+                    let j = atom::index(a);
+                    angles.extend(start_in(&bl, j)..=j);
+                }
+                _ => {
+                    out.insert(symbol_of(a));
+                }
+            }
+        }
+        for i in angles {
+            if out.contains(&Symbol::Q(i)) || self.depends_on_q(i) {
+                out.insert(Symbol::Q(i));
+            }
+        }
+        out
     }
 
-    /// True when the value depends on `q_i` (through `q_i`, `cos q_i` or `sin q_i`).
+    /// True when the value depends on `q_i` (through `q_i`, `cos q_i` or `sin q_i`, or
+    /// an absolute angle containing `q_i`).
+    ///
+    /// In the default basis this is read off the atoms (the normal form has no
+    /// hidden cancellations). With absolute angles a value can contain atoms of `q_i`
+    /// and still not depend on it (`cos φ_2 cos φ_1 + sin φ_2 sin φ_1 = cos q_2`), so
+    /// there the answer is whether `∂/∂q_i` is exactly zero.
     pub fn depends_on_q(&self, i: u32) -> bool {
-        let set = [atom(Kind::Q, i), atom(Kind::Cos, i), atom(Kind::Sin, i)];
-        self.iter()
-            .any(|(m, _)| m.atoms().any(|a| set.contains(&a)))
+        let bl = basis::blocks(self.basis);
+        let in_block = |a: Atom| {
+            let j = atom::index(a);
+            matches!(kind(a), Kind::Cos | Kind::Sin) && start_in(&bl, j) <= i && i <= j
+        };
+        let single = |a: Atom| {
+            matches!(kind(a), Kind::Cos | Kind::Sin) && atom::index(a) == i
+        };
+        let q = atom(Kind::Q, i);
+        if self.iter().any(|(m, _)| m.atoms().any(|a| a == q)) {
+            return true;
+        }
+        let trig = self.iter().any(|(m, _)| m.atoms().any(in_block));
+        if !trig {
+            return false;
+        }
+        if block_of(&bl, i).is_none() {
+            return self.iter().any(|(m, _)| m.atoms().any(single));
+        }
+        !self.diff_q(i).is_zero()
     }
 
     /// True when the value depends on the symbol `s`.

@@ -1036,8 +1036,20 @@ impl Expr {
     /// The display form (see [`mod@self`]): a short form checked to equal `self`;
     /// `Ok(None)` for a value above [`MAX_TERMS`] terms, which prints in the plain form.
     pub fn display_bounded(&self) -> Result<Option<DisplayTree>, DisplayError> {
+        if self.basis != 0 && self.has_block_atoms() {
+            // The rewrite rules read angle sums off products of `cos q_i`, `sin q_i`:
+            // a value in a basis of absolute angles is displayed through the default
+            // basis when that stays small, else in the plain form.
+            return match self.in_joint_angles_within(MAX_TERMS as u128 * 64) {
+                Some(e) if e.n_terms() <= MAX_TERMS => e.display_bounded(),
+                _ => display_in_blocks(self),
+            };
+        }
         if self.n_terms() > MAX_TERMS {
             return Ok(None);
+        }
+        if self.basis != 0 {
+            return self.clone().relabel(0).display_bounded();
         }
         display_with(self, &TRUE_RULES).map(Some)
     }
@@ -1045,6 +1057,9 @@ impl Expr {
     /// The display form (see [`mod@self`]): a short form checked to equal `self`,
     /// whatever its size (see [`Expr::display_bounded`] for the bounded pass).
     pub fn display(&self) -> Result<DisplayTree, DisplayError> {
+        if self.basis != 0 {
+            return self.rebase(0).display();
+        }
         display_with(self, &TRUE_RULES)
     }
 
@@ -1053,6 +1068,9 @@ impl Expr {
     /// the check catches a wrong rewrite. Not for use outside tests.
     #[doc(hidden)]
     pub fn display_with_wrong_rule(&self) -> Result<DisplayTree, DisplayError> {
+        if self.basis != 0 {
+            return self.rebase(0).display_with_wrong_rule();
+        }
         display_with(
             self,
             &Rules {
@@ -1061,3 +1079,219 @@ impl Expr {
         )
     }
 }
+
+// ---------------------------------------------------------------------------
+// Values in a basis of absolute angles
+
+/// A complex rational `re + i·im`.
+type Complex = (BigRational, BigRational);
+
+fn cmul(a: &Complex, b: &Complex) -> Complex {
+    (
+        &a.0 * &b.0 - &a.1 * &b.1,
+        &a.0 * &b.1 + &a.1 * &b.0,
+    )
+}
+
+/// The trigonometric factors of one block, `Π cos^a φ_j sin^b φ_j`, as a sum of
+/// exponentials `Σ c_k e^{i k·φ}` (`cos x = (e^{ix} + e^{−ix})/2`,
+/// `sin x = (e^{ix} − e^{−ix})/(2i)`), keyed by the harmonic `k` over the block's joints.
+fn exponentials(factors: &[(u32, bool, u32)]) -> BTreeMap<Vec<(u32, i64)>, Complex> {
+    let half = BigRational::new(1.into(), 2.into());
+    let mut acc: BTreeMap<Vec<(u32, i64)>, Complex> = BTreeMap::new();
+    acc.insert(Vec::new(), (BigRational::one(), BigRational::zero()));
+    for &(j, is_sin, e) in factors {
+        // e^{+iφ} and e^{−iφ} weights of cos (½, ½) and sin (−i/2, +i/2).
+        let (plus, minus): (Complex, Complex) = if is_sin {
+            (
+                (BigRational::zero(), -half.clone()),
+                (BigRational::zero(), half.clone()),
+            )
+        } else {
+            (
+                (half.clone(), BigRational::zero()),
+                (half.clone(), BigRational::zero()),
+            )
+        };
+        for _ in 0..e {
+            let mut next: BTreeMap<Vec<(u32, i64)>, Complex> = BTreeMap::new();
+            for (k, c) in &acc {
+                for (step, w) in [(1i64, &plus), (-1, &minus)] {
+                    let mut k2 = k.clone();
+                    match k2.iter_mut().find(|(jj, _)| *jj == j) {
+                        Some(x) => x.1 += step,
+                        None => k2.push((j, step)),
+                    }
+                    k2.retain(|&(_, v)| v != 0);
+                    k2.sort_unstable();
+                    let v = cmul(c, w);
+                    let slot = next
+                        .entry(k2)
+                        .or_insert_with(|| (BigRational::zero(), BigRational::zero()));
+                    slot.0 += v.0;
+                    slot.1 += v.1;
+                }
+            }
+            next.retain(|_, c| !(c.0.is_zero() && c.1.is_zero()));
+            acc = next;
+        }
+    }
+    acc
+}
+
+/// A real harmonic of a block: `cos` (false) or `sin` (true) of `k·φ`, with `k` over
+/// the block's joints and its first entry positive.
+type BlockHarmonic = (u32, Vec<(u32, i64)>, bool);
+
+/// The real harmonics of one block's factors: `(coefficient, harmonic)`, `None` for
+/// the constant.
+fn block_harmonics(
+    factors: &[(u32, bool, u32)],
+    first: u32,
+) -> Vec<(BigRational, Option<BlockHarmonic>)> {
+    let exps = exponentials(factors);
+    let two = BigRational::from_integer(2.into());
+    let mut out = Vec::new();
+    for (k, c) in &exps {
+        if k.is_empty() {
+            // The constant: a real function's constant exponential is real.
+            if !c.0.is_zero() {
+                out.push((c.0.clone(), None));
+            }
+            continue;
+        }
+        // Pair k with −k (a real value has both, with conjugate weights): keep the one
+        // whose first entry is positive; c e^{ikφ} + c̄ e^{−ikφ} = 2 Re c cos kφ − 2 Im c sin kφ.
+        if k[0].1 < 0 {
+            continue;
+        }
+        if !c.0.is_zero() {
+            out.push((&two * &c.0, Some((first, k.clone(), false))));
+        }
+        if !c.1.is_zero() {
+            out.push((-(&two * &c.1), Some((first, k.clone(), true))));
+        }
+    }
+    out
+}
+
+/// The display factor of a block harmonic: `cos`/`sin` of a sum of distinct joint
+/// angles with its sign (`sin(−x) = −sin x`), or `None` when `k·φ` written in the
+/// joint angles (`q_m` enters every `φ_j` with `j ≥ m`) has a coefficient other than ±1
+/// or mixed signs (`cos 2φ_j`).
+fn harmonic_factor(h: &BlockHarmonic) -> Option<(i64, DFactor)> {
+    let (first, k, is_sin) = h;
+    let last = k.iter().map(|&(j, _)| j).max()?;
+    let coefs: Vec<(u32, i64)> = (*first..=last)
+        .map(|m| (m, k.iter().filter(|&&(j, _)| j >= m).map(|&(_, v)| v).sum()))
+        .filter(|&(_, v)| v != 0)
+        .collect();
+    let sign = match coefs.first() {
+        Some(&(_, v)) if v < 0 => -1,
+        Some(_) => 1,
+        None => return None,
+    };
+    if coefs.iter().any(|&(_, v)| v * sign != 1) {
+        return None;
+    }
+    let joints: Vec<u32> = coefs.iter().map(|&(m, _)| m).collect();
+    Some(if *is_sin {
+        (sign, f1(DAtom::Sin(joints), 1))
+    } else {
+        (1, f1(DAtom::Cos(joints), 1))
+    })
+}
+
+/// The display terms of a value in a basis of absolute angles, written through the
+/// harmonics of each block: `c_φi c_φj + s_φi s_φj = cos(φ_j − φ_i) = c_{i+1..j}`, the
+/// angle sums of the textbook. The harmonics of all terms are added first (most of
+/// them cancel); `None` when a surviving one is not a sum of distinct joint angles.
+fn harmonic_terms(e: &Expr) -> Option<Vec<DT>> {
+    let bl = super::basis::blocks(e.basis);
+    type Key = (Vec<Factor>, Vec<BlockHarmonic>);
+    let mut acc: BTreeMap<Key, BigRational> = BTreeMap::new();
+    for (m, c) in e.iter() {
+        let mut rest = Vec::new();
+        let mut per_block: BTreeMap<u32, Vec<(u32, bool, u32)>> = BTreeMap::new();
+        for &f in m.factors() {
+            let a = f_atom(f);
+            let j = atom::index(a);
+            match super::basis::block_of(&bl, j) {
+                Some((first, _)) if is_trig(a) => per_block.entry(first).or_default().push((
+                    j,
+                    kind(a) == Kind::Sin,
+                    f_exp(f),
+                )),
+                _ => rest.push(f),
+            }
+        }
+        let mut partial: Vec<(BigRational, Vec<BlockHarmonic>)> = vec![(c.to_big(), Vec::new())];
+        for (first, fs) in &per_block {
+            let hs = block_harmonics(fs, *first);
+            let mut next = Vec::with_capacity(partial.len() * hs.len());
+            for (pc, ph) in &partial {
+                for (hc, h) in &hs {
+                    let mut ph = ph.clone();
+                    ph.extend(h.clone());
+                    next.push((pc * hc, ph));
+                }
+            }
+            partial = next;
+            if partial.len() > 4 * MAX_HARMONIC_TERMS {
+                return None;
+            }
+        }
+        for (pc, ph) in partial {
+            *acc.entry((rest.clone(), ph)).or_insert_with(BigRational::zero) += pc;
+        }
+        if acc.len() > 8 * MAX_HARMONIC_TERMS {
+            return None;
+        }
+    }
+    let mut out = Vec::new();
+    for ((rest, hs), c) in acc {
+        if c.is_zero() {
+            continue;
+        }
+        let mut f = dfactors_of(&rest);
+        let mut coeff = c;
+        for h in &hs {
+            let (sign, x) = harmonic_factor(h)?;
+            if sign < 0 {
+                coeff = -coeff;
+            }
+            f = mul_factors(&f, std::slice::from_ref(&x));
+        }
+        out.push(DT { coeff, f });
+    }
+    Some(merge(out))
+}
+
+/// The display of a value in a basis of absolute angles ([`harmonic_terms`]), checked
+/// by parsing the printed text back in the same basis.
+fn display_in_blocks(e: &Expr) -> Result<Option<DisplayTree>, DisplayError> {
+    let Some(terms) = harmonic_terms(e) else {
+        return Ok(None);
+    };
+    if terms.len() > MAX_HARMONIC_TERMS {
+        return Ok(None);
+    }
+    let node = DisplayTree(build_top(terms));
+    let text = node.to_text();
+    let unbounded = super::Budget {
+        max_terms: u64::MAX / 128,
+        max_exponent: u64::MAX / 2,
+        max_coeff_bits: u64::MAX / 2,
+    };
+    match super::parse::parse_in_basis(&text, unbounded, e.basis) {
+        Ok(back) if back == *e => Ok(Some(node)),
+        _ => Err(DisplayError {
+            display: text,
+            value: e.to_text(),
+        }),
+    }
+}
+
+/// Values in a basis of absolute angles with more display terms than this print in
+/// the plain form.
+const MAX_HARMONIC_TERMS: usize = 400;

@@ -40,6 +40,7 @@
 
 mod accum;
 mod atom;
+mod basis;
 mod budget;
 mod calculus;
 mod coeff;
@@ -61,6 +62,7 @@ use accum::Acc;
 use atom::{Factor, Kind, MonoRef, atom, f_atom, f_exp, kind};
 use coeff::Coeff;
 
+pub use basis::AngleBasis;
 pub use budget::Budget;
 pub use calculus::{Point, Symbol};
 pub use display::{DisplayError, DisplayTree};
@@ -130,6 +132,8 @@ pub enum SymbolicError {
 pub struct Expr {
     terms: Vec<Term>,
     arena: Vec<Factor>,
+    /// The angle basis of the trigonometric atoms ([`AngleBasis`]; 0 is the default).
+    basis: basis::BasisId,
 }
 
 /// A term `coeff · Π factors`, its factors at `arena[start..start + len]`.
@@ -144,6 +148,17 @@ struct Term {
 
 impl PartialEq for Expr {
     fn eq(&self, other: &Expr) -> bool {
+        if self.basis != other.basis {
+            let (a, b) = basis::harmonize(self, other);
+            return a.same_terms(&b);
+        }
+        self.same_terms(other)
+    }
+}
+
+impl Expr {
+    /// Term-by-term equality of two values in the same basis.
+    fn same_terms(&self, other: &Expr) -> bool {
         self.terms.len() == other.terms.len()
             && self.terms.iter().zip(&other.terms).all(|(a, b)| {
                 a.hash == b.hash && a.coeff == b.coeff && self.factors(a) == other.factors(b)
@@ -154,7 +169,12 @@ impl PartialEq for Expr {
 impl Eq for Expr {}
 
 impl std::hash::Hash for Expr {
+    /// Hashes the value in the default basis, so that equal values in different
+    /// bases hash alike.
     fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        if self.basis != 0 && self.has_block_atoms() {
+            return self.to_basis(&AngleBasis::joint_angles()).hash(state);
+        }
         state.write_usize(self.terms.len());
         for t in &self.terms {
             state.write_u64(t.hash);
@@ -194,6 +214,7 @@ impl Expr {
                     coeff: c,
                 }],
                 arena: Vec::new(),
+                basis: 0,
             }
         }
     }
@@ -208,6 +229,7 @@ impl Expr {
                 coeff: Coeff::ONE,
             }],
             arena: f.to_vec(),
+            basis: 0,
         }
     }
 
@@ -386,6 +408,14 @@ impl Expr {
         if other.is_zero() {
             return self;
         }
+        if self.basis != other.basis {
+            if self.is_zero() {
+                return if negate { -other.clone() } else { other.clone() };
+            }
+            let b = std::mem::take(&mut self);
+            let (a, b2) = basis::harmonize(&b, other);
+            return a.into_owned().add_owned(&b2, negate);
+        }
         let nb = |c: &Coeff| if negate { c.neg() } else { c.clone() };
         let a = std::mem::take(&mut self.terms);
         let mut arena = std::mem::take(&mut self.arena);
@@ -435,7 +465,11 @@ impl Expr {
             live += tb.len as usize;
             push_b(&mut terms, &mut arena, tb, nb(&tb.coeff));
         }
-        let mut e = Expr { terms, arena };
+        let mut e = Expr {
+            terms,
+            arena,
+            basis: self.basis,
+        };
         if e.arena.len() > 2 * live + 64 {
             e.compact();
         }
@@ -477,6 +511,10 @@ impl Expr {
         if other.is_constant() {
             return Ok(self.scale(&other.terms[0].coeff));
         }
+        if self.basis != other.basis {
+            let (a, b) = basis::harmonize(self, other);
+            return a.mul_checked(&b);
+        }
         let len = |e: &Expr| e.arena.len() / e.terms.len();
         let (na, nb) = (self.terms.len(), other.terms.len());
         // Products often collapse: start from a modest table and let it grow.
@@ -493,7 +531,7 @@ impl Expr {
                 acc.add_product(h, fa, other.factors(tb), ta.coeff.mul(&tb.coeff));
             }
         }
-        acc.finish_checked()
+        Ok(acc.finish_checked()?.relabel(self.basis))
     }
 
     /// Test hook: the product computed *without* the `sin² → 1 − cos²` rule,
@@ -511,7 +549,7 @@ impl Expr {
                 acc.add_raw(h, &buf, ta.coeff.mul(&tb.coeff));
             }
         }
-        acc.finish()
+        acc.finish().relabel(self.basis)
     }
 
     /// Test hook: the terms as `(factors, coefficient)` in storage order, each

@@ -159,6 +159,8 @@ struct Parser<'a> {
     pos: usize,
     depth: usize,
     in_angle: bool,
+    /// The angle basis of the trigonometric functions built.
+    basis: super::basis::BasisId,
 }
 
 /// The placeholder atom for `pi` inside angles; it never leaves the parser.
@@ -250,6 +252,16 @@ pub fn parse(src: &str) -> Result<Expr, ParseError> {
 /// checked against it (products and powers before they are computed), so a
 /// hostile input fails fast instead of exhausting time or memory.
 pub fn parse_within(src: &str, budget: Budget) -> Result<Expr, ParseError> {
+    parse_in_basis(src, budget, 0)
+}
+
+/// [`parse_within`] with the trigonometric functions built in the angle basis `basis`
+/// (an angle sum of consecutive joints of a block costs two terms there).
+pub(crate) fn parse_in_basis(
+    src: &str,
+    budget: Budget,
+    basis: super::basis::BasisId,
+) -> Result<Expr, ParseError> {
     let toks = lex(src)?;
     let mut p = Parser {
         src,
@@ -258,6 +270,7 @@ pub fn parse_within(src: &str, budget: Budget) -> Result<Expr, ParseError> {
         pos: 0,
         depth: 0,
         in_angle: false,
+        basis,
     };
     let e = p.expr()?;
     if p.peek() != &Tok::End {
@@ -470,7 +483,7 @@ impl Parser<'_> {
                 Expr::sin_const(&offset)
             }
         } else {
-            Expr::trig_sum_within(&angles, &offset, &self.meter)
+            Expr::trig_sum_in_within(self.basis, &angles, &offset, &self.meter)
                 .map(|(c, s)| if cos { c } else { s })
         };
         if let Err(e @ SymbolicError::Budget { .. }) = r {

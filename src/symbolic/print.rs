@@ -147,6 +147,10 @@ struct DGroup {
 }
 
 fn display_terms(e: &Expr) -> Vec<DTerm> {
+    // In a basis with absolute angles, `cos φ_j` is the cosine of the sum of the
+    // joint angles of its block up to j, which is how the printers read a joint list.
+    let bl = super::basis::blocks(e.basis);
+    let angle = |i: u32| -> Vec<u32> { (super::basis::start_in(&bl, i)..=i).collect() };
     e.iter()
         .map(|(m, c)| {
             let mut factors: Vec<DFactor> = m
@@ -158,8 +162,8 @@ fn display_terms(e: &Expr) -> Vec<DTerm> {
                     let atom = match kind(a) {
                         Kind::Param => DAtom::Param(atom::param_name(a)),
                         Kind::Q => DAtom::Q(i),
-                        Kind::Cos => DAtom::Cos(vec![i]),
-                        Kind::Sin => DAtom::Sin(vec![i]),
+                        Kind::Cos => DAtom::Cos(angle(i)),
+                        Kind::Sin => DAtom::Sin(angle(i)),
                         Kind::Qd => DAtom::Qd(i),
                         Kind::Qdd => DAtom::Qdd(i),
                     };
@@ -627,14 +631,36 @@ fn render<S: Syntax>(syn: &S, groups: &[DGroup]) -> String {
 }
 
 fn display_groups(e: &Expr) -> Vec<DGroup> {
+    if e.basis != 0 {
+        // Recombination reads sums off products of single-joint atoms; the atoms of
+        // absolute angles are printed as they are.
+        return collect(display_terms(e));
+    }
     collect(recombine(display_terms(e)))
+}
+
+/// Values in a basis of absolute angles print through the default basis when that
+/// has at most this many terms before cancellation, so that small models print the
+/// same in every basis; larger ones print their absolute angles (`c_{123}`) as atoms.
+const PRINT_REBASE_LIMIT: u128 = 1 << 14;
+
+/// `e` in the form the printers use (see [`PRINT_REBASE_LIMIT`]).
+fn printable(e: &Expr) -> std::borrow::Cow<'_, Expr> {
+    if e.basis == 0 {
+        return std::borrow::Cow::Borrowed(e);
+    }
+    match e.in_joint_angles_within(PRINT_REBASE_LIMIT) {
+        Some(x) => std::borrow::Cow::Owned(x),
+        None => std::borrow::Cow::Borrowed(e),
+    }
 }
 
 impl Expr {
     /// The normal form in the plain-text syntax read by [`parse`](super::parse),
     /// e.g. `-m2*d_c2*sin(q2)`, `1/2*I_c2zz*qd2^2`; terms in a deterministic order.
     pub fn to_text(&self) -> String {
-        let mut terms = display_terms(self);
+        let e = printable(self);
+        let mut terms = display_terms(&e);
         sort_terms(&mut terms);
         sum_str(&Text, &terms, false)
     }
@@ -643,9 +669,10 @@ impl Expr {
     /// inertias) in the plain-text syntax, e.g. `l1*cos(q1) + l2*cos(q1+q2)`.
     /// It parses back to the same value.
     pub fn to_display_text(&self) -> String {
-        match self.display_bounded() {
+        let e = printable(self);
+        match e.display_bounded() {
             Ok(Some(t)) => t.to_text(),
-            _ => render(&Text, &display_groups(self)),
+            _ => render(&Text, &display_groups(&e)),
         }
     }
 
@@ -653,9 +680,10 @@ impl Expr {
     /// `\theta`) replaces `q_{i+1}`, so `c_1` prints `\cos\theta`, `\dot q_1` prints
     /// `\dot\theta`; joints without a name, and angle sums, print as in [`Expr::to_latex`].
     pub fn to_latex_named(&self, names: &[Option<String>]) -> String {
-        match self.display_bounded() {
+        let e = printable(self);
+        match e.display_bounded() {
             Ok(Some(t)) => t.print_with(&NamedLatex { names }),
-            _ => render(&NamedLatex { names }, &display_groups(self)),
+            _ => render(&NamedLatex { names }, &display_groups(&e)),
         }
     }
 
@@ -663,9 +691,10 @@ impl Expr {
     /// `I_{c2,zz}`, `\dot q_2`, with angle sums recombined where that shortens the
     /// expression and terms collected by masses and inertias.
     pub fn to_latex(&self) -> String {
-        match self.display_bounded() {
+        let e = printable(self);
+        match e.display_bounded() {
             Ok(Some(t)) => t.to_latex(),
-            _ => render(&Latex, &display_groups(self)),
+            _ => render(&Latex, &display_groups(&e)),
         }
     }
 }

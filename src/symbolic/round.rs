@@ -6,6 +6,7 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
 use super::Expr;
+use super::coeff::Coeff;
 
 /// `10^k` as a big integer.
 fn pow10(k: u32) -> BigInt {
@@ -61,12 +62,14 @@ impl Expr {
     /// `½ · 10^(1 − digits)` times the sum of the absolute values of the terms
     /// ([`Expr::eval_magnitude`]). Used only for printing numeric models.
     pub fn round_coefficients(&self, digits: u32) -> Expr {
-        let terms: Vec<_> = self
-            .monomials()
-            .into_iter()
-            .map(|(m, c)| (m, round_significant(&c, digits.max(1))))
-            .collect();
-        Expr::from_monomials(terms.iter().map(|(m, c)| (m, c)))
+        // Rounding changes coefficients only: the monomials, their order and the
+        // basis stay; coefficients that round to zero are dropped.
+        let mut e = self.clone();
+        e.terms.retain_mut(|t| {
+            t.coeff = Coeff::from_big(round_significant(&t.coeff.to_big(), digits.max(1)));
+            !t.coeff.is_zero()
+        });
+        e.relabel(self.basis)
     }
 }
 

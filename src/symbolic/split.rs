@@ -69,7 +69,13 @@ impl Monomial {
 
 impl Expr {
     /// The terms as (monomial, coefficient), sorted by monomial (names, not ids).
+    ///
+    /// The monomials are those of the default basis of joint angles: a value in a
+    /// basis with absolute angles is converted first (see [`super::AngleBasis`]).
     pub fn monomials(&self) -> Vec<(Monomial, BigRational)> {
+        if self.basis != 0 {
+            return self.rebase(0).monomials();
+        }
         let mut out: Vec<(Monomial, BigRational)> = self
             .iter()
             .map(|(m, c)| {

@@ -201,3 +201,28 @@ pub fn symbolic_robot(dofs: std::ops::RangeInclusive<usize>) -> impl Strategy<Va
     )
         .prop_map(|(j, modified, g)| build(&j, modified, g))
 }
+
+/// A random robot file whose joints are mostly revolute with zero twist, so that it
+/// has planar sub-chains (blocks of parallel axes), N in `dofs`.
+pub fn symbolic_robot_with_blocks(
+    dofs: std::ops::RangeInclusive<usize>,
+) -> impl Strategy<Value = Model> {
+    (
+        prop::collection::vec((joint(), prop::bool::weighted(0.75)), dofs),
+        any::<bool>(),
+        0..3usize,
+    )
+        .prop_map(|(j, modified, g)| {
+            let samples: Vec<JointSample> = j
+                .into_iter()
+                .map(|(mut s, planar)| {
+                    if planar {
+                        s.prismatic = false;
+                        s.alpha_quarter = 0;
+                    }
+                    s
+                })
+                .collect();
+            build(&samples, modified, g)
+        })
+}
