@@ -13,7 +13,8 @@ use dynbook::robot_page;
 
 /// A planar NR arm in a vertical plane, as `robots/rrr_planar.toml` (modified DH).
 pub fn planar(n: usize) -> Model {
-    let mut s = format!("name = \"planar {n}R arm\"\ndh = \"modified\"\ngravity = [0, \"-g0\", 0]\n");
+    let mut s =
+        format!("name = \"planar {n}R arm\"\ndh = \"modified\"\ngravity = [0, \"-g0\", 0]\n");
     for i in 1..=n {
         s += "[[joints]]\nkind = \"revolute\"\n";
         if i > 1 {

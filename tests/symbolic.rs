@@ -1036,5 +1036,8 @@ fn basis_keeps_angle_sums_short() {
     let y = &x * &expr_of("m2*l1");
     assert_eq!(y.to_latex(), "m_2 l_1 c_{23456}");
     assert_eq!(parse(&y.to_text()).unwrap(), y);
-    assert!(AngleBasis::with_blocks(&[(1, 3), (3, 4)]).is_err(), "overlapping blocks");
+    assert!(
+        AngleBasis::with_blocks(&[(1, 3), (3, 4)]).is_err(),
+        "overlapping blocks"
+    );
 }

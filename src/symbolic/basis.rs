@@ -29,8 +29,8 @@ use std::collections::HashMap;
 use std::sync::{Arc, OnceLock, RwLock};
 
 use super::accum::Acc;
-use super::budget::Meter;
 use super::atom::{self, Atom, Factor, Kind, MAX_JOINT, f_atom, f_exp, index, kind};
+use super::budget::Meter;
 use super::{Expr, PiMultiple, SymbolicError};
 
 /// The id of an interned basis; 0 is the default basis of the joint angles.
@@ -105,7 +105,9 @@ impl AngleBasis {
             if let Some(&(_, pb)) = v.last()
                 && a <= pb
             {
-                return Err(SymbolicError::JointIndex { index: u64::from(a) });
+                return Err(SymbolicError::JointIndex {
+                    index: u64::from(a),
+                });
             }
             v.push((a, b));
         }
@@ -229,7 +231,11 @@ impl Expr {
                 if is_trig(a) {
                     let k = index(a) - start_in(&bl, index(a));
                     let bits = (k as u128).saturating_mul(f_exp(f) as u128);
-                    n = if bits >= 64 { u128::MAX } else { n.saturating_mul(1 << bits) };
+                    n = if bits >= 64 {
+                        u128::MAX
+                    } else {
+                        n.saturating_mul(1 << bits)
+                    };
                 }
             }
             total = total.saturating_add(n);
@@ -262,7 +268,11 @@ impl Expr {
 
     /// The basis the value needs: its own if it uses absolute angles, else the default.
     fn effective_basis(&self) -> BasisId {
-        if self.has_block_atoms() { self.basis } else { 0 }
+        if self.has_block_atoms() {
+            self.basis
+        } else {
+            0
+        }
     }
 
     /// The value in basis `target`: every trigonometric atom whose angle differs between

@@ -84,13 +84,11 @@ impl Point {
         let angle = || -> Result<f64, SymbolicError> {
             let mut sum = 0.0;
             for j in start_in(blocks, i as u32)..=i as u32 {
-                sum += self
-                    .q
-                    .get((j as usize).wrapping_sub(1))
-                    .copied()
-                    .ok_or(SymbolicError::MissingValue {
+                sum += self.q.get((j as usize).wrapping_sub(1)).copied().ok_or(
+                    SymbolicError::MissingValue {
                         symbol: Symbol::Q(j).to_string(),
-                    })?;
+                    },
+                )?;
             }
             Ok(sum)
         };
@@ -414,9 +412,7 @@ impl Expr {
             let j = atom::index(a);
             matches!(kind(a), Kind::Cos | Kind::Sin) && start_in(&bl, j) <= i && i <= j
         };
-        let single = |a: Atom| {
-            matches!(kind(a), Kind::Cos | Kind::Sin) && atom::index(a) == i
-        };
+        let single = |a: Atom| matches!(kind(a), Kind::Cos | Kind::Sin) && atom::index(a) == i;
         let q = atom(Kind::Q, i);
         if self.iter().any(|(m, _)| m.atoms().any(|a| a == q)) {
             return true;

@@ -1087,10 +1087,7 @@ impl Expr {
 type Complex = (BigRational, BigRational);
 
 fn cmul(a: &Complex, b: &Complex) -> Complex {
-    (
-        &a.0 * &b.0 - &a.1 * &b.1,
-        &a.0 * &b.1 + &a.1 * &b.0,
-    )
+    (&a.0 * &b.0 - &a.1 * &b.1, &a.0 * &b.1 + &a.1 * &b.0)
 }
 
 /// The trigonometric factors of one block, `Π cos^a φ_j sin^b φ_j`, as a sum of
@@ -1217,11 +1214,12 @@ fn harmonic_terms(e: &Expr) -> Option<Vec<DT>> {
             let a = f_atom(f);
             let j = atom::index(a);
             match super::basis::block_of(&bl, j) {
-                Some((first, _)) if is_trig(a) => per_block.entry(first).or_default().push((
-                    j,
-                    kind(a) == Kind::Sin,
-                    f_exp(f),
-                )),
+                Some((first, _)) if is_trig(a) => {
+                    per_block
+                        .entry(first)
+                        .or_default()
+                        .push((j, kind(a) == Kind::Sin, f_exp(f)))
+                }
                 _ => rest.push(f),
             }
         }
@@ -1242,7 +1240,8 @@ fn harmonic_terms(e: &Expr) -> Option<Vec<DT>> {
             }
         }
         for (pc, ph) in partial {
-            *acc.entry((rest.clone(), ph)).or_insert_with(BigRational::zero) += pc;
+            *acc.entry((rest.clone(), ph))
+                .or_insert_with(BigRational::zero) += pc;
         }
         if acc.len() > 8 * MAX_HARMONIC_TERMS {
             return None;

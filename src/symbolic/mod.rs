@@ -410,7 +410,11 @@ impl Expr {
         }
         if self.basis != other.basis {
             if self.is_zero() {
-                return if negate { -other.clone() } else { other.clone() };
+                return if negate {
+                    -other.clone()
+                } else {
+                    other.clone()
+                };
             }
             let b = std::mem::take(&mut self);
             let (a, b2) = basis::harmonize(&b, other);
