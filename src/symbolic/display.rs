@@ -44,7 +44,7 @@ use super::Expr;
 use super::accum::Acc;
 use super::atom::{self, Factor, Kind, f_atom, f_exp, kind};
 use super::coeff::Coeff;
-use super::print::{DAtom, DFactor, Latex, Syntax, Text};
+use super::print::{DAtom, DFactor, Latex, PRINT_REBASE_LIMIT, Syntax, Text};
 
 /// Work bound of the trigonometric fitting per value: terms of candidate
 /// expansions examined, at most this many plus [`WORK_PER_TERM`] per term of the
@@ -1040,7 +1040,7 @@ impl Expr {
             // The rewrite rules read angle sums off products of `cos q_i`, `sin q_i`:
             // a value in a basis of absolute angles is displayed through the default
             // basis when that stays small, else in the plain form.
-            return match self.in_joint_angles_within(MAX_TERMS as u128 * 64) {
+            return match self.in_joint_angles_within(PRINT_REBASE_LIMIT) {
                 Some(e) if e.n_terms() <= MAX_TERMS => e.display_bounded(),
                 _ => display_in_blocks(self),
             };

@@ -642,7 +642,7 @@ fn display_groups(e: &Expr) -> Vec<DGroup> {
 /// Values in a basis of absolute angles print through the default basis when that
 /// has at most this many terms before cancellation, so that small models print the
 /// same in every basis; larger ones print their absolute angles (`c_{123}`) as atoms.
-const PRINT_REBASE_LIMIT: u128 = 1 << 14;
+pub(super) const PRINT_REBASE_LIMIT: u128 = 512;
 
 /// `e` in the form the printers use (see [`PRINT_REBASE_LIMIT`]).
 fn printable(e: &Expr) -> std::borrow::Cow<'_, Expr> {
