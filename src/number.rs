@@ -18,6 +18,37 @@ pub enum Style {
     Fixed6,
 }
 
+/// How the exact coefficients of a formula print (`0.96`, `\frac{1}{3}`): the style of
+/// a page, chosen once for the whole page (issue 11). The value is never changed, only
+/// its printed form; the rounding itself is decided in one place,
+/// [`crate::symbolic::round_significant`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coefficients {
+    /// Symbolic pages: integers, the fractions of the formulas (`\frac12`, `\frac13`)
+    /// as fractions, and the decimals of a robot file (a reduced denominator `2^a 5^b`
+    /// with `b ≥ 1`: `0.96`, `9.81`) as exact decimals.
+    #[default]
+    Exact,
+    /// Numeric pages (every parameter a number): every coefficient that is not an
+    /// integer prints as a decimal, exactly when it has at most `digits` significant
+    /// digits (`1.5`, `1.7616`), else rounded to `digits` significant digits
+    /// (`1081/3750` → `0.288267`). With `mark`, a rounded number is preceded by
+    /// [`ROUNDED_MARK`], so that the page can write its relation as `≈`.
+    Decimal { digits: u32, mark: bool },
+}
+
+/// Significant digits of the decimals on a numeric page: as many as the inertial data
+/// of a real arm carries (identified parameters come with 4–7 digits), the same as the
+/// default `--digits` of the JSON and as [`Style::Latex`] for computed numbers. A
+/// rounded coefficient is then within `5·10⁻⁶` of its exact value, relatively.
+pub const PAGE_DIGITS: u32 = 6;
+
+/// Precedes a rounded coefficient in LaTeX printed with
+/// `Coefficients::Decimal { mark: true, .. }` (a private-use character, never in
+/// user text reaching a formula); the page producer replaces it by an `≈` relation
+/// and removes it.
+pub const ROUNDED_MARK: char = '\u{E000}';
+
 /// Formats `x` in `style`. `-0` prints as `0` in every style, and so does any value that
 /// rounds to zero in the style.
 ///

@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use nalgebra::{DMatrix, Vector3};
 
 use crate::lagrange::{Derived, SymbolicData, facts};
+use crate::number::{self, Coefficients};
 use crate::page::{Block, CheckId, Display, LagrangeCheck, Page, Prose, tex};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
 use crate::symbolic::Expr;
@@ -25,14 +26,17 @@ thread_local! {
     /// The LaTeX names of the joint variables of the page being built (see
     /// [`joint_names`]); empty outside [`page`].
     static JOINT_NAMES: std::cell::RefCell<Vec<Option<String>>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The number style of the page being built (see [`number_style`]).
+    static STYLE: std::cell::Cell<Coefficients> = const { std::cell::Cell::new(Coefficients::Exact) };
 }
 
 /// Sets the joint names for the page being built and clears them when dropped.
 struct NamesGuard;
 
 impl NamesGuard {
-    fn set(names: Vec<Option<String>>) -> NamesGuard {
+    fn set(names: Vec<Option<String>>, style: Coefficients) -> NamesGuard {
         JOINT_NAMES.with(|n| *n.borrow_mut() = names);
+        STYLE.with(|s| s.set(style));
         NamesGuard
     }
 }
@@ -40,7 +44,123 @@ impl NamesGuard {
 impl Drop for NamesGuard {
     fn drop(&mut self) {
         JOINT_NAMES.with(|n| n.borrow_mut().clear());
+        STYLE.with(|s| s.set(Coefficients::Exact));
     }
+}
+
+/// The number style of a robot's page: a *numeric* page, whose formulas contain no
+/// parameter (every value of the file is a number, or `--numeric` substituted them),
+/// prints every coefficient as a decimal, rounded to [`number::PAGE_DIGITS`]
+/// significant digits when it does not terminate sooner, as the file gave its
+/// values; a page with parameters keeps the exact fractions of the formulas (`\frac12
+/// m_1`), as the course notes write them.
+pub fn number_style(d: &SymbolicData) -> Coefficients {
+    let has_param = |e: &Expr| {
+        e.symbols()
+            .iter()
+            .any(|s| matches!(s, crate::symbolic::Symbol::Param(_)))
+    };
+    let optional = |v: &[Option<Expr>]| v.iter().flatten().any(has_param);
+    let numeric = !d.m.iter().any(has_param)
+        && !has_param(&d.u)
+        && !optional(&d.damping)
+        && !optional(&d.n_r)
+        && !d.tip_torque.iter().flat_map(|t| t.iter()).any(has_param);
+    if numeric {
+        Coefficients::Decimal {
+            digits: number::PAGE_DIGITS,
+            mark: true,
+        }
+    } else {
+        Coefficients::Exact
+    }
+}
+
+/// Writes the relation of every rounded coefficient (marked by the printer with
+/// [`number::ROUNDED_MARK`]) as `\approx`: the nearest `=` before it at brace depth 0
+/// (in an earlier row of the same display for the continuation rows of a long sum),
+/// or after it when there is none (the model in matrix form, `… = u`). Removes the
+/// marks; `true` when there was one.
+fn approx_rows(rows: &mut [String]) -> bool {
+    const SEP: char = '\u{E001}';
+    if !rows.iter().any(|r| r.contains(number::ROUNDED_MARK)) {
+        return false;
+    }
+    let joined: Vec<char> = rows.join(&SEP.to_string()).chars().collect();
+    // Relations `=` at brace depth 0.
+    let mut depth = 0i32;
+    let mut eqs = Vec::new();
+    for (k, &c) in joined.iter().enumerate() {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            '=' if depth == 0 => eqs.push(k),
+            _ => {}
+        }
+    }
+    let mut approx = vec![false; joined.len()];
+    for (k, &c) in joined.iter().enumerate() {
+        if c == number::ROUNDED_MARK {
+            let before = eqs.iter().rev().find(|&&e| e < k);
+            let after = eqs.iter().find(|&&e| e > k);
+            if let Some(&e) = before.or(after) {
+                approx[e] = true;
+            }
+        }
+    }
+    let mut out = String::with_capacity(joined.len() + 16);
+    for (k, &c) in joined.iter().enumerate() {
+        match c {
+            number::ROUNDED_MARK => {}
+            '=' if approx[k] => out.push_str("\\approx"),
+            c => out.push(c),
+        }
+    }
+    for (r, new) in rows.iter_mut().zip(out.split(SEP)) {
+        *r = new.to_owned();
+    }
+    true
+}
+
+/// [`approx_rows`] for every formula of the page; `true` when one was rounded.
+fn approx_page(p: &mut Page) -> bool {
+    fn prose(p: &mut Prose) -> bool {
+        let mut any = false;
+        for part in &mut p.0 {
+            if let crate::page::Inline::Math(m) = part {
+                let mut one = [std::mem::take(m)];
+                any |= approx_rows(&mut one);
+                *m = std::mem::take(&mut one[0]);
+            }
+        }
+        any
+    }
+    let mut any = prose(&mut p.statement);
+    for c in &mut p.checks {
+        any |= prose(&mut c.what);
+    }
+    for s in &mut p.sections {
+        if let Some(intro) = &mut s.intro {
+            any |= prose(intro);
+        }
+        for b in &mut s.blocks {
+            match b {
+                Block::Step { step } => {
+                    any |= approx_rows(&mut step.math.rows);
+                    any |= prose(&mut step.why);
+                }
+                Block::Math { math } => any |= approx_rows(&mut math.rows),
+                Block::Prose { text } => any |= prose(text),
+                Block::List { items } => {
+                    for i in items {
+                        any |= prose(i);
+                    }
+                }
+                Block::Table { .. } | Block::Answer { .. } | Block::Verified { .. } => {}
+            }
+        }
+    }
+    any
 }
 
 const GREEK: &[&str] = &[
@@ -154,10 +274,10 @@ fn rename_page(p: &mut Page, names: &[Option<String>]) {
 fn tex(e: &Expr) -> String {
     let t = JOINT_NAMES.with(|n| {
         let n = n.borrow();
-        if n.iter().any(Option::is_some) {
-            e.to_latex_named(&n)
-        } else {
-            e.to_latex()
+        match STYLE.with(|s| s.get()) {
+            Coefficients::Exact if n.iter().all(Option::is_none) => e.to_latex(),
+            Coefficients::Exact => e.to_latex_named(&n),
+            style => e.to_latex_styled(&n, style),
         }
     });
     if t.len() > MAX_PRINT {
@@ -281,8 +401,9 @@ impl Checks {
 /// check of the verification is shown on the step of the quantity it covers.
 pub fn page(model: &Model, derived: &Derived) -> Page {
     let names = joint_names(model);
-    let _guard = NamesGuard::set(names.clone());
     let d = &derived.data;
+    let style = number_style(d);
+    let _guard = NamesGuard::set(names.clone(), style);
     let n = d.n;
     let checks = Checks {
         ids: derived
@@ -329,6 +450,7 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
         title,
         Prose::trusted(&statement),
     );
+    let statement_text = statement;
     p.checks = derived.verification.checks.clone();
 
     setup(&mut p, model, d);
@@ -361,7 +483,20 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
     }
 
     rename_page(&mut p, &names);
+    let rounded = approx_page(&mut p);
     let v = &derived.verification;
+    // Said once, at the top: how the numbers of a numeric page are printed.
+    if let Coefficients::Decimal { digits, .. } = style {
+        let how = if rounded {
+            format!(
+                " Its coefficients are printed as decimals, like the file's values: exactly when they have at most {digits} significant digits, otherwise rounded to {digits} (a relative error of at most $5 \\cdot 10^{{{}}}$), and a formula showing a rounded number is written with $\\approx$. The derivation and every check use the exact values.",
+                -(digits as i64)
+            )
+        } else {
+            " Its coefficients are printed as decimals, like the file's values, and all of them exactly.".to_owned()
+        };
+        p.statement = Prose::trusted(&format!("{statement_text}{how}"));
+    }
     p.note = Some(Prose::trusted(&format!(
         "Exact checks compare normal forms of the symbolic algebra; numeric checks evaluate the formulas at {} random configurations and velocities with random parameter values (seed {}) and compare them with the numeric algorithms.",
         v.points, v.seed

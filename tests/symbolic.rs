@@ -5,6 +5,7 @@ mod proptest_config;
 #[path = "common/symbolic_strategies.rs"]
 mod symbolic_strategies;
 
+use dynbook::number::Coefficients;
 use dynbook::symbolic::{
     Expr, ExprMatrix, PiMultiple, Point, Symbol, eval_matrix, is_skew_symmetric, is_symmetric,
     parse,
@@ -766,6 +767,143 @@ proptest! {
         prop_assert!(within_rounding_bound(&e, &r, digits, &p));
         prop_assert!(r.n_terms() <= e.n_terms());
     }
+}
+
+// ------------------------------------------- the decimal number style of numeric pages
+
+/// The numeric pages' style with `digits` significant digits (unmarked, as in text).
+fn decimal_style(digits: u32) -> Coefficients {
+    Coefficients::Decimal {
+        digits,
+        mark: false,
+    }
+}
+
+/// The check of one printed decimal: within `½·10^(1−digits)` of the exact value,
+/// relatively (the error of rounding to `digits` significant digits); the slack of
+/// 4 ulps covers the two f64 conversions.
+fn decimal_within_tolerance(printed: &str, exact: f64, digits: u32) -> bool {
+    let Ok(read) = printed.parse::<f64>() else {
+        return false;
+    };
+    (read - exact).abs() <= (0.5 * 10f64.powi(1 - digits as i32) + 4.0 * f64::EPSILON) * exact.abs()
+}
+
+/// A sum of `coeff · monomial` over parameters and velocities (no trigonometric
+/// factors): its display form only factors, so every printed leaf coefficient is a
+/// product of at most [`FACTOR_DEPTH`] rounded numbers.
+fn polynomial() -> impl Strategy<Value = Expr> {
+    let atom = prop::sample::select(vec!["m1", "m2", "l1", "d_c2", "qd1", "qd2"]);
+    prop::collection::vec(
+        (
+            -2000i64..2000,
+            1i64..400,
+            prop::collection::vec((atom, 1u32..3), 0..3),
+        ),
+        1..6,
+    )
+    .prop_map(|terms| {
+        let mut e = Expr::zero();
+        for (n, d, fs) in terms {
+            let mut t = Expr::ratio(n, d);
+            for (a, k) in fs {
+                t = &t
+                    * &(if a.starts_with("qd") {
+                        Expr::qd(a[2..].parse().unwrap())
+                    } else {
+                        Expr::param(a)
+                    })
+                    .pow(k);
+            }
+            e = &e + &t;
+        }
+        e
+    })
+}
+
+/// Nested factors of the display pass (content, collection), with room to spare.
+const FACTOR_DEPTH: i32 = 12;
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// One coefficient in the decimal style: no fraction, and the printed decimal is
+    /// within the stated relative tolerance of the exact rational, computed in f64
+    /// (an independent route); a terminating decimal of at most `digits` digits is
+    /// printed exactly. In the exact style the same value keeps its fraction.
+    #[test]
+    fn decimal_style_is_within_the_stated_tolerance(n in -10i64.pow(9)..10i64.pow(9), d in 1i64..100000, digits in 1u32..9) {
+        prop_assume!(n != 0);
+        let e = Expr::ratio(n, d) * Expr::param("m1");
+        let text = e.to_display_text_styled(decimal_style(digits));
+        prop_assert!(!text.contains('/'), "{text}");
+        let coeff = text.strip_suffix("*m1").unwrap_or(&text);
+        let coeff = if coeff == "m1" { "1" } else if coeff == "-m1" { "-1" } else { coeff };
+        let exact = n as f64 / d as f64;
+        prop_assert!(decimal_within_tolerance(coeff, exact, digits), "{coeff} vs {n}/{d}");
+        // Exactly when it is exactly representable in `digits` digits.
+        let back = parse(&text).unwrap();
+        if back == e {
+            prop_assert!(!e.to_latex_styled(&[], Coefficients::Decimal { digits, mark: true }).contains('\u{E000}'));
+        } else {
+            prop_assert!(e.to_latex_styled(&[], Coefficients::Decimal { digits, mark: true }).contains('\u{E000}'));
+        }
+        if e.to_latex().contains("\\frac") {
+            // Not a decimal of the robot file: the exact style keeps the fraction.
+            prop_assert!(e.to_display_text_styled(Coefficients::Exact).contains('/'));
+        }
+    }
+
+    /// A whole sum in the decimal style parses back to within the bound of the rounding
+    /// at random points: each term's printed coefficient is a product of at most
+    /// FACTOR_DEPTH numbers, each within ε = ½·10^(1−digits) relatively, so the error is
+    /// at most ((1 + ε)^FACTOR_DEPTH − 1) times the sum of the absolute values of the terms.
+    #[test]
+    fn decimal_style_sums_stay_within_the_bound(e in polynomial(), p in point(), digits in 3u32..9) {
+        let text = e.to_display_text_styled(decimal_style(digits));
+        prop_assert!(!text.contains('/'), "{text}");
+        let back = parse(&text).unwrap();
+        let eps = 0.5 * 10f64.powi(1 - digits as i32);
+        let (x, y) = (e.eval(&p).unwrap(), back.eval(&p).unwrap());
+        let scale = e.eval_magnitude(&p).unwrap();
+        let bound = ((1.0 + eps).powi(FACTOR_DEPTH) - 1.0) * scale + 1e-12 * (1.0 + scale);
+        prop_assert!((x - y).abs() <= bound, "{text}: {x} vs {y}");
+    }
+}
+
+/// The tolerance check catches a wrong rounding: one digit fewer than claimed, or a
+/// truncation instead of rounding to nearest.
+#[test]
+fn decimal_tolerance_check_catches_a_wrong_rounding() {
+    let e = Expr::ratio(2, 3) * Expr::param("m1");
+    let printed = |digits| {
+        let t = e.to_display_text_styled(decimal_style(digits));
+        t.strip_suffix("*m1").unwrap().to_owned()
+    };
+    assert!(decimal_within_tolerance(&printed(6), 2.0 / 3.0, 6));
+    assert!(!decimal_within_tolerance(&printed(5), 2.0 / 3.0, 6));
+    assert!(!decimal_within_tolerance("0.66666", 2.0 / 3.0, 6));
+}
+
+/// Symbolic pages keep the fractions of the formulas and the file's decimals; numeric
+/// pages print every coefficient as a decimal, marking the rounded ones.
+#[test]
+fn number_styles_of_symbolic_and_numeric_pages() {
+    let e = parse("1/2*m1*qd1^2 + 1081/3750*qd1*qd2 + 3/2*qd3^2 + 0.96*cos(q2)").unwrap();
+    let exact = e.to_latex_styled(&[], Coefficients::Exact);
+    assert_eq!(exact, e.to_latex());
+    assert!(exact.contains("\\frac{1}{2}") && exact.contains("\\frac{1081}{3750}"));
+    let numeric = e.to_latex_styled(
+        &[],
+        Coefficients::Decimal {
+            digits: 6,
+            mark: true,
+        },
+    );
+    assert!(!numeric.contains("\\frac"), "{numeric}");
+    // Only the non-terminating 1081/3750 is rounded (and marked).
+    assert_eq!(numeric.matches('\u{E000}').count(), 1, "{numeric}");
+    assert!(numeric.contains("0.96") && numeric.contains("1.5") && numeric.contains("0.5"));
 }
 
 #[test]

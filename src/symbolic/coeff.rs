@@ -215,28 +215,12 @@ impl Coeff {
     /// (`1/3`, `1/12`) keep the fraction form; integers return `None`.
     pub(crate) fn terminating_decimal(&self) -> Option<String> {
         let r = self.to_big();
-        let mut d = r.denom().clone();
-        let (two, five) = (BigInt::from(2), BigInt::from(5));
-        let (mut a, mut b) = (0usize, 0usize);
-        while (&d % &two).is_zero() {
-            d /= &two;
-            a += 1;
+        let d = r.denom();
+        if (d % BigInt::from(5)).is_zero() {
+            super::round::decimal(&r)
+        } else {
+            None
         }
-        while (&d % &five).is_zero() {
-            d /= &five;
-            b += 1;
-        }
-        if b == 0 || !d.is_one() {
-            return None;
-        }
-        // n / (2^a 5^b) = n 2^(k-a) 5^(k-b) / 10^k with k = max(a, b).
-        let k = a.max(b);
-        let scaled = r.numer().abs() * num_traits::pow(two, k - a) * num_traits::pow(five, k - b);
-        let digits = scaled.to_string();
-        let digits = format!("{digits:0>width$}", width = k + 1);
-        let (int, frac) = digits.split_at(digits.len() - k);
-        let sign = if r.is_negative() { "-" } else { "" };
-        Some(format!("{sign}{int}.{frac}"))
     }
 
     /// Checks the canonical-form invariant (used by tests).

@@ -892,18 +892,8 @@ impl N {
     fn print<S: Syntax>(&self, syn: &S) -> String {
         match self {
             N::Num(c) => {
-                // Decimals from the robot file print as decimals (as in the flat form).
-                let s = match c.abs().terminating_decimal() {
-                    Some(decimal) => decimal,
-                    None => {
-                        let (n, d) = c.parts();
-                        if d == "1" {
-                            n.trim_start_matches('-').to_string()
-                        } else {
-                            syn.fraction(n.trim_start_matches('-'), &d)
-                        }
-                    }
-                };
+                // In the syntax's number style, as in the flat form.
+                let s = super::round::coeff_str(syn, &c.abs());
                 if c.is_negative() { format!("-{s}") } else { s }
             }
             N::Atom(a) => syn.atom(a),

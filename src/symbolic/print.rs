@@ -356,6 +356,10 @@ pub(super) trait Syntax {
     fn group(&self, key: String, inner: String) -> String;
     /// `(inner)`, sized to its content in LaTeX.
     fn paren(&self, inner: String) -> String;
+    /// How coefficients print ([`super::round::coeff_str`]).
+    fn coefficients(&self) -> crate::number::Coefficients {
+        crate::number::Coefficients::Exact
+    }
 }
 
 pub(super) struct Text;
@@ -464,8 +468,8 @@ fn joint_sub(v: &[u32]) -> String {
 }
 
 /// [`Latex`] with named joint variables.
-struct NamedLatex<'a> {
-    names: &'a [Option<String>],
+pub(super) struct NamedLatex<'a> {
+    pub(super) names: &'a [Option<String>],
 }
 
 impl NamedLatex<'_> {
@@ -572,13 +576,7 @@ fn factors_str<S: Syntax>(syn: &S, fs: &[DFactor]) -> String {
 /// A term without its sign.
 fn term_str<S: Syntax>(syn: &S, t: &DTerm) -> String {
     let c = t.coeff.abs();
-    let coeff = match c.terminating_decimal() {
-        Some(decimal) => decimal,
-        None => {
-            let (n, d) = c.parts();
-            if d == "1" { n } else { syn.fraction(&n, &d) }
-        }
-    };
+    let coeff = super::round::coeff_str(syn, &c);
     if t.factors.is_empty() {
         coeff
     } else if c.is_one() {
@@ -628,6 +626,11 @@ fn render<S: Syntax>(syn: &S, groups: &[DGroup]) -> String {
 
 fn display_groups(e: &Expr) -> Vec<DGroup> {
     collect(recombine(display_terms(e)))
+}
+
+/// The plain display form (no display pass) of `e` in `syn`.
+pub(super) fn render_plain<S: Syntax>(syn: &S, e: &Expr) -> String {
+    render(syn, &display_groups(e))
 }
 
 impl Expr {

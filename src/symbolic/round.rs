@@ -6,6 +6,9 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
 use super::Expr;
+use super::coeff::Coeff;
+use super::print::{DAtom, Syntax};
+use crate::number::{Coefficients, ROUNDED_MARK};
 
 /// `10^k` as a big integer.
 fn pow10(k: u32) -> BigInt {
@@ -70,12 +73,167 @@ impl Expr {
     }
 }
 
+/// `r` as a terminating decimal (`0.5`, `-1.7616`, `12`) when its reduced denominator is
+/// `2^a 5^b`, else `None`.
+pub(super) fn decimal(r: &BigRational) -> Option<String> {
+    let (two, five) = (BigInt::from(2), BigInt::from(5));
+    let mut d = r.denom().clone();
+    let (mut a, mut b) = (0usize, 0usize);
+    while (&d % &two).is_zero() {
+        d /= &two;
+        a += 1;
+    }
+    while (&d % &five).is_zero() {
+        d /= &five;
+        b += 1;
+    }
+    if !d.is_one() {
+        return None;
+    }
+    // n / (2^a 5^b) = n 2^(k-a) 5^(k-b) / 10^k with k = max(a, b).
+    let k = a.max(b);
+    let scaled = r.numer().abs() * num_traits::pow(two, k - a) * num_traits::pow(five, k - b);
+    let digits = format!("{scaled:0>width$}", width = k + 1);
+    let sign = if r.is_negative() { "-" } else { "" };
+    if k == 0 {
+        return Some(format!("{sign}{digits}"));
+    }
+    let (int, frac) = digits.split_at(digits.len() - k);
+    Some(format!("{sign}{int}.{frac}"))
+}
+
+/// A coefficient as printed in a style: its magnitude, and whether it was rounded.
+pub(super) enum Printed {
+    /// An integer or a decimal, ready to print.
+    Plain(String),
+    /// Numerator and denominator of a fraction.
+    Fraction(String, String),
+}
+
+/// `|c|` in the style `style` (see [`Coefficients`]); `true` when the printed number
+/// is rounded. The one place that decides how a coefficient prints.
+pub(super) fn magnitude(c: &Coeff, style: Coefficients) -> (Printed, bool) {
+    let c = c.abs();
+    if let Some(n) = c.as_i64() {
+        return (Printed::Plain(n.to_string()), false);
+    }
+    match style {
+        Coefficients::Exact => match c.terminating_decimal() {
+            Some(d) => (Printed::Plain(d), false),
+            None => {
+                let (n, d) = c.parts();
+                if d == "1" {
+                    (Printed::Plain(n), false)
+                } else {
+                    (Printed::Fraction(n, d), false)
+                }
+            }
+        },
+        Coefficients::Decimal { digits, .. } => {
+            let exact = c.to_big();
+            let r = round_significant(&exact, digits.max(1));
+            // `r` has a denominator 10^k, so it always terminates.
+            let text = decimal(&r).unwrap_or_else(|| r.to_string());
+            (Printed::Plain(text), r != exact)
+        }
+    }
+}
+
+/// `|c|` in the syntax `syn` and its number style, with [`ROUNDED_MARK`] before a
+/// rounded number when the style asks for it.
+pub(super) fn coeff_str<S: Syntax>(syn: &S, c: &Coeff) -> String {
+    let style = syn.coefficients();
+    match magnitude(c, style) {
+        (Printed::Plain(s), true) if matches!(style, Coefficients::Decimal { mark: true, .. }) => {
+            format!("{ROUNDED_MARK}{s}")
+        }
+        (Printed::Plain(s), _) => s,
+        (Printed::Fraction(n, d), _) => syn.fraction(&n, &d),
+    }
+}
+
+/// A syntax printing its coefficients in a [`Coefficients`] style.
+pub(super) struct Styled<'a, S> {
+    pub(super) inner: &'a S,
+    pub(super) style: Coefficients,
+}
+
+impl<S: Syntax> Syntax for Styled<'_, S> {
+    fn atom(&self, a: &DAtom) -> String {
+        self.inner.atom(a)
+    }
+    fn power(&self, base: String, exp: u32) -> String {
+        self.inner.power(base, exp)
+    }
+    fn times(&self) -> &'static str {
+        self.inner.times()
+    }
+    fn fraction(&self, n: &str, d: &str) -> String {
+        self.inner.fraction(n, d)
+    }
+    fn group(&self, key: String, inner: String) -> String {
+        self.inner.group(key, inner)
+    }
+    fn paren(&self, inner: String) -> String {
+        self.inner.paren(inner)
+    }
+    fn coefficients(&self) -> Coefficients {
+        self.style
+    }
+}
+
+impl Expr {
+    /// LaTeX as [`Expr::to_latex_named`] (joint `i + 1` written `names[i]` when given),
+    /// with the coefficients in the number style `style` of the page.
+    pub fn to_latex_styled(&self, names: &[Option<String>], style: Coefficients) -> String {
+        let named = super::print::NamedLatex { names };
+        let syn = Styled {
+            inner: &named,
+            style,
+        };
+        match self.display_bounded() {
+            Ok(Some(t)) => t.print_with(&syn),
+            _ => super::print::render_plain(&syn, self),
+        }
+    }
+
+    /// The display form in the plain-text syntax as [`Expr::to_display_text`], with the
+    /// coefficients in the number style `style` (never marked): with `Decimal` it
+    /// parses back to the value with every coefficient of the display form rounded.
+    pub fn to_display_text_styled(&self, style: Coefficients) -> String {
+        let style = match style {
+            Coefficients::Decimal { digits, .. } => Coefficients::Decimal {
+                digits,
+                mark: false,
+            },
+            s => s,
+        };
+        let syn = Styled {
+            inner: &super::print::Text,
+            style,
+        };
+        match self.display_bounded() {
+            Ok(Some(t)) => t.print_with(&syn),
+            _ => super::print::render_plain(&syn, self),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn q(n: i64, d: i64) -> BigRational {
         BigRational::new(n.into(), d.into())
+    }
+
+    #[test]
+    fn decimals_of_terminating_fractions() {
+        assert_eq!(decimal(&q(1, 2)).as_deref(), Some("0.5"));
+        assert_eq!(decimal(&q(-1101, 625)).as_deref(), Some("-1.7616"));
+        assert_eq!(decimal(&q(12, 1)).as_deref(), Some("12"));
+        assert_eq!(decimal(&q(1, 3)), None);
+        assert_eq!(decimal(&q(1, 1000)).as_deref(), Some("0.001"));
     }
 
     #[test]
