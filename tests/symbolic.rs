@@ -5,7 +5,7 @@ mod proptest_config;
 #[path = "common/symbolic_strategies.rs"]
 mod symbolic_strategies;
 
-use dynbook::number::Coefficients;
+use dynbook::number::{Coefficients, ROUNDED_MARK};
 use dynbook::symbolic::{
     Expr, ExprMatrix, PiMultiple, Point, Symbol, eval_matrix, is_skew_symmetric, is_symmetric,
     parse,
@@ -843,11 +843,10 @@ proptest! {
         prop_assert!(decimal_within_tolerance(coeff, exact, digits), "{coeff} vs {n}/{d}");
         // Exactly when it is exactly representable in `digits` digits.
         let back = parse(&text).unwrap();
-        if back == e {
-            prop_assert!(!e.to_latex_styled(&[], Coefficients::Decimal { digits, mark: true }).contains('\u{E000}'));
-        } else {
-            prop_assert!(e.to_latex_styled(&[], Coefficients::Decimal { digits, mark: true }).contains('\u{E000}'));
-        }
+        let marked = e
+            .to_latex_styled(&[], Coefficients::Decimal { digits, mark: true })
+            .contains(ROUNDED_MARK);
+        prop_assert_eq!(marked, back != e, "{}", text);
         if e.to_latex().contains("\\frac") {
             // Not a decimal of the robot file: the exact style keeps the fraction.
             prop_assert!(e.to_display_text_styled(Coefficients::Exact).contains('/'));
@@ -875,14 +874,26 @@ proptest! {
 /// truncation instead of rounding to nearest.
 #[test]
 fn decimal_tolerance_check_catches_a_wrong_rounding() {
-    let e = Expr::ratio(2, 3) * Expr::param("m1");
-    let printed = |digits| {
+    let printed = |e: &Expr, digits| {
         let t = e.to_display_text_styled(decimal_style(digits));
         t.strip_suffix("*m1").unwrap().to_owned()
     };
-    assert!(decimal_within_tolerance(&printed(6), 2.0 / 3.0, 6));
-    assert!(!decimal_within_tolerance(&printed(5), 2.0 / 3.0, 6));
-    assert!(!decimal_within_tolerance("0.66666", 2.0 / 3.0, 6));
+    let seventh = Expr::ratio(1, 7) * Expr::param("m1");
+    assert!(decimal_within_tolerance(
+        &printed(&seventh, 6),
+        1.0 / 7.0,
+        6
+    ));
+    assert!(!decimal_within_tolerance(
+        &printed(&seventh, 5),
+        1.0 / 7.0,
+        6
+    ));
+    // 1.0999995 rounds to 1.1; truncated it would be 1.09999.
+    let x = Expr::ratio(10999995, 10_000_000) * Expr::param("m1");
+    assert_eq!(printed(&x, 6), "1.1");
+    assert!(decimal_within_tolerance(&printed(&x, 6), 1.0999995, 6));
+    assert!(!decimal_within_tolerance("1.09999", 1.0999995, 6));
 }
 
 /// Symbolic pages keep the fractions of the formulas and the file's decimals; numeric
@@ -902,7 +913,7 @@ fn number_styles_of_symbolic_and_numeric_pages() {
     );
     assert!(!numeric.contains("\\frac"), "{numeric}");
     // Only the non-terminating 1081/3750 is rounded (and marked).
-    assert_eq!(numeric.matches('\u{E000}').count(), 1, "{numeric}");
+    assert_eq!(numeric.matches(ROUNDED_MARK).count(), 1, "{numeric}");
     assert!(numeric.contains("0.96") && numeric.contains("1.5") && numeric.contains("0.5"));
 }
 
@@ -1048,6 +1059,56 @@ fn display_op_counts_follow_sympy() {
 /// A deliberately wrong rewrite rule (cos(a + b) expanded with + sin a sin b), injected
 /// into the pass, is caught by the check: cos(q1 − q2) = c1 c2 + s1 s2 would be printed
 /// as c_{12}. With the true rule the same value displays fine.
+/// The `−(a − d)` form and numbers pulled out only when they are a coefficient
+/// (strings written by hand, as a textbook prints them).
+#[test]
+fn display_prefers_the_minus_a_minus_d_form() {
+    let latex = |s: &str| parse(s).unwrap().to_latex();
+    assert_eq!(
+        latex("cos(q2)*sin(q1)*(d_c2 - a2)"),
+        "-c_2 s_1 \\left(a_2 - d_{c2}\\right)"
+    );
+    // Not `0.1 s_1(−10q_3 + 3)`.
+    assert_eq!(latex("sin(q1)*(0.3 - q3)"), "-s_1 \\left(q_3 - 0.3\\right)");
+    // A sum that starts positive keeps its sign, and so does one mostly positive.
+    assert_eq!(
+        latex("m3*(-a2 + d_c2 + l1)"),
+        "m_3 \\left(l_1 - a_2 + d_{c2}\\right)"
+    );
+    assert_eq!(
+        latex("m3*(-a2 + d_c2 + l2)"),
+        "m_3 \\left(-a_2 + d_{c2} + l_2\\right)"
+    );
+    // A number that is one of the coefficients is still pulled out.
+    assert_eq!(
+        latex("1/2*m2*l1*d_c2*sin(q2)*(2*qd1 + qd2)"),
+        "\\frac{1}{2} m_2 l_1 d_{c2} s_2 \\left(2 \\dot q_1 + \\dot q_2\\right)"
+    );
+}
+
+proptest! {
+    #![proptest_config(config())]
+
+    /// `α k (d_ci − a_i)` for random monomials `k` and rationals `α`: the display form
+    /// is `−α k (a_i − d_ci)`, equal to the value (it parses back), and a wrong
+    /// negation in the rule is caught by the check.
+    #[test]
+    fn minus_a_minus_d_form_is_checked(
+        n in 1i64..500, d in 1i64..60, i in 1u32..4,
+        k in prop::collection::vec(prop::sample::select(vec!["m1", "l1", "g0", "qd1", "cos(q1)", "sin(q2)"]), 1..4),
+    ) {
+        // A factor of a product (a bare sum keeps its terms as they are).
+        let k = k.join("*");
+        let e = parse(&format!("{n}/{d}*{k}*(d_c{i} - a{i})")).unwrap();
+        let tree = e.display().unwrap();
+        prop_assert_eq!(parse(&tree.to_text()).unwrap(), e.clone());
+        prop_assert!(tree.to_text().starts_with('-'), "{}", tree.to_text());
+        let wrong = format!("{:?}", e.display_with_wrong_negation());
+        prop_assert!(e.display_with_wrong_negation().is_err(), "{}", wrong);
+        prop_assert_eq!(parse(&e.to_display_text()).unwrap(), e);
+    }
+}
+
 #[test]
 fn wrong_display_rule_is_caught() {
     let e = parse("m2*cos(q1 - q2)").unwrap();

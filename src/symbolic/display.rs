@@ -98,6 +98,22 @@ pub(super) enum N {
 #[derive(Clone, Copy)]
 pub(super) struct Rules {
     pub(super) cos_sin_of_sum: fn(&[u32]) -> (Expr, Expr),
+    /// `−(x_1 + … + x_n)` term by term, for the `−(a − d)` form.
+    pub(super) negate_sum: fn(&[N]) -> Vec<N>,
+}
+
+/// `−x_k` for every term.
+fn true_negate(v: &[N]) -> Vec<N> {
+    v.iter().map(neg_node).collect()
+}
+
+/// A deliberately wrong negation for tests: the last term keeps its sign.
+fn wrong_negate(v: &[N]) -> Vec<N> {
+    let mut out: Vec<N> = v.iter().map(neg_node).collect();
+    if let (Some(last), Some(orig)) = (out.last_mut(), v.last()) {
+        *last = orig.clone();
+    }
+    out
 }
 
 /// `(cos Σ_{j∈S} q_j, sin Σ_{j∈S} q_j)` by the addition theorems.
@@ -128,6 +144,7 @@ fn wrong_sum(s: &[u32]) -> (Expr, Expr) {
 
 pub(super) const TRUE_RULES: Rules = Rules {
     cos_sin_of_sum: true_sum,
+    negate_sum: true_negate,
 };
 
 // ---------------------------------------------------------------------------
@@ -637,6 +654,12 @@ fn content(terms: &[DT]) -> DT {
     for t in &terms[1..] {
         g = rat_gcd(&g, &t.coeff);
     }
+    // A number is pulled out only when it is one of the coefficients, so that some
+    // term is left with ±1 (`½(2q̇_1 + q̇_2)`, `0.3(q̇_1 + q̇_2)`); a gcd that is none of
+    // them (`0.1(−10q_3 + 3)` for `−q_3 + 0.3`, `⅙(2a + 3b)`) is not.
+    if !terms.iter().any(|t| t.coeff.abs() == g) {
+        g = BigRational::one();
+    }
     if terms.iter().all(|t| t.coeff.is_negative()) {
         g = -g;
     }
@@ -860,6 +883,46 @@ fn build_inner(mut terms: Vec<DT>, depth: usize) -> N {
     sum(terms.iter().map(term_node).collect())
 }
 
+/// `−x`.
+fn neg_node(x: &N) -> N {
+    prod(vec![N::Num(Coeff::int(-1)), x.clone()])
+}
+
+/// The `−(a − d)` form: a sum that is a factor of a product and starts with a minus
+/// sign, with at least as many negative terms as positive ones, is negated and its
+/// sign moved to the product (`c_2 s_1(−a_2 + d_{c2})` → `−c_2 s_1(a_2 − d_{c2})`), as
+/// textbooks write it. Bottom-up, so inner sums are settled first.
+fn lead_positive(n: N, rules: &Rules) -> N {
+    match n {
+        N::Sum(v) => sum(v.into_iter().map(|x| lead_positive(x, rules)).collect()),
+        N::Pow(b, e) => N::Pow(Box::new(lead_positive(*b, rules)), e),
+        N::Prod(v) => {
+            let mut sign = false;
+            let mut out = Vec::with_capacity(v.len() + 1);
+            for x in v {
+                match lead_positive(x, rules) {
+                    N::Sum(terms) if leads_negative(&terms) => {
+                        sign = !sign;
+                        out.push(sum((rules.negate_sum)(&terms)));
+                    }
+                    x => out.push(x),
+                }
+            }
+            if sign {
+                out.insert(0, N::Num(Coeff::int(-1)));
+            }
+            prod(out)
+        }
+        x => x,
+    }
+}
+
+/// The first term is negative and negatives are at least half of the terms.
+fn leads_negative(terms: &[N]) -> bool {
+    let neg = terms.iter().filter(|x| x.is_negative()).count();
+    terms.first().is_some_and(N::is_negative) && 2 * neg >= terms.len()
+}
+
 // ---------------------------------------------------------------------------
 // Printing and counting
 
@@ -1003,7 +1066,7 @@ impl DisplayTree {
 
 /// The display tree of `e` with the given rules, checked against `e`.
 pub(super) fn display_with(e: &Expr, rules: &Rules) -> Result<DisplayTree, DisplayError> {
-    let node = DisplayTree(build_top(fitted_terms(e, rules)));
+    let node = DisplayTree(lead_positive(build_top(fitted_terms(e, rules)), rules));
     let text = node.to_text();
     // The check: the printed text normalises back to the value. Parsing cannot
     // exceed the budget that produced `e` by more than the terms of `e` times
@@ -1047,6 +1110,21 @@ impl Expr {
             self,
             &Rules {
                 cos_sin_of_sum: wrong_sum,
+                negate_sum: true_negate,
+            },
+        )
+    }
+
+    /// Test hook: the display pass with a deliberately wrong negation in the `−(a − d)`
+    /// form (the last term of the sum keeps its sign), so that suites can show that the
+    /// check catches it. Not for use outside tests.
+    #[doc(hidden)]
+    pub fn display_with_wrong_negation(&self) -> Result<DisplayTree, DisplayError> {
+        display_with(
+            self,
+            &Rules {
+                cos_sin_of_sum: true_sum,
+                negate_sum: wrong_negate,
             },
         )
     }
