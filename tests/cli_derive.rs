@@ -237,6 +237,86 @@ fn numeric_json_prints_decimals_and_rounds_within_its_bound() {
     assert_eq!(o.status.code(), Some(2));
 }
 
+/// Whether a formula has a fraction of two numbers (`\frac{1081}{3750}`), which a
+/// numeric page never prints (`\frac12`, `\frac{d}{dt}` of the prose are not numbers).
+fn has_numeric_fraction(page: &str) -> bool {
+    page.match_indices("\\frac{").any(|(at, _)| {
+        let rest = &page[at + 6..];
+        let num: String = rest.chars().take_while(char::is_ascii_digit).collect();
+        !num.is_empty()
+            && rest[num.len()..].starts_with("}{")
+            && rest[num.len() + 2..].starts_with(|c: char| c.is_ascii_digit())
+    })
+}
+
+/// The SCARA's page is numeric (issue 11): every coefficient is a decimal, each
+/// constant m_kj is within the stated 5·10⁻⁶ (relative) of the exact value of the
+/// exact JSON (`--digits 0`, compared in f64: an independent route), and its relation
+/// is `\approx` exactly when the printed decimal is not the exact rational. The
+/// symbolic RR page keeps the fractions of the formulas and has no `\approx`.
+#[test]
+fn numeric_pages_print_decimals_and_mark_the_rounded_ones() {
+    use dynbook::symbolic::parse;
+    let scara = robot("scara");
+    let o = dynbook(&["derive", &scara]);
+    assert!(o.status.success(), "{}", err(&o));
+    let page = String::from_utf8(o.stdout).unwrap();
+    assert!(!has_numeric_fraction(&page));
+    assert!(page.contains("rounded to 6"), "the page says how once");
+    let o = dynbook(&[
+        "derive",
+        &scara,
+        "--numeric",
+        "--format",
+        "json",
+        "--digits",
+        "0",
+    ]);
+    assert!(o.status.success(), "{}", err(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let (mut rounded, mut exact_shown) = (0, 0);
+    for k in 0..4 {
+        for j in k..4 {
+            let e = parse(v["M"][k][j]["text"].as_str().unwrap()).unwrap();
+            let Some(exact) = e.as_rational().filter(|_| !e.is_zero()) else {
+                continue;
+            };
+            let lhs = format!("m_{{{}{}}} ", k + 1, j + 1);
+            let line = page
+                .lines()
+                .find(|l| l.starts_with(&lhs))
+                .unwrap_or_else(|| panic!("{lhs}not on the page"));
+            let (rel, num) = line[lhs.len()..].split_once(' ').unwrap();
+            let printed = parse(num).unwrap().as_rational().unwrap();
+            let x: f64 = num.parse().unwrap();
+            let want = num_traits::ToPrimitive::to_f64(&exact).unwrap();
+            // Rounding to 6 significant digits: at most ½·10⁻⁵ relatively; 4 ulps for
+            // the two conversions to f64.
+            assert!(
+                (x - want).abs() <= (5e-6 + 4.0 * f64::EPSILON) * want.abs(),
+                "{line}: exact {want}"
+            );
+            if printed == exact {
+                assert_eq!(rel, "=", "{line}");
+                exact_shown += 1;
+            } else {
+                assert_eq!(rel, "\\approx", "{line}");
+                rounded += 1;
+            }
+        }
+    }
+    assert!(
+        rounded > 0 && exact_shown > 0,
+        "{rounded} rounded, {exact_shown} exact"
+    );
+
+    let o = dynbook(&["derive", &robot("rr_planar")]);
+    let rr = String::from_utf8(o.stdout).unwrap();
+    assert!(has_numeric_fraction(&rr) && rr.contains("\\frac{1}{2}"));
+    assert!(!rr.contains("\\approx") && !rr.contains('\u{E000}'));
+    assert!(!page.contains('\u{E000}'));
+}
+
 fn write(dir: &std::path::Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();

@@ -891,25 +891,78 @@ fn neg_node(x: &N) -> N {
 /// The `−(a − d)` form: a sum that is a factor of a product and starts with a minus
 /// sign, with at least as many negative terms as positive ones, is negated and its
 /// sign moved to the product (`c_2 s_1(−a_2 + d_{c2})` → `−c_2 s_1(a_2 − d_{c2})`), as
-/// textbooks write it. Bottom-up, so inner sums are settled first.
+/// textbooks write it — where the product's sign costs nothing: at the top of the
+/// formula or after another term of a sum, where it only turns `+` into `−`. A product
+/// that leads a sum inside parentheses is left with its sign (its sums are negated in
+/// pairs, or to cancel its own minus), so that a minus never moves to the front of an
+/// enclosing parenthesis. Bottom-up, so inner sums are settled first. The same pass
+/// letting every sign move (a minus moved to the front of a parenthesis may be settled
+/// there in turn: `c_1(s_{23}(−a_3 + d_{c3}) − a_2 s_2)` → `−c_1(s_{23}(a_3 − d_{c3}) +
+/// a_2 s_2)`) is taken instead when it leaves fewer parentheses that open with a minus.
 fn lead_positive(n: N, rules: &Rules) -> N {
+    let careful = settle(n.clone(), true, false, rules);
+    let cascade = settle(n, true, true, rules);
+    if minus_parens(&cascade, false) < minus_parens(&careful, false) {
+        cascade
+    } else {
+        careful
+    }
+}
+
+/// Sums in parentheses (`paren`: `n` is inside a product or a power) whose first term
+/// is negative.
+fn minus_parens(n: &N, paren: bool) -> usize {
     match n {
-        N::Sum(v) => sum(v.into_iter().map(|x| lead_positive(x, rules)).collect()),
-        N::Pow(b, e) => N::Pow(Box::new(lead_positive(*b, rules)), e),
+        N::Sum(v) => {
+            usize::from(paren && v.first().is_some_and(N::is_negative))
+                + v.iter().map(|x| minus_parens(x, false)).sum::<usize>()
+        }
+        N::Pow(b, _) => minus_parens(b, true),
+        N::Prod(v) => v.iter().map(|x| minus_parens(x, true)).sum(),
+        _ => 0,
+    }
+}
+
+/// [`lead_positive`] of `n`; `free`: a change of sign of `n` is free (always, with
+/// `cascade`).
+fn settle(n: N, free: bool, cascade: bool, rules: &Rules) -> N {
+    let free = free || cascade;
+    match n {
+        // Inside a sum, the terms after the first carry a free sign; so does the
+        // first when the sum is not in parentheses (`free` here: the top).
+        N::Sum(v) => sum(v
+            .into_iter()
+            .enumerate()
+            .map(|(k, x)| settle(x, k > 0 || free, cascade, rules))
+            .collect()),
+        N::Pow(b, e) => N::Pow(Box::new(settle(*b, false, cascade, rules)), e),
         N::Prod(v) => {
-            let mut sign = false;
+            let v: Vec<N> = v
+                .into_iter()
+                .map(|x| settle(x, false, cascade, rules))
+                .collect();
+            let negative = matches!(v.first(), Some(N::Num(c)) if c.is_negative());
+            let flippable: Vec<usize> = (0..v.len())
+                .filter(|&k| matches!(&v[k], N::Sum(t) if leads_negative(t)))
+                .collect();
+            // How many to negate: all, unless that would give a product leading a
+            // parenthesis a new minus sign; then all but the first.
+            let odd = flippable.len() % 2 == 1;
+            let skip = usize::from(!free && odd && !negative);
+            let mut flip = vec![false; v.len()];
+            for &k in &flippable[skip..] {
+                flip[k] = true;
+            }
+            let flips = flippable.len() - skip;
             let mut out = Vec::with_capacity(v.len() + 1);
-            for x in v {
-                match lead_positive(x, rules) {
-                    N::Sum(terms) if leads_negative(&terms) => {
-                        sign = !sign;
-                        out.push(sum((rules.negate_sum)(&terms)));
-                    }
+            if flips % 2 == 1 {
+                out.push(N::Num(Coeff::int(-1)));
+            }
+            for (x, f) in v.into_iter().zip(flip) {
+                match x {
+                    N::Sum(terms) if f => out.push(sum((rules.negate_sum)(&terms))),
                     x => out.push(x),
                 }
-            }
-            if sign {
-                out.insert(0, N::Num(Coeff::int(-1)));
             }
             prod(out)
         }
