@@ -808,10 +808,9 @@ fn polynomial() -> impl Strategy<Value = Expr> {
             let mut t = Expr::ratio(n, d);
             for (a, k) in fs {
                 t = &t
-                    * &(if a.starts_with("qd") {
-                        Expr::qd(a[2..].parse().unwrap())
-                    } else {
-                        Expr::param(a)
+                    * &(match a.strip_prefix("qd") {
+                        Some(i) => Expr::qd(i.parse().unwrap()),
+                        None => Expr::param(a),
                     })
                     .pow(k);
             }
