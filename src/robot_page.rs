@@ -441,6 +441,12 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
         "Derive the Lagrangian dynamic model $M(q)\\ddot q + c(q,\\dot q) + g(q) = u$ of this {n}-joint serial chain from its kinetic and potential energy, with exact symbolic expressions.{}",
         if symbols.is_empty() {
             " All its parameters are numbers.".to_owned()
+        } else if matches!(style, Coefficients::Decimal { .. }) {
+            // `--numeric`: the symbols were replaced by the file's values.
+            format!(
+                " Its parameters {} take the numbers of the file's values table.",
+                symbols.join(", ")
+            )
         } else {
             format!(" Its parameters are {}.", symbols.join(", "))
         }
