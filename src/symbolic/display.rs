@@ -98,6 +98,22 @@ pub(super) enum N {
 #[derive(Clone, Copy)]
 pub(super) struct Rules {
     pub(super) cos_sin_of_sum: fn(&[u32]) -> (Expr, Expr),
+    /// `−(x_1 + … + x_n)` term by term, for the `−(a − d)` form.
+    pub(super) negate_sum: fn(&[N]) -> Vec<N>,
+}
+
+/// `−x_k` for every term.
+fn true_negate(v: &[N]) -> Vec<N> {
+    v.iter().map(neg_node).collect()
+}
+
+/// A deliberately wrong negation for tests: the last term keeps its sign.
+fn wrong_negate(v: &[N]) -> Vec<N> {
+    let mut out: Vec<N> = v.iter().map(neg_node).collect();
+    if let (Some(last), Some(orig)) = (out.last_mut(), v.last()) {
+        *last = orig.clone();
+    }
+    out
 }
 
 /// `(cos Σ_{j∈S} q_j, sin Σ_{j∈S} q_j)` by the addition theorems.
@@ -128,6 +144,7 @@ fn wrong_sum(s: &[u32]) -> (Expr, Expr) {
 
 pub(super) const TRUE_RULES: Rules = Rules {
     cos_sin_of_sum: true_sum,
+    negate_sum: true_negate,
 };
 
 // ---------------------------------------------------------------------------
@@ -637,6 +654,12 @@ fn content(terms: &[DT]) -> DT {
     for t in &terms[1..] {
         g = rat_gcd(&g, &t.coeff);
     }
+    // A number is pulled out only when it is one of the coefficients, so that some
+    // term is left with ±1 (`½(2q̇_1 + q̇_2)`, `0.3(q̇_1 + q̇_2)`); a gcd that is none of
+    // them (`0.1(−10q_3 + 3)` for `−q_3 + 0.3`, `⅙(2a + 3b)`) is not.
+    if !terms.iter().any(|t| t.coeff.abs() == g) {
+        g = BigRational::one();
+    }
     if terms.iter().all(|t| t.coeff.is_negative()) {
         g = -g;
     }
@@ -860,6 +883,99 @@ fn build_inner(mut terms: Vec<DT>, depth: usize) -> N {
     sum(terms.iter().map(term_node).collect())
 }
 
+/// `−x`.
+fn neg_node(x: &N) -> N {
+    prod(vec![N::Num(Coeff::int(-1)), x.clone()])
+}
+
+/// The `−(a − d)` form: a sum that is a factor of a product and starts with a minus
+/// sign, with at least as many negative terms as positive ones, is negated and its
+/// sign moved to the product (`c_2 s_1(−a_2 + d_{c2})` → `−c_2 s_1(a_2 − d_{c2})`), as
+/// textbooks write it — where the product's sign costs nothing: at the top of the
+/// formula or after another term of a sum, where it only turns `+` into `−`. A product
+/// that leads a sum inside parentheses is left with its sign (its sums are negated in
+/// pairs, or to cancel its own minus), so that a minus never moves to the front of an
+/// enclosing parenthesis. Bottom-up, so inner sums are settled first. The same pass
+/// letting every sign move (a minus moved to the front of a parenthesis may be settled
+/// there in turn: `c_1(s_{23}(−a_3 + d_{c3}) − a_2 s_2)` → `−c_1(s_{23}(a_3 − d_{c3}) +
+/// a_2 s_2)`) is taken instead when it leaves fewer parentheses that open with a minus.
+fn lead_positive(n: N, rules: &Rules) -> N {
+    let careful = settle(n.clone(), true, false, rules);
+    let cascade = settle(n, true, true, rules);
+    if minus_parens(&cascade, false) < minus_parens(&careful, false) {
+        cascade
+    } else {
+        careful
+    }
+}
+
+/// Sums in parentheses (`paren`: `n` is inside a product or a power) whose first term
+/// is negative.
+fn minus_parens(n: &N, paren: bool) -> usize {
+    match n {
+        N::Sum(v) => {
+            usize::from(paren && v.first().is_some_and(N::is_negative))
+                + v.iter().map(|x| minus_parens(x, false)).sum::<usize>()
+        }
+        N::Pow(b, _) => minus_parens(b, true),
+        N::Prod(v) => v.iter().map(|x| minus_parens(x, true)).sum(),
+        _ => 0,
+    }
+}
+
+/// [`lead_positive`] of `n`; `free`: a change of sign of `n` is free (always, with
+/// `cascade`).
+fn settle(n: N, free: bool, cascade: bool, rules: &Rules) -> N {
+    let free = free || cascade;
+    match n {
+        // Inside a sum, the terms after the first carry a free sign; so does the
+        // first when the sum is not in parentheses (`free` here: the top).
+        N::Sum(v) => sum(v
+            .into_iter()
+            .enumerate()
+            .map(|(k, x)| settle(x, k > 0 || free, cascade, rules))
+            .collect()),
+        N::Pow(b, e) => N::Pow(Box::new(settle(*b, false, cascade, rules)), e),
+        N::Prod(v) => {
+            let v: Vec<N> = v
+                .into_iter()
+                .map(|x| settle(x, false, cascade, rules))
+                .collect();
+            let negative = matches!(v.first(), Some(N::Num(c)) if c.is_negative());
+            let flippable: Vec<usize> = (0..v.len())
+                .filter(|&k| matches!(&v[k], N::Sum(t) if leads_negative(t)))
+                .collect();
+            // How many to negate: all, unless that would give a product leading a
+            // parenthesis a new minus sign; then all but the first.
+            let odd = flippable.len() % 2 == 1;
+            let skip = usize::from(!free && odd && !negative);
+            let mut flip = vec![false; v.len()];
+            for &k in &flippable[skip..] {
+                flip[k] = true;
+            }
+            let flips = flippable.len() - skip;
+            let mut out = Vec::with_capacity(v.len() + 1);
+            if flips % 2 == 1 {
+                out.push(N::Num(Coeff::int(-1)));
+            }
+            for (x, f) in v.into_iter().zip(flip) {
+                match x {
+                    N::Sum(terms) if f => out.push(sum((rules.negate_sum)(&terms))),
+                    x => out.push(x),
+                }
+            }
+            prod(out)
+        }
+        x => x,
+    }
+}
+
+/// The first term is negative and negatives are at least half of the terms.
+fn leads_negative(terms: &[N]) -> bool {
+    let neg = terms.iter().filter(|x| x.is_negative()).count();
+    terms.first().is_some_and(N::is_negative) && 2 * neg >= terms.len()
+}
+
 // ---------------------------------------------------------------------------
 // Printing and counting
 
@@ -892,18 +1008,8 @@ impl N {
     fn print<S: Syntax>(&self, syn: &S) -> String {
         match self {
             N::Num(c) => {
-                // Decimals from the robot file print as decimals (as in the flat form).
-                let s = match c.abs().terminating_decimal() {
-                    Some(decimal) => decimal,
-                    None => {
-                        let (n, d) = c.parts();
-                        if d == "1" {
-                            n.trim_start_matches('-').to_string()
-                        } else {
-                            syn.fraction(n.trim_start_matches('-'), &d)
-                        }
-                    }
-                };
+                // In the syntax's number style, as in the flat form.
+                let s = super::round::coeff_str(syn, &c.abs());
                 if c.is_negative() { format!("-{s}") } else { s }
             }
             N::Atom(a) => syn.atom(a),
@@ -1013,7 +1119,7 @@ impl DisplayTree {
 
 /// The display tree of `e` with the given rules, checked against `e`.
 pub(super) fn display_with(e: &Expr, rules: &Rules) -> Result<DisplayTree, DisplayError> {
-    let node = DisplayTree(build_top(fitted_terms(e, rules)));
+    let node = DisplayTree(lead_positive(build_top(fitted_terms(e, rules)), rules));
     let text = node.to_text();
     // The check: the printed text normalises back to the value. Parsing cannot
     // exceed the budget that produced `e` by more than the terms of `e` times
@@ -1075,6 +1181,21 @@ impl Expr {
             self,
             &Rules {
                 cos_sin_of_sum: wrong_sum,
+                negate_sum: true_negate,
+            },
+        )
+    }
+
+    /// Test hook: the display pass with a deliberately wrong negation in the `−(a − d)`
+    /// form (the last term of the sum keeps its sign), so that suites can show that the
+    /// check catches it. Not for use outside tests.
+    #[doc(hidden)]
+    pub fn display_with_wrong_negation(&self) -> Result<DisplayTree, DisplayError> {
+        display_with(
+            self,
+            &Rules {
+                cos_sin_of_sum: true_sum,
+                negate_sum: wrong_negate,
             },
         )
     }
