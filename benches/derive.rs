@@ -1,15 +1,20 @@
-//! The full symbolic derivation (M, C_k, c, S, g, with its verification) and the page,
-//! as `dynbook derive` runs it: 2R, 3R anthropomorphic and 6-DoF PUMA 560, all with
-//! symbolic inertial parameters.
+//! The full symbolic derivation (M, C_k, c, S, g, with its verification) and its output,
+//! as `dynbook derive` runs it (issue 11's targets: PUMA 560 page under 1 s, the Panda's
+//! exact JSON and a general 7-joint chain under 2 s, the Panda's rounded numeric JSON
+//! under 2 s and 500 KB).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynbook::lagrange::{DeriveOptions, derive, json::to_json};
+use dynbook::lagrange::{DeriveOptions, Derived, derive, json::to_json};
 use dynbook::page::{Format, render};
 use dynbook::robot::Model;
 use dynbook::robot_page;
 
+fn root() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
+}
+
 fn bench_derive(c: &mut Criterion) {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let dir = root().join("robots");
     let mut group = c.benchmark_group("derive");
     group.sample_size(10);
     for name in ["rr_planar", "rrr_planar", "anthropomorphic", "puma560"] {
@@ -23,35 +28,60 @@ fn bench_derive(c: &mut Criterion) {
                 render(&robot_page::page(&model, &d), Format::Md, true).unwrap()
             })
         });
+        if name == "puma560" {
+            group.bench_function("puma560 page only", |b| {
+                b.iter(|| render(&robot_page::page(&model, &d), Format::Md, true).unwrap())
+            });
+        }
     }
+    // `dynbook derive robots/panda.toml --format json`: exact rationals, every entry as
+    // {text, latex, display}.
+    let panda = Model::load(dir.join("panda.toml")).unwrap();
+    let d = derive(&panda, DeriveOptions::default()).unwrap();
+    let json =
+        |d: &Derived| serde_json::to_string_pretty(&to_json(&panda.name, d, None, &[])).unwrap();
+    eprintln!("panda exact: JSON of {} bytes", json(&d).len());
+    group.bench_function("panda JSON only", |b| b.iter(|| json(&d)));
+    group.bench_function("panda model + checks + JSON", |b| {
+        b.iter(|| json(&derive(&panda, DeriveOptions::default()).unwrap()))
+    });
+    // The general 7-joint chain with full symbolic inertias: its c has about 42 000
+    // terms, past the default budget, so the derivation runs with a larger one. Its
+    // derivation takes several seconds: only the output side is measured here.
+    let g7 = Model::load(root().join("benches/fixtures/general7.toml")).unwrap();
+    let opts = DeriveOptions {
+        max_terms: 200_000,
+        ..DeriveOptions::default()
+    };
+    let d = derive(&g7, opts).unwrap();
+    let json =
+        |d: &Derived| serde_json::to_string_pretty(&to_json(&g7.name, d, None, &[])).unwrap();
+    eprintln!("general7 exact: JSON of {} bytes", json(&d).len());
+    group.bench_function("general7 JSON only", |b| b.iter(|| json(&d)));
     group.finish();
 }
 
-/// `dynbook derive robots/panda.toml --numeric --format json` (target under 2 s, issue
-/// 11): the exact model with the file's values, its checks, and the JSON with the
-/// coefficients rounded to the default 6 digits.
+/// `dynbook derive robots/panda.toml --numeric --format json` (target under 2 s and
+/// 500 KB, issue 11): the exact model with the file's values, its checks, and the
+/// compact JSON with the coefficients rounded to the default 6 digits.
 fn bench_numeric_json(c: &mut Criterion) {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
-    let model = Model::load(dir.join("panda.toml")).unwrap();
+    let model = Model::load(root().join("robots/panda.toml")).unwrap();
     let opts = || DeriveOptions {
         numeric: true,
         ..DeriveOptions::default()
     };
     let d = derive(&model, opts()).unwrap();
-    let size = serde_json::to_string_pretty(&to_json(&model.name, &d, Some(6)))
-        .unwrap()
-        .len();
-    eprintln!("panda --numeric: JSON of {size} bytes");
+    let json =
+        |d: &Derived| serde_json::to_string_pretty(&to_json(&model.name, d, Some(6), &[])).unwrap();
+    eprintln!("panda --numeric: JSON of {} bytes", json(&d).len());
     let mut group = c.benchmark_group("derive_numeric");
     group.sample_size(10);
     group.bench_function("panda model + checks", |b| {
         b.iter(|| derive(&model, opts()).unwrap())
     });
+    group.bench_function("panda JSON only", |b| b.iter(|| json(&d)));
     group.bench_function("panda model + checks + JSON", |b| {
-        b.iter(|| {
-            let d = derive(&model, opts()).unwrap();
-            serde_json::to_string_pretty(&to_json(&model.name, &d, Some(6))).unwrap()
-        })
+        b.iter(|| json(&derive(&model, opts()).unwrap()))
     });
     group.finish();
 }

@@ -2,7 +2,7 @@
 //! U and g, the Christoffel symbols, the factorizations and the answers to Q1–Q5, each
 //! step shown with the checks of [`crate::lagrange::verify`] that cover it.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 use nalgebra::{DMatrix, Vector3};
 
@@ -31,8 +31,10 @@ thread_local! {
 struct NamesGuard;
 
 impl NamesGuard {
+    /// Sets the joint names of the page and opens its LaTeX memo ([`TEX_MEMO`]).
     fn set(names: Vec<Option<String>>) -> NamesGuard {
         JOINT_NAMES.with(|n| *n.borrow_mut() = names);
+        TEX_MEMO.with(|m| *m.borrow_mut() = Some(HashMap::new()));
         NamesGuard
     }
 }
@@ -40,7 +42,16 @@ impl NamesGuard {
 impl Drop for NamesGuard {
     fn drop(&mut self) {
         JOINT_NAMES.with(|n| n.borrow_mut().clear());
+        TEX_MEMO.with(|m| *m.borrow_mut() = None);
     }
+}
+
+thread_local! {
+    /// [`tex`] of each value printed on the page being built (the joint names are fixed
+    /// for the page): the length tests of the layout ([`shorter_than`]) and the printing
+    /// of the same entry (M in M, Ṁ, S and the Euler–Lagrange steps) print it once.
+    static TEX_MEMO: std::cell::RefCell<Option<HashMap<Expr, String>>> =
+        const { std::cell::RefCell::new(None) };
 }
 
 const GREEK: &[&str] = &[
@@ -152,6 +163,19 @@ fn rename_page(p: &mut Page, names: &[Option<String>]) {
 }
 
 fn tex(e: &Expr) -> String {
+    if let Some(t) = TEX_MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(e).cloned())) {
+        return t;
+    }
+    let t = tex_unmemoized(e);
+    TEX_MEMO.with(|m| {
+        if let Some(m) = m.borrow_mut().as_mut() {
+            m.insert(e.clone(), t.clone());
+        }
+    });
+    t
+}
+
+fn tex_unmemoized(e: &Expr) -> String {
     let t = JOINT_NAMES.with(|n| {
         let n = n.borrow();
         if n.iter().any(Option::is_some) {
@@ -180,8 +204,21 @@ fn vec3(v: &Vector3<Expr>) -> Vec<Expr> {
     v.iter().cloned().collect()
 }
 
-fn total_len(m: &DMatrix<Expr>) -> usize {
-    m.iter().map(|e| tex(e).len()).sum()
+/// Whether `Σ weight · (length of the LaTeX of every entry)` over `parts` is below
+/// `limit`: the layout's test for printing matrices whole. It stops at the entry that
+/// reaches the limit, so the matrices of a large robot that the page does not print
+/// (S, Ṁ, S_v, S′ of the PUMA) are not printed just to be measured.
+fn shorter_than(parts: &[(usize, &DMatrix<Expr>)], limit: usize) -> bool {
+    let mut len = 0usize;
+    for (weight, m) in parts {
+        for e in m.iter() {
+            len = len.saturating_add(weight.saturating_mul(tex(e).len()));
+            if len >= limit {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 fn param_tex(p: &Param) -> String {
@@ -280,6 +317,12 @@ impl Checks {
 /// The page of a derived model (see the module doc for what it contains). Every
 /// check of the verification is shown on the step of the quantity it covers.
 pub fn page(model: &Model, derived: &Derived) -> Page {
+    // One display pass per distinct value: the page shows the same entries in M, Ṁ,
+    // S and the Euler–Lagrange steps.
+    crate::symbolic::DisplayTree::with_memo(|| page_unmemoized(model, derived))
+}
+
+fn page_unmemoized(model: &Model, derived: &Derived) -> Page {
     let names = joint_names(model);
     let _guard = NamesGuard::set(names.clone());
     let d = &derived.data;
@@ -533,7 +576,7 @@ fn inertia(p: &mut Page, d: &SymbolicData, checks: &Checks) {
             );
         }
     }
-    if total_len(&d.m) < 600 {
+    if shorter_than(&[(1, &d.m)], 600) {
         p.step_checked_by(
             format!("M(q) = {}", matrix(&d.m)),
             "The robot inertia matrix: symmetric for every $q$ (an exact identity) and positive definite, as it must be since $T > 0$ for $\\dot q \\ne 0$ (checked numerically at the verification points).",
@@ -602,11 +645,11 @@ fn christoffel(p: &mut Page, d: &SymbolicData, checks: &Checks) {
                 format!("No velocity term acts on joint {}.", k + 1),
                 check,
             );
-        } else if total_len(ck) < 500 {
+        } else if shorter_than(&[(1, ck)], 500) {
             // The notes' construction: the Jacobian of the k-th column of M, its
             // transpose and the derivative of M along q_k, when they fit on a line.
             let dmk = DMatrix::from_fn(n, n, |i, j| d.dm[j][(i, k)].clone());
-            if n <= 3 && 2 * total_len(&dmk) + total_len(&d.dm[k]) < 500 {
+            if n <= 3 && shorter_than(&[(2, &dmk), (1, &d.dm[k])], 500) {
                 p.step(
                     format!(
                         "\\frac{{\\partial M_{k1}}}{{\\partial q}} = {a}, \\qquad \\left(\\frac{{\\partial M_{k1}}}{{\\partial q}}\\right)^T = {at}, \\qquad \\frac{{\\partial M}}{{\\partial q_{k1}}} = {b}",
@@ -775,7 +818,7 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
         "Factorizations of c",
         Some("The velocity terms can be written $c(q,\\dot q) = S(q,\\dot q)\\dot q$. With the Christoffel symbols, $s_{kj} = \\sum_i c_{kij}\\dot q_i$, and then $\\dot M - 2S$ is skew-symmetric."),
     );
-    let short = total_len(&d.s) + total_len(&d.mdot) < 700;
+    let short = shorter_than(&[(1, &d.s), (1, &d.mdot)], 700);
     if short {
         p.step_checked_by(
             format!("S(q,\\dot q) = {}", matrix(&d.s)),
@@ -798,7 +841,7 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
             all,
         );
     }
-    let sv_text = if total_len(&d.s_vector) < 700 {
+    let sv_text = if shorter_than(&[(1, &d.s_vector)], 700) {
         format!(" = {}", matrix(&d.s_vector))
     } else {
         String::new()
@@ -811,7 +854,7 @@ fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks) {
     match &d.s_alt {
         Some(s_alt) => {
             let n_alt = &d.mdot - s_alt * Expr::int(2);
-            if total_len(s_alt) + total_len(&n_alt) < 700 {
+            if shorter_than(&[(1, s_alt), (1, &n_alt)], 700) {
                 p.step_checked_by(
                     format!("S'(q,\\dot q) = {}, \\qquad \\dot M - 2S' = {}", matrix(s_alt), matrix(&n_alt)),
                     "Another factorization, read off the scalar form $c_k(q,\\dot q) = \\sum_{i,j}\\left(\\frac{\\partial m_{kj}}{\\partial q_i} - \\frac12\\frac{\\partial m_{ij}}{\\partial q_k}\\right)\\dot q_i\\dot q_j$ before the indices are symmetrized: it gives the same $c = S'\\dot q$, but $\\dot M - 2S'$ is not skew-symmetric. The factorization is not unique, and only the Christoffel one has the structural property.",

@@ -208,6 +208,8 @@ fn numeric_json_prints_decimals_and_rounds_within_its_bound() {
         "json",
         "--digits",
         "3",
+        "--include",
+        "c",
     ]);
     assert!(exact.get("rounded").is_none());
     let mut changed = 0;
@@ -235,6 +237,60 @@ fn numeric_json_prints_decimals_and_rounds_within_its_bound() {
     assert!(changed > 0, "--digits 3 rounded nothing");
     let o = dynbook(&["derive", &arm, "--numeric", "--digits", "41"]);
     assert_eq!(o.status.code(), Some(2));
+}
+
+/// A rounded numeric JSON is compact: M and g by default, c, C, S, T on request
+/// (`--include`), every entry once as `text` (plus `latex` when it has a display form).
+/// Every printed entry parses and equals the exact entry of the exact JSON rounded to
+/// the same digits (a second path: the exact document, parsed and rounded here).
+#[test]
+fn rounded_numeric_json_is_compact_and_equals_the_rounded_exact_entries() {
+    use dynbook::symbolic::parse;
+    let arm = robot("anthropomorphic");
+    let json = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["derive", &arm, "--numeric", "--format", "json"];
+        args.extend(extra);
+        let o = dynbook(&args);
+        assert!(o.status.success(), "{}", err(&o));
+        serde_json::from_slice(&o.stdout).unwrap()
+    };
+    let exact = json(&["--digits", "0"]);
+    let compact = json(&[]);
+    for key in ["M", "g", "checks", "rounded"] {
+        assert!(compact.get(key).is_some(), "no {key}");
+    }
+    for key in ["c", "C", "S", "T"] {
+        assert!(compact.get(key).is_none(), "{key} without --include");
+        assert!(exact.get(key).is_some(), "the exact JSON lost {key}");
+    }
+    let full = json(&["--include", "c,C,S,T"]);
+    fn leaves<'a>(v: &'a serde_json::Value, out: &mut Vec<&'a serde_json::Value>) {
+        match v {
+            serde_json::Value::Array(a) => a.iter().for_each(|x| leaves(x, out)),
+            x => out.push(x),
+        }
+    }
+    let mut n = 0;
+    for key in ["M", "g", "c", "C", "S", "T"] {
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        leaves(&exact[key], &mut a);
+        leaves(&full[key], &mut b);
+        assert_eq!(a.len(), b.len(), "{key}");
+        for (x, y) in a.iter().zip(&b) {
+            let obj = y.as_object().unwrap();
+            assert!(
+                obj.keys().all(|k| k == "text" || k == "latex"),
+                "{key}: {y}"
+            );
+            let want = parse(x["text"].as_str().unwrap())
+                .unwrap()
+                .round_coefficients(6);
+            assert_eq!(parse(y["text"].as_str().unwrap()).unwrap(), want, "{key}");
+            n += 1;
+        }
+    }
+    assert!(n > 30, "{n} entries");
+    assert_eq!(compact["M"], full["M"]);
 }
 
 fn write(dir: &std::path::Path, name: &str, text: &str) -> String {

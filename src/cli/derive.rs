@@ -6,7 +6,8 @@ use std::sync::OnceLock;
 use std::time::Instant;
 
 use anyhow::Context;
-use dynbook::lagrange::{DeriveOptions, derive, json::to_json};
+use dynbook::lagrange::json::{Extra, to_json};
+use dynbook::lagrange::{DeriveOptions, derive};
 use dynbook::page::{Format, render};
 use dynbook::robot::Model;
 use dynbook::robot_page;
@@ -20,8 +21,37 @@ pub enum DeriveFormat {
     Md,
     /// A standalone LaTeX document (pdflatex compiles it).
     Tex,
-    /// Machine-readable: M, c, g, C, S, T as {text, latex} and the checks.
+    /// Machine-readable: M, c, g, C, S, T as {text, latex, display} and the checks
+    /// (with --numeric: M and g, each entry once; see --include).
     Json,
+}
+
+/// Quantities a rounded numeric JSON adds to M and g (`--include`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Include {
+    /// c(q, q̇).
+    #[value(name = "c")]
+    VelocityTerms,
+    /// The Christoffel matrices C_k.
+    #[value(name = "C")]
+    Christoffel,
+    /// The factorization S.
+    #[value(name = "S")]
+    S,
+    /// The kinetic energy T.
+    #[value(name = "T")]
+    T,
+}
+
+impl From<Include> for Extra {
+    fn from(i: Include) -> Extra {
+        match i {
+            Include::VelocityTerms => Extra::C,
+            Include::Christoffel => Extra::Christoffel,
+            Include::S => Extra::S,
+            Include::T => Extra::T,
+        }
+    }
 }
 
 /// Derive the Lagrangian dynamic model of a robot, step by step and exactly.
@@ -39,10 +69,16 @@ pub enum DeriveFormat {
 /// one-line error instead of running for minutes. A derivation that runs longer than a
 /// second reports its stages on stderr (DYNBOOK_PROGRESS_AFTER=SECONDS changes when).
 ///
+/// The JSON (--format json) holds every entry as {text, latex, display}: the normal form,
+/// LaTeX and the display form, both read by `dynbook expr`. With --numeric the
+/// coefficients are rounded (--digits) and the document is compact: M(q) and g(q), each
+/// entry once in its shortest checked form; c, C_k, S and T on request (--include).
+///
 /// Examples:
 ///   dynbook derive robots/pr.toml
 ///   dynbook derive robots/rr_planar.toml --format tex --out rr.tex
 ///   dynbook derive robots/puma560.toml --numeric --format json
+///   dynbook derive robots/panda.toml --numeric --format json --include c
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {
@@ -66,6 +102,15 @@ pub struct Args {
     /// 1.7616) is printed exactly.
     #[arg(long, value_name = "N", default_value_t = 6, value_parser = clap::value_parser!(u32).range(0..=40))]
     digits: u32,
+    /// With --numeric --format json (rounded): also print these quantities, comma
+    /// separated (c, C, S, T). A rounded document holds M(q) and g(q), each entry once
+    /// in its shortest checked form ("text", plus "latex" when the entry has a display
+    /// form): the rest follows from M (c = Ṁq̇ − ½∂(q̇ᵀMq̇)/∂q, C_k from ∂M/∂q,
+    /// T = ½q̇ᵀMq̇) and, expanded, is most of the size: the Panda's M and g print in
+    /// about 300 KB, its c alone in 1.7 MB. The exact JSON (no --numeric, or --digits 0)
+    /// always holds everything as {text, latex, display}.
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "LIST")]
+    include: Vec<Include>,
     /// Random points of the numeric verification.
     #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
     points: u32,
@@ -130,10 +175,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     report_progress("page");
     let text = match args.format {
         DeriveFormat::Json => {
+            let extra: Vec<Extra> = args.include.iter().map(|&i| i.into()).collect();
             let mut s = serde_json::to_string_pretty(&to_json(
                 &model.name,
                 &derived,
                 (args.numeric && args.digits > 0).then_some(args.digits),
+                &extra,
             ))
             .context("encoding JSON")?;
             s.push('\n');

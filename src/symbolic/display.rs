@@ -1032,14 +1032,74 @@ pub(super) fn display_with(e: &Expr, rules: &Rules) -> Result<DisplayTree, Displ
     }
 }
 
+// ---------------------------------------------------------------------------
+// Memo
+
+/// Results of the bounded pass by value, while a [`DisplayTree::with_memo`] scope is open.
+type Memo = HashMap<Expr, Result<DisplayTree, DisplayError>>;
+
+thread_local! {
+    /// The memo of the open [`DisplayTree::with_memo`] scope of this thread, if any.
+    static MEMO: std::cell::RefCell<Option<Memo>> = const { std::cell::RefCell::new(None) };
+}
+
+/// The checked display tree of `e` (at most [`MAX_TERMS`] terms), from the memo when
+/// a [`DisplayTree::with_memo`] scope is open and `e` was displayed in it.
+fn display_memoized(e: &Expr) -> Result<DisplayTree, DisplayError> {
+    let hit = MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(e).cloned()));
+    if let Some(r) = hit {
+        return r;
+    }
+    let r = display_with(e, &TRUE_RULES);
+    MEMO.with(|m| {
+        if let Some(m) = m.borrow_mut().as_mut() {
+            m.insert(e.clone(), r.clone());
+        }
+    });
+    r
+}
+
+impl DisplayTree {
+    /// Runs `f` with a memo of display results: inside it, the display form of a value
+    /// (through [`Expr::display_bounded`], hence every `to_latex`, `to_display_text`) is
+    /// computed and checked once and reused for every equal value (a page shows the same
+    /// entry of M in M, Ṁ, the Euler–Lagrange steps and the JSON fields). The memo is
+    /// keyed by the exact value ([`Expr`]'s `Eq`, not only its hash), so a hit returns the
+    /// tree that was checked against an equal value; it holds only values of at most
+    /// [`MAX_TERMS`] terms and is dropped when `f` returns (or unwinds). Nested scopes share
+    /// the outer memo.
+    pub fn with_memo<R>(f: impl FnOnce() -> R) -> R {
+        /// Closes the scope on return and on unwinding.
+        struct Close;
+        impl Drop for Close {
+            fn drop(&mut self) {
+                MEMO.with(|m| *m.borrow_mut() = None);
+            }
+        }
+        if MEMO.with(|m| m.borrow().is_some()) {
+            return f();
+        }
+        MEMO.with(|m| *m.borrow_mut() = Some(Memo::new()));
+        let _close = Close;
+        f()
+    }
+
+    /// Test hook: the number of values in the open memo scope (`None` outside one).
+    #[doc(hidden)]
+    pub fn memo_len() -> Option<usize> {
+        MEMO.with(|m| m.borrow().as_ref().map(HashMap::len))
+    }
+}
+
 impl Expr {
     /// The display form (see [`mod@self`]): a short form checked to equal `self`;
     /// `Ok(None)` for a value above [`MAX_TERMS`] terms, which prints in the plain form.
+    /// Inside [`DisplayTree::with_memo`] an equal value is displayed (and checked) only once.
     pub fn display_bounded(&self) -> Result<Option<DisplayTree>, DisplayError> {
         if self.n_terms() > MAX_TERMS {
             return Ok(None);
         }
-        display_with(self, &TRUE_RULES).map(Some)
+        display_memoized(self).map(Some)
     }
 
     /// The display form (see [`mod@self`]): a short form checked to equal `self`,
