@@ -47,17 +47,26 @@ fn bench_derive(c: &mut Criterion) {
     });
     // The general 7-joint chain with full symbolic inertias: its c has about 42 000
     // terms, past the default budget, so the derivation runs with a larger one. Its
-    // derivation takes several seconds: only the output side is measured here.
-    let g7 = Model::load(root().join("benches/fixtures/general7.toml")).unwrap();
-    let opts = DeriveOptions {
-        max_terms: 200_000,
-        ..DeriveOptions::default()
-    };
-    let d = derive(&g7, opts).unwrap();
-    let json =
-        |d: &Derived| serde_json::to_string_pretty(&to_json(&g7.name, d, None, &[])).unwrap();
-    eprintln!("general7 exact: JSON of {} bytes", json(&d).len());
-    group.bench_function("general7 JSON only", |b| b.iter(|| json(&d)));
+    // derivation and its page take minutes on this machine today (issue 11's target is
+    // 2 s for the whole derive), so it is measured only on request:
+    // DYNBOOK_BENCH_GENERAL7=1 cargo bench --bench derive -- general7
+    if std::env::var_os("DYNBOOK_BENCH_GENERAL7").is_some() {
+        let g7 = Model::load(root().join("benches/fixtures/general7.toml")).unwrap();
+        let opts = || DeriveOptions {
+            max_terms: 200_000,
+            ..DeriveOptions::default()
+        };
+        let d = derive(&g7, opts()).unwrap();
+        group.bench_function("general7 page only", |b| {
+            b.iter(|| render(&robot_page::page(&g7, &d), Format::Md, true).unwrap())
+        });
+        group.bench_function("general7 model + checks + page", |b| {
+            b.iter(|| {
+                let d = derive(&g7, opts()).unwrap();
+                render(&robot_page::page(&g7, &d), Format::Md, true).unwrap()
+            })
+        });
+    }
     group.finish();
 }
 
