@@ -169,16 +169,62 @@ impl Expr {
 impl Eq for Expr {}
 
 impl std::hash::Hash for Expr {
-    /// Hashes the value in the default basis, so that equal values in different
-    /// bases hash alike.
+    /// Hashes invariants of the value that do not depend on its angle basis, so that
+    /// equal values in different bases hash alike without converting them: for each
+    /// monomial in the parameters and joint variables other than the trigonometric
+    /// atoms (the same in every basis), its trigonometric coefficient evaluated exactly
+    /// at two points (all joint angles 0, and all π/2, where every cosine and sine of a
+    /// sum of joint angles is 0 or ±1).
     fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        if self.basis != 0 && self.has_block_atoms() {
-            return self.to_basis(&AngleBasis::joint_angles()).hash(state);
-        }
-        state.write_usize(self.terms.len());
+        let bl = basis::blocks(self.basis);
+        let mut rows: Vec<(u64, Coeff, Coeff)> = Vec::with_capacity(self.terms.len());
         for t in &self.terms {
-            state.write_u64(t.hash);
-            t.coeff.hash(state);
+            let (mut rest, mut at0, mut at90) = (t.hash, true, Coeff::ONE);
+            for &f in self.factors(t) {
+                let a = f_atom(f);
+                let k = kind(a);
+                if !matches!(k, Kind::Cos | Kind::Sin) {
+                    continue;
+                }
+                let e = f_exp(f);
+                rest = rest.wrapping_sub((e as u64).wrapping_mul(atom::weight(a)));
+                let j = atom::index(a);
+                // The angle at the second point: (number of joints in it) · π/2.
+                let quarter = (j - basis::start_in(&bl, j) + 1) % 4;
+                let (c, s) = [(1, 0), (0, 1), (-1, 0), (0, -1)][quarter as usize];
+                let v = if k == Kind::Cos { c } else { s };
+                if k == Kind::Sin {
+                    at0 = false;
+                }
+                // v^e for v ∈ {−1, 0, 1} and e ≥ 1.
+                let ve = if v == 0 {
+                    0
+                } else if e % 2 == 1 {
+                    v
+                } else {
+                    1
+                };
+                at90 = at90.mul(&Coeff::int(ve));
+            }
+            let v0 = if at0 { t.coeff.clone() } else { Coeff::int(0) };
+            rows.push((rest, v0, at90.mul(&t.coeff)));
+        }
+        rows.sort_unstable_by_key(|r| r.0);
+        let mut merged: Vec<(u64, Coeff, Coeff)> = Vec::with_capacity(rows.len());
+        for (h, a, b) in rows {
+            match merged.last_mut() {
+                Some(last) if last.0 == h => {
+                    last.1.add_assign(&a);
+                    last.2.add_assign(&b);
+                }
+                _ => merged.push((h, a, b)),
+            }
+        }
+        state.write_usize(merged.len());
+        for (h, a, b) in &merged {
+            state.write_u64(*h);
+            a.hash(state);
+            b.hash(state);
         }
     }
 }
