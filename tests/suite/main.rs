@@ -1,0 +1,36 @@
+//! The integration tests, one binary: each feature file below is a module (linking the
+//! library and its dependencies once instead of once per file). Shared helpers live in
+//! `tests/common/`.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod book;
+mod book_paths;
+mod class_grading;
+mod cli;
+mod cli_derive;
+mod cli_exercise;
+mod cli_robot;
+mod cli_sim;
+mod dynamics_identities;
+mod exact_overflow;
+mod exercises;
+mod fuzz;
+mod homework;
+mod lagrange;
+mod limits;
+mod mutants_dynamics;
+mod output_hygiene;
+mod output_paths;
+mod page_escaping;
+mod page_snapshots;
+mod practice;
+mod properties_measures;
+mod recipes;
+mod regressor;
+mod rigid_body;
+mod robot_model;
+mod simulation;
+mod symbolic;
+mod urdf_inputs;
