@@ -1,4 +1,4 @@
-// Loaded by tests/book.rs into a harness page next to the built book: opens every page
+// Loaded by tests/suite/book.rs into a harness page next to the built book: opens every page
 // of PAGES in an iframe of a 1280 px wide window (the book's column is then 750 px),
 // and writes what it found as JSON into a pre element with id MEASURE.
 // - wide: display formulas whose content is wider than their box (scrollWidth >

@@ -1,7 +1,6 @@
 //! Proptest strategies and numerical-integration helpers for the rigid-body suite.
 //!
-//! Included by `tests/rigid_body.rs` with `#[path]`, so other suites do not
-//! compile (and warn about) these helpers.
+//! Used by `tests/suite/rigid_body.rs` (`crate::common::rigid_strategies`).
 
 use std::f64::consts::PI;
 

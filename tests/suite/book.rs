@@ -4,8 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-#[path = "common/workbook.rs"]
-mod workbook;
+use crate::common::workbook;
 
 use workbook::copy_workbook;
 
@@ -198,7 +197,7 @@ fn measure(build: &Path) -> Option<Layout> {
         format!(
             "<!DOCTYPE html><html><body><script>const PAGES = {};\n{}</script></body></html>",
             serde_json::to_string(&pages).unwrap(),
-            include_str!("common/measure_layout.js")
+            include_str!("../common/measure_layout.js")
         ),
     )
     .unwrap();

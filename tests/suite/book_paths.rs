@@ -3,8 +3,7 @@
 
 use std::process::{Command, Output};
 
-#[path = "common/workbook.rs"]
-mod workbook;
+use crate::common::workbook;
 
 fn build(book: &std::path::Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))

@@ -1,8 +1,7 @@
 //! Grading a whole class (`dynbook grade --answers DIR --out REPORT_DIR`), the feedback
 //! hints, the one tolerance rule, and the Moodle XML structure.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
+use crate::common::proptest_config;
 
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -4,8 +4,7 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-#[path = "common/latex.rs"]
-mod latex;
+use crate::common::latex;
 
 const ROBOTS: &[&str] = &[
     "pendulum",

@@ -3,18 +3,15 @@
 //! question per numeric slot whose text is HTML without Markdown, grading and its
 //! errors (exit 2, one line).
 
-#[path = "common/decimalize.rs"]
-mod decimalize;
+use crate::common::decimalize;
 use decimalize::{decimalize, new_velocity_labels};
 use std::path::Path;
 use std::process::{Command, Output};
 
 use serde_json::Value;
 
-#[path = "common/latex.rs"]
-mod latex;
-#[path = "common/relayout.rs"]
-mod relayout;
+use crate::common::latex;
+use crate::common::relayout;
 
 fn dynbook(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))
@@ -501,7 +498,7 @@ fn non_blank(s: &str) -> Vec<&str> {
 
 /// Issue 11: every formula is printed in its display form (m_1(a_1 − d_c1)^2 for the
 /// expanded square) and laid out to fit; the display forms are checked against the exact
-/// values in tests/symbolic.rs and tests/exercises.rs. Here each display block and each
+/// values in tests/suite/symbolic.rs and tests/suite/exercises.rs. Here each display block and each
 /// inline formula becomes a placeholder, so the text around them is still compared.
 fn without_math(s: &str) -> String {
     let mut out = String::new();
@@ -660,7 +657,7 @@ fn sheets_and_keys_keep_their_snapshot_content() {
         let (got, want) = (without_math(&got), without_math(&want));
         let (got, mut want) = (non_blank(&got), non_blank(&want));
         // Issue 12: the structure answers' one-paragraph summary "(Q1) … (Q2) … (Q3) …" is
-        // now worked in steps (tested in tests/exercises.rs); the entries of M stay.
+        // now worked in steps (tested in tests/suite/exercises.rs); the entries of M stay.
         want.retain(|l| !l.starts_with("(Q1) "));
         // Every old line is still there, in order; what is new is the checks of each key,
         // the page's verification summary and worked steps added to the solutions.

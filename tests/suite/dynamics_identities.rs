@@ -1,11 +1,9 @@
 //! Identities of the numeric dynamics over random robots (N in 1..=7), each checked against
 //! an independent second computation, and a deliberately wrong term caught in each suite.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
+use crate::common::proptest_config;
 
-#[path = "common/robot_strategies.rs"]
-mod robot_strategies;
+use crate::common::robot_strategies;
 
 use std::collections::BTreeMap;
 

@@ -7,8 +7,7 @@ use std::process::{Command, Output};
 use dynbook::symbolic::{Budget, Expr, Point, SymbolicError, parse, parse_within};
 use proptest::prelude::*;
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
+use crate::common::proptest_config;
 
 fn dynbook(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))

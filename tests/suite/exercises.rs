@@ -2,8 +2,7 @@
 //! against the numeric algorithms and closed forms independently of the generator, and
 //! the grader accepting equivalent rewrites and rejecting perturbations.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
+use crate::common::proptest_config;
 
 use std::collections::BTreeMap;
 

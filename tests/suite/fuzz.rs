@@ -7,8 +7,7 @@
 //! Kept small (a few dozen cases per grammar, in-process where possible) so that the
 //! whole suite takes seconds; `DYNBOOK_PROPTEST_CASES` raises it for a long session.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
+use crate::common::proptest_config;
 
 use std::io::Write;
 use std::process::{Command, Stdio};

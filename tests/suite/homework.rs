@@ -1,10 +1,8 @@
 //! The homework generators: every item derives for random physically valid instances,
 //! its checks are able to fail, and its LaTeX compiles.
 
-#[path = "common/latex.rs"]
-mod latex;
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
+use crate::common::latex;
+use crate::common::proptest_config;
 
 use std::path::Path;
 

@@ -2,11 +2,9 @@
 //! random points for random robots, reproduces the course notes' closed forms, and a
 //! corrupted formula is caught by its checks.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
+use crate::common::proptest_config;
 
-#[path = "common/derive_strategies.rs"]
-mod derive_strategies;
+use crate::common::derive_strategies;
 
 use std::collections::BTreeMap;
 

@@ -1,11 +1,9 @@
 //! Focused tests written to kill the survivors of mutation testing (`scripts/mutants`) in
-//! `src/dynamics/` that the identity suite (`tests/dynamics_identities.rs`) does not reach:
+//! `src/dynamics/` that the identity suite (`tests/suite/dynamics_identities.rs`) does not reach:
 //! the non-conservative forces, checked against independent computations.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
-#[path = "common/robot_strategies.rs"]
-mod robot_strategies;
+use crate::common::proptest_config;
+use crate::common::robot_strategies;
 
 use dynbook::dynamics::{
     Data, NumericModel, NumericTip, chain_values, forward_kinematics, friction_force, tip_force,

@@ -7,8 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-#[path = "common/workbook.rs"]
-mod workbook;
+use crate::common::workbook;
 
 fn dynbook(dir: &Path, args: &[&str]) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_dynbook"))

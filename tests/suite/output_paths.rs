@@ -8,8 +8,7 @@
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-#[path = "common/workbook.rs"]
-mod workbook;
+use crate::common::workbook;
 
 fn bin() -> Command {
     let mut c = Command::new(env!("CARGO_BIN_EXE_dynbook"));

@@ -18,7 +18,7 @@ fn ok(o: std::process::Output) -> String {
     String::from_utf8(o.stdout).unwrap()
 }
 
-const PR: &str = include_str!("../robots/pr.toml");
+const PR: &str = include_str!("../../robots/pr.toml");
 
 /// LaTeX commands that read or write files, run programs or define macros.
 const DANGEROUS: &[&str] = &[

@@ -11,13 +11,11 @@
 //! the new page in the same order (step numbers aside), every old check is still shown,
 //! and the JSON keeps every old value and check.
 
-#[path = "common/decimalize.rs"]
-mod decimalize;
+use crate::common::decimalize;
 use decimalize::{decimalize, new_velocity_labels};
 use std::process::Command;
 
-#[path = "common/relayout.rs"]
-mod relayout;
+use crate::common::relayout;
 
 fn dynbook(args: &[&str]) -> String {
     let o = Command::new(env!("CARGO_BIN_EXE_dynbook"))
@@ -118,7 +116,7 @@ fn is_subsequence(old: &[String], new: &[String]) -> Result<(), String> {
 
 /// The PR robot file as it was when the snapshots were taken: without the later
 /// `base_rotation` (which only turns the printed vectors into the notes' frame and is
-/// tested term by term in tests/lagrange.rs).
+/// tested term by term in tests/suite/lagrange.rs).
 fn pr_as_snapshotted() -> (tempfile::TempDir, String) {
     let text = std::fs::read_to_string(
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/pr.toml"),

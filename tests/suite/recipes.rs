@@ -1,12 +1,11 @@
 //! The CONTRIBUTING.md recipes, followed once each: a new homework item from a TOML file
 //! alone (an existing generator with other numbers), and a new robot from a robot file
 //! and a book chapter. (The recipe for an exercise kind is followed in
-//! `tests/exercises.rs`.)
+//! `tests/suite/exercises.rs`.)
 
 use std::process::Command;
 
-#[path = "common/workbook.rs"]
-mod workbook;
+use crate::common::workbook;
 
 fn run(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))
@@ -21,7 +20,7 @@ fn run(dir: &std::path::Path, args: &[&str]) -> std::process::Output {
 #[test]
 fn recipe_add_a_homework_item() {
     let tmp = tempfile::tempdir().unwrap();
-    let steiner = include_str!("../homework/steiner.toml");
+    let steiner = include_str!("../../homework/steiner.toml");
     let variant = steiner
         .replace("id = \"steiner\"", "id = \"steiner-heavy\"")
         .replace("Homework 3:", "Homework 3 (variant):");

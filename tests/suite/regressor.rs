@@ -2,14 +2,11 @@
 //! coefficients, random robots give parametrizations that are exact and minimal, and the
 //! checker catches wrong groupings.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
+use crate::common::proptest_config;
 
-#[path = "common/derive_strategies.rs"]
-mod derive_strategies;
+use crate::common::derive_strategies;
 
-#[path = "common/robot_strategies.rs"]
-mod robot_strategies;
+use crate::common::robot_strategies;
 
 use dynbook::lagrange::{DeriveOptions, derive};
 use dynbook::regressor::{Fault, check, parametrize, regressor, torque};
@@ -638,7 +635,7 @@ mod pinocchio_regressor {
     /// Both regressors are exact up to rounding (sums of a few dozen products of numbers
     /// of the size of the largest entry; the URDF's rpy angles are turned into rotations
     /// by both): 1e-12 of the largest entry, the tolerance of the other Pinocchio
-    /// comparisons (tests/robot_model.rs).
+    /// comparisons (tests/suite/robot_model.rs).
     #[test]
     fn standard_regressor_matches_pinocchio() {
         let d = difference(&PINOCCHIO_COLUMN);

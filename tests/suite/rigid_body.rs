@@ -4,11 +4,7 @@
 //! valid inputs, and each with a deliberately wrong formula that the same
 //! comparison must reject.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
-
-#[path = "common/rigid_strategies.rs"]
-mod rigid_strategies;
+use crate::common::rigid_strategies;
 
 use dynbook::rigid_body::{
     Axis, Body, InertiaError, Primitive, RigidBodyError, cuboid_inertia, euler_from_inertia,

@@ -1,11 +1,7 @@
 //! Robot files: the course notes' closed forms (pendulum, PR robot), every shipped robot,
 //! validation errors, and URDF import against Pinocchio reference values.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
-
-#[path = "common/robot_strategies.rs"]
-mod robot_strategies;
+use crate::common::proptest_config;
 
 use std::collections::BTreeMap;
 

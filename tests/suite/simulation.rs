@@ -3,10 +3,8 @@
 //! CSV and plots. Reference models are the closed-form pendulum and planar RR arm of the
 //! course notes (`dynbook::sim::analytic`), themselves checked against finite differences.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
-#[path = "common/robot_strategies.rs"]
-mod robot_strategies;
+use crate::common::proptest_config;
+use crate::common::robot_strategies;
 
 use dynbook::sim::analytic::{Pendulum, PlanarRR};
 use dynbook::sim::plot::{Chart, Curve, render_svg};

@@ -1,9 +1,7 @@
 //! Tests of the exact symbolic algebra (`dynbook::symbolic`).
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
-#[path = "common/symbolic_strategies.rs"]
-mod symbolic_strategies;
+use crate::common::proptest_config;
+use crate::common::symbolic_strategies;
 
 use dynbook::symbolic::{
     Expr, ExprMatrix, PiMultiple, Point, Symbol, eval_matrix, is_skew_symmetric, is_symmetric,
@@ -792,8 +790,7 @@ fn rounding_check_catches_a_wrong_rounding() {
 // ---------------------------------------------------------------------------
 // Display simplification (issue 11): a short form, checked to equal the value.
 
-#[path = "common/derive_strategies.rs"]
-mod derive_strategies;
+use crate::common::derive_strategies;
 
 /// `cos`, `sin` of the sum of the joints in `set` times a random rational, summed:
 /// values whose short form uses angle sums of any joint set and their products.
