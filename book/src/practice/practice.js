@@ -12,7 +12,7 @@
 //   primary := number | symbol | ('sin' | 'cos') '(' angle ')' | '(' expr ')'
 //   angle   := sum of k*q_i (k integer, |k| <= 64) and r*pi, r a multiple of 1/2
 //
-// Test hook (used by tests/practice.rs): a location hash `#dynbook-test=<JSON>` with
+// Test hook (used by tests/suite/practice.rs): a location hash `#dynbook-test=<JSON>` with
 // a list of {slot, values: [[text]]} types each answer into the slot's boxes, fires
 // `input` events and writes the verdicts and check times into <pre id="dynbook-test-results">.
 (function () {
