@@ -44,7 +44,10 @@ fn every_robot_renders_in_every_format_and_the_latex_compiles() {
     let dir = tempfile::tempdir().unwrap();
     for name in ROBOTS {
         let path = robot(name);
-        let md = dynbook(&["derive", &path]);
+        // The numeric verification at the default 5 random points runs once per robot (the
+        // JSON call below); the Markdown and LaTeX calls render the same derivation and check
+        // at one point, which is enough to render the check table.
+        let md = dynbook(&["derive", &path, "--points", "1"]);
         assert!(md.status.success(), "{name}: {}", err(&md));
         let text = String::from_utf8(md.stdout).unwrap();
         assert!(text.starts_with("# Dynamic model"), "{name}");
@@ -80,6 +83,8 @@ fn every_robot_renders_in_every_format_and_the_latex_compiles() {
             &path,
             "--format",
             "tex",
+            "--points",
+            "1",
             "--out",
             tex.to_str().unwrap(),
         ]);
