@@ -4,10 +4,8 @@
 //! form computed afresh and with the value itself (parse-back); a deliberately wrong
 //! memo, keyed by the number of terms instead of the value, is caught by it.
 
-#[path = "common/proptest_config.rs"]
-mod proptest_config;
-#[path = "common/symbolic_strategies.rs"]
-mod symbolic_strategies;
+use crate::common::proptest_config;
+use crate::common::symbolic_strategies;
 
 use std::collections::HashMap;
 
