@@ -1264,37 +1264,32 @@ impl Expr {
 // ---------------------------------------------------------------------------
 // Values in a basis of absolute angles
 
-/// A complex rational `re + i·im`.
-type Complex = (BigRational, BigRational);
-
-fn cmul(a: &Complex, b: &Complex) -> Complex {
-    (&a.0 * &b.0 - &a.1 * &b.1, &a.0 * &b.1 + &a.1 * &b.0)
-}
-
-/// The trigonometric factors of one block, `Π cos^a φ_j sin^b φ_j`, as a sum of
-/// exponentials `Σ c_k e^{i k·φ}` (`cos x = (e^{ix} + e^{−ix})/2`,
-/// `sin x = (e^{ix} − e^{−ix})/(2i)`), keyed by the harmonic `k` over the block's joints.
-fn exponentials(factors: &[(u32, bool, u32)]) -> BTreeMap<Vec<(u32, i64)>, Complex> {
-    let half = BigRational::new(1.into(), 2.into());
-    let mut acc: BTreeMap<Vec<(u32, i64)>, Complex> = BTreeMap::new();
-    acc.insert(Vec::new(), (BigRational::one(), BigRational::zero()));
+/// The trigonometric factors of one block, `Π cos^a φ_j sin^b φ_j` of total degree
+/// `d`, as a sum of exponentials `2^(−d) Σ (re_k + i im_k) e^{i k·φ}` with integer
+/// weights (`cos x = (e^{ix} + e^{−ix})/2`, `sin x = (−i e^{ix} + i e^{−ix})/2`), keyed
+/// by the harmonic `k` over the block's joints. `None` past degree 60, where the
+/// weights (binomial coefficients) could leave `i64`.
+fn exponentials(
+    factors: &[(u32, bool, u32)],
+) -> Option<(u32, BTreeMap<Vec<(u32, i64)>, (i64, i64)>)> {
+    let degree: u32 = factors.iter().map(|&(_, _, e)| e).sum();
+    if degree > 60 {
+        return None;
+    }
+    let mut acc: BTreeMap<Vec<(u32, i64)>, (i64, i64)> = BTreeMap::new();
+    acc.insert(Vec::new(), (1, 0));
     for &(j, is_sin, e) in factors {
-        // e^{+iφ} and e^{−iφ} weights of cos (½, ½) and sin (−i/2, +i/2).
-        let (plus, minus): (Complex, Complex) = if is_sin {
-            (
-                (BigRational::zero(), -half.clone()),
-                (BigRational::zero(), half.clone()),
-            )
-        } else {
-            (
-                (half.clone(), BigRational::zero()),
-                (half.clone(), BigRational::zero()),
-            )
-        };
         for _ in 0..e {
-            let mut next: BTreeMap<Vec<(u32, i64)>, Complex> = BTreeMap::new();
-            for (k, c) in &acc {
-                for (step, w) in [(1i64, &plus), (-1, &minus)] {
+            let mut next: BTreeMap<Vec<(u32, i64)>, (i64, i64)> = BTreeMap::new();
+            for (k, &(re, im)) in &acc {
+                for step in [1i64, -1] {
+                    // Times 1 (cos, both exponentials) or −i·step (sin: −i for e^{+ix},
+                    // +i for e^{−ix}); (re + i im)(−i s) = s·im − i s·re.
+                    let w = if is_sin {
+                        (step * im, -step * re)
+                    } else {
+                        (re, im)
+                    };
                     let mut k2 = k.clone();
                     match k2.iter_mut().find(|(jj, _)| *jj == j) {
                         Some(x) => x.1 += step,
@@ -1302,19 +1297,16 @@ fn exponentials(factors: &[(u32, bool, u32)]) -> BTreeMap<Vec<(u32, i64)>, Compl
                     }
                     k2.retain(|&(_, v)| v != 0);
                     k2.sort_unstable();
-                    let v = cmul(c, w);
-                    let slot = next
-                        .entry(k2)
-                        .or_insert_with(|| (BigRational::zero(), BigRational::zero()));
-                    slot.0 += v.0;
-                    slot.1 += v.1;
+                    let slot = next.entry(k2).or_insert((0, 0));
+                    slot.0 += w.0;
+                    slot.1 += w.1;
                 }
             }
-            next.retain(|_, c| !(c.0.is_zero() && c.1.is_zero()));
+            next.retain(|_, c| *c != (0, 0));
             acc = next;
         }
     }
-    acc
+    Some((degree, acc))
 }
 
 /// A real harmonic of a block: `cos` (false) or `sin` (true) of `k·φ`, with `k` over
@@ -1322,19 +1314,19 @@ fn exponentials(factors: &[(u32, bool, u32)]) -> BTreeMap<Vec<(u32, i64)>, Compl
 type BlockHarmonic = (u32, Vec<(u32, i64)>, bool);
 
 /// The real harmonics of one block's factors: `(coefficient, harmonic)`, `None` for
-/// the constant.
+/// the constant; `None` overall past the degree [`exponentials`] handles.
 fn block_harmonics(
     factors: &[(u32, bool, u32)],
     first: u32,
-) -> Vec<(BigRational, Option<BlockHarmonic>)> {
-    let exps = exponentials(factors);
-    let two = BigRational::from_integer(2.into());
+) -> Option<Vec<(Coeff, Option<BlockHarmonic>)>> {
+    let (degree, exps) = exponentials(factors)?;
+    let den = 1i128 << degree;
     let mut out = Vec::new();
-    for (k, c) in &exps {
+    for (k, &(re, im)) in &exps {
         if k.is_empty() {
             // The constant: a real function's constant exponential is real.
-            if !c.0.is_zero() {
-                out.push((c.0.clone(), None));
+            if re != 0 {
+                out.push((Coeff::from_i128(re as i128, den), None));
             }
             continue;
         }
@@ -1343,14 +1335,20 @@ fn block_harmonics(
         if k[0].1 < 0 {
             continue;
         }
-        if !c.0.is_zero() {
-            out.push((&two * &c.0, Some((first, k.clone(), false))));
+        if re != 0 {
+            out.push((
+                Coeff::from_i128(2 * re as i128, den),
+                Some((first, k.clone(), false)),
+            ));
         }
-        if !c.1.is_zero() {
-            out.push((-(&two * &c.1), Some((first, k.clone(), true))));
+        if im != 0 {
+            out.push((
+                Coeff::from_i128(-2 * im as i128, den),
+                Some((first, k.clone(), true)),
+            ));
         }
     }
-    out
+    Some(out)
 }
 
 /// The display factor of a block harmonic: `cos`/`sin` of a sum of distinct joint
@@ -1387,7 +1385,7 @@ fn harmonic_factor(h: &BlockHarmonic) -> Option<(i64, DFactor)> {
 fn harmonic_terms(e: &Expr) -> Option<Vec<DT>> {
     let bl = super::basis::blocks(e.basis);
     type Key = (Vec<Factor>, Vec<BlockHarmonic>);
-    let mut acc: BTreeMap<Key, BigRational> = BTreeMap::new();
+    let mut acc: BTreeMap<Key, Coeff> = BTreeMap::new();
     for (m, c) in e.iter() {
         let mut rest = Vec::new();
         let mut per_block: BTreeMap<u32, Vec<(u32, bool, u32)>> = BTreeMap::new();
@@ -1404,15 +1402,15 @@ fn harmonic_terms(e: &Expr) -> Option<Vec<DT>> {
                 _ => rest.push(f),
             }
         }
-        let mut partial: Vec<(BigRational, Vec<BlockHarmonic>)> = vec![(c.to_big(), Vec::new())];
+        let mut partial: Vec<(Coeff, Vec<BlockHarmonic>)> = vec![(c.clone(), Vec::new())];
         for (first, fs) in &per_block {
-            let hs = block_harmonics(fs, *first);
+            let hs = block_harmonics(fs, *first)?;
             let mut next = Vec::with_capacity(partial.len() * hs.len());
             for (pc, ph) in &partial {
                 for (hc, h) in &hs {
                     let mut ph = ph.clone();
                     ph.extend(h.clone());
-                    next.push((pc * hc, ph));
+                    next.push((pc.mul(hc), ph));
                 }
             }
             partial = next;
@@ -1421,8 +1419,9 @@ fn harmonic_terms(e: &Expr) -> Option<Vec<DT>> {
             }
         }
         for (pc, ph) in partial {
-            *acc.entry((rest.clone(), ph))
-                .or_insert_with(BigRational::zero) += pc;
+            acc.entry((rest.clone(), ph))
+                .or_insert_with(|| Coeff::int(0))
+                .add_assign(&pc);
         }
         if acc.len() > 8 * MAX_HARMONIC_TERMS {
             return None;
@@ -1434,7 +1433,7 @@ fn harmonic_terms(e: &Expr) -> Option<Vec<DT>> {
             continue;
         }
         let mut f = dfactors_of(&rest);
-        let mut coeff = c;
+        let mut coeff = c.to_big();
         for h in &hs {
             let (sign, x) = harmonic_factor(h)?;
             if sign < 0 {
