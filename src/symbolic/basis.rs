@@ -320,7 +320,7 @@ impl Expr {
                             .expect("angles of joints have rational trigonometric values")
                     });
                     let base = if kind(a) == Kind::Cos { &*c } else { &*s };
-                    p = p * base.pow(f_exp(f));
+                    p *= base.pow(f_exp(f));
                 }
                 products.insert(moved.clone(), p);
             }

@@ -337,9 +337,16 @@ impl Expr {
 
     /// The values of all atoms of the expression at `point`, sorted by atom.
     fn atom_values(&self, point: &Point) -> Result<Vec<(Atom, f64)>, SymbolicError> {
-        let mut atoms: Vec<Atom> = self.iter().flat_map(|(m, _)| m.atoms()).collect();
-        atoms.sort_unstable();
-        atoms.dedup();
+        // The distinct atoms, kept sorted as they are met (a value has few distinct
+        // atoms and many factors: no sort of all factors).
+        let mut atoms: Vec<Atom> = Vec::new();
+        for (m, _) in self.iter() {
+            for a in m.atoms() {
+                if let Err(k) = atoms.binary_search(&a) {
+                    atoms.insert(k, a);
+                }
+            }
+        }
         let bl = basis::blocks(self.basis);
         atoms
             .into_iter()

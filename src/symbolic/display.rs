@@ -1264,23 +1264,24 @@ impl Expr {
 // ---------------------------------------------------------------------------
 // Values in a basis of absolute angles
 
+/// Integer weights `(re, im)` of exponentials keyed by their harmonic.
+type Exponentials = BTreeMap<Vec<(u32, i64)>, (i64, i64)>;
+
 /// The trigonometric factors of one block, `Π cos^a φ_j sin^b φ_j` of total degree
 /// `d`, as a sum of exponentials `2^(−d) Σ (re_k + i im_k) e^{i k·φ}` with integer
 /// weights (`cos x = (e^{ix} + e^{−ix})/2`, `sin x = (−i e^{ix} + i e^{−ix})/2`), keyed
 /// by the harmonic `k` over the block's joints. `None` past degree 60, where the
 /// weights (binomial coefficients) could leave `i64`.
-fn exponentials(
-    factors: &[(u32, bool, u32)],
-) -> Option<(u32, BTreeMap<Vec<(u32, i64)>, (i64, i64)>)> {
+fn exponentials(factors: &[(u32, bool, u32)]) -> Option<(u32, Exponentials)> {
     let degree: u32 = factors.iter().map(|&(_, _, e)| e).sum();
     if degree > 60 {
         return None;
     }
-    let mut acc: BTreeMap<Vec<(u32, i64)>, (i64, i64)> = BTreeMap::new();
+    let mut acc: Exponentials = BTreeMap::new();
     acc.insert(Vec::new(), (1, 0));
     for &(j, is_sin, e) in factors {
         for _ in 0..e {
-            let mut next: BTreeMap<Vec<(u32, i64)>, (i64, i64)> = BTreeMap::new();
+            let mut next: Exponentials = BTreeMap::new();
             for (k, &(re, im)) in &acc {
                 for step in [1i64, -1] {
                     // Times 1 (cos, both exponentials) or −i·step (sin: −i for e^{+ix},
