@@ -66,12 +66,18 @@ impl Expr {
     pub fn round_coefficients(&self, digits: u32) -> Expr {
         // Rounding changes coefficients only: the monomials, their order and the
         // basis stay; coefficients that round to zero are dropped.
-        let mut e = self.clone();
+        // The coefficients rounded are those of the printed form: a value in a block
+        // basis that prints through the joint angles is rounded there.
+        let mut e = match self.in_joint_angles_within(super::print::PRINT_REBASE_LIMIT) {
+            Some(x) => x,
+            None => self.clone(),
+        };
+        let basis = e.basis;
         e.terms.retain_mut(|t| {
             t.coeff = Coeff::from_big(round_significant(&t.coeff.to_big(), digits.max(1)));
             !t.coeff.is_zero()
         });
-        e.relabel(self.basis)
+        e.relabel(basis)
     }
 }
 
