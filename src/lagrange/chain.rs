@@ -121,7 +121,7 @@ pub fn parallel_blocks(model: &Model, res: &Resolver) -> Vec<(u32, u32)> {
         match &model.joints[row].frame {
             JointFrame::Dh(r) => res
                 .angle("alpha", &r.alpha)
-                .is_ok_and(|a| *a.ratio() == num_rational::BigRational::from_integer(0.into())),
+                .is_ok_and(|a| num_traits::Zero::is_zero(a.ratio())),
             _ => false,
         }
     };

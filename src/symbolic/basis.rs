@@ -105,9 +105,7 @@ impl AngleBasis {
             if let Some(&(_, pb)) = v.last()
                 && a <= pb
             {
-                return Err(SymbolicError::JointIndex {
-                    index: u64::from(a),
-                });
+                return Err(SymbolicError::OverlappingBlocks { first: a, last: b });
             }
             v.push((a, b));
         }
@@ -133,11 +131,6 @@ impl AngleBasis {
     /// The blocks `(first, last)` of consecutive joints with absolute angles.
     pub fn blocks(&self) -> Vec<(u32, u32)> {
         blocks(self.id).to_vec()
-    }
-
-    /// The joints whose angles make up φ_j: `start..=j`.
-    pub fn angle_of(&self, j: u32) -> std::ops::RangeInclusive<u32> {
-        start_in(&blocks(self.id), j)..=j
     }
 
     pub(crate) fn id(&self) -> BasisId {
@@ -342,11 +335,7 @@ impl Expr {
         angles: &[(u32, i64)],
         offset: &PiMultiple,
     ) -> Result<(Expr, Expr), SymbolicError> {
-        let unbounded = super::Budget {
-            max_terms: u64::MAX / 128,
-            max_exponent: u64::MAX / 2,
-            max_coeff_bits: u64::MAX / 2,
-        };
+        let unbounded = super::Budget::unbounded();
         Expr::trig_sum_in_within(b, angles, offset, &Meter::new(unbounded))
     }
 

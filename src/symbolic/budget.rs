@@ -56,6 +56,17 @@ static EXPONENT: AtomicU64 = AtomicU64::new(0);
 static BITS: AtomicU64 = AtomicU64::new(0);
 
 impl Budget {
+    /// No practical limit (the largest values that cannot overflow the size
+    /// arithmetic): for internal computations whose size is bounded by their inputs
+    /// (angle-sum expansions, parsing back a display form of a value already built).
+    pub(crate) fn unbounded() -> Budget {
+        Budget {
+            max_terms: u64::MAX / 128,
+            max_exponent: u64::MAX / 2,
+            max_coeff_bits: u64::MAX / 2,
+        }
+    }
+
     /// The process-wide budget used by [`super::parse`]: the default unless
     /// [`Budget::install`] set another.
     pub fn current() -> Budget {

@@ -1124,11 +1124,7 @@ pub(super) fn display_with(e: &Expr, rules: &Rules) -> Result<DisplayTree, Displ
     // The check: the printed text normalises back to the value. Parsing cannot
     // exceed the budget that produced `e` by more than the terms of `e` times
     // the expansions of the fitted atoms; a parse failure is a mismatch too.
-    let unbounded = super::Budget {
-        max_terms: u64::MAX / 128,
-        max_exponent: u64::MAX / 2,
-        max_coeff_bits: u64::MAX / 2,
-    };
+    let unbounded = super::Budget::unbounded();
     match super::parse_within(&text, unbounded) {
         Ok(back) if back == *e => Ok(node),
         _ => Err(DisplayError {
@@ -1458,11 +1454,7 @@ fn display_in_blocks(e: &Expr) -> Result<Option<DisplayTree>, DisplayError> {
     }
     let node = DisplayTree(build_top(terms));
     let text = node.to_text();
-    let unbounded = super::Budget {
-        max_terms: u64::MAX / 128,
-        max_exponent: u64::MAX / 2,
-        max_coeff_bits: u64::MAX / 2,
-    };
+    let unbounded = super::Budget::unbounded();
     match super::parse::parse_in_basis(&text, unbounded, e.basis) {
         Ok(back) if back == *e => Ok(Some(node)),
         _ => Err(DisplayError {

@@ -105,6 +105,11 @@ pub enum SymbolicError {
     /// A malformed decimal literal.
     #[error("invalid decimal number {literal:?}")]
     InvalidDecimal { literal: String },
+    /// Blocks of an angle basis that share a joint.
+    #[error(
+        "angle blocks {first}..={last} and one before it share a joint (blocks must be disjoint)"
+    )]
+    OverlappingBlocks { first: u32, last: u32 },
     /// A product whose exponent does not fit the representation.
     #[error("exponent overflow: a power above {limit} is not representable")]
     ExponentOverflow { limit: u32 },

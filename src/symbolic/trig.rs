@@ -132,11 +132,7 @@ impl Expr {
         angles: &[(u32, i64)],
         offset: &PiMultiple,
     ) -> Result<(Expr, Expr), SymbolicError> {
-        let unbounded = Budget {
-            max_terms: u64::MAX / 128,
-            max_exponent: u64::MAX / 2,
-            max_coeff_bits: u64::MAX / 2,
-        };
+        let unbounded = Budget::unbounded();
         Expr::trig_sum_within(angles, offset, &Meter::new(unbounded))
     }
 

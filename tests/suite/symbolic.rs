@@ -1231,8 +1231,12 @@ fn basis_keeps_angle_sums_short() {
     let y = &x * &expr_of("m2*l1");
     assert_eq!(y.to_latex(), "m_2 l_1 c_{23456}");
     assert_eq!(parse(&y.to_text()).unwrap(), y);
-    assert!(
-        AngleBasis::with_blocks(&[(1, 3), (3, 4)]).is_err(),
-        "overlapping blocks"
+    assert_eq!(b.blocks(), vec![(1, 6)]);
+    assert_eq!(
+        AngleBasis::with_blocks(&[(2, 2), (1, 1)]).unwrap(),
+        AngleBasis::joint_angles(),
+        "blocks of one joint change nothing"
     );
+    let overlap = AngleBasis::with_blocks(&[(1, 3), (3, 4)]).unwrap_err();
+    assert!(overlap.to_string().contains("share a joint"), "{overlap}");
 }
