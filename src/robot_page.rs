@@ -297,19 +297,16 @@ fn tex(e: &Expr) -> String {
 }
 
 fn tex_unmemoized(e: &Expr) -> String {
+    // Past MAX_PRINT bytes the page shows a placeholder: the printer stops there.
     let t = JOINT_NAMES.with(|n| {
         let n = n.borrow();
         match STYLE.with(|s| s.get()) {
-            Coefficients::Exact if n.iter().all(Option::is_none) => e.to_latex(),
-            Coefficients::Exact => e.to_latex_named(&n),
-            style => e.to_latex_styled(&n, style),
+            Coefficients::Exact if n.iter().all(Option::is_none) => e.to_latex_within(MAX_PRINT),
+            Coefficients::Exact => e.to_latex_named_within(&n, MAX_PRINT),
+            style => e.to_latex_styled_within(&n, style, MAX_PRINT),
         }
     });
-    if t.len() > MAX_PRINT {
-        tex::too_long(e.n_terms())
-    } else {
-        t
-    }
+    t.unwrap_or_else(|| tex::too_long(e.n_terms()))
 }
 
 /// A matrix of expressions as a `pmatrix`.

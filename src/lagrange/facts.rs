@@ -280,6 +280,13 @@ pub fn couplings(d: &SymbolicData, values: &BTreeMap<String, f64>) -> Vec<Coupli
     // answer is given instead.
     let small = d.m.iter().map(Expr::n_terms).sum::<usize>() <= MAX_ADJUGATE_TERMS;
     let adj = if small { adjugate(&d.m) } else { None };
+    // Without the adjugate every pair is judged on the same numeric inverses: computed
+    // once, not once per pair.
+    let inverses = if adj.is_none() {
+        numeric_inverses(&d.m, &base)
+    } else {
+        Vec::new()
+    };
     let mut out = Vec::new();
     for i in 0..n {
         for j in (i + 1)..n {
@@ -289,7 +296,7 @@ pub fn couplings(d: &SymbolicData, values: &BTreeMap<String, f64>) -> Vec<Coupli
                     let kind = exact_coupling(d, &e, &base, i, j);
                     (Some(e), kind)
                 }
-                None => (None, numeric_coupling(&d.m, &base, i, j)),
+                None => (None, numeric_coupling(&inverses, i, j)),
             };
             out.push(Coupling {
                 from: i,
@@ -338,23 +345,38 @@ fn exact_coupling(d: &SymbolicData, e: &Expr, base: &Point, i: usize, j: usize) 
     CouplingKind::Varies { joints: dep }
 }
 
-fn numeric_coupling(m: &DMatrix<Expr>, base: &Point, i: usize, j: usize) -> CouplingKind {
-    let points = 20;
-    let mut min_rel = f64::INFINITY;
-    for s in 0..points {
-        let mut p = base.clone();
-        for (k, q) in p.q.iter_mut().enumerate() {
-            // A deterministic spread of configurations over (−π, π].
-            *q = -PI + 2.0 * PI * (((s * 7 + k * 3) % points) as f64 + 0.5) / points as f64;
-        }
-        if let Some(inv) = numeric_inverse(m, &p) {
-            let scale = inv.iter().fold(0.0f64, |s, v| s.max(v.abs()));
-            if scale > 0.0 {
-                min_rel = min_rel.min(inv[(j, i)].abs() / scale);
+/// Configurations at which Q3 is judged numerically when the exact adjugate is too
+/// costly.
+const COUPLING_POINTS: usize = 20;
+
+/// M⁻¹ at [`COUPLING_POINTS`] deterministic configurations spread over (−π, π] (the
+/// other variables at `base`); `None` where M is singular or cannot be evaluated.
+fn numeric_inverses(m: &DMatrix<Expr>, base: &Point) -> Vec<Option<DMatrix<f64>>> {
+    let points = COUPLING_POINTS;
+    (0..points)
+        .map(|s| {
+            let mut p = base.clone();
+            for (k, q) in p.q.iter_mut().enumerate() {
+                *q = -PI + 2.0 * PI * (((s * 7 + k * 3) % points) as f64 + 0.5) / points as f64;
             }
+            numeric_inverse(m, &p)
+        })
+        .collect()
+}
+
+/// The smallest |(M⁻¹)_{ji}| relative to the largest entry of M⁻¹ over `inverses`.
+fn numeric_coupling(inverses: &[Option<DMatrix<f64>>], i: usize, j: usize) -> CouplingKind {
+    let mut min_rel = f64::INFINITY;
+    for inv in inverses.iter().flatten() {
+        let scale = inv.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+        if scale > 0.0 {
+            min_rel = min_rel.min(inv[(j, i)].abs() / scale);
         }
     }
-    CouplingKind::Numeric { points, min_rel }
+    CouplingKind::Numeric {
+        points: inverses.len(),
+        min_rel,
+    }
 }
 
 /// Where an entry of M (or its magnitude) is largest and smallest over the joints it

@@ -17,7 +17,7 @@ use std::sync::OnceLock;
 use serde::Serialize;
 use tera::{Context, Tera};
 
-use super::{Block, Check, CheckId, Outcome, Page, Prose, tex};
+use super::{Block, Check, CheckId, Display, Outcome, Page, Prose, tex};
 
 /// An output format for pages.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,6 +41,15 @@ impl Format {
         match self {
             Format::Md => p.to_markdown(),
             Format::Tex => p.to_tex(),
+        }
+    }
+
+    /// Display math: in Markdown the body between the template's `$$` lines, in LaTeX the
+    /// whole display with its delimiters (see [`tex::display_block`]).
+    fn display(self, d: &Display) -> String {
+        match self {
+            Format::Md => tex::display(d),
+            Format::Tex => tex::display_block(d),
         }
     }
 
@@ -250,7 +259,7 @@ fn view(page: &Page, format: Format, standalone: bool) -> Result<PageView, Rende
                     text: format.prose(text),
                 },
                 Block::Math { math } => BlockView::Math {
-                    math: tex::display(math),
+                    math: format.display(math),
                 },
                 Block::Table { table } => BlockView::Table {
                     header: table.header.iter().map(|p| format.cell(p)).collect(),
@@ -266,7 +275,7 @@ fn view(page: &Page, format: Format, standalone: bool) -> Result<PageView, Rende
                     let checks = resolve(&step.checks, &mut shown, &mut max_rel)?;
                     let sv = StepView {
                         number,
-                        math: tex::display(&step.math),
+                        math: format.display(&step.math),
                         why: format.prose(&step.why),
                         checks,
                     };
@@ -281,7 +290,7 @@ fn view(page: &Page, format: Format, standalone: bool) -> Result<PageView, Rende
                 }
                 Block::Answer { slot } => BlockView::Answer {
                     label: format.prose(&slot.label),
-                    solution: slot.solution.as_ref().map(tex::display),
+                    solution: slot.solution.as_ref().map(|d| format.display(d)),
                 },
                 Block::List { items } => BlockView::List {
                     items: items.iter().map(|p| format.prose(p)).collect(),

@@ -125,7 +125,8 @@ pub fn too_long(terms: usize) -> String {
 }
 
 /// The LaTeX of display math, laid out to fit the column first
-/// ([`super::layout::fit`]): a line as it is, aligned rows as an `aligned` block.
+/// ([`super::layout::fit`]): a line as it is, aligned rows as an `aligned` block. This is
+/// the body of a display whose delimiters the caller writes (`$$ .. $$` in Markdown).
 pub fn display(d: &Display) -> String {
     let d = super::layout::fit(d);
     match d.rows.as_slice() {
@@ -133,6 +134,22 @@ pub fn display(d: &Display) -> String {
         rows => format!(
             "\\begin{{aligned}} {} \\end{{aligned}}",
             rows.join(" \\\\ ")
+        ),
+    }
+}
+
+/// Display math for a LaTeX document, with its delimiters, laid out like [`display`]: a
+/// line as `\[ .. \]`, aligned rows as an `align*` environment. An `aligned` block
+/// inside `\[ .. \]` is one box that TeX cannot break, so an entry taller than the
+/// page would run off its bottom; `align*` may break between rows (the preamble says
+/// `\allowdisplaybreaks`).
+pub fn display_block(d: &Display) -> String {
+    let d = super::layout::fit(d);
+    match d.rows.as_slice() {
+        [one] if !d.aligned => format!("\\[\n{one}\n\\]"),
+        rows => format!(
+            "\\begin{{align*}}\n{}\n\\end{{align*}}",
+            rows.join(" \\\\\n")
         ),
     }
 }

@@ -84,49 +84,38 @@ impl Point {
         let angle = || -> Result<f64, SymbolicError> {
             let mut sum = 0.0;
             for j in start_in(blocks, i as u32)..=i as u32 {
-                sum += self.q.get((j as usize).wrapping_sub(1)).copied().ok_or(
-                    SymbolicError::MissingValue {
+                sum += self
+                    .q
+                    .get((j as usize).wrapping_sub(1))
+                    .copied()
+                    .ok_or_else(|| SymbolicError::MissingValue {
                         symbol: Symbol::Q(j).to_string(),
-                    },
-                )?;
+                    })?;
             }
             Ok(sum)
         };
-        let get = |v: &[f64], s: Symbol| {
-            v.get(i.wrapping_sub(1))
-                .copied()
-                .ok_or(SymbolicError::MissingValue {
-                    symbol: s.to_string(),
-                })
+        let get = |v: &[f64]| v.get(i.wrapping_sub(1)).copied();
+        // The symbol (a `String` for a parameter) is built only for an error message.
+        let missing = || SymbolicError::MissingValue {
+            symbol: symbol_of(a).to_string(),
         };
-        let (v, sym) = match kind(a) {
-            Kind::Param => {
-                let name = atom::param_name(a);
-                let s = Symbol::Param(name.to_string());
-                (
-                    self.params
-                        .get(&*name)
-                        .copied()
-                        .ok_or(SymbolicError::MissingValue {
-                            symbol: s.to_string(),
-                        })?,
-                    s,
-                )
-            }
-            Kind::Q => (get(&self.q, Symbol::Q(i as u32))?, Symbol::Q(i as u32)),
-            Kind::Cos => (angle()?.cos(), Symbol::Q(i as u32)),
-            Kind::Sin => (angle()?.sin(), Symbol::Q(i as u32)),
-            Kind::Qd => (get(&self.qd, Symbol::Qd(i as u32))?, Symbol::Qd(i as u32)),
-            Kind::Qdd => (
-                get(&self.qdd, Symbol::Qdd(i as u32))?,
-                Symbol::Qdd(i as u32),
-            ),
+        let v = match kind(a) {
+            Kind::Param => self
+                .params
+                .get(&*atom::param_name(a))
+                .copied()
+                .ok_or_else(missing)?,
+            Kind::Q => get(&self.q).ok_or_else(missing)?,
+            Kind::Cos => angle()?.cos(),
+            Kind::Sin => angle()?.sin(),
+            Kind::Qd => get(&self.qd).ok_or_else(missing)?,
+            Kind::Qdd => get(&self.qdd).ok_or_else(missing)?,
         };
         if v.is_finite() {
             Ok(v)
         } else {
             Err(SymbolicError::NonFinite {
-                symbol: sym.to_string(),
+                symbol: symbol_of(a).to_string(),
             })
         }
     }

@@ -1119,7 +1119,16 @@ impl DisplayTree {
 
 /// The display tree of `e` with the given rules, checked against `e`.
 pub(super) fn display_with(e: &Expr, rules: &Rules) -> Result<DisplayTree, DisplayError> {
-    let node = DisplayTree(lead_positive(build_top(fitted_terms(e, rules)), rules));
+    checked(unchecked_display(e, rules), e)
+}
+
+/// The display tree of `e` with the given rules, not yet checked ([`checked`]).
+fn unchecked_display(e: &Expr, rules: &Rules) -> DisplayTree {
+    DisplayTree(lead_positive(build_top(fitted_terms(e, rules)), rules))
+}
+
+/// `node` if its printed text normalises back to `e`, else the mismatch as an error.
+fn checked(node: DisplayTree, e: &Expr) -> Result<DisplayTree, DisplayError> {
     let text = node.to_text();
     // The check: the printed text normalises back to the value. Parsing cannot
     // exceed the budget that produced `e` by more than the terms of `e` times
@@ -1190,6 +1199,54 @@ impl DisplayTree {
     #[doc(hidden)]
     pub fn memo_len() -> Option<usize> {
         MEMO.with(|m| m.borrow().as_ref().map(HashMap::len))
+    }
+}
+
+/// What printing `e` in `syn` gives (the checked display form where
+/// [`Expr::display_bounded`] gives one, else the plain form), or `None` as soon as that
+/// text is known to be longer than `max_len` bytes. A display form that is too long is
+/// not checked: it is never printed.
+pub(super) fn print_within<S: Syntax>(e: &Expr, syn: &S, max_len: usize) -> Option<String> {
+    let plain = || super::print::render_plain_within(syn, e, max_len);
+    let fits = |s: String| (s.len() <= max_len).then_some(s);
+    if e.basis != 0 && e.has_block_atoms() {
+        return match e.in_joint_angles_within(PRINT_REBASE_LIMIT) {
+            Some(x) if x.n_terms() <= MAX_TERMS => print_within(&x, syn, max_len),
+            _ => match unchecked_in_blocks(e) {
+                None => plain(),
+                Some(node) => {
+                    let s = fits(node.print_with(syn))?;
+                    match checked_in_blocks(node, e) {
+                        Ok(_) => Some(s),
+                        Err(_) => plain(),
+                    }
+                }
+            },
+        };
+    }
+    if e.n_terms() > MAX_TERMS {
+        return plain();
+    }
+    if e.basis != 0 {
+        return print_within(&e.clone().relabel(0), syn, max_len);
+    }
+    match MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(e).cloned())) {
+        Some(Ok(t)) => fits(t.print_with(syn)),
+        Some(Err(_)) => plain(),
+        None => {
+            let node = unchecked_display(e, &TRUE_RULES);
+            let s = fits(node.print_with(syn))?;
+            let r = checked(node, e);
+            MEMO.with(|m| {
+                if let Some(m) = m.borrow_mut().as_mut() {
+                    m.insert(e.clone(), r.clone());
+                }
+            });
+            match r {
+                Ok(_) => Some(s),
+                Err(_) => plain(),
+            }
+        }
     }
 }
 
@@ -1446,17 +1503,28 @@ fn harmonic_terms(e: &Expr) -> Option<Vec<DT>> {
 /// The display of a value in a basis of absolute angles ([`harmonic_terms`]), checked
 /// by parsing the printed text back in the same basis.
 fn display_in_blocks(e: &Expr) -> Result<Option<DisplayTree>, DisplayError> {
-    let Some(terms) = harmonic_terms(e) else {
-        return Ok(None);
-    };
-    if terms.len() > MAX_HARMONIC_TERMS {
-        return Ok(None);
+    match unchecked_in_blocks(e) {
+        Some(node) => checked_in_blocks(node, e).map(Some),
+        None => Ok(None),
     }
-    let node = DisplayTree(build_top(terms));
+}
+
+/// The display tree of [`display_in_blocks`] before its check; `None` when the value
+/// has too many display terms (it prints in the plain form).
+fn unchecked_in_blocks(e: &Expr) -> Option<DisplayTree> {
+    let terms = harmonic_terms(e)?;
+    if terms.len() > MAX_HARMONIC_TERMS {
+        return None;
+    }
+    Some(DisplayTree(build_top(terms)))
+}
+
+/// `node` if its printed text parses back to `e` in `e`'s basis, else the mismatch.
+fn checked_in_blocks(node: DisplayTree, e: &Expr) -> Result<DisplayTree, DisplayError> {
     let text = node.to_text();
     let unbounded = super::Budget::unbounded();
     match super::parse::parse_in_basis(&text, unbounded, e.basis) {
-        Ok(back) if back == *e => Ok(Some(node)),
+        Ok(back) if back == *e => Ok(node),
         _ => Err(DisplayError {
             display: text,
             value: e.to_text(),

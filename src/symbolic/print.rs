@@ -592,6 +592,15 @@ fn term_str<S: Syntax>(syn: &S, t: &DTerm) -> String {
 
 /// Joins signed pieces: `a - b + c`, with a leading `-` when the first is negative.
 fn join_signed(pieces: impl IntoIterator<Item = (bool, String)>) -> String {
+    join_signed_within(pieces, usize::MAX).unwrap_or_default()
+}
+
+/// [`join_signed`], giving up (`None`) as soon as the text is longer than `max_len`
+/// bytes: the pieces after that point are never formatted.
+fn join_signed_within(
+    pieces: impl IntoIterator<Item = (bool, String)>,
+    max_len: usize,
+) -> Option<String> {
     let mut out = String::new();
     for (k, (neg, s)) in pieces.into_iter().enumerate() {
         match (k, neg) {
@@ -601,8 +610,11 @@ fn join_signed(pieces: impl IntoIterator<Item = (bool, String)>) -> String {
             (_, false) => out.push_str(" + "),
         }
         out.push_str(&s);
+        if out.len() > max_len {
+            return None;
+        }
     }
-    if out.is_empty() { "0".to_string() } else { out }
+    Some(if out.is_empty() { "0".to_string() } else { out })
 }
 
 fn sum_str<S: Syntax>(syn: &S, terms: &[DTerm], flip: bool) -> String {
@@ -614,27 +626,40 @@ fn sum_str<S: Syntax>(syn: &S, terms: &[DTerm], flip: bool) -> String {
 }
 
 fn render<S: Syntax>(syn: &S, groups: &[DGroup]) -> String {
-    join_signed(groups.iter().map(|g| {
-        if g.key.is_empty() {
-            let t = &g.terms[0];
-            (t.coeff.is_negative(), term_str(syn, t))
-        } else {
-            let neg = g.terms.iter().all(|t| t.coeff.is_negative());
-            (
-                neg,
-                syn.group(factors_str(syn, &g.key), sum_str(syn, &g.terms, neg)),
-            )
-        }
-    }))
+    render_within(syn, groups, usize::MAX).unwrap_or_default()
+}
+
+/// [`render`], or `None` once the text is longer than `max_len` bytes.
+fn render_within<S: Syntax>(syn: &S, groups: &[DGroup], max_len: usize) -> Option<String> {
+    join_signed_within(
+        groups.iter().map(|g| {
+            if g.key.is_empty() {
+                let t = &g.terms[0];
+                (t.coeff.is_negative(), term_str(syn, t))
+            } else {
+                let neg = g.terms.iter().all(|t| t.coeff.is_negative());
+                (
+                    neg,
+                    syn.group(factors_str(syn, &g.key), sum_str(syn, &g.terms, neg)),
+                )
+            }
+        }),
+        max_len,
+    )
 }
 
 fn display_groups(e: &Expr) -> Vec<DGroup> {
+    collect(plain_terms(e))
+}
+
+/// The terms of the plain form, before they are collected into groups.
+fn plain_terms(e: &Expr) -> Vec<DTerm> {
     if e.basis != 0 {
         // Recombination reads sums off products of single-joint atoms; the atoms of
         // absolute angles are printed as they are.
-        return collect(display_terms(e));
+        return display_terms(e);
     }
-    collect(recombine(display_terms(e)))
+    recombine(display_terms(e))
 }
 
 /// Values in a basis of absolute angles print through the default basis when that
@@ -656,6 +681,18 @@ fn printable(e: &Expr) -> std::borrow::Cow<'_, Expr> {
 /// The plain display form (no display pass) of `e` in `syn`.
 pub(super) fn render_plain<S: Syntax>(syn: &S, e: &Expr) -> String {
     render(syn, &display_groups(&printable(e)))
+}
+
+/// [`render_plain`], or `None` once the text is longer than `max_len` bytes.
+pub(super) fn render_plain_within<S: Syntax>(syn: &S, e: &Expr, max_len: usize) -> Option<String> {
+    let terms = plain_terms(&printable(e));
+    // Collecting does not merge terms: each prints as at least one character, and
+    // any two are separated by ` + ` or ` - `, so the text has at least 4n − 3 bytes
+    // (a value of thousands of terms is known to be too long without collecting it).
+    if terms.len().saturating_mul(4).saturating_sub(3) > max_len {
+        return None;
+    }
+    render_within(syn, &collect(terms), max_len)
 }
 
 impl Expr {
@@ -699,6 +736,23 @@ impl Expr {
             Ok(Some(t)) => t.to_latex(),
             _ => render(&Latex, &display_groups(&e)),
         }
+    }
+
+    /// [`Expr::to_latex`], or `None` when that text is longer than `max_len` bytes,
+    /// found out without printing all of it; then no display form is checked either,
+    /// since none is printed (a page shows a placeholder for such a value).
+    pub fn to_latex_within(&self, max_len: usize) -> Option<String> {
+        super::display::print_within(&printable(self), &Latex, max_len)
+    }
+
+    /// [`Expr::to_latex_named`], or `None` when that text is longer than `max_len`
+    /// bytes (see [`Expr::to_latex_within`]).
+    pub fn to_latex_named_within(
+        &self,
+        names: &[Option<String>],
+        max_len: usize,
+    ) -> Option<String> {
+        super::display::print_within(&printable(self), &NamedLatex { names }, max_len)
     }
 }
 

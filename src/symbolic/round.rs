@@ -205,6 +205,23 @@ impl Expr {
         }
     }
 
+    /// [`Expr::to_latex_styled`], or `None` when that text is longer than `max_len`
+    /// bytes, found out without printing all of it (and then without checking a display
+    /// form that is not printed).
+    pub fn to_latex_styled_within(
+        &self,
+        names: &[Option<String>],
+        style: Coefficients,
+        max_len: usize,
+    ) -> Option<String> {
+        let named = super::print::NamedLatex { names };
+        let syn = Styled {
+            inner: &named,
+            style,
+        };
+        super::display::print_within(self, &syn, max_len)
+    }
+
     /// The display form in the plain-text syntax as [`Expr::to_display_text`], with the
     /// coefficients in the number style `style` (never marked): with `Decimal` it
     /// parses back to the value with every coefficient of the display form rounded.

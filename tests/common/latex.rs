@@ -26,13 +26,21 @@ pub fn have_pdflatex() -> bool {
     );
 }
 
-/// The overfull `\hbox`es of a pdflatex log wider than [`OVERFULL_PT`]: (points, the
-/// log's line with the source line numbers).
+/// The overfull boxes of a pdflatex log larger than [`OVERFULL_PT`]: (points, the log's
+/// line). An `\hbox` too wide is a line sticking into the margin; a `\vbox` too high is a
+/// page whose material runs off its bottom (a display taller than the page that TeX
+/// could not break), which is lost on paper just the same.
 pub fn overfull(log: &str) -> Vec<(f64, String)> {
     log.lines()
         .filter_map(|l| {
-            let rest = l.strip_prefix("Overfull \\hbox (")?;
-            let pt: f64 = rest.split("pt too wide").next()?.parse().ok()?;
+            let pt = if let Some(rest) = l.strip_prefix("Overfull \\hbox (") {
+                rest.split("pt too wide").next()?
+            } else {
+                l.strip_prefix("Overfull \\vbox (")?
+                    .split("pt too high")
+                    .next()?
+            };
+            let pt: f64 = pt.parse().ok()?;
             (pt > OVERFULL_PT).then(|| (pt, l.to_owned()))
         })
         .collect()
@@ -57,7 +65,7 @@ pub fn compile_and_check(dir: &Path, file: &str) {
     let bad = overfull(&log);
     assert!(
         bad.is_empty(),
-        "{file}: {} line(s) wider than the text block by more than {OVERFULL_PT} pt: {:?}",
+        "{file}: {} box(es) outside the text block by more than {OVERFULL_PT} pt: {:?}",
         bad.len(),
         bad
     );

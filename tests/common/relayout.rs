@@ -7,7 +7,7 @@
 use dynbook::page::{Display, tex};
 
 /// One old display formula, joined back if the old `equation` had broken it.
-fn relayout_formula(line: &str) -> String {
+fn relayout_formula(line: &str, tex_document: bool) -> String {
     let joined = match line
         .strip_prefix("\\begin{aligned} ")
         .and_then(|l| l.strip_suffix(" \\end{aligned}"))
@@ -17,11 +17,28 @@ fn relayout_formula(line: &str) -> String {
             .replace(" \\\\ & \\quad ", " "),
         _ => line.to_owned(),
     };
+    // Rows the old page had already aligned: in a LaTeX document the same rows as an
+    // `align*` display (even a single row).
+    let old_rows = joined
+        .strip_prefix("\\begin{aligned} ")
+        .and_then(|l| l.strip_suffix(" \\end{aligned}"));
+    if let (true, Some(body)) = (tex_document, old_rows) {
+        let rows = body.split(" \\\\ ").map(str::to_owned).collect();
+        return tex::display_block(&Display::aligned(rows));
+    }
     if joined.contains("\\\\") && joined.starts_with("\\begin{aligned}") {
         return line.to_owned();
     }
-    tex::display(&Display::line(joined))
+    if tex_document {
+        tex::display_block(&Display::line(joined))
+    } else {
+        tex::display(&Display::line(joined))
+    }
 }
+
+/// The two lines that let tall aligned displays break across pages, added to the
+/// LaTeX preamble after `amsmath`.
+const PREAMBLE_BREAKS: &str = "% Tall aligned displays (long M(q) entries) may break across pages between their rows.\n\\allowdisplaybreaks\n";
 
 /// The two lines issue 11 added to the LaTeX preamble, after `\\date{}`.
 const PREAMBLE_ADDED: &str = "% Long inline formulas in prose: let TeX stretch a line rather than push it into the margin.\n\\setlength{\\emergencystretch}{3em}\n";
@@ -36,11 +53,15 @@ pub fn relayout(old: &str) -> String {
         match (text.trim(), math.as_mut()) {
             ("$$" | "\\[", None) => {
                 math = Some(Vec::new());
-                out.push_str(line);
+                // In LaTeX, `tex::display` writes the delimiters itself (`\[ .. \]` or
+                // `align*`), so the old `\[` line is replaced with the formula.
+                if text.trim() == "$$" {
+                    out.push_str(line);
+                }
             }
             (close @ ("$$" | "\\]"), Some(lines)) => {
                 if !lines.is_empty() {
-                    let f = relayout_formula(&lines.join(" "));
+                    let f = relayout_formula(&lines.join(" "), close == "\\]");
                     let f = if close == "\\]" {
                         dynbook::page::render::wrap_long_lines(&f, 200)
                     } else {
@@ -50,9 +71,15 @@ pub fn relayout(old: &str) -> String {
                     out.push('\n');
                 }
                 math = None;
-                out.push_str(line);
+                if close == "$$" {
+                    out.push_str(line);
+                }
             }
             (_, Some(lines)) => lines.push(text),
+            ("\\usepackage{amsmath,amssymb}", None) => {
+                out.push_str(line);
+                out.push_str(PREAMBLE_BREAKS);
+            }
             ("\\date{}", None) => {
                 out.push_str(line);
                 out.push_str(PREAMBLE_ADDED);

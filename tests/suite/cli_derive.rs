@@ -117,8 +117,31 @@ fn an_overfull_formula_is_caught() {
         .downcast::<String>()
         .map(|s| *s)
         .unwrap_or_default();
-    assert!(message.contains("wider than the text block"), "{message}");
+    assert!(message.contains("outside the text block"), "{message}");
+    // A display taller than the page, set as one unbreakable `aligned` box (as pages were
+    // before they used `align*`), runs off the page bottom: an overfull \vbox.
+    let rows: Vec<String> = (1..=80)
+        .map(|i| format!("x_{{{i}}} &= a_{{{i}}}"))
+        .collect();
+    let doc = format!(
+        "\\documentclass[11pt,a4paper]{{article}}\n\\usepackage{{amsmath}}\n\\usepackage[margin=2.5cm]{{geometry}}\n\\begin{{document}}\n\\[ \\begin{{aligned}} {} \\end{{aligned}} \\]\n\\end{{document}}\n",
+        rows.join(" \\\\ ")
+    );
+    std::fs::write(dir.path().join("tall.tex"), doc).unwrap();
+    let caught = std::panic::catch_unwind(|| latex::compile_and_check(dir.path(), "tall.tex"));
+    let message = caught
+        .expect_err("an unbreakable 80-row display must be reported")
+        .downcast::<String>()
+        .map(|s| *s)
+        .unwrap_or_default();
+    assert!(message.contains("vbox"), "{message}");
     assert!(latex::overfull("Overfull \\hbox (4.9pt too wide) in paragraph").is_empty());
+    assert_eq!(
+        latex::overfull("Overfull \\vbox (30.5pt too high) has occurred while \\output is active")
+            [0]
+        .0,
+        30.5
+    );
     assert_eq!(
         latex::overfull("Overfull \\hbox (12.5pt too wide) detected at line 3")[0].0,
         12.5

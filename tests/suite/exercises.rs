@@ -232,6 +232,39 @@ fn a_deliberately_wrong_key_is_caught_by_the_verification() {
     assert!(verify::check_robot(model, verify::Quantity::G, &g, 1).is_err());
 }
 
+/// A key of the wrong shape is refused with a message, whether a row or a column is
+/// missing (a key with all its rows but a short one must not be compared partly).
+#[test]
+fn a_key_of_the_wrong_shape_is_refused() {
+    let s = generate(2, 1, &[Kind::InertiaMatrix]).unwrap();
+    let ex = &s.exercises[0];
+    let model = ex.subject.robot().unwrap();
+    let key = entries(&ex.slots[0]);
+    let mut short_row = key.clone();
+    short_row[1].pop();
+    let mut short_column = key.clone();
+    short_column.iter_mut().for_each(|r| {
+        r.pop();
+    });
+    let mut missing_row = key.clone();
+    missing_row.pop();
+    for bad in [short_row, short_column, missing_row] {
+        let err = verify::check_robot(model, verify::Quantity::M, &bad, 1).unwrap_err();
+        assert!(err.contains("wrong shape"), "{err}");
+    }
+}
+
+/// The printed form of a key entry must parse back to the value itself: a text of
+/// another value, or one that does not parse, is refused.
+#[test]
+fn a_key_text_that_does_not_parse_back_is_refused() {
+    let v = dynbook::symbolic::parse("m2*l1*cos(q2) + 1/2*I_c2zz").unwrap();
+    assert!(verify::roundtrip(&v.to_text(), &v).is_ok());
+    let err = verify::roundtrip("m2*l1*cos(q2) + 1/3*I_c2zz", &v).unwrap_err();
+    assert!(err.contains("does not parse back"), "{err}");
+    assert!(verify::roundtrip("m2*(l1", &v).is_err());
+}
+
 // ------------------------------------------------------------------ grading
 
 fn key_of(seed: u64, kinds: &[Kind]) -> Key {

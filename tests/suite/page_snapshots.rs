@@ -179,7 +179,10 @@ fn pr_robot_page_keeps_its_layout_and_every_check() {
         let (want_layout, want_checks, _) = split_checks(&want);
         let norm = |v: Vec<&str>| -> Vec<String> {
             v.into_iter()
+                // Display delimiter lines carry no content of their own (a reworded
+                // display would let its delimiters match the next display's).
                 .filter(|l| !l.is_empty() && !REWORDED.iter().any(|r| l.contains(r)))
+                .filter(|l| !matches!(*l, "\\begin{align*}" | "\\end{align*}" | "\\[" | "\\]"))
                 .map(without_step_number)
                 .collect()
         };

@@ -1240,3 +1240,163 @@ fn basis_keeps_angle_sums_short() {
     let overlap = AngleBasis::with_blocks(&[(1, 3), (3, 4)]).unwrap_err();
     assert!(overlap.to_string().contains("share a joint"), "{overlap}");
 }
+
+/// Every printer that stops at a length (`to_latex_within` and its named and styled
+/// forms, used by pages that show a placeholder past a length) gives exactly the full
+/// print when it fits and `None` when it does not, at the boundary and around it.
+fn assert_bounded_prints_agree(x: &Expr) {
+    let names = vec![Some("\\theta".to_owned()), None, Some("\\psi".to_owned())];
+    let style = Coefficients::Decimal {
+        digits: 4,
+        mark: true,
+    };
+    let full = [
+        x.to_latex(),
+        x.to_latex_named(&names),
+        x.to_latex_styled(&names, style),
+    ];
+    for (k, f) in full.iter().enumerate() {
+        let n = f.len();
+        for max in [0, n / 2, n.saturating_sub(1), n, n + 1, usize::MAX] {
+            let got = match k {
+                0 => x.to_latex_within(max),
+                1 => x.to_latex_named_within(&names, max),
+                _ => x.to_latex_styled_within(&names, style, max),
+            };
+            let want = (n <= max).then(|| f.clone());
+            assert_eq!(got, want, "printer {k}, max {max}, value {}", x.to_text());
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("symbolic-bounded-printing", 128))]
+
+    /// Bounded printing agrees with full printing on random values in random bases.
+    #[test]
+    fn bounded_printing_agrees_with_full_printing(a in expr(), b in block_basis()) {
+        assert_bounded_prints_agree(&a);
+        assert_bounded_prints_agree(&a.to_basis(&b));
+    }
+}
+
+/// The same on values too large to print through the joint angles, which take the
+/// checked display in absolute angles, and on one past its term limit (plain form).
+#[test]
+fn bounded_printing_agrees_on_large_block_values() {
+    let b = AngleBasis::with_blocks(&[(1, 10)]).unwrap();
+    let sum = |k: u32| {
+        (1..=k)
+            .map(|j| format!("q{j}"))
+            .collect::<Vec<_>>()
+            .join("+")
+    };
+    let mid = expr_of(&format!(
+        "m1*cos({}) + l2*sin({}) + m3*l1*cos({})*sin(q2)",
+        sum(10),
+        sum(9),
+        sum(8)
+    ))
+    .to_basis(&b);
+    // Printed through the absolute angles (the joint-angle expansion is too large).
+    assert!(
+        mid.to_latex().contains("c_{1,2,3,4,5,6,7,8,9,10}"),
+        "{}",
+        mid.to_latex()
+    );
+    assert_bounded_prints_agree(&mid);
+    let big = (&mid + &Expr::one()) * (&mid + &expr_of("d_c1")) * (&mid + &expr_of("I_c1zz"));
+    assert_bounded_prints_agree(&big);
+    // Past the display pass's term limit, in the default basis: the plain form, whose
+    // length the printer bounds from below by its term count before collecting it.
+    let plain = expr_of("(m1 + m2 + l1 + l2 + cos(q1) + sin(q2) + d_c1 + I_c1zz)^3");
+    assert!(plain.n_terms() > 64);
+    assert_bounded_prints_agree(&plain);
+}
+
+/// A bounded printer that ignored its bound would be caught by the comparison above.
+#[test]
+fn a_bounded_printer_that_ignores_its_bound_is_caught() {
+    let x = expr_of("m1*cos(q1) + l2*sin(q2)");
+    let ignoring = |max: usize| {
+        let _ = max;
+        Some(x.to_latex())
+    };
+    let n = x.to_latex().len();
+    assert_ne!(ignoring(n - 1), x.to_latex_within(n - 1));
+    assert_eq!(x.to_latex_within(n), Some(x.to_latex()));
+}
+
+/// Powers of sines reduce by sin² = 1 − cos² to one normal form whichever way they are
+/// built: a power of the atom (the reduction of high sine powers in the accumulator,
+/// with its binomial coefficients, in both its small and its big-integer branch, and
+/// with more than eight sines in one monomial) against products of polynomials in the
+/// cosines, which never meet a sine. Each value is also compared with the power of the
+/// sines computed in floating point.
+#[test]
+fn sine_powers_reduce_alike_by_every_path() {
+    let q = [0.3, -1.1, 0.7, 2.0, -0.4, 1.3, 0.9, -2.2, 0.5];
+    let (m1, l1) = (1.7, 0.6);
+    let s = |j: usize| f64::sin(q[j - 1]);
+    let nine_sines: Vec<String> = (1..=9).map(|j| format!("sin(q{j})^2")).collect();
+    let nine_cosines: Vec<String> = (1..=9).map(|j| format!("(1 - cos(q{j})^2)")).collect();
+    let pairs: Vec<(String, String, f64)> = vec![
+        (
+            "sin(q1)^3".into(),
+            "sin(q1) - sin(q1)*cos(q1)^2".into(),
+            s(1).powi(3),
+        ),
+        (
+            "sin(q1)^4".into(),
+            "1 - 2*cos(q1)^2 + cos(q1)^4".into(),
+            s(1).powi(4),
+        ),
+        (
+            "m1*sin(q1)^5".into(),
+            "m1*sin(q1)*(1 - cos(q1)^2)^2".into(),
+            m1 * s(1).powi(5),
+        ),
+        (
+            "sin(q1)^4*sin(q2)^6*l1".into(),
+            "l1*(1 - cos(q1)^2)^2*(1 - cos(q2)^2)^3".into(),
+            l1 * s(1).powi(4) * s(2).powi(6),
+        ),
+        (
+            "sin(q1)^3*sin(q1)^3".into(),
+            "(1 - cos(q1)^2)^3".into(),
+            s(1).powi(6),
+        ),
+        (
+            nine_sines.join("*"),
+            nine_cosines.join("*"),
+            (1..=9).map(|j| s(j).powi(2)).product(),
+        ),
+        // Exponents above 64 cannot be written: products of powers reach them.
+        (
+            "sin(q2)^61*sin(q2)^61".into(),
+            "(1 - cos(q2)^2)^61".into(),
+            s(2).powi(122),
+        ),
+        (
+            "sin(q2)^61*sin(q2)^62".into(),
+            "sin(q2)*(1 - cos(q2)^2)^61".into(),
+            s(2).powi(123),
+        ),
+    ];
+    let p = Point::new(&q, &[0.0; 9], &[0.0; 9])
+        .with_param("m1", m1)
+        .with_param("l1", l1);
+    for (a, b, direct) in &pairs {
+        let (x, y) = (expr_of(a), expr_of(b));
+        assert_eq!(x, y, "{a} against {b}");
+        // The normal form of sin^122 has 62 terms with binomial coefficients up to
+        // C(61, 30) ≈ 2.3e17 of alternating sign: its evaluation cancels, so it is
+        // compared relative to Σ|terms| (eval_magnitude), with 1e-12 of margin over
+        // the ≈1e-16 rounding per operation.
+        let v = x.eval(&p).unwrap();
+        let scale = x.eval_magnitude(&p).unwrap().max(1.0);
+        assert!((v - direct).abs() <= 1e-12 * scale, "{a}: {v} vs {direct}");
+    }
+    // A wrong reduction is caught: sin⁴ is not 1 − cos⁴.
+    assert_ne!(expr_of("sin(q1)^4"), expr_of("1 - cos(q1)^4"));
+}
