@@ -238,3 +238,46 @@ proptest! {
         }
     }
 }
+
+/// Every value the parser builds is checked against the term budget after each
+/// operation, sums included (which have no check before them): four terms in a budget
+/// of three fail, naming the limit; in a budget of four they pass.
+#[test]
+fn sums_are_checked_against_the_term_budget() {
+    let tight = |max_terms| Budget {
+        max_terms,
+        ..Budget::default()
+    };
+    let err = parse_within("a + b + c + d", tight(3))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("max-terms"), "{err}");
+    assert_eq!(
+        parse_within("a + b + c + d", tight(4)).unwrap().n_terms(),
+        4
+    );
+    // A product whose operands pass the check made before it: its result (4 terms) is
+    // only caught by the check after it.
+    let err = parse_within("(a + b)*(c + d)", tight(3))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("max-terms"), "{err}");
+}
+
+/// The library's own expansions are not bounded by the parser's budget: the cosine of
+/// a sum of 16 angles has 2^15 = 32 768 terms, more than the default 20 000, and is
+/// still expanded exactly (checked by evaluation against cos of the sum).
+#[test]
+fn internal_expansions_are_not_limited_by_the_parser_budget() {
+    let angles: Vec<(u32, i64)> = (1..=16).map(|j| (j, 1)).collect();
+    let (c, s) = Expr::trig_sum(&angles, &dynbook::symbolic::PiMultiple::zero()).unwrap();
+    assert_eq!(c.n_terms(), 1 << 15);
+    assert!(c.n_terms() as u64 > Budget::default().max_terms);
+    let q: Vec<f64> = (1..=16).map(|j| 0.1 * j as f64 - 0.7).collect();
+    let p = Point::new(&q, &[0.0; 16], &[0.0; 16]);
+    let sum: f64 = q.iter().sum();
+    // 32 768 products of 16 factors ≤ 1 each: rounding stays below 1e-10 of Σ|terms|.
+    let tol = 1e-10 * c.eval_magnitude(&p).unwrap();
+    assert!((c.eval(&p).unwrap() - sum.cos()).abs() <= tol);
+    assert!((s.eval(&p).unwrap() - sum.sin()).abs() <= tol);
+}

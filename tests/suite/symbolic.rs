@@ -1198,6 +1198,10 @@ proptest! {
         let x = a.to_basis(&b);
         prop_assert_eq!(&parse(&x.to_text()).unwrap(), &a);
         prop_assert_eq!(&parse(&x.to_display_text()).unwrap(), &a);
+        // A small value prints exactly as in the default basis (so the pages of small
+        // robots do not depend on the basis their derivation used).
+        prop_assert_eq!(x.to_text(), a.to_text());
+        prop_assert_eq!(x.to_latex(), a.to_latex());
     }
 }
 
