@@ -281,3 +281,29 @@ fn internal_expansions_are_not_limited_by_the_parser_budget() {
     assert!((c.eval(&p).unwrap() - sum.cos()).abs() <= tol);
     assert!((s.eval(&p).unwrap() - sum.sin()).abs() <= tol);
 }
+
+/// The checks made before a product allow exactly their limit: coefficient sizes and
+/// exponents that add up to the limit pass, one more fails.
+#[test]
+fn product_checks_allow_exactly_their_limit() {
+    // 255 has 8 bits (+1 for the denominator 1): the operands add up to 18 bits, the
+    // product 65 025 has 16 + 1.
+    let bits = |max_coeff_bits| Budget {
+        max_coeff_bits,
+        ..Budget::default()
+    };
+    let p = parse_within("(255*a)*(255*b)", bits(18)).unwrap();
+    assert_eq!(p, parse("65025*a*b").unwrap());
+    let err = parse_within("(255*a)*(255*b)", bits(17)).unwrap_err().to_string();
+    assert!(err.contains("max-coeff-bits"), "{err}");
+    let exponent = |max_exponent| Budget {
+        max_exponent,
+        ..Budget::default()
+    };
+    assert_eq!(
+        parse_within("(a^3*b)*(a^4*c)", exponent(7)).unwrap(),
+        parse("a^7*b*c").unwrap()
+    );
+    let err = parse_within("(a^3*b)*(a^4*c)", exponent(6)).unwrap_err().to_string();
+    assert!(err.contains("max-exponent"), "{err}");
+}
