@@ -109,16 +109,25 @@ pub fn derive(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError
             limit: e.limit,
         }
     })?;
-    report("exact checks");
-    let mut checks = verify::exact_checks(&d, &model.source)?;
-    report(&format!("numeric checks at {} points", opts.points));
-    checks.extend(verify::numeric_checks(
-        model,
-        &d,
-        opts.numeric,
-        opts.points,
-        opts.seed,
-    )?);
+    report(&format!(
+        "exact checks, and numeric checks at {} points",
+        opts.points
+    ));
+    // The two kinds of checks are independent: the numeric ones run on a second
+    // thread. Their results are joined in a fixed order (exact first, and an exact
+    // failure is reported before a numeric one), so the outcome does not depend on
+    // which finishes first.
+    let (exact, numeric) = std::thread::scope(|s| {
+        let numeric =
+            s.spawn(|| verify::numeric_checks(model, &d, opts.numeric, opts.points, opts.seed));
+        let exact = verify::exact_checks(&d, &model.source);
+        let numeric = numeric
+            .join()
+            .unwrap_or_else(|p| std::panic::resume_unwind(p));
+        (exact, numeric)
+    });
+    let mut checks = exact?;
+    checks.extend(numeric?);
     let max_rel_error = checks.iter().map(|c| c.max_rel_err()).fold(0.0, f64::max);
     Ok(Derived {
         robot,

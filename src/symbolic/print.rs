@@ -631,21 +631,33 @@ fn render<S: Syntax>(syn: &S, groups: &[DGroup]) -> String {
 
 /// [`render`], or `None` once the text is longer than `max_len` bytes.
 fn render_within<S: Syntax>(syn: &S, groups: &[DGroup], max_len: usize) -> Option<String> {
-    join_signed_within(
-        groups.iter().map(|g| {
-            if g.key.is_empty() {
-                let t = &g.terms[0];
-                (t.coeff.is_negative(), term_str(syn, t))
-            } else {
-                let neg = g.terms.iter().all(|t| t.coeff.is_negative());
-                (
-                    neg,
-                    syn.group(factors_str(syn, &g.key), sum_str(syn, &g.terms, neg)),
-                )
-            }
-        }),
-        max_len,
-    )
+    // Each group's inner sum is printed with what is left of the budget, so a group
+    // of thousands of terms past the limit is not printed in full first.
+    let mut used = 0usize;
+    let mut pieces = Vec::with_capacity(groups.len());
+    for g in groups {
+        let left = max_len.saturating_sub(used);
+        let piece = if g.key.is_empty() {
+            let t = &g.terms[0];
+            (t.coeff.is_negative(), term_str(syn, t))
+        } else {
+            let neg = g.terms.iter().all(|t| t.coeff.is_negative());
+            let inner = join_signed_within(
+                g.terms
+                    .iter()
+                    .map(|t| (t.coeff.is_negative() != neg, term_str(syn, t))),
+                left,
+            )?;
+            (neg, syn.group(factors_str(syn, &g.key), inner))
+        };
+        // The joined text has every piece and a sign between any two.
+        used = used.saturating_add(piece.1.len() + 1);
+        if used > max_len.saturating_add(1) {
+            return None;
+        }
+        pieces.push(piece);
+    }
+    join_signed_within(pieces, max_len)
 }
 
 fn display_groups(e: &Expr) -> Vec<DGroup> {
@@ -685,7 +697,30 @@ pub(super) fn render_plain<S: Syntax>(syn: &S, e: &Expr) -> String {
 
 /// [`render_plain`], or `None` once the text is longer than `max_len` bytes.
 pub(super) fn render_plain_within<S: Syntax>(syn: &S, e: &Expr, max_len: usize) -> Option<String> {
-    let terms = plain_terms(&printable(e));
+    let e = printable(e);
+    // Recombining angle sums merges only terms that agree in every factor but the
+    // cosines and sines, so the plain form has at least one term per distinct
+    // non-trigonometric part of the monomials: a lower bound on its length known
+    // before the (costly) recombination.
+    let parts: std::collections::HashSet<Vec<super::atom::Factor>> = e
+        .iter()
+        .map(|(m, _)| {
+            m.factors()
+                .iter()
+                .copied()
+                .filter(|&f| {
+                    !matches!(
+                        super::atom::kind(super::atom::f_atom(f)),
+                        super::atom::Kind::Cos | super::atom::Kind::Sin
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    if parts.len().saturating_mul(4).saturating_sub(3) > max_len {
+        return None;
+    }
+    let terms = plain_terms(&e);
     // Collecting does not merge terms: each prints as at least one character, and
     // any two are separated by ` + ` or ` - `, so the text has at least 4n − 3 bytes
     // (a value of thousands of terms is known to be too long without collecting it).

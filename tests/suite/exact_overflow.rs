@@ -294,7 +294,9 @@ fn product_checks_allow_exactly_their_limit() {
     };
     let p = parse_within("(255*a)*(255*b)", bits(18)).unwrap();
     assert_eq!(p, parse("65025*a*b").unwrap());
-    let err = parse_within("(255*a)*(255*b)", bits(17)).unwrap_err().to_string();
+    let err = parse_within("(255*a)*(255*b)", bits(17))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("max-coeff-bits"), "{err}");
     let exponent = |max_exponent| Budget {
         max_exponent,
@@ -304,6 +306,8 @@ fn product_checks_allow_exactly_their_limit() {
         parse_within("(a^3*b)*(a^4*c)", exponent(7)).unwrap(),
         parse("a^7*b*c").unwrap()
     );
-    let err = parse_within("(a^3*b)*(a^4*c)", exponent(6)).unwrap_err().to_string();
+    let err = parse_within("(a^3*b)*(a^4*c)", exponent(6))
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("max-exponent"), "{err}");
 }
