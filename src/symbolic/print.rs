@@ -695,29 +695,47 @@ pub(super) fn render_plain<S: Syntax>(syn: &S, e: &Expr) -> String {
     render(syn, &display_groups(&printable(e)))
 }
 
-/// [`render_plain`], or `None` once the text is longer than `max_len` bytes.
-pub(super) fn render_plain_within<S: Syntax>(syn: &S, e: &Expr, max_len: usize) -> Option<String> {
-    let e = printable(e);
-    // Recombining angle sums merges only terms that agree in every factor but the
-    // cosines and sines, so the plain form has at least one term per distinct
-    // non-trigonometric part of the monomials: a lower bound on its length known
-    // before the (costly) recombination.
-    let parts: std::collections::HashSet<Vec<super::atom::Factor>> = e
+/// A lower bound on the number of terms of the plain form of `e`, known before the
+/// (costly) recombination of angle sums, from two facts about [`recombine`]:
+/// - it merges only terms that agree in every factor but the single-joint cosines and
+///   sines, so at least one term is left per distinct non-trigonometric part;
+/// - a merge over the joints `S` turns `2^(|S|−1)` terms into one, and the joint sets
+///   merged into one final term are disjoint, so a final term stands for at most
+///   `2^(J−1)` terms of `e`, with `J` the joints that have a cosine or sine in `e`.
+///
+/// In a basis of absolute angles nothing is recombined: every term stays.
+fn least_plain_terms(e: &Expr) -> usize {
+    let n = e.n_terms();
+    if e.basis != 0 {
+        return n;
+    }
+    let mut joints = std::collections::BTreeSet::new();
+    let parts: std::collections::HashSet<Vec<atom::Factor>> = e
         .iter()
         .map(|(m, _)| {
             m.factors()
                 .iter()
                 .copied()
                 .filter(|&f| {
-                    !matches!(
-                        super::atom::kind(super::atom::f_atom(f)),
-                        super::atom::Kind::Cos | super::atom::Kind::Sin
-                    )
+                    let a = f_atom(f);
+                    let trig = matches!(kind(a), Kind::Cos | Kind::Sin);
+                    if trig {
+                        joints.insert(atom::index(a));
+                    }
+                    !trig
                 })
                 .collect()
         })
         .collect();
-    if parts.len().saturating_mul(4).saturating_sub(3) > max_len {
+    let per_term = 1usize << joints.len().saturating_sub(1).min(62);
+    parts.len().max(n.div_ceil(per_term))
+}
+
+/// [`render_plain`], or `None` once the text is longer than `max_len` bytes (known
+/// early when even the fewest terms it can have, [`least_plain_terms`], are too many).
+pub(super) fn render_plain_within<S: Syntax>(syn: &S, e: &Expr, max_len: usize) -> Option<String> {
+    let e = printable(e);
+    if least_plain_terms(&e).saturating_mul(4).saturating_sub(3) > max_len {
         return None;
     }
     let terms = plain_terms(&e);

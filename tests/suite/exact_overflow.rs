@@ -251,7 +251,11 @@ fn sums_are_checked_against_the_term_budget() {
     let err = parse_within("a + b + c + d", tight(3))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("max-terms"), "{err}");
+    // The message says how to raise the limit, by flag and by environment variable.
+    assert!(
+        err.contains("raise it with --max-terms or DYNBOOK_MAX_TERMS"),
+        "{err}"
+    );
     assert_eq!(
         parse_within("a + b + c + d", tight(4)).unwrap().n_terms(),
         4

@@ -1316,6 +1316,17 @@ fn bounded_printing_agrees_on_large_block_values() {
     let plain = expr_of("(m1 + m2 + l1 + l2 + cos(q1) + sin(q2) + d_c1 + I_c1zz)^3");
     assert!(plain.n_terms() > 64);
     assert_bounded_prints_agree(&plain);
+    // Angle sums of up to seven joints in the plain form: 98 terms that recombine into
+    // three (the printer's lower bound on the recombined length must not cut them).
+    let sums =
+        expr_of("m1*cos(q1+q2+q3+q4+q5+q6+q7) + l1*sin(q1+q2+q3+q4+q5+q6) + d_c1*cos(q2+q3)*qd1");
+    assert_eq!(sums.n_terms(), 98);
+    assert!(
+        sums.to_latex().contains("c_{1234567}"),
+        "{}",
+        sums.to_latex()
+    );
+    assert_bounded_prints_agree(&sums);
 }
 
 /// A bounded printer that ignored its bound would be caught by the comparison above.
