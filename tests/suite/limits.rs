@@ -275,8 +275,7 @@ fn derive_reports_its_stages_on_stderr() {
             "Christoffel symbols and c(q, q̇)",
             "factorizations S, S' and Ṁ",
             "Euler–Lagrange equations",
-            "exact checks",
-            "numeric checks at 5 points",
+            "exact checks, and numeric checks at 5 points",
             "page",
         ]
     );
