@@ -1415,3 +1415,65 @@ fn sine_powers_reduce_alike_by_every_path() {
     // A wrong reduction is caught: sin⁴ is not 1 − cos⁴.
     assert_ne!(expr_of("sin(q1)^4"), expr_of("1 - cos(q1)^4"));
 }
+
+/// Monomials built from named atoms (`Expr::from_monomials`, the regressor's way in)
+/// may carry any sine power, unlike products of normal forms (whose sines have exponent
+/// at most 1, so that a product meets at most sin²): odd and high powers, beyond the
+/// machine-integer binomials, reduce to the same value as the product of cosine
+/// polynomials, and evaluate to the power of the sine.
+#[test]
+fn monomials_with_high_sine_powers_reduce_exactly() {
+    use dynbook::symbolic::{AtomName, Monomial};
+    use num_rational::BigRational;
+    let q: [f64; 2] = [0.4, -1.2];
+    let cases: Vec<(Vec<(AtomName, u32)>, String, f64)> = vec![
+        (
+            vec![(AtomName::Sin(1), 3)],
+            "sin(q1)*(1 - cos(q1)^2)".into(),
+            q[0].sin().powi(3),
+        ),
+        (
+            vec![
+                (AtomName::Cos(1), 1),
+                (AtomName::Sin(1), 5),
+                (AtomName::Sin(2), 1),
+            ],
+            "cos(q1)*sin(q1)*(1 - cos(q1)^2)^2*sin(q2)".into(),
+            q[0].cos() * q[0].sin().powi(5) * q[1].sin(),
+        ),
+        (
+            vec![
+                (AtomName::Sin(1), 4),
+                (AtomName::Cos(2), 3),
+                (AtomName::Sin(2), 2),
+            ],
+            "(1 - cos(q1)^2)^2*cos(q2)^3*(1 - cos(q2)^2)".into(),
+            q[0].sin().powi(4) * q[1].cos().powi(3) * q[1].sin().powi(2),
+        ),
+        (
+            vec![(AtomName::Sin(1), 7), (AtomName::Sin(2), 6)],
+            "sin(q1)*(1 - cos(q1)^2)^3*(1 - cos(q2)^2)^3".into(),
+            q[0].sin().powi(7) * q[1].sin().powi(6),
+        ),
+        // C(65, k) exceeds what the u128 fast path is used for (h ≤ 60).
+        (
+            vec![(AtomName::Sin(2), 130)],
+            "(1 - cos(q2)^2)^13*(1 - cos(q2)^2)^52".into(),
+            q[1].sin().powi(130),
+        ),
+    ];
+    let p = Point::new(&q, &[0.0; 2], &[0.0; 2]);
+    for (atoms, want, direct) in cases {
+        let m = Monomial(atoms);
+        let c = BigRational::from_integer((-3).into());
+        let got = Expr::from_monomials([(&m, &c)]);
+        let want = expr_of(&want) * Expr::int(-3);
+        assert_eq!(got, want, "{m:?}");
+        // Relative to Σ|terms|: the binomial coefficients of (1 − c²)^65 cancel.
+        let scale = got.eval_magnitude(&p).unwrap().max(1.0);
+        assert!(
+            (got.eval(&p).unwrap() + 3.0 * direct).abs() <= 1e-12 * scale,
+            "{m:?}"
+        );
+    }
+}
