@@ -1477,3 +1477,40 @@ fn monomials_with_high_sine_powers_reduce_exactly() {
         );
     }
 }
+
+/// Operation counts in SymPy's sense, worked out by hand: one per `+`/`−` between
+/// terms, `×` between factors, power, function and leading unary minus.
+#[test]
+fn display_operation_counts_by_hand() {
+    for (text, ops) in [
+        ("a + b*c", 2),                  // +, ×
+        ("a*b*c", 2),                    // ×, ×
+        ("cos(q1+q2)", 2),               // cos, +
+        ("m1*(a1 - d_c1)^2", 3),         // ×, power, −
+        ("x*(-a - b + c)", 4),           // unary −, ×, +, −: written −x(a + b − c)
+        ("m1*l1^2 + m2*(l1 + l2)^2", 6), // +, ×, power, ×, power, +
+    ] {
+        let d = expr_of(text).display().unwrap();
+        assert_eq!(d.count_ops(), ops, "{text}: {}", d.to_text());
+    }
+}
+
+/// The −(a + b − c) form: a sum whose first term is negative and at least half of
+/// whose terms are negative is written with the minus sign outside.
+#[test]
+fn mostly_negative_sums_put_the_minus_outside() {
+    assert_eq!(
+        expr_of("x*(-a - b + c)").display().unwrap().to_text(),
+        "-x*(a + b - c)"
+    );
+    // Half negative, first negative: outside too.
+    assert_eq!(
+        expr_of("x*(-a + b)").display().unwrap().to_text(),
+        "-x*(a - b)"
+    );
+    // First positive: left as it is.
+    assert_eq!(
+        expr_of("x*(a - b - c)").display().unwrap().to_text(),
+        "x*(a - b - c)"
+    );
+}
