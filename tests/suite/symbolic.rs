@@ -1489,6 +1489,9 @@ fn display_operation_counts_by_hand() {
         ("m1*(a1 - d_c1)^2", 3),         // ×, power, −
         ("x*(-a - b + c)", 4),           // unary −, ×, +, −: written −x(a + b − c)
         ("m1*l1^2 + m2*(l1 + l2)^2", 6), // +, ×, power, ×, power, +
+        ("x - 1/3", 2),                  // −, /
+        ("-1/3", 2),                     // unary −, /
+        ("-3/4*a", 3),                   // unary −, /, ×
     ] {
         let d = expr_of(text).display().unwrap();
         assert_eq!(d.count_ops(), ops, "{text}: {}", d.to_text());
