@@ -1426,7 +1426,10 @@ fn monomials_with_high_sine_powers_reduce_exactly() {
     use dynbook::symbolic::{AtomName, Monomial};
     use num_rational::BigRational;
     let q: [f64; 2] = [0.4, -1.2];
-    let cases: Vec<(Vec<(AtomName, u32)>, String, f64)> = vec![
+    /// The monomial's atoms, its value as a product of cosine polynomials, and the
+    /// monomial computed in floating point.
+    type Case = (Vec<(AtomName, u32)>, String, f64);
+    let cases: Vec<Case> = vec![
         (
             vec![(AtomName::Sin(1), 3)],
             "sin(q1)*(1 - cos(q1)^2)".into(),
