@@ -105,35 +105,38 @@ fn an_overfull_formula_is_caught() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
+    // The message of the check on a document of the pages' preamble with `body`.
+    let rejected = |name: &str, body: String, why: &str| -> String {
+        let doc = format!(
+            "\\documentclass[11pt,a4paper]{{article}}\n\\usepackage{{amsmath}}\n\\usepackage[margin=2.5cm]{{geometry}}\n\\begin{{document}}\n{body}\n\\end{{document}}\n"
+        );
+        std::fs::write(dir.path().join(name), doc).unwrap();
+        std::panic::catch_unwind(|| latex::compile_and_check(dir.path(), name))
+            .expect_err(why)
+            .downcast::<String>()
+            .map(|s| *s)
+            .unwrap_or_default()
+    };
     let terms: Vec<String> = (1..=40).map(|i| format!("a_{{{i}}} b_{{{i}}}")).collect();
-    let doc = format!(
-        "\\documentclass[11pt,a4paper]{{article}}\n\\usepackage{{amsmath}}\n\\usepackage[margin=2.5cm]{{geometry}}\n\\begin{{document}}\n\\[ x = {} \\]\n\\end{{document}}\n",
-        terms.join(" + ")
+    let message = rejected(
+        "wide.tex",
+        format!("\\[ x = {} \\]", terms.join(" + ")),
+        "an unbroken 40-term sum must be reported",
     );
-    std::fs::write(dir.path().join("wide.tex"), doc).unwrap();
-    let caught = std::panic::catch_unwind(|| latex::compile_and_check(dir.path(), "wide.tex"));
-    let message = caught
-        .expect_err("an unbroken 40-term sum must be reported")
-        .downcast::<String>()
-        .map(|s| *s)
-        .unwrap_or_default();
     assert!(message.contains("outside the text block"), "{message}");
     // A display taller than the page, set as one unbreakable `aligned` box (as pages were
     // before they used `align*`), runs off the page bottom: an overfull \vbox.
     let rows: Vec<String> = (1..=80)
         .map(|i| format!("x_{{{i}}} &= a_{{{i}}}"))
         .collect();
-    let doc = format!(
-        "\\documentclass[11pt,a4paper]{{article}}\n\\usepackage{{amsmath}}\n\\usepackage[margin=2.5cm]{{geometry}}\n\\begin{{document}}\n\\[ \\begin{{aligned}} {} \\end{{aligned}} \\]\n\\end{{document}}\n",
-        rows.join(" \\\\ ")
+    let message = rejected(
+        "tall.tex",
+        format!(
+            "\\[ \\begin{{aligned}} {} \\end{{aligned}} \\]",
+            rows.join(" \\\\ ")
+        ),
+        "an unbreakable 80-row display must be reported",
     );
-    std::fs::write(dir.path().join("tall.tex"), doc).unwrap();
-    let caught = std::panic::catch_unwind(|| latex::compile_and_check(dir.path(), "tall.tex"));
-    let message = caught
-        .expect_err("an unbreakable 80-row display must be reported")
-        .downcast::<String>()
-        .map(|s| *s)
-        .unwrap_or_default();
     assert!(message.contains("vbox"), "{message}");
     assert!(latex::overfull("Overfull \\hbox (4.9pt too wide) in paragraph").is_empty());
     assert_eq!(

@@ -1342,12 +1342,13 @@ fn a_bounded_printer_that_ignores_its_bound_is_caught() {
     assert_eq!(x.to_latex_within(n), Some(x.to_latex()));
 }
 
-/// Powers of sines reduce by sin² = 1 − cos² to one normal form whichever way they are
-/// built: a power of the atom (the reduction of high sine powers in the accumulator,
-/// with its binomial coefficients, in both its small and its big-integer branch, and
-/// with more than eight sines in one monomial) against products of polynomials in the
-/// cosines, which never meet a sine. Each value is also compared with the power of the
-/// sines computed in floating point.
+/// Powers of sines written in an expression reduce by sin² = 1 − cos² to one normal form
+/// whichever way they are built: as powers and products of sines (each product of two
+/// normal forms meets at most sin², reduced as it appears; up to nine sines in one
+/// monomial, exponents past 64 reached by products) against products of polynomials in
+/// the cosines, which never meet a sine. Each value is also compared with the power of
+/// the sines computed in floating point. (Single monomials with high sine powers reach
+/// the accumulator's binomial reduction: see the test after this one.)
 #[test]
 fn sine_powers_reduce_alike_by_every_path() {
     let q = [0.3, -1.1, 0.7, 2.0, -0.4, 1.3, 0.9, -2.2, 0.5];
