@@ -1202,6 +1202,10 @@ proptest! {
         // robots do not depend on the basis their derivation used).
         prop_assert_eq!(x.to_text(), a.to_text());
         prop_assert_eq!(x.to_latex(), a.to_latex());
+        // So do the styled printers, which take the display pass of the value as it is.
+        let exact = Coefficients::Exact;
+        prop_assert_eq!(x.to_display_text_styled(exact), a.to_display_text_styled(exact));
+        prop_assert_eq!(x.to_latex_styled(&[], exact), a.to_latex_styled(&[], exact));
     }
 }
 
