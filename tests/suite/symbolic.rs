@@ -1525,3 +1525,38 @@ fn mostly_negative_sums_put_the_minus_outside() {
         "x*(a - b - c)"
     );
 }
+
+proptest! {
+    #![proptest_config(proptest_config::config("symbolic-hash-pow", 64))]
+
+    /// Equal values hash alike in every basis (the display and LaTeX memos look values
+    /// up by hash), and powers by squaring agree with repeated products.
+    #[test]
+    fn hashes_ignore_the_basis_and_powers_are_products(a in expr(), b in block_basis(), n in 0u32..6) {
+        use std::hash::{Hash, Hasher};
+        let hash = |e: &Expr| {
+            let mut h = std::collections::hash_map::DefaultHasher::new();
+            e.hash(&mut h);
+            h.finish()
+        };
+        let x = a.to_basis(&b);
+        prop_assert_eq!(&x, &a);
+        prop_assert_eq!(hash(&x), hash(&a));
+        let product = (0..n).fold(Expr::one(), |p, _| &p * &a);
+        prop_assert_eq!(&a.checked_pow(n).unwrap(), &product);
+        prop_assert_eq!(&a.pow(n), &product);
+    }
+}
+
+/// Parameter names in the course notes' LaTeX notation.
+#[test]
+fn parameter_names_in_latex() {
+    for (name, latex) in [
+        ("I_c2zz", "I_{c2,zz}"),
+        ("d_c2", "d_{c2}"),
+        ("m2", "m_2"),
+        ("theta", "\\theta"),
+    ] {
+        assert_eq!(dynbook::symbolic::param_latex(name), latex);
+    }
+}
