@@ -1560,3 +1560,48 @@ fn parameter_names_in_latex() {
         assert_eq!(dynbook::symbolic::param_latex(name), latex);
     }
 }
+
+/// A monomial splits into its parameter factors and its joint-variable factors.
+#[test]
+fn monomials_split_into_parameters_and_joint_variables() {
+    use dynbook::symbolic::{AtomName, Monomial};
+    let m = Monomial(vec![
+        (AtomName::Param("m1".into()), 1),
+        (AtomName::Cos(1), 1),
+        (AtomName::Qd(2), 2),
+    ]);
+    let (params, joints) = m.split_params();
+    assert_eq!(params, Monomial(vec![(AtomName::Param("m1".into()), 1)]));
+    assert_eq!(
+        joints,
+        Monomial(vec![(AtomName::Cos(1), 1), (AtomName::Qd(2), 2)])
+    );
+    assert_eq!(m.degree(), 4);
+}
+
+/// Multiples of π as numbers, reduced to [0, 2π) as the angle is stored.
+#[test]
+fn pi_multiples_as_numbers() {
+    use dynbook::symbolic::PiMultiple;
+    use std::f64::consts::PI;
+    assert_eq!(PiMultiple::new(1, 2).to_f64(), PI / 2.0);
+    assert_eq!(PiMultiple::new(-3, 4).to_f64(), 5.0 * PI / 4.0);
+    assert_eq!(PiMultiple::zero().to_f64(), 0.0);
+}
+
+/// The styled display text is the display form (the textbook's factored square), with
+/// the coefficients in the style: exact, or as decimals.
+#[test]
+fn styled_display_text_is_the_display_form() {
+    let e = expr_of("m1*(a1 - d_c1)^2");
+    assert_eq!(
+        e.to_display_text_styled(Coefficients::Exact),
+        "m1*(a1 - d_c1)^2"
+    );
+    let half = expr_of("1/2*m1*(a1 - d_c1)^2");
+    let decimal = Coefficients::Decimal {
+        digits: 6,
+        mark: false,
+    };
+    assert_eq!(half.to_display_text_styled(decimal), "0.5*m1*(a1 - d_c1)^2");
+}
