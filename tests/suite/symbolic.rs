@@ -1605,3 +1605,24 @@ fn styled_display_text_is_the_display_form() {
     };
     assert_eq!(half.to_display_text_styled(decimal), "0.5*m1*(a1 - d_c1)^2");
 }
+
+/// Parse errors say what was found where something else was expected, so a student
+/// sees which character of the answer is wrong.
+#[test]
+fn parse_errors_say_what_was_found() {
+    let err = parse("a +* b").unwrap_err().to_string();
+    assert!(err.contains("at column 4"), "{err}");
+    assert!(err.contains("found '*'"), "{err}");
+    let err = parse("sin(q2)^122").unwrap_err().to_string();
+    assert!(err.contains("found a number"), "{err}");
+}
+
+/// Decimal exponents are accepted up to 1000 and refused past it (a bound on the
+/// size of the exact coefficient a literal can ask for).
+#[test]
+fn decimal_exponents_are_bounded() {
+    assert_eq!(parse("1e3").unwrap(), Expr::int(1000));
+    assert!(parse("1e1000").is_ok());
+    assert!(parse("1e1001").is_err());
+    assert!(parse("1e-1001").is_err());
+}
