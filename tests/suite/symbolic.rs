@@ -1625,4 +1625,7 @@ fn decimal_exponents_are_bounded() {
     assert!(parse("1e1000").is_ok());
     assert!(parse("1e1001").is_err());
     assert!(parse("1e-1001").is_err());
+    // The exponent has at most six digits (leading zeros count): 000010 is 10.
+    assert_eq!(parse("1e000010").unwrap(), Expr::int(10_000_000_000));
+    assert!(parse("1e0000001").is_err());
 }
