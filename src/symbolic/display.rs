@@ -1162,12 +1162,17 @@ fn display_memoized(e: &Expr) -> Result<DisplayTree, DisplayError> {
         return r;
     }
     let r = display_with(e, &TRUE_RULES);
+    memo_insert(e, &r);
+    r
+}
+
+/// Records the checked display of `e` in the open [`DisplayTree::with_memo`] scope.
+fn memo_insert(e: &Expr, r: &Result<DisplayTree, DisplayError>) {
     MEMO.with(|m| {
         if let Some(m) = m.borrow_mut().as_mut() {
             m.insert(e.clone(), r.clone());
         }
     });
-    r
 }
 
 impl DisplayTree {
@@ -1237,11 +1242,7 @@ pub(super) fn print_within<S: Syntax>(e: &Expr, syn: &S, max_len: usize) -> Opti
             let node = unchecked_display(e, &TRUE_RULES);
             let s = fits(node.print_with(syn))?;
             let r = checked(node, e);
-            MEMO.with(|m| {
-                if let Some(m) = m.borrow_mut().as_mut() {
-                    m.insert(e.clone(), r.clone());
-                }
-            });
+            memo_insert(e, &r);
             match r {
                 Ok(_) => Some(s),
                 Err(_) => plain(),

@@ -590,13 +590,9 @@ fn term_str<S: Syntax>(syn: &S, t: &DTerm) -> String {
     }
 }
 
-/// Joins signed pieces: `a - b + c`, with a leading `-` when the first is negative.
-fn join_signed(pieces: impl IntoIterator<Item = (bool, String)>) -> String {
-    join_signed_within(pieces, usize::MAX).unwrap_or_default()
-}
-
-/// [`join_signed`], giving up (`None`) as soon as the text is longer than `max_len`
-/// bytes: the pieces after that point are never formatted.
+/// Joins signed pieces: `a - b + c`, with a leading `-` when the first is negative;
+/// gives up (`None`) as soon as the text is longer than `max_len` bytes, so the pieces
+/// after that point are never formatted.
 fn join_signed_within(
     pieces: impl IntoIterator<Item = (bool, String)>,
     max_len: usize,
@@ -618,10 +614,21 @@ fn join_signed_within(
 }
 
 fn sum_str<S: Syntax>(syn: &S, terms: &[DTerm], flip: bool) -> String {
-    join_signed(
+    sum_str_within(syn, terms, flip, usize::MAX).unwrap_or_default()
+}
+
+/// [`sum_str`], or `None` once the text is longer than `max_len` bytes.
+fn sum_str_within<S: Syntax>(
+    syn: &S,
+    terms: &[DTerm],
+    flip: bool,
+    max_len: usize,
+) -> Option<String> {
+    join_signed_within(
         terms
             .iter()
             .map(|t| (t.coeff.is_negative() != flip, term_str(syn, t))),
+        max_len,
     )
 }
 
@@ -642,12 +649,7 @@ fn render_within<S: Syntax>(syn: &S, groups: &[DGroup], max_len: usize) -> Optio
             (t.coeff.is_negative(), term_str(syn, t))
         } else {
             let neg = g.terms.iter().all(|t| t.coeff.is_negative());
-            let inner = join_signed_within(
-                g.terms
-                    .iter()
-                    .map(|t| (t.coeff.is_negative() != neg, term_str(syn, t))),
-                left,
-            )?;
+            let inner = sum_str_within(syn, &g.terms, neg, left)?;
             (neg, syn.group(factors_str(syn, &g.key), inner))
         };
         // The joined text has every piece and a sign between any two.
