@@ -1629,3 +1629,65 @@ fn decimal_exponents_are_bounded() {
     assert_eq!(parse("1e000010").unwrap(), Expr::int(10_000_000_000));
     assert!(parse("1e0000001").is_err());
 }
+
+/// A value too large for the joint angles displays through the harmonics of its
+/// blocks as the textbook's angle sums: each cos(φ_j − φ_i) as c_{i+1..j}, a sine of a
+/// difference with its sign, products across two blocks; a harmonic that is not a sum
+/// of distinct joint angles (cos 2φ from a square) leaves the value in the plain form.
+/// The expected operation counts are worked out by hand in SymPy's convention.
+#[test]
+fn block_values_display_as_textbook_angle_sums() {
+    let sum = |a: u32, b: u32| {
+        (a..=b)
+            .map(|j| format!("q{j}"))
+            .collect::<Vec<_>>()
+            .join("+")
+    };
+    let one = AngleBasis::with_blocks(&[(1, 10)]).unwrap();
+    let text = format!(
+        "m1*l1*cos({}) + 2*l2*sin({}) - I_c1zz*sin({})/4 + d_c1*cos({})",
+        sum(2, 9),
+        sum(3, 10),
+        sum(5, 10),
+        sum(1, 10)
+    );
+    let v = expr_of(&text).to_basis(&one);
+    let t = v.display_bounded().unwrap().expect("displayed in blocks");
+    // m1 l1 c_{2..9}: 2 products + 8 (cosine and 7 plus signs); 2 l2 s_{3..10}: 2 + 8;
+    // I_c1zz s_{5..10}/4: 1 product + 1 division + 6; d_c1 c_{1..10}: 1 + 10; and the
+    // three signs between the four terms.
+    assert_eq!(t.count_ops(), 10 + 10 + 8 + 11 + 3, "{}", t.to_text());
+    let latex = t.to_latex();
+    for part in [
+        "m_1 l_1 c_{23456789}",
+        "2 l_2 s_{3,4,5,6,7,8,9,10}",
+        "-\\frac{1}{4} I_{c1,zz} s_{5,6,7,8,9,10}",
+        "d_{c1} c_{1,2,3,4,5,6,7,8,9,10}",
+    ] {
+        assert!(latex.contains(part), "{part} in {latex}");
+    }
+    assert_eq!(parse(&t.to_text()).unwrap().to_basis(&one), v);
+
+    // Two blocks: the harmonics of each multiply.
+    let two = AngleBasis::with_blocks(&[(1, 5), (6, 10)]).unwrap();
+    let w = expr_of(&format!(
+        "m2*cos({})*sin({}) - l1*cos({})*cos({})",
+        sum(2, 5),
+        sum(7, 10),
+        sum(1, 5),
+        sum(6, 10)
+    ))
+    .to_basis(&two);
+    let t = w.display_bounded().unwrap().expect("displayed in blocks");
+    // m2 c_{2345} s_{7..10}: 2 products + 4 + 4; l1 c_{12345} c_{6..10}: 2 + 5 + 5; one minus.
+    assert_eq!(t.count_ops(), 10 + 12 + 1, "{}", t.to_text());
+    let latex = t.to_latex();
+    assert!(latex.contains("m_2 c_{2345} s_{7,8,9,10}"), "{latex}");
+    assert!(latex.contains("- l_1 c_{12345} c_{6,7,8,9,10}"), "{latex}");
+
+    // cos²(φ_10) has the harmonic 2φ_10: no textbook angle sum, so the plain form.
+    let c = expr_of(&format!("cos({})", sum(1, 10))).to_basis(&one);
+    let square = &(&c * &c) * &expr_of("m1");
+    assert!(square.display_bounded().unwrap().is_none());
+    assert_eq!(square.to_text(), format!("m1*cos({})^2", sum(1, 10)));
+}
