@@ -2,7 +2,7 @@
 //! U and g, the Christoffel symbols, the factorizations and the answers to Q1–Q5, each
 //! step shown with the checks of [`crate::lagrange::verify`] that cover it.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::BTreeMap;
 
 use nalgebra::{DMatrix, Vector3};
 
@@ -10,7 +10,7 @@ use crate::lagrange::{Derived, SymbolicData, facts};
 use crate::number::{self, Coefficients};
 use crate::page::{Block, CheckId, Display, LagrangeCheck, Page, Prose, tex};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
-use crate::symbolic::Expr;
+use crate::symbolic::{Expr, ExprMap};
 
 use crate::page::layout;
 use tex::equation;
@@ -39,7 +39,7 @@ impl NamesGuard {
     fn set(names: Vec<Option<String>>, style: Coefficients) -> NamesGuard {
         JOINT_NAMES.with(|n| *n.borrow_mut() = names);
         STYLE.with(|s| s.set(style));
-        TEX_MEMO.with(|m| *m.borrow_mut() = Some(HashMap::new()));
+        TEX_MEMO.with(|m| *m.borrow_mut() = Some(ExprMap::new()));
         NamesGuard
     }
 }
@@ -56,7 +56,7 @@ thread_local! {
     /// [`tex`] of each value printed on the page being built (the joint names are fixed
     /// for the page): the length tests of the layout ([`shorter_than`]) and the printing
     /// of the same entry (M in M, Ṁ, S and the Euler–Lagrange steps) print it once.
-    static TEX_MEMO: std::cell::RefCell<Option<HashMap<Expr, String>>> =
+    static TEX_MEMO: std::cell::RefCell<Option<ExprMap<String>>> =
         const { std::cell::RefCell::new(None) };
 }
 
@@ -284,13 +284,17 @@ fn rename_page(p: &mut Page, names: &[Option<String>]) {
 }
 
 fn tex(e: &Expr) -> String {
-    if let Some(t) = TEX_MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(e).cloned())) {
+    let Some(hash) = TEX_MEMO.with(|m| m.borrow().is_some().then(|| ExprMap::<String>::hash_of(e)))
+    else {
+        return tex_unmemoized(e);
+    };
+    if let Some(t) = TEX_MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(hash, e).cloned())) {
         return t;
     }
     let t = tex_unmemoized(e);
     TEX_MEMO.with(|m| {
         if let Some(m) = m.borrow_mut().as_mut() {
-            m.insert(e.clone(), t.clone());
+            m.insert(hash, e.clone(), t.clone());
         }
     });
     t

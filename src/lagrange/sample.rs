@@ -80,8 +80,8 @@ pub fn random_point(
 /// `e` at the point (its magnitude), so that cancellation inside a large expression is
 /// not mistaken for a disagreement. A NaN error is reported as infinite.
 pub fn compare_at(e: &Expr, x: f64, point: &Point) -> Result<(f64, f64), SymbolicError> {
-    let v = e.eval(point)?;
-    let scale = 1.0 + e.eval_magnitude(point).unwrap_or(v.abs());
+    let (v, magnitude) = e.eval_with_magnitude(point)?;
+    let scale = 1.0 + magnitude;
     let err = (v - x).abs() / scale;
     Ok((v, if err.is_nan() { f64::INFINITY } else { err }))
 }

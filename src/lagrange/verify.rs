@@ -264,6 +264,23 @@ fn entries(m: &DMatrix<Expr>) -> Vec<&Expr> {
     m.iter().collect()
 }
 
+/// The entries on and above the diagonal of a symbolic matrix and of its numeric
+/// counterpart. Used for M and the C_k, whose exact symmetry is an exact check
+/// ([`exact_checks`], joined with these results before anything is printed): with it,
+/// agreement above the diagonal is agreement everywhere, and each distinct entry is
+/// evaluated once instead of twice.
+fn upper_triangle<'a>(sym: &'a DMatrix<Expr>, num: &DMatrix<f64>) -> (Vec<&'a Expr>, Vec<f64>) {
+    let mut s = Vec::new();
+    let mut x = Vec::new();
+    for j in 0..sym.ncols() {
+        for i in 0..=j.min(sym.nrows().saturating_sub(1)) {
+            s.push(&sym[(i, j)]);
+            x.push(num[(i, j)]);
+        }
+    }
+    (s, x)
+}
+
 /// Compares the exact model with the numeric algorithms (CRBA, gravity, Christoffel
 /// symbols from the closed-form ∂M/∂q, the Coriolis vector, friction and tip force) at
 /// `points` random configurations and velocities.
@@ -318,19 +335,15 @@ pub fn numeric_checks(
             });
         }
         min_ratio = min_ratio.min(ratio);
-        worst[0] = worst[0].max(compare(
-            names[0],
-            file,
-            &entries(&d.m),
-            m.as_slice(),
-            &point,
-        )?);
+        let (sym_m, num_m) = upper_triangle(&d.m, &m);
+        worst[0] = worst[0].max(compare(names[0], file, &sym_m, &num_m, &point)?);
         let g = dynamics::gravity(&nm, &mut data, &q).clone();
         let gs: Vec<&Expr> = d.g.iter().collect();
         worst[1] = worst[1].max(compare(names[1], file, &gs, g.as_slice(), &point)?);
         let ck: Vec<DMatrix<f64>> = dynamics::christoffel(&nm, &mut data, &q).to_vec();
         for (sym_k, num_k) in d.christoffel.iter().zip(&ck) {
-            let e = compare(names[2], file, &entries(sym_k), num_k.as_slice(), &point)?;
+            let (sym_k, num_k) = upper_triangle(sym_k, num_k);
+            let e = compare(names[2], file, &sym_k, &num_k, &point)?;
             worst[2] = worst[2].max(e);
         }
         let c = dynamics::coriolis_vector(&nm, &mut data, &q, &qd).clone();

@@ -354,14 +354,34 @@ impl Expr {
         self.eval_with(point, |c, v| (c * v).abs())
     }
 
-    fn eval_with(&self, point: &Point, f: impl Fn(f64, f64) -> f64) -> Result<f64, SymbolicError> {
+    /// The value at `point` and `Σ |c_k| |monomial_k(point)|` ([`Expr::eval`] and
+    /// [`Expr::eval_magnitude`]) in one pass over the terms.
+    pub fn eval_with_magnitude(&self, point: &Point) -> Result<(f64, f64), SymbolicError> {
+        let mut magnitude = 0.0;
+        let value = self.eval_with(point, |c, v| {
+            let t = c * v;
+            magnitude += t.abs();
+            t
+        })?;
+        Ok((value, magnitude))
+    }
+
+    fn eval_with(
+        &self,
+        point: &Point,
+        mut f: impl FnMut(f64, f64) -> f64,
+    ) -> Result<f64, SymbolicError> {
         let vals = self.atom_values(point)?;
         let look = |a: Atom| vals[vals.binary_search_by_key(&a, |&(b, _)| b).unwrap_or(0)].1;
         let mut sum = 0.0;
         for (m, c) in self.iter() {
             let mut v = 1.0;
             for &fa in m.factors() {
-                v *= look(f_atom(fa)).powi(f_exp(fa) as i32);
+                let x = look(f_atom(fa));
+                v *= match f_exp(fa) {
+                    1 => x,
+                    e => x.powi(e as i32),
+                };
             }
             sum += f(c.to_f64(), v);
         }

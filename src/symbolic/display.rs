@@ -1147,7 +1147,7 @@ fn checked(node: DisplayTree, e: &Expr) -> Result<DisplayTree, DisplayError> {
 // Memo
 
 /// Results of the bounded pass by value, while a [`DisplayTree::with_memo`] scope is open.
-type Memo = HashMap<Expr, Result<DisplayTree, DisplayError>>;
+type Memo = super::ExprMap<Result<DisplayTree, DisplayError>>;
 
 thread_local! {
     /// The memo of the open [`DisplayTree::with_memo`] scope of this thread, if any.
@@ -1157,20 +1157,34 @@ thread_local! {
 /// The checked display tree of `e` (at most [`MAX_TERMS`] terms), from the memo when
 /// a [`DisplayTree::with_memo`] scope is open and `e` was displayed in it.
 fn display_memoized(e: &Expr) -> Result<DisplayTree, DisplayError> {
-    let hit = MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(e).cloned()));
-    if let Some(r) = hit {
+    let hash = memo_hash(e);
+    if let Some(r) = memo_get(hash, e) {
         return r;
     }
     let r = display_with(e, &TRUE_RULES);
-    memo_insert(e, &r);
+    memo_insert(hash, e, &r);
     r
 }
 
-/// Records the checked display of `e` in the open [`DisplayTree::with_memo`] scope.
-fn memo_insert(e: &Expr, r: &Result<DisplayTree, DisplayError>) {
+/// The key of `e` in the open [`DisplayTree::with_memo`] scope (`None` outside one,
+/// where nothing is hashed).
+fn memo_hash(e: &Expr) -> Option<u64> {
+    MEMO.with(|m| m.borrow().is_some().then(|| Memo::hash_of(e)))
+}
+
+/// The memoized display of `e` (key `hash`), if any.
+fn memo_get(hash: Option<u64>, e: &Expr) -> Option<Result<DisplayTree, DisplayError>> {
+    let hash = hash?;
+    MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(hash, e).cloned()))
+}
+
+/// Records the checked display of `e` (key `hash`) in the open
+/// [`DisplayTree::with_memo`] scope.
+fn memo_insert(hash: Option<u64>, e: &Expr, r: &Result<DisplayTree, DisplayError>) {
+    let Some(hash) = hash else { return };
     MEMO.with(|m| {
         if let Some(m) = m.borrow_mut().as_mut() {
-            m.insert(e.clone(), r.clone());
+            m.insert(hash, e.clone(), r.clone());
         }
     });
 }
@@ -1203,7 +1217,7 @@ impl DisplayTree {
     /// Test hook: the number of values in the open memo scope (`None` outside one).
     #[doc(hidden)]
     pub fn memo_len() -> Option<usize> {
-        MEMO.with(|m| m.borrow().as_ref().map(HashMap::len))
+        MEMO.with(|m| m.borrow().as_ref().map(Memo::len))
     }
 }
 
@@ -1235,14 +1249,15 @@ pub(super) fn print_within<S: Syntax>(e: &Expr, syn: &S, max_len: usize) -> Opti
     if e.basis != 0 {
         return print_within(&e.clone().relabel(0), syn, max_len);
     }
-    match MEMO.with(|m| m.borrow().as_ref().and_then(|m| m.get(e).cloned())) {
+    let hash = memo_hash(e);
+    match memo_get(hash, e) {
         Some(Ok(t)) => fits(t.print_with(syn)),
         Some(Err(_)) => plain(),
         None => {
             let node = unchecked_display(e, &TRUE_RULES);
             let s = fits(node.print_with(syn))?;
             let r = checked(node, e);
-            memo_insert(e, &r);
+            memo_insert(hash, e, &r);
             match r {
                 Ok(_) => Some(s),
                 Err(_) => plain(),

@@ -673,7 +673,76 @@ fn plain_terms(e: &Expr) -> Vec<DTerm> {
         // absolute angles are printed as they are.
         return display_terms(e);
     }
+    if !any_pair_merges(e) {
+        return display_terms(e);
+    }
     recombine(display_terms(e))
+}
+
+/// Whether [`recombine`] can merge anything in `e` (in the default basis), decided on
+/// the packed monomials, without building display terms. A merge over a run `S` of
+/// `k ≥ 3` consecutive joints with last joint `j` contains, among its terms with
+/// `cos q_j`, a merge over `S ∖ {j}` (`cos(A + q_j) = cos A cos q_j − sin A sin q_j`,
+/// `sin(A + q_j) = sin A cos q_j + cos A sin q_j`), with the same coefficient. So by
+/// induction every merge contains one over two consecutive joints `i, i + 1`:
+/// `α c_i c_{i+1} − α s_i s_{i+1}` or `α s_i c_{i+1} + α c_i s_{i+1}` times the same rest.
+/// When no such pair exists in `e`, recombination returns the terms unchanged.
+fn any_pair_merges(e: &Expr) -> bool {
+    pair_merges(e, true)
+}
+
+/// [`any_pair_merges`]; with `sines` false it knows only the cosine pattern (a
+/// deliberately wrong pre-check for the tests).
+fn pair_merges(e: &Expr, sines: bool) -> bool {
+    // (i, hash of the rest) → the coefficient of each pattern (bit 0: sin q_i, bit 1:
+    // sin q_{i+1}). The rest is keyed by its additive hash (the monomial's hash minus
+    // the two factors). Colliding rests are answered with `true` (a slot written twice)
+    // or may report a merge that is not there; either way the full recombination then
+    // runs and decides, so the printed form never depends on a collision.
+    let mut slots: std::collections::HashMap<(u32, u64), [Option<&Coeff>; 4]> =
+        std::collections::HashMap::new();
+    // (joint, atom, is sine, exponent) of the trigonometric factors of a term.
+    let mut trig: Vec<(u32, atom::Atom, bool, u32)> = Vec::new();
+    for (m, c) in e.iter() {
+        trig.clear();
+        for &f in m.factors() {
+            let a = f_atom(f);
+            if matches!(kind(a), Kind::Cos | Kind::Sin) {
+                trig.push((atom::index(a), a, kind(a) == Kind::Sin, f_exp(f)));
+            }
+        }
+        trig.sort_unstable();
+        // A joint takes part when it has exactly one trigonometric factor, of degree 1.
+        let single = |k: usize| {
+            let j = trig[k].0;
+            trig[k].3 == 1
+                && (k == 0 || trig[k - 1].0 != j)
+                && trig.get(k + 1).is_none_or(|t| t.0 != j)
+        };
+        for k in 1..trig.len() {
+            let (x, y) = (trig[k - 1], trig[k]);
+            if x.0 + 1 != y.0 || !single(k - 1) || !single(k) {
+                continue;
+            }
+            let rest = m
+                .hash
+                .wrapping_sub(atom::weight(x.1))
+                .wrapping_sub(atom::weight(y.1));
+            let mask = usize::from(x.2) | usize::from(y.2) << 1;
+            let slot = &mut slots.entry((x.0, rest)).or_default()[mask];
+            if slot.is_some() {
+                // Two terms of a normal form never share a monomial: the rests collide,
+                // and only the full recombination can tell.
+                return true;
+            }
+            *slot = Some(c);
+        }
+    }
+    slots.values().any(|s| {
+        // α c_i c_{i+1} − α s_i s_{i+1} = α c_{i,i+1}; α s_i c_{i+1} + α c_i s_{i+1} = α s_{i,i+1}.
+        matches!((s[0], s[3]), (Some(cc), Some(ss)) if *ss == cc.neg())
+            || (sines && matches!((s[1], s[2]), (Some(sc), Some(cs)) if sc == cs))
+    })
 }
 
 /// Values in a basis of absolute angles print through the default basis when that
@@ -737,10 +806,21 @@ fn least_plain_terms(e: &Expr) -> usize {
 /// early when even the fewest terms it can have, [`least_plain_terms`], are too many).
 pub(super) fn render_plain_within<S: Syntax>(syn: &S, e: &Expr, max_len: usize) -> Option<String> {
     let e = printable(e);
-    if least_plain_terms(&e).saturating_mul(4).saturating_sub(3) > max_len {
+    // Without a mergeable pair nothing recombines: the plain form has every term.
+    let merges = e.basis == 0 && any_pair_merges(&e);
+    let least = if merges {
+        least_plain_terms(&e)
+    } else {
+        e.n_terms()
+    };
+    if least.saturating_mul(4).saturating_sub(3) > max_len {
         return None;
     }
-    let terms = plain_terms(&e);
+    let terms = if merges {
+        recombine(display_terms(&e))
+    } else {
+        display_terms(&e)
+    };
     // Collecting does not merge terms: each prints as at least one character, and
     // any two are separated by ` + ` or ` - `, so the text has at least 4n − 3 bytes
     // (a value of thousands of terms is known to be too long without collecting it).
@@ -813,7 +893,78 @@ impl Expr {
 
 #[cfg(test)]
 mod tests {
-    use super::latex_param;
+    use super::{any_pair_merges, display_terms, latex_param, pair_merges, recombine};
+    use crate::symbolic::{Expr, parse};
+
+    /// Sums of up to three signed pieces from a list of expanded angle sums, products
+    /// and lone factors over four joints, with the number of them where recombination
+    /// changes the terms but `precheck` said it could not, and where `precheck` says no.
+    fn precheck_misses(precheck: fn(&Expr) -> bool) -> (usize, usize, usize) {
+        let pieces = [
+            "cos(q1+q2)",
+            "sin(q2+q3)",
+            "m1*cos(q1+q2+q3)",
+            "m1*sin(q1+q2+q3+q4)",
+            "sin(q1)*cos(q2)",
+            "l1*cos(q1)*cos(q2)",
+            "l1*sin(q1)*sin(q2)",
+            "cos(q1)*sin(q3)",
+            "cos(q2+q3)*qd1",
+            "sin(q1)^2*cos(q2)",
+        ];
+        let parsed: Vec<Expr> = pieces.iter().map(|p| parse(p).unwrap()).collect();
+        let (mut missed, mut merged, mut said_no) = (0, 0, 0);
+        let n = parsed.len();
+        for a in 0..n {
+            for b in a..=n {
+                for c in b..=n {
+                    for signs in 0..8u32 {
+                        let mut e = Expr::zero();
+                        for (k, &i) in [a, b, c].iter().enumerate() {
+                            if i == n {
+                                continue;
+                            }
+                            if signs & (1 << k) != 0 {
+                                e -= &parsed[i];
+                            } else {
+                                e += &parsed[i];
+                            }
+                        }
+                        let terms = display_terms(&e);
+                        let changed = recombine(terms.clone()).len() != terms.len();
+                        let may = precheck(&e);
+                        missed += usize::from(changed && !may);
+                        merged += usize::from(changed);
+                        said_no += usize::from(!may);
+                    }
+                }
+            }
+        }
+        (missed, merged, said_no)
+    }
+
+    /// Every case where recombination changes the terms is one where the pair
+    /// pre-check said it could, so skipping recombination when it says no never changes
+    /// a printed form; and it does say no, often.
+    #[test]
+    fn recombination_needs_a_mergeable_pair() {
+        let (missed, merged, said_no) = precheck_misses(any_pair_merges);
+        assert_eq!(missed, 0);
+        assert!(merged > 100 && said_no > 100, "{merged} {said_no}");
+        let neither = parse("m1*cos(q1)*cos(q2) + m1*sin(q1)*sin(q2)").unwrap();
+        assert!(
+            !any_pair_merges(&neither),
+            "c1 c2 + s1 s2 is cos(q1 - q2), not a sum"
+        );
+    }
+
+    /// A pre-check that knows only the cosine pattern misses the sums with
+    /// `sin(q_i + q_{i+1})`: the comparison above catches it.
+    #[test]
+    fn a_precheck_without_the_sine_pattern_is_caught() {
+        let (missed, _, _) = precheck_misses(|e| pair_merges(e, false));
+        assert!(missed > 0);
+    }
 
     #[test]
     fn parameter_names() {

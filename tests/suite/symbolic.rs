@@ -1691,3 +1691,33 @@ fn block_values_display_as_textbook_angle_sums() {
     assert!(square.display_bounded().unwrap().is_none());
     assert_eq!(square.to_text(), format!("m1*cos({})^2", sum(1, 10)));
 }
+
+/// `ExprMap` finds a value by exact equality, in any angle basis, and tells apart
+/// values that are not equal even when they are given the same hash.
+#[test]
+fn expr_map_is_keyed_by_exact_value() {
+    use dynbook::symbolic::ExprMap;
+    let a = expr_of("m1*cos(q2+q3) + l1*sin(q2)");
+    let b = AngleBasis::with_blocks(&[(1, 3)]).unwrap();
+    let a_blocks = a.to_basis(&b);
+    let mut map = ExprMap::new();
+    assert!(map.is_empty());
+    let h = ExprMap::<i32>::hash_of(&a);
+    assert_eq!(
+        ExprMap::<i32>::hash_of(&a_blocks),
+        h,
+        "equal values hash alike"
+    );
+    map.insert(h, a.clone(), 1);
+    assert_eq!(map.get(h, &a_blocks), Some(&1));
+    // A different value filed under the same hash (as a collision would) is another key.
+    let c = expr_of("m1*cos(q2+q3)");
+    assert_eq!(map.get(h, &c), None);
+    map.insert(h, c.clone(), 2);
+    map.insert(h, a_blocks.clone(), 3);
+    assert_eq!(
+        (map.get(h, &a), map.get(h, &c), map.len()),
+        (Some(&3), Some(&2), 2)
+    );
+    assert_eq!(map.get(h.wrapping_add(1), &a), None);
+}
