@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 
 use nalgebra::{DMatrix, Vector3};
 
-use crate::lagrange::{Derived, SymbolicData, facts};
+use crate::lagrange::{Derived, SymbolicData, Verification, facts};
 use crate::number::{self, Coefficients};
 use crate::page::{Block, CheckId, Display, LagrangeCheck, Page, Prose, tex};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
@@ -35,12 +35,17 @@ struct NamesGuard;
 
 impl NamesGuard {
     /// Sets the joint names and number style of the page and opens its LaTeX memo
-    /// ([`TEX_MEMO`]).
-    fn set(names: Vec<Option<String>>, style: Coefficients) -> NamesGuard {
+    /// ([`TEX_MEMO`]) with the values of `memo`, printed with the same names and style.
+    fn set(names: Vec<Option<String>>, style: Coefficients, memo: ExprMap<String>) -> NamesGuard {
         JOINT_NAMES.with(|n| *n.borrow_mut() = names);
         STYLE.with(|s| s.set(style));
-        TEX_MEMO.with(|m| *m.borrow_mut() = Some(ExprMap::new()));
+        TEX_MEMO.with(|m| *m.borrow_mut() = Some(memo));
         NamesGuard
+    }
+
+    /// Takes the LaTeX memo out (values printed afterwards are not memoized).
+    fn take_memo(&self) -> Option<ExprMap<String>> {
+        TEX_MEMO.with(|m| m.borrow_mut().take())
     }
 }
 
@@ -134,19 +139,22 @@ fn approx_rows(rows: &mut [String]) -> bool {
     true
 }
 
+/// [`approx_rows`] for the formulas of a prose; `true` when one was rounded.
+fn approx_prose(p: &mut Prose) -> bool {
+    let mut any = false;
+    for part in &mut p.0 {
+        if let crate::page::Inline::Math(m) = part {
+            let mut one = [std::mem::take(m)];
+            any |= approx_rows(&mut one);
+            *m = std::mem::take(&mut one[0]);
+        }
+    }
+    any
+}
+
 /// [`approx_rows`] for every formula of the page; `true` when one was rounded.
 fn approx_page(p: &mut Page) -> bool {
-    fn prose(p: &mut Prose) -> bool {
-        let mut any = false;
-        for part in &mut p.0 {
-            if let crate::page::Inline::Math(m) = part {
-                let mut one = [std::mem::take(m)];
-                any |= approx_rows(&mut one);
-                *m = std::mem::take(&mut one[0]);
-            }
-        }
-        any
-    }
+    let prose = approx_prose;
     let mut any = prose(&mut p.statement);
     for c in &mut p.checks {
         any |= prose(&mut c.what);
@@ -439,20 +447,123 @@ impl Checks {
 /// The page of a derived model (see the module doc for what it contains). Every
 /// check of the verification is shown on the step of the quantity it covers.
 pub fn page(model: &Model, derived: &Derived) -> Page {
-    // One display pass per distinct value: the page shows the same entries in M, Ṁ,
-    // S and the Euler–Lagrange steps.
-    crate::symbolic::DisplayTree::with_memo(|| page_unmemoized(model, derived))
+    page_prepared(model, derived, Prepared::default())
 }
 
-fn page_unmemoized(model: &Model, derived: &Derived) -> Page {
+
+/// A page of a model built ahead of its verification ([`prepare`]), e.g. while the
+/// model's checks run, with the LaTeX of every value it prints.
+#[derive(Default)]
+pub struct Prepared {
+    /// The page, built for the checks the verification is expected to report
+    /// ([`crate::lagrange::planned_checks`]), with placeholders for their records.
+    page: Option<Page>,
+    planned: Vec<CheckId>,
+    points: usize,
+    seed: u64,
+    memo: ExprMap<String>,
+}
+
+/// Builds the page of `model` with the (not yet verified) data `d`, for
+/// [`page_prepared`]: for the checks that a verification at `points` points with
+/// `seed` reports when every check passes, with placeholder records.
+///
+/// Nothing of a page but its check records and their places depends on the
+/// verification: the printed form of a value depends only on the value, the joint
+/// names and the number style, fixed by `model` and `d`. So when the verification
+/// reports the planned checks, the prepared page with the real records is the page;
+/// otherwise the page is built again, with the LaTeX printed here.
+pub fn prepare(model: &Model, d: &SymbolicData, points: usize, seed: u64) -> Prepared {
+    let planned = crate::lagrange::planned_checks(d);
+    let verification = Verification {
+        checks: planned
+            .iter()
+            .map(|&id| crate::page::Check::exact(id, ""))
+            .collect(),
+        points,
+        seed,
+        max_rel_error: 0.0,
+    };
+    let mut memo = None;
+    let page = crate::symbolic::DisplayTree::with_memo(|| {
+        page_of(model, d, &verification, ExprMap::new(), Some(&mut memo))
+    });
+    Prepared {
+        page: Some(page),
+        planned,
+        points,
+        seed,
+        memo: memo.unwrap_or_default(),
+    }
+}
+
+/// [`page`], from the page (or at least the LaTeX) in `prepared`.
+pub fn page_prepared(model: &Model, derived: &Derived, prepared: Prepared) -> Page {
+    let v = &derived.verification;
+    let ids: Vec<CheckId> = v.checks.iter().map(|c| c.id).collect();
+    if let Some(mut page) = prepared.page
+        && prepared.planned == ids
+        && (prepared.points, prepared.seed) == (v.points, v.seed)
+    {
+        // The records as the page writes them: joints renamed, rounded numbers marked
+        // (a record with a rounded number would change the page's statement: build
+        // the page again then).
+        let names = joint_names(model);
+        let mut records = v.checks.clone();
+        let mut rounded = false;
+        for c in &mut records {
+            if names.iter().any(Option::is_some) {
+                rename_prose(&mut c.what, &names);
+            }
+            rounded |= approx_prose(&mut c.what);
+        }
+        if !rounded && page.checks.len() >= records.len() {
+            // The page's own (local) checks follow the verification's.
+            page.checks.splice(0..records.len(), records);
+            return page;
+        }
+    }
+    // One display pass per distinct value: the page shows the same entries in M, Ṁ,
+    // S and the Euler–Lagrange steps.
+    crate::symbolic::DisplayTree::with_memo(|| {
+        page_of(
+            model,
+            &derived.data,
+            &derived.verification,
+            prepared.memo,
+            None,
+        )
+    })
+}
+
+/// The page; `keep` receives the LaTeX memo of the page when it is built.
+fn page_of(
+    model: &Model,
+    d: &SymbolicData,
+    verification: &Verification,
+    memo: ExprMap<String>,
+    keep: Option<&mut Option<ExprMap<String>>>,
+) -> Page {
     let names = joint_names(model);
-    let d = &derived.data;
     let style = number_style(d);
-    let _guard = NamesGuard::set(names.clone(), style);
+    let guard = NamesGuard::set(names.clone(), style, memo);
+    let page = page_unmemoized(model, d, verification, &names, style);
+    if let Some(keep) = keep {
+        *keep = guard.take_memo();
+    }
+    page
+}
+
+fn page_unmemoized(
+    model: &Model,
+    d: &SymbolicData,
+    verification: &Verification,
+    names: &[Option<String>],
+    style: Coefficients,
+) -> Page {
     let n = d.n;
     let checks = Checks {
-        ids: derived
-            .verification
+        ids: verification
             .checks
             .iter()
             .filter_map(|c| match c.id {
@@ -502,7 +613,7 @@ fn page_unmemoized(model: &Model, derived: &Derived) -> Page {
         Prose::trusted(&statement),
     );
     let statement_text = statement;
-    p.checks = derived.verification.checks.clone();
+    p.checks = verification.checks.clone();
 
     setup(&mut p, model, d);
     links(&mut p, d, model.base_rotation.as_ref());
@@ -533,9 +644,9 @@ fn page_unmemoized(model: &Model, derived: &Derived) -> Page {
         );
     }
 
-    rename_page(&mut p, &names);
+    rename_page(&mut p, names);
     let rounded = approx_page(&mut p);
-    let v = &derived.verification;
+    let v = verification;
     // Said once, at the top: how the numbers of a numeric page are printed.
     if let Coefficients::Decimal { digits, .. } = style {
         let how = if rounded {

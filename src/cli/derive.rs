@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use dynbook::lagrange::json::{Extra, to_json};
-use dynbook::lagrange::{DeriveOptions, derive};
+use dynbook::lagrange::{DeriveOptions, derive, derive_alongside};
 use dynbook::page::{Format, render};
 use dynbook::robot::Model;
 use dynbook::robot_page;
@@ -172,7 +172,15 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         progress: Some(report_progress),
         ..DeriveOptions::default()
     };
-    let derived = derive(&model, opts)?;
+    // A page's values are printed while the checks run (on a further thread); the
+    // page itself is built only from a model that passed them.
+    let (derived, prepared) = if args.format == DeriveFormat::Json {
+        (derive(&model, opts)?, robot_page::Prepared::default())
+    } else {
+        derive_alongside(&model, opts, |d| {
+            robot_page::prepare(&model, d, opts.points, opts.seed)
+        })?
+    };
     report_progress("page");
     let text = match args.format {
         DeriveFormat::Json => {
@@ -193,7 +201,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             } else {
                 Format::Tex
             };
-            render(&robot_page::page(&model, &derived), format, true)?
+            let page = robot_page::page_prepared(&model, &derived, prepared);
+            render(&page, format, true)?
         }
     };
     super::emit(args.out.as_deref(), &text)

@@ -16,7 +16,7 @@ pub mod verify;
 
 pub use chain::{SymbolicRobot, symbolic_robot};
 pub use model::{LinkTerms, SymbolicData, symbolic_data};
-pub use verify::Verification;
+pub use verify::{Verification, planned_checks};
 
 use crate::robot::{Model, ModelError};
 
@@ -95,6 +95,17 @@ pub struct Derived {
 
 /// Derives the exact model of the robot `model` and verifies it.
 pub fn derive(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError> {
+    derive_alongside(model, opts, |_| ()).map(|(d, ())| d)
+}
+
+/// [`derive`], running `alongside` on the derived model (its data, not yet verified) on
+/// a further thread while the checks run, e.g. to prepare the printing of a page. Its
+/// result comes back only with a model that passed every check.
+pub fn derive_alongside<R: Send>(
+    model: &Model,
+    opts: DeriveOptions,
+    alongside: impl FnOnce(&SymbolicData) -> R + Send,
+) -> Result<(Derived, R), DeriveError> {
     let robot = chain::symbolic_robot_in(model, opts.numeric, opts.absolute_angles)?;
     let mut report = |stage: &str| {
         if let Some(p) = opts.progress {
@@ -114,22 +125,26 @@ pub fn derive(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError
         opts.points
     ));
     // The two kinds of checks are independent: the numeric ones run on a second
-    // thread. Their results are joined in a fixed order (exact first, and an exact
-    // failure is reported before a numeric one), so the outcome does not depend on
-    // which finishes first.
-    let (exact, numeric) = std::thread::scope(|s| {
+    // thread, `alongside` on a third. Their results are joined in a fixed order (exact
+    // first, and an exact failure is reported before a numeric one), so the outcome
+    // does not depend on which finishes first.
+    let (exact, numeric, beside) = std::thread::scope(|s| {
         let numeric =
             s.spawn(|| verify::numeric_checks(model, &d, opts.numeric, opts.points, opts.seed));
+        let beside = s.spawn(|| alongside(&d));
         let exact = verify::exact_checks(&d, &model.source);
-        let numeric = numeric
-            .join()
-            .unwrap_or_else(|p| std::panic::resume_unwind(p));
-        (exact, numeric)
+        let numeric = numeric.join();
+        let beside = beside.join();
+        (
+            exact,
+            numeric.unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            beside.unwrap_or_else(|p| std::panic::resume_unwind(p)),
+        )
     });
     let mut checks = exact?;
     checks.extend(numeric?);
     let max_rel_error = checks.iter().map(|c| c.max_rel_err()).fold(0.0, f64::max);
-    Ok(Derived {
+    let derived = Derived {
         robot,
         data: d,
         verification: Verification {
@@ -138,5 +153,6 @@ pub fn derive(model: &Model, opts: DeriveOptions) -> Result<Derived, DeriveError
             seed: opts.seed,
             max_rel_error,
         },
-    })
+    };
+    Ok((derived, beside))
 }

@@ -87,6 +87,40 @@ fn exact(key: L, what: &str, holds: bool, file: &str) -> Result<Check, DeriveErr
     }
 }
 
+/// The checks [`exact_checks`] and then [`numeric_checks`] report for `d` when every
+/// one passes, in their order: what a page can be laid out for before the checks have
+/// run (`tests/suite/lagrange.rs` compares it with the verification of every robot).
+pub fn planned_checks(d: &SymbolicData) -> Vec<CheckId> {
+    let mut ids = vec![
+        L::KineticEnergy,
+        L::MSymmetric,
+        L::MIndependentOfQ1,
+        L::MNNConstant,
+        L::ChristoffelSymmetric,
+        L::CiiiZero,
+        L::CEqualsSQd,
+        L::Skew,
+        L::MDot,
+        L::JacobianForm,
+        L::EulerLagrange,
+        L::VectorCEqualsSQd,
+        L::EnergyRate,
+    ];
+    if d.s_alt.is_some() {
+        ids.extend([L::AltEnergy, L::AltCEqualsSQd, L::AltNotSkew]);
+    }
+    ids.extend([
+        L::NumericM,
+        L::NumericG,
+        L::NumericChristoffel,
+        L::NumericC,
+        L::NumericMDot,
+        L::NumericU,
+        L::PositiveDefinite,
+    ]);
+    ids.into_iter().map(CheckId::Lagrange).collect()
+}
+
 /// The exact identities every Lagrangian model satisfies.
 pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveError> {
     let n = d.n;
