@@ -450,7 +450,6 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
     page_prepared(model, derived, Prepared::default())
 }
 
-
 /// A page of a model built ahead of its verification ([`prepare`]), e.g. while the
 /// model's checks run, with the LaTeX of every value it prints.
 #[derive(Default)]

@@ -121,12 +121,31 @@ pub fn planned_checks(d: &SymbolicData) -> Vec<CheckId> {
     ids.into_iter().map(CheckId::Lagrange).collect()
 }
 
+/// The quadratic form `q̇ᵀ A q̇ = Σ_i a_ii q̇_i² + Σ_{i<j} (a_ij + a_ji) q̇_i q̇_j` of an
+/// `n × n` matrix `a`, `qd` holding the symbols `q̇_1 … q̇_n`: each entry is multiplied
+/// by a monomial once, with no row-vector intermediate (for a skew-symmetric `a` every
+/// coefficient `a_ij + a_ji` is zero before any product).
+fn quadratic_form(a: &DMatrix<Expr>, qd: &DVector<Expr>) -> Expr {
+    let n = a.nrows();
+    let mut parts = Vec::with_capacity(n * (n + 1) / 2);
+    for i in 0..n {
+        parts.push(&a[(i, i)] * &(&qd[i] * &qd[i]));
+        for j in i + 1..n {
+            let c = &a[(i, j)] + &a[(j, i)];
+            if !c.is_zero() {
+                parts.push(c * (&qd[i] * &qd[j]));
+            }
+        }
+    }
+    parts.into_iter().sum()
+}
+
 /// The exact identities every Lagrangian model satisfies.
 pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveError> {
     let n = d.n;
     let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
     let half = Expr::ratio(1, 2);
-    let quad = (qd.transpose() * &d.m * &qd)[(0, 0)].clone() * half;
+    let quad = quadratic_form(&d.m, &qd) * half;
     let sum_t: Expr = d.links.iter().map(|l| l.kinetic.clone()).sum::<Expr>()
         + d.rotor_kinetic.iter().cloned().sum::<Expr>();
     let mut out = vec![
@@ -229,9 +248,9 @@ pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveEr
         .unwrap_or_else(|_| Expr::zero());
     let qd_t = qd.transpose();
     let m_term = (&qd_t * &m_qdd)[(0, 0)].clone();
-    let mdot_term = (&qd_t * &d.mdot * &qd)[(0, 0)].clone() * Expr::ratio(1, 2);
+    let mdot_term = quadratic_form(&d.mdot, &qd) * Expr::ratio(1, 2);
     let g_term = (&qd_t * &d.g)[(0, 0)].clone();
-    let skew_form = (&qd_t * &n_mat * &qd)[(0, 0)].clone();
+    let skew_form = quadratic_form(&n_mat, &qd);
     out.push(exact(
         L::EnergyRate,
         "$\\dot E = \\dot q^T M\\ddot q + \\frac12 \\dot q^T \\dot M \\dot q + \\dot q^T g$ and $\\dot q^T(\\dot M - 2S)\\dot q = 0$",
@@ -245,7 +264,7 @@ pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveEr
         out.push(exact(
             L::AltEnergy,
             "$\\dot q^T(\\dot M - 2S')\\dot q = 0$",
-            (&qd_t * &n_alt * &qd)[(0, 0)].is_zero(),
+            quadratic_form(&n_alt, &qd).is_zero(),
             file,
         )?);
         out.push(exact(

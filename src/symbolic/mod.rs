@@ -837,8 +837,23 @@ impl One for Expr {
 }
 
 impl std::iter::Sum for Expr {
+    /// Adds pairwise (a balanced tree): a sum is a merge of sorted term lists, so a
+    /// left fold would copy the growing partial sum once per summand, the tree copies
+    /// every term about log₂ k times for k summands.
     fn sum<I: Iterator<Item = Expr>>(iter: I) -> Expr {
-        iter.fold(Expr::zero(), |a, b| a + b)
+        let mut level: Vec<Expr> = iter.collect();
+        while level.len() > 1 {
+            let mut next = Vec::with_capacity(level.len().div_ceil(2));
+            let mut it = level.into_iter();
+            while let Some(a) = it.next() {
+                next.push(match it.next() {
+                    Some(b) => a + b,
+                    None => a,
+                });
+            }
+            level = next;
+        }
+        level.pop().unwrap_or_else(Expr::zero)
     }
 }
 

@@ -858,3 +858,55 @@ proptest! {
         }
     }
 }
+
+/// The checks a page is laid out for before the verification has run are the checks the
+/// verification reports, for every shipped robot (with and without the alternative
+/// factorization S'); and a page built ahead of its checks, for the right plan or for a
+/// wrong one (then it is built again), is the page built after them.
+#[test]
+fn pages_built_alongside_the_checks_are_the_pages() {
+    use dynbook::page::{Format, render};
+    let mut with_alt = 0;
+    for name in [
+        "pendulum.toml",
+        "rr_planar.toml",
+        "rp_planar.toml",
+        "pr.toml",
+        "rrr_planar.toml",
+        "anthropomorphic.toml",
+        "cylindrical.toml",
+        "elbow3r.toml",
+        "scara.toml",
+        "puma560.toml",
+    ] {
+        let model = load(name);
+        let opts = DeriveOptions::default();
+        let (derived, prepared) = dynbook::lagrange::derive_alongside(&model, opts, |d| {
+            robot_page::prepare(&model, d, opts.points, opts.seed)
+        })
+        .unwrap();
+        let ids: Vec<CheckId> = derived.verification.checks.iter().map(|c| c.id).collect();
+        assert_eq!(
+            dynbook::lagrange::planned_checks(&derived.data),
+            ids,
+            "{name}"
+        );
+        with_alt += usize::from(derived.data.s_alt.is_some());
+        let md = |p: &dynbook::page::Page| render(p, Format::Md, true).unwrap();
+        let after = md(&robot_page::page(&model, &derived));
+        assert_eq!(
+            md(&robot_page::page_prepared(&model, &derived, prepared)),
+            after,
+            "{name}"
+        );
+        // Prepared for another number of points: the plan does not match, so the page is
+        // built again (reusing the prepared LaTeX), and still the same.
+        let wrong = robot_page::prepare(&model, &derived.data, opts.points + 1, opts.seed);
+        assert_eq!(
+            md(&robot_page::page_prepared(&model, &derived, wrong)),
+            after,
+            "{name}"
+        );
+    }
+    assert!(with_alt > 0, "some robot has S'");
+}

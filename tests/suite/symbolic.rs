@@ -1721,3 +1721,16 @@ fn expr_map_is_keyed_by_exact_value() {
     );
     assert_eq!(map.get(h.wrapping_add(1), &a), None);
 }
+
+proptest! {
+    #![proptest_config(proptest_config::config("symbolic-sums", 64))]
+
+    /// A sum of many values (added pairwise) equals the left fold of `+`.
+    #[test]
+    fn sums_equal_the_left_fold(v in proptest::collection::vec(expr(), 0..12)) {
+        let folded = v.iter().fold(Expr::zero(), |a, b| &a + b);
+        let summed: Expr = v.into_iter().sum();
+        nf(&summed);
+        prop_assert_eq!(summed, folded);
+    }
+}
