@@ -1,5 +1,5 @@
 //! The full symbolic derivation (M, C_k, c, S, g, with its verification) and its output,
-//! as `dynbook derive` runs it (issue 11's targets: PUMA 560 page under 1 s, the Panda's
+//! as `dynbook derive` runs it (the page built while the checks run; issue 11's targets: PUMA 560 page under 1 s, the Panda's
 //! exact JSON and a general 7-joint chain under 2 s, the Panda's rounded numeric JSON
 //! under 2 s and 500 KB).
 
@@ -24,8 +24,8 @@ fn bench_derive(c: &mut Criterion) {
         eprintln!("{name}: M has {terms} terms");
         group.bench_function(format!("{name} model + checks + page"), |b| {
             b.iter(|| {
-                let d = derive(&model, DeriveOptions::default()).unwrap();
-                render(&robot_page::page(&model, &d), Format::Md, true).unwrap()
+                let (_, page) = robot_page::derive_page(&model, DeriveOptions::default()).unwrap();
+                render(&page, Format::Md, true).unwrap()
             })
         });
         if name == "puma560" {
@@ -46,27 +46,22 @@ fn bench_derive(c: &mut Criterion) {
         b.iter(|| json(&derive(&panda, DeriveOptions::default()).unwrap()))
     });
     // The general 7-joint chain with full symbolic inertias: its c has about 42 000
-    // terms, past the default budget, so the derivation runs with a larger one. Its
-    // derivation and its page take minutes on this machine today (issue 11's target is
-    // 2 s for the whole derive), so it is measured only on request:
-    // DYNBOOK_BENCH_GENERAL7=1 cargo bench --bench derive -- general7
-    if std::env::var_os("DYNBOOK_BENCH_GENERAL7").is_some() {
-        let g7 = Model::load(root().join("benches/fixtures/general7.toml")).unwrap();
-        let opts = || DeriveOptions {
-            max_terms: 200_000,
-            ..DeriveOptions::default()
-        };
-        let d = derive(&g7, opts()).unwrap();
-        group.bench_function("general7 page only", |b| {
-            b.iter(|| render(&robot_page::page(&g7, &d), Format::Md, true).unwrap())
-        });
-        group.bench_function("general7 model + checks + page", |b| {
-            b.iter(|| {
-                let d = derive(&g7, opts()).unwrap();
-                render(&robot_page::page(&g7, &d), Format::Md, true).unwrap()
-            })
-        });
-    }
+    // terms, past the default budget, so the derivation runs with a larger one.
+    let g7 = Model::load(root().join("benches/fixtures/general7.toml")).unwrap();
+    let opts = || DeriveOptions {
+        max_terms: 200_000,
+        ..DeriveOptions::default()
+    };
+    let d = derive(&g7, opts()).unwrap();
+    group.bench_function("general7 page only", |b| {
+        b.iter(|| render(&robot_page::page(&g7, &d), Format::Md, true).unwrap())
+    });
+    group.bench_function("general7 model + checks + page", |b| {
+        b.iter(|| {
+            let (_, page) = robot_page::derive_page(&g7, opts()).unwrap();
+            render(&page, Format::Md, true).unwrap()
+        })
+    });
     group.finish();
 }
 

@@ -6,7 +6,7 @@
 //! the table with peak memory.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use dynbook::lagrange::{DeriveOptions, derive};
+use dynbook::lagrange::DeriveOptions;
 use dynbook::page::{Format, render};
 use dynbook::robot::Model;
 use dynbook::robot_page;
@@ -36,8 +36,8 @@ fn bench_scaling(c: &mut Criterion) {
         let model = planar(n);
         group.bench_function(format!("planar {n}R derive + page"), |b| {
             b.iter(|| {
-                let d = derive(&model, DeriveOptions::default()).unwrap();
-                render(&robot_page::page(&model, &d), Format::Md, true).unwrap()
+                let (_, page) = robot_page::derive_page(&model, DeriveOptions::default()).unwrap();
+                render(&page, Format::Md, true).unwrap()
             })
         });
     }
@@ -49,8 +49,8 @@ fn bench_scaling(c: &mut Criterion) {
         };
         group.bench_function(format!("planar {n}R derive + page, joint angles"), |b| {
             b.iter(|| {
-                let d = derive(&model, opts()).unwrap();
-                render(&robot_page::page(&model, &d), Format::Md, true).unwrap()
+                let (_, page) = robot_page::derive_page(&model, opts()).unwrap();
+                render(&page, Format::Md, true).unwrap()
             })
         });
     }

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 
 use nalgebra::{DMatrix, Vector3};
 
-use crate::lagrange::{Derived, SymbolicData, Verification, facts};
+use crate::lagrange::{DeriveError, DeriveOptions, Derived, SymbolicData, Verification, facts};
 use crate::number::{self, Coefficients};
 use crate::page::{Block, CheckId, Display, LagrangeCheck, Page, Prose, tex};
 use crate::robot::{DhConvention, JointFrame, JointKind, Model, Param};
@@ -448,6 +448,17 @@ impl Checks {
 /// check of the verification is shown on the step of the quantity it covers.
 pub fn page(model: &Model, derived: &Derived) -> Page {
     page_prepared(model, derived, Prepared::default())
+}
+
+/// Derives the model of `model` ([`crate::lagrange::derive`]) and builds its page, as
+/// `dynbook derive` does: the page is built while the checks run, on a further thread
+/// ([`prepare`]), and returned only with a model that passed every check.
+pub fn derive_page(model: &Model, opts: DeriveOptions) -> Result<(Derived, Page), DeriveError> {
+    let (derived, prepared) = crate::lagrange::derive_alongside(model, opts, |d| {
+        prepare(model, d, opts.points, opts.seed)
+    })?;
+    let page = page_prepared(model, &derived, prepared);
+    Ok((derived, page))
 }
 
 /// A page of a model built ahead of its verification ([`prepare`]), e.g. while the

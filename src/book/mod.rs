@@ -298,8 +298,7 @@ fn derive_page(path: &Path, numeric: bool) -> anyhow::Result<String> {
         numeric,
         ..Default::default()
     };
-    let derived = crate::lagrange::derive(&model, opts)?;
-    let page = crate::robot_page::page(&model, &derived);
+    let (_, page) = crate::robot_page::derive_page(&model, opts)?;
     Ok(crate::page::render(&page, Format::Md, false)?)
 }
 

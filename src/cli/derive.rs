@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use anyhow::Context;
 use dynbook::lagrange::json::{Extra, to_json};
-use dynbook::lagrange::{DeriveOptions, derive, derive_alongside};
+use dynbook::lagrange::{DeriveOptions, derive};
 use dynbook::page::{Format, render};
 use dynbook::robot::Model;
 use dynbook::robot_page;
@@ -172,18 +172,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         progress: Some(report_progress),
         ..DeriveOptions::default()
     };
-    // A page's values are printed while the checks run (on a further thread); the
-    // page itself is built only from a model that passed them.
-    let (derived, prepared) = if args.format == DeriveFormat::Json {
-        (derive(&model, opts)?, robot_page::Prepared::default())
-    } else {
-        derive_alongside(&model, opts, |d| {
-            robot_page::prepare(&model, d, opts.points, opts.seed)
-        })?
-    };
-    report_progress("page");
     let text = match args.format {
         DeriveFormat::Json => {
+            let derived = derive(&model, opts)?;
+            report_progress("page");
             let extra: Vec<Extra> = args.include.iter().map(|&i| i.into()).collect();
             let mut s = serde_json::to_string_pretty(&to_json(
                 &model.name,
@@ -201,7 +193,10 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             } else {
                 Format::Tex
             };
-            let page = robot_page::page_prepared(&model, &derived, prepared);
+            // The page is built while the checks run (on a further thread), and
+            // returned only with a model that passed them.
+            let (_, page) = robot_page::derive_page(&model, opts)?;
+            report_progress("page");
             render(&page, format, true)?
         }
     };
