@@ -109,17 +109,20 @@ pub fn planned_checks(d: &SymbolicData) -> Vec<CheckId> {
     if d.s_alt.is_some() {
         ids.extend([L::AltEnergy, L::AltCEqualsSQd, L::AltNotSkew]);
     }
-    ids.extend([
-        L::NumericM,
-        L::NumericG,
-        L::NumericChristoffel,
-        L::NumericC,
-        L::NumericMDot,
-        L::NumericU,
-        L::PositiveDefinite,
-    ]);
+    ids.extend(NUMERIC_KEYS);
+    ids.push(L::PositiveDefinite);
     ids.into_iter().map(CheckId::Lagrange).collect()
 }
+
+/// The comparisons of [`numeric_checks`], in their order (then positive definiteness).
+const NUMERIC_KEYS: [L; 6] = [
+    L::NumericM,
+    L::NumericG,
+    L::NumericChristoffel,
+    L::NumericC,
+    L::NumericMDot,
+    L::NumericU,
+];
 
 /// The quadratic form `q̇ᵀ A q̇ = Σ_i a_ii q̇_i² + Σ_{i<j} (a_ij + a_ji) q̇_i q̇_j` of an
 /// `n × n` matrix `a`, `qd` holding the symbols `q̇_1 … q̇_n`: each entry is multiplied
@@ -347,14 +350,7 @@ pub fn numeric_checks(
     let file = model.source.as_str();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let n = d.n;
-    let keys = [
-        L::NumericM,
-        L::NumericG,
-        L::NumericChristoffel,
-        L::NumericC,
-        L::NumericMDot,
-        L::NumericU,
-    ];
+    let keys = NUMERIC_KEYS;
     let names = [
         "$M(q)$ against the composite-rigid-body algorithm",
         "$g(q)$ against the Newton–Euler gravity pass",
