@@ -976,5 +976,7 @@ mod tests {
         assert_eq!(latex_param("theta"), "\\theta");
         assert_eq!(latex_param("theta12"), "\\theta_{12}");
         assert_eq!(latex_param("mass"), "\\mathrm{mass}");
+        // The base is everything before the first underscore.
+        assert_eq!(latex_param("k1_x"), "\\mathrm{k1}_x");
     }
 }

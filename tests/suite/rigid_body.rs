@@ -858,3 +858,60 @@ fn closed_form_table_is_exact_symbolically() {
     assert_eq!(rod[(1, 1)], Expr::ratio(1, 3));
     assert_eq!(rod[(2, 2)], Expr::int(0));
 }
+
+/// What a shape is called and how it is described in a statement, and its length
+/// scale (the largest side, length or diameter), for each kind of shape.
+#[test]
+fn shapes_are_named_described_and_sized() {
+    let cases = [
+        (
+            Primitive::Parallelepiped {
+                a: 0.2,
+                b: 0.5,
+                c: 0.3,
+            },
+            "solid parallelepiped with a = 0.2 m, b = 0.5 m, c = 0.3 m",
+            0.5,
+        ),
+        (
+            Primitive::HollowCylinder {
+                h: 0.1,
+                a: 0.4,
+                b: 0.3,
+            },
+            "hollow cylinder with h = 0.1 m, a = 0.4 m, b = 0.3 m",
+            0.8,
+        ),
+        (
+            Primitive::SolidCylinder { h: 0.9, r: 0.2 },
+            "solid cylinder with h = 0.9 m, r = 0.2 m",
+            0.9,
+        ),
+        (
+            Primitive::SolidSphere { r: 0.25 },
+            "solid sphere with r = 0.25 m",
+            0.5,
+        ),
+        (
+            Primitive::ThinRod { l: 1.5 },
+            "thin rod with l = 1.5 m",
+            1.5,
+        ),
+    ];
+    for (shape, text, length) in cases {
+        assert_eq!(shape.to_string(), text);
+        assert!(text.starts_with(shape.name()), "{text}");
+        assert_eq!(shape.characteristic_length(), length, "{text}");
+    }
+    assert_eq!(
+        ["x", "y", "z", "w", "X", ""].map(Axis::parse),
+        [
+            Some(Axis::X),
+            Some(Axis::Y),
+            Some(Axis::Z),
+            None,
+            None,
+            None
+        ]
+    );
+}

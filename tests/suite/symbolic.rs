@@ -1734,3 +1734,65 @@ proptest! {
         prop_assert_eq!(summed, folded);
     }
 }
+
+/// Display forms whose shape is worked out by hand (operation counts in SymPy's
+/// convention): a perfect square with coefficients other than 1, a parameter collected
+/// out of the terms that have it, and the plain text in the documented order of atoms
+/// (masses and inertias, other parameters, q, cos/sin, q̇).
+#[test]
+fn display_shapes_worked_out_by_hand() {
+    // (2 l1 − 3 l2)²: the power, the minus, two products.
+    let square = expr_of("4*l1^2 - 12*l1*l2 + 9*l2^2").display().unwrap();
+    assert_eq!(square.count_ops(), 4, "{}", square.to_text());
+    assert!(square.to_text().ends_with(")^2"), "{}", square.to_text());
+    // l1 (a2 + d2) + d3: one product and two plus signs.
+    let collected = expr_of("l1*a2 + l1*d2 + d3").display().unwrap();
+    assert_eq!(collected.count_ops(), 3, "{}", collected.to_text());
+    // The normal form's text lists the terms in display order, whatever the internal
+    // order of the monomials.
+    assert_eq!(
+        expr_of("qd1 + cos(q1) + l1 + m1 + q2").to_text(),
+        "m1 + l1 + q2 + cos(q1) + qd1"
+    );
+    // A parameter's base is everything before its first underscore.
+    assert_eq!(expr_of("k1_x").to_latex(), "\\mathrm{k1}_x");
+    assert_eq!(expr_of("d_c2").to_latex(), "d_{c2}");
+    // Named joints: q_1 is θ, q_2 keeps its name.
+    let names = vec![Some("\\theta".to_owned()), None];
+    assert_eq!(
+        expr_of("m1*cos(q1)*qd2").to_latex_named(&names),
+        "m_1 \\cos \\theta \\dot q_2"
+    );
+    assert_eq!(
+        expr_of("m1*sin(q2)*qd1").to_latex_named(&names),
+        "m_1 s_2 \\dot{\\theta}"
+    );
+}
+
+/// Signs and sine squares in display forms, with operation counts worked out by hand: a
+/// minus goes in front of a product rather than at the head of a sum in parentheses
+/// (`−m1 (l1 − l2)`, not `m1 (−l1 + l2)`), and sin² of a joint or of an angle sum is
+/// written as such.
+#[test]
+fn display_signs_and_sine_squares_worked_out_by_hand() {
+    for (text, ops) in [
+        // −m1 (l1 − l2): the leading minus, one product, one minus.
+        ("m1*l2 - m1*l1", 3),
+        // −m1 c1 (l1 − l2) − m2: leading minus, two products, the cosine, two minus signs.
+        ("(l2 - l1)*m1*cos(q1) - m2", 6),
+        ("-m1*l1*(l2 - l3) - m2", 5),
+        // I s2²: product, power, sine; I s23²: and the plus inside the sine.
+        ("I_c2xx*sin(q2)^2", 3),
+        ("I_c3xx*sin(q2+q3)^2", 4),
+        ("m1*sin(q2)^2*cos(q3) + m2*cos(q2)^2", 5 + 3 + 1),
+        (
+            "I_c2xx*sin(q2)^2 + I_c3xx*sin(q2+q3)^2 + m3*l2*sin(q2)*sin(q2+q3)",
+            3 + 4 + 6 + 2,
+        ),
+    ] {
+        let d = expr_of(text).display().unwrap();
+        let shown = d.to_text();
+        assert_eq!(d.count_ops(), ops, "{text} displayed as {shown}");
+        assert!(!shown.contains("(-"), "{text} displayed as {shown}");
+    }
+}
