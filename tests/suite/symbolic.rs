@@ -1781,6 +1781,13 @@ fn display_signs_and_sine_squares_worked_out_by_hand() {
         // −m1 c1 (l1 − l2) − m2: leading minus, two products, the cosine, two minus signs.
         ("(l2 - l1)*m1*cos(q1) - m2", 6),
         ("-m1*l1*(l2 - l3) - m2", 5),
+        // −d_c2 (m1 (3 c1 + 3 s2) − 2 m2 l3 c1): the leading minus, a product for d_c2,
+        // one for m1, 3 c1 and 3 s2 (a product and a function each), the plus, the
+        // minus, and 2 m2 l3 c1 (three products and the cosine).
+        (
+            "-3*m1*d_c2*cos(q1) + 2*m2*l3*d_c2*cos(q1) - 3*m1*d_c2*sin(q2)",
+            1 + 1 + 1 + 2 + 2 + 1 + 1 + 4,
+        ),
         // I s2²: product, power, sine; I s23²: and the plus inside the sine.
         ("I_c2xx*sin(q2)^2", 3),
         ("I_c3xx*sin(q2+q3)^2", 4),
@@ -1795,4 +1802,18 @@ fn display_signs_and_sine_squares_worked_out_by_hand() {
         assert_eq!(d.count_ops(), ops, "{text} displayed as {shown}");
         assert!(!shown.contains("(-"), "{text} displayed as {shown}");
     }
+}
+
+/// A plain form of one group (every term has the same mass) printed against a limit of
+/// exactly its length fits, and one byte less does not: the printer's running count of
+/// the pieces must not stop it at the boundary.
+#[test]
+fn bounded_printing_of_one_group_at_its_length() {
+    let x = expr_of("m1*(l1 + l2 + l3 + l4 + l5 + l6 + l7)^3");
+    assert_eq!(x.n_terms(), 84);
+    let full = x.to_latex();
+    assert!(full.starts_with("m_1 \\left("), "{full}");
+    assert_eq!(x.to_latex_within(full.len()), Some(full.clone()));
+    assert_eq!(x.to_latex_within(full.len() - 1), None);
+    assert_bounded_prints_agree(&x);
 }
