@@ -377,3 +377,41 @@ fn christoffel_suite_catches_wrong_term() {
     ck[0][(1, 1)] *= 1.01; // a 1 % error in one centrifugal coefficient
     assert!((ck[0][(1, 1)] - c_fd(0, 1, 1)).abs() > 1e-5);
 }
+
+/// Forward dynamics refuses an inertia matrix that is not positive definite and names the
+/// pivot (1-based) where the Cholesky factorization fails: a planar RR arm whose second
+/// link is a point mass on the axis of joint 2 has m_22 = I_c2zz + m_2 d_c2² = 0. The
+/// workspace is sized for the model's joints.
+#[test]
+fn forward_dynamics_names_the_singular_pivot() {
+    let text = r#"
+name = "RR arm with a point mass on the second axis"
+dh = "modified"
+gravity = [0, -9.81, 0]
+[[joints]]
+kind = "revolute"
+[[joints]]
+kind = "revolute"
+a = 0.5
+[[links]]
+mass = 2
+com = [0.25, 0, 0]
+inertia = { xx = 0.04, yy = 0.04, zz = 0.04 }
+[[links]]
+mass = 1.5
+com = [0, 0, 0]
+inertia = { xx = "I2", yy = "I2", zz = "I2" }
+"#;
+    // A file cannot say I2 = 0 (validation refuses a body without volume); the numeric
+    // model is built here without that validation.
+    let robot = Model::from_toml_str(text, "point_mass.toml").unwrap();
+    let values = BTreeMap::from([("I2".to_owned(), 0.0)]);
+    let model = NumericModel::from_model(&robot, &values).unwrap();
+    let mut data = Data::new(&model);
+    assert_eq!(data.dof(), 2);
+    let err =
+        dynbook::dynamics::forward_dynamics(&model, &mut data, &[0.3, 0.7], &[0.0; 2], &[0.0; 2])
+            .unwrap_err();
+    assert_eq!(err.pivot, 2, "{err}");
+    assert!(err.value.abs() < 1e-12, "{err}");
+}
