@@ -509,6 +509,21 @@ pub fn prepare(model: &Model, d: &SymbolicData, points: usize, seed: u64) -> Pre
 
 /// [`page`], from the page (or at least the LaTeX) in `prepared`.
 pub fn page_prepared(model: &Model, derived: &Derived, prepared: Prepared) -> Page {
+    page_prepared_reused(model, derived, prepared).0
+}
+
+impl Prepared {
+    /// Test hook: how many printed values the prepared page left for a rebuild.
+    #[doc(hidden)]
+    pub fn printed_values(&self) -> usize {
+        self.memo.len()
+    }
+}
+
+/// Test hook: [`page_prepared`], and whether the prepared page was the page (`false`:
+/// it was built again). Not for use outside tests.
+#[doc(hidden)]
+pub fn page_prepared_reused(model: &Model, derived: &Derived, prepared: Prepared) -> (Page, bool) {
     let v = &derived.verification;
     let ids: Vec<CheckId> = v.checks.iter().map(|c| c.id).collect();
     if let Some(mut page) = prepared.page
@@ -530,12 +545,12 @@ pub fn page_prepared(model: &Model, derived: &Derived, prepared: Prepared) -> Pa
         if !rounded && page.checks.len() >= records.len() {
             // The page's own (local) checks follow the verification's.
             page.checks.splice(0..records.len(), records);
-            return page;
+            return (page, true);
         }
     }
     // One display pass per distinct value: the page shows the same entries in M, Ṁ,
     // S and the Euler–Lagrange steps.
-    crate::symbolic::DisplayTree::with_memo(|| {
+    let page = crate::symbolic::DisplayTree::with_memo(|| {
         page_of(
             model,
             &derived.data,
@@ -543,7 +558,8 @@ pub fn page_prepared(model: &Model, derived: &Derived, prepared: Prepared) -> Pa
             prepared.memo,
             None,
         )
-    })
+    });
+    (page, false)
 }
 
 /// The page; `keep` receives the LaTeX memo of the page when it is built.

@@ -867,6 +867,7 @@ proptest! {
 fn pages_built_alongside_the_checks_are_the_pages() {
     use dynbook::page::{Format, render};
     let mut with_alt = 0;
+    let mut prepared_pages = Vec::new();
     for name in [
         "pendulum.toml",
         "rr_planar.toml",
@@ -894,19 +895,45 @@ fn pages_built_alongside_the_checks_are_the_pages() {
         with_alt += usize::from(derived.data.s_alt.is_some());
         let md = |p: &dynbook::page::Page| render(p, Format::Md, true).unwrap();
         let after = md(&robot_page::page(&model, &derived));
-        assert_eq!(
-            md(&robot_page::page_prepared(&model, &derived, prepared)),
-            after,
-            "{name}"
+        assert!(
+            prepared.printed_values() > 0,
+            "{name}: the LaTeX is kept for a rebuild"
         );
-        // Prepared for another number of points: the plan does not match, so the page is
+        let (page, reused) = robot_page::page_prepared_reused(&model, &derived, prepared);
+        assert_eq!((md(&page), reused), (after.clone(), true), "{name}");
+        // Prepared for another number of points: it does not match, so the page is
         // built again (reusing the prepared LaTeX), and still the same.
         let wrong = robot_page::prepare(&model, &derived.data, opts.points + 1, opts.seed);
-        assert_eq!(
-            md(&robot_page::page_prepared(&model, &derived, wrong)),
-            after,
-            "{name}"
-        );
+        let (page, reused) = robot_page::page_prepared_reused(&model, &derived, wrong);
+        assert_eq!((md(&page), reused), (after.clone(), false), "{name}");
+        // A check record with a rounded number would change the page's statement: the
+        // page is built again.
+        let mut marked = derived.clone();
+        marked.verification.checks[0].what =
+            dynbook::page::Prose::trusted(&format!("$m_1 = 2{}$", dynbook::number::ROUNDED_MARK));
+        let ahead = robot_page::prepare(&model, &marked.data, opts.points, opts.seed);
+        let (page, reused) = robot_page::page_prepared_reused(&model, &marked, ahead);
+        assert!(!reused, "{name}");
+        assert_eq!(md(&page), md(&robot_page::page(&model, &marked)), "{name}");
+        prepared_pages.push((model, derived));
     }
     assert!(with_alt > 0, "some robot has S'");
+    // Prepared for another robot's data, with and without S': the plans differ, so the
+    // page is built again, from the right data.
+    let alt = prepared_pages
+        .iter()
+        .position(|(_, d)| d.data.s_alt.is_some())
+        .unwrap();
+    let plain = prepared_pages
+        .iter()
+        .position(|(_, d)| d.data.s_alt.is_none())
+        .unwrap();
+    for (a, b) in [(alt, plain), (plain, alt)] {
+        let (model, derived) = &prepared_pages[a];
+        let other = robot_page::prepare(model, &prepared_pages[b].1.data, 5, 1);
+        let (page, reused) = robot_page::page_prepared_reused(model, derived, other);
+        assert!(!reused);
+        let md = |p: &dynbook::page::Page| render(p, Format::Md, true).unwrap();
+        assert_eq!(md(&page), md(&robot_page::page(model, derived)));
+    }
 }
