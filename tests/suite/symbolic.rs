@@ -1817,3 +1817,15 @@ fn bounded_printing_of_one_group_at_its_length() {
     assert_eq!(x.to_latex_within(full.len() - 1), None);
     assert_bounded_prints_agree(&x);
 }
+
+proptest! {
+    #![proptest_config(proptest_config::config("symbolic-eval-magnitude", 128))]
+
+    /// The value and the magnitude from one pass are `eval` and `eval_magnitude`.
+    #[test]
+    fn one_pass_gives_value_and_magnitude(a in expr(), p in point()) {
+        let (v, m) = a.eval_with_magnitude(&p).unwrap();
+        prop_assert_eq!(v, a.eval(&p).unwrap());
+        prop_assert_eq!(m, a.eval_magnitude(&p).unwrap());
+    }
+}
