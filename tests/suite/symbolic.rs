@@ -1708,7 +1708,13 @@ fn expr_map_is_keyed_by_exact_value() {
         h,
         "equal values hash alike"
     );
+    assert_ne!(
+        ExprMap::<i32>::hash_of(&expr_of("m1")),
+        ExprMap::<i32>::hash_of(&expr_of("m2")),
+        "different values are spread over buckets"
+    );
     map.insert(h, a.clone(), 1);
+    assert!(!map.is_empty());
     assert_eq!(map.get(h, &a_blocks), Some(&1));
     // A different value filed under the same hash (as a collision would) is another key.
     let c = expr_of("m1*cos(q2+q3)");
