@@ -956,6 +956,19 @@ mod tests {
             !any_pair_merges(&neither),
             "c1 c2 + s1 s2 is cos(q1 - q2), not a sum"
         );
+        // Recombination merges only consecutive joints, each with one factor of degree 1.
+        for text in [
+            "m1*cos(q1)*cos(q3) - m1*sin(q1)*sin(q3)",
+            "m1*cos(q1)^2*cos(q2) - m1*cos(q1)*sin(q1)*sin(q2)",
+        ] {
+            let e = parse(text).unwrap();
+            let terms = display_terms(&e);
+            assert_eq!(recombine(terms.clone()).len(), terms.len(), "{text}");
+            assert!(!any_pair_merges(&e), "{text}");
+        }
+        assert!(any_pair_merges(
+            &parse("m1*cos(q1)*cos(q2) - m1*sin(q1)*sin(q2)").unwrap()
+        ));
     }
 
     /// A pre-check that knows only the cosine pattern misses the sums with
