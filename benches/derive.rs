@@ -24,7 +24,7 @@ fn bench_derive(c: &mut Criterion) {
         eprintln!("{name}: M has {terms} terms");
         group.bench_function(format!("{name} model + checks + page"), |b| {
             b.iter(|| {
-                let (_, page) = robot_page::derive_page(&model, DeriveOptions::default()).unwrap();
+                let page = robot_page::derive_page(&model, DeriveOptions::default()).unwrap();
                 render(&page, Format::Md, true).unwrap()
             })
         });
@@ -58,7 +58,7 @@ fn bench_derive(c: &mut Criterion) {
     });
     group.bench_function("general7 model + checks + page", |b| {
         b.iter(|| {
-            let (_, page) = robot_page::derive_page(&g7, opts()).unwrap();
+            let page = robot_page::derive_page(&g7, opts()).unwrap();
             render(&page, Format::Md, true).unwrap()
         })
     });

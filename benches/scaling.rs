@@ -36,7 +36,7 @@ fn bench_scaling(c: &mut Criterion) {
         let model = planar(n);
         group.bench_function(format!("planar {n}R derive + page"), |b| {
             b.iter(|| {
-                let (_, page) = robot_page::derive_page(&model, DeriveOptions::default()).unwrap();
+                let page = robot_page::derive_page(&model, DeriveOptions::default()).unwrap();
                 render(&page, Format::Md, true).unwrap()
             })
         });
@@ -49,7 +49,7 @@ fn bench_scaling(c: &mut Criterion) {
         };
         group.bench_function(format!("planar {n}R derive + page, joint angles"), |b| {
             b.iter(|| {
-                let (_, page) = robot_page::derive_page(&model, opts()).unwrap();
+                let page = robot_page::derive_page(&model, opts()).unwrap();
                 render(&page, Format::Md, true).unwrap()
             })
         });

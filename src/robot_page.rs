@@ -154,26 +154,25 @@ fn approx_prose(p: &mut Prose) -> bool {
 
 /// [`approx_rows`] for every formula of the page; `true` when one was rounded.
 fn approx_page(p: &mut Page) -> bool {
-    let prose = approx_prose;
-    let mut any = prose(&mut p.statement);
+    let mut any = approx_prose(&mut p.statement);
     for c in &mut p.checks {
-        any |= prose(&mut c.what);
+        any |= approx_prose(&mut c.what);
     }
     for s in &mut p.sections {
         if let Some(intro) = &mut s.intro {
-            any |= prose(intro);
+            any |= approx_prose(intro);
         }
         for b in &mut s.blocks {
             match b {
                 Block::Step { step } => {
                     any |= approx_rows(&mut step.math.rows);
-                    any |= prose(&mut step.why);
+                    any |= approx_prose(&mut step.why);
                 }
                 Block::Math { math } => any |= approx_rows(&mut math.rows),
-                Block::Prose { text } => any |= prose(text),
+                Block::Prose { text } => any |= approx_prose(text),
                 Block::List { items } => {
                     for i in items {
-                        any |= prose(i);
+                        any |= approx_prose(i);
                     }
                 }
                 Block::Table { .. } | Block::Answer { .. } | Block::Verified { .. } => {}
@@ -452,13 +451,12 @@ pub fn page(model: &Model, derived: &Derived) -> Page {
 
 /// Derives the model of `model` ([`crate::lagrange::derive`]) and builds its page, as
 /// `dynbook derive` does: the page is built while the checks run, on a further thread
-/// ([`prepare`]), and returned only with a model that passed every check.
-pub fn derive_page(model: &Model, opts: DeriveOptions) -> Result<(Derived, Page), DeriveError> {
+/// ([`prepare`]), and returned only for a model that passed every check.
+pub fn derive_page(model: &Model, opts: DeriveOptions) -> Result<Page, DeriveError> {
     let (derived, prepared) = crate::lagrange::derive_alongside(model, opts, |d| {
         prepare(model, d, opts.points, opts.seed)
     })?;
-    let page = page_prepared(model, &derived, prepared);
-    Ok((derived, page))
+    Ok(page_prepared(model, &derived, prepared))
 }
 
 /// A page of a model built ahead of its verification ([`prepare`]), e.g. while the

@@ -298,7 +298,7 @@ fn derive_page(path: &Path, numeric: bool) -> anyhow::Result<String> {
         numeric,
         ..Default::default()
     };
-    let (_, page) = crate::robot_page::derive_page(&model, opts)?;
+    let page = crate::robot_page::derive_page(&model, opts)?;
     Ok(crate::page::render(&page, Format::Md, false)?)
 }
 

@@ -195,7 +195,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             };
             // The page is built while the checks run (on a further thread), and
             // returned only with a model that passed them.
-            let (_, page) = robot_page::derive_page(&model, opts)?;
+            let page = robot_page::derive_page(&model, opts)?;
             report_progress("page");
             render(&page, format, true)?
         }

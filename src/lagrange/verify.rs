@@ -320,7 +320,7 @@ fn entries(m: &DMatrix<Expr>) -> Vec<&Expr> {
     m.iter().collect()
 }
 
-/// The entries on and above the diagonal of a symbolic matrix and of its numeric
+/// The entries on and above the diagonal of a square symbolic matrix and of its numeric
 /// counterpart. Used for M and the C_k, whose exact symmetry is an exact check
 /// ([`exact_checks`], joined with these results before anything is printed): with it,
 /// agreement above the diagonal is agreement everywhere, and each distinct entry is
@@ -329,7 +329,7 @@ fn upper_triangle<'a>(sym: &'a DMatrix<Expr>, num: &DMatrix<f64>) -> (Vec<&'a Ex
     let mut s = Vec::new();
     let mut x = Vec::new();
     for j in 0..sym.ncols() {
-        for i in 0..=j.min(sym.nrows().saturating_sub(1)) {
+        for i in 0..=j {
             s.push(&sym[(i, j)]);
             x.push(num[(i, j)]);
         }

@@ -668,15 +668,23 @@ fn display_groups(e: &Expr) -> Vec<DGroup> {
 
 /// The terms of the plain form, before they are collected into groups.
 fn plain_terms(e: &Expr) -> Vec<DTerm> {
-    if e.basis != 0 {
-        // Recombination reads sums off products of single-joint atoms; the atoms of
-        // absolute angles are printed as they are.
-        return display_terms(e);
+    plain_terms_given(e, may_recombine(e))
+}
+
+/// Whether recombination can change the terms of `e`: only in the default basis
+/// (recombination reads sums off products of single-joint atoms; the atoms of absolute
+/// angles are printed as they are), and only with a mergeable pair ([`any_pair_merges`]).
+fn may_recombine(e: &Expr) -> bool {
+    e.basis == 0 && any_pair_merges(e)
+}
+
+/// [`plain_terms`], with [`may_recombine`] of `e` already known.
+fn plain_terms_given(e: &Expr, merges: bool) -> Vec<DTerm> {
+    if merges {
+        recombine(display_terms(e))
+    } else {
+        display_terms(e)
     }
-    if !any_pair_merges(e) {
-        return display_terms(e);
-    }
-    recombine(display_terms(e))
 }
 
 /// Whether [`recombine`] can merge anything in `e` (in the default basis), decided on
@@ -807,7 +815,7 @@ fn least_plain_terms(e: &Expr) -> usize {
 pub(super) fn render_plain_within<S: Syntax>(syn: &S, e: &Expr, max_len: usize) -> Option<String> {
     let e = printable(e);
     // Without a mergeable pair nothing recombines: the plain form has every term.
-    let merges = e.basis == 0 && any_pair_merges(&e);
+    let merges = may_recombine(&e);
     let least = if merges {
         least_plain_terms(&e)
     } else {
@@ -816,11 +824,7 @@ pub(super) fn render_plain_within<S: Syntax>(syn: &S, e: &Expr, max_len: usize) 
     if least.saturating_mul(4).saturating_sub(3) > max_len {
         return None;
     }
-    let terms = if merges {
-        recombine(display_terms(&e))
-    } else {
-        display_terms(&e)
-    };
+    let terms = plain_terms_given(&e, merges);
     // Collecting does not merge terms: each prints as at least one character, and
     // any two are separated by ` + ` or ` - `, so the text has at least 4n − 3 bytes
     // (a value of thousands of terms is known to be too long without collecting it).

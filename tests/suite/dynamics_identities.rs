@@ -413,5 +413,7 @@ inertia = { xx = "I2", yy = "I2", zz = "I2" }
         dynbook::dynamics::forward_dynamics(&model, &mut data, &[0.3, 0.7], &[0.0; 2], &[0.0; 2])
             .unwrap_err();
     assert_eq!(err.pivot, 2, "{err}");
+    // m_22 = I2 + m_2 · 0² is exactly 0, and the pivot subtracts l_21² where l_21 =
+    // m_21 / l_11 = 0 as well: the pivot is 0 up to the rounding of those zeros.
     assert!(err.value.abs() < 1e-12, "{err}");
 }

@@ -461,6 +461,12 @@ inertia = { shape = "point" }
         .to_string();
     assert!(err.contains("singular"), "{err}");
     assert!(err.contains("q = "), "{err}");
+    // The page is built beside the checks, from data that has not passed them yet: on
+    // the singular model that build must not fail first, and the error is the same.
+    let beside = robot_page::derive_page(&model, DeriveOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert_eq!(beside, err);
 }
 
 /// A robot file may name its joint variables: `pendulum.toml` calls its joint `theta`,
