@@ -1052,6 +1052,31 @@ fn display_op_counts_follow_sympy() {
     assert_eq!(ops("m2"), 0);
 }
 
+/// A value that holds only part of a squared angle sum is not written with that square.
+/// With q2 taken out, cos(q1+q2+q3) = c_13 c_2 − s_13 s_2, so the terms of c_123² without
+/// s_2 are c_13² c_2² + s_13² s_2², with s_2² = 1 − c_2², which is
+/// c_2²(2 c_13² − 1) + s_13² (by hand). Times s_2, the fit sees c_123²'s anchor and nine of
+/// its thirteen terms; the other four times s_2 have s_2², which is not in a normal form.
+/// Skipping such a candidate keeps the form short: counting those four as merely absent
+/// would write c_123² s_2 minus a correction. (This kills the `||` → `&&` mutant of the
+/// sin² test in `fit`.)
+#[test]
+fn part_of_a_squared_sum_is_not_written_with_the_square() {
+    let e = parse("sin(q2)*(cos(q1+q3)^2*cos(q2)^2 + sin(q1+q3)^2*(1 - cos(q2)^2))").unwrap();
+    let text = e.display().unwrap().to_text();
+    assert_eq!(
+        text,
+        "sin(q2)*(cos(q2)^2*(2*cos(q1+q3)^2 - 1) + sin(q1+q3)^2)"
+    );
+    assert_eq!(parse(&text).unwrap(), e);
+    // The same for s_123² = (s_13 c_2 + c_13 s_2)²: its terms without s_2 are
+    // s_13² c_2² + c_13² (1 − c_2²).
+    let e = parse("sin(q2)*(sin(q1+q3)^2*cos(q2)^2 + cos(q1+q3)^2*(1 - cos(q2)^2))").unwrap();
+    let text = e.display().unwrap().to_text();
+    assert!(!text.contains("q1+q2+q3"), "{text}");
+    assert_eq!(parse(&text).unwrap(), e);
+}
+
 /// A deliberately wrong rewrite rule (cos(a + b) expanded with + sin a sin b), injected
 /// into the pass, is caught by the check: cos(q1 − q2) = c1 c2 + s1 s2 would be printed
 /// as c_{12}. With the true rule the same value displays fine.
