@@ -278,3 +278,41 @@ pub(crate) fn has_high_sin(f: &[Factor]) -> bool {
     f.iter()
         .any(|&x| kind(f_atom(x)) == Kind::Sin && f_exp(x) >= 2)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The weights are splitmix64 as its doc says: `weight(s)` is the first output of
+    /// the generator seeded with `s`. Published values: seed 0 gives
+    /// 0xe220a8397b1dcdaf (Vigna's reference `splitmix64.c`), seed 1234567 gives
+    /// 6457827717110365317 (the Rosetta Code task "Pseudo-random numbers/Splitmix64").
+    /// The order of terms in the normal form follows these hashes, so a weaker mix would
+    /// change which of two equally long terms the display pass anchors on.
+    #[test]
+    fn weights_are_splitmix64() {
+        assert_eq!(weight(0), 0xe220_a839_7b1d_cdaf);
+        assert_eq!(weight(1_234_567), 6_457_827_717_110_365_317);
+    }
+
+    /// `merge_into` multiplies monomials: exponents of a shared atom add, the others
+    /// are kept, the list stays sorted, and a shared sine is reported.
+    #[test]
+    fn merge_into_multiplies_sorted_factor_lists() {
+        let (c1, s1, c2) = (atom(Kind::Cos, 1), atom(Kind::Sin, 1), atom(Kind::Cos, 2));
+        let mut a = vec![factor(c1, 2), factor(s1, 1)];
+        a.sort_unstable();
+        let mut b = vec![factor(s1, 1), factor(c2, 3)];
+        b.sort_unstable();
+        let mut out = Vec::new();
+        let merged = merge_into(&a, &b, &mut out);
+        let mut want = vec![factor(c1, 2), factor(s1, 2), factor(c2, 3)];
+        want.sort_unstable();
+        assert_eq!(out, want);
+        assert!(merged.sin && !merged.overflow);
+        // Reusing the buffer: the old contents are gone.
+        let merged = merge_into(&b, &[], &mut out);
+        assert_eq!(out, b);
+        assert!(!merged.sin);
+    }
+}
