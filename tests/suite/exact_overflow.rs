@@ -315,3 +315,30 @@ fn product_checks_allow_exactly_their_limit() {
         .to_string();
     assert!(err.contains("max-exponent"), "{err}");
 }
+
+/// The total work of a parse weighs each term product by the 64-bit words of its two
+/// coefficients, 1 + (bits_a + bits_b) / 64 (the cost of a schoolbook multiplication
+/// grows with the words of both; their sum is the linear estimate). In a budget of one
+/// term (25 weighted products in all), three products of 50-digit numbers (167 bits
+/// each, about 3 + 3 + 6 words) fit; with 300-digit numbers (997 bits) the two factors
+/// alone weigh 16 each, and the parse stops naming the total work.
+#[test]
+fn total_work_weighs_products_by_coefficient_words() {
+    let one_term = Budget {
+        max_terms: 1,
+        ..Budget::default()
+    };
+    let product = |digits: usize| {
+        let n = "9".repeat(digits);
+        format!("({n}*a)*({n}*b)")
+    };
+    let small = parse_within(&product(50), one_term).unwrap();
+    assert_eq!(small.n_terms(), 1);
+    let err = parse_within(&product(300), one_term)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("total work"), "{err}");
+    // The coefficient of the 300-digit product (about 1 994 bits) is within its own
+    // limit: only the work stops it.
+    assert!(parse(&product(300)).is_ok());
+}

@@ -1274,6 +1274,21 @@ fn basis_keeps_angle_sums_short() {
     assert!(overlap.to_string().contains("share a joint"), "{overlap}");
 }
 
+/// Joints are numbered 1 to 2^20 = 1 048 576 (the parser's documented range): a block
+/// may end at the last joint, not one past it, and index 0 is refused.
+#[test]
+fn blocks_accept_exactly_the_joint_range() {
+    let last = 1u32 << 20;
+    assert!(parse(&format!("q{last}")).is_ok());
+    assert!(parse(&format!("q{}", last + 1)).is_err());
+    let b = AngleBasis::with_blocks(&[(last - 1, last)]).unwrap();
+    assert_eq!(b.blocks(), vec![(last - 1, last)]);
+    for bad in [(last, last + 1), (0, 2)] {
+        let err = AngleBasis::with_blocks(&[bad]).unwrap_err();
+        assert!(err.to_string().contains("joint"), "{bad:?}: {err}");
+    }
+}
+
 /// Every printer that stops at a length (`to_latex_within` and its named and styled
 /// forms, used by pages that show a placeholder past a length) gives exactly the full
 /// print when it fits and `None` when it does not, at the boundary and around it.
