@@ -239,3 +239,39 @@ impl Coeff {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The invariant check (behind `Expr::check_normal_form`, which the suites run on
+    /// computed values) refuses each way a coefficient can break the normal form.
+    #[test]
+    fn is_canonical_refuses_every_broken_form() {
+        for ok in [Coeff::ONE, Coeff::Small(0, 1), Coeff::Small(-3, 4)] {
+            assert!(ok.is_canonical(), "{ok:?}");
+        }
+        let big = |n: i128, d: i128| {
+            Coeff::Big(Box::new(BigRational::new_raw(
+                BigInt::from(n),
+                BigInt::from(d),
+            )))
+        };
+        assert!(big(i64::MAX as i128 + 1, 3).is_canonical());
+        for bad in [
+            Coeff::Small(2, 4),                 // not reduced
+            Coeff::Small(1, -2),                // negative denominator
+            Coeff::Small(0, 2),                 // zero over a denominator other than 1
+            Coeff::Small(i64::MIN, 1),          // its negation does not fit
+            big(3, 4),                          // small enough for Small
+            big(i64::MAX as i128 + 1, -3),      // negative denominator
+            big(2 * (i64::MAX as i128 + 1), 4), // not reduced
+        ] {
+            assert!(!bad.is_canonical(), "{bad:?}");
+        }
+        // Every value the constructors make passes.
+        for (n, d) in [(6, -4), (0, 7), (i64::MIN as i128, 1), (1 << 70, 3)] {
+            assert!(Coeff::from_i128(n, d).is_canonical(), "{n}/{d}");
+        }
+    }
+}
