@@ -1551,3 +1551,36 @@ fn checked_in_blocks(node: DisplayTree, e: &Expr) -> Result<DisplayTree, Display
 /// Values in a basis of absolute angles with more display terms than this print in
 /// the plain form.
 const MAX_HARMONIC_TERMS: usize = 400;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::symbolic::AngleBasis;
+
+    /// The fit counts every divisor it tries against its work limit, whether or not a
+    /// candidate is anchored there: in s1 + 1 the monomial s1 has the divisors 1 and s1,
+    /// the constant has one, and no candidate of joint 1 (only s1² = 1 − c1², anchored
+    /// at c1²) matches any of them, so one round costs exactly 3.
+    #[test]
+    fn fit_counts_every_divisor_it_tries() {
+        let t = &Expr::sin_q(1) + &Expr::one();
+        let mut work = 0;
+        let out = fit(&t, &TRUE_RULES, &mut CandCache::new(), &mut work, u64::MAX);
+        assert_eq!(work, 3);
+        assert_eq!(out.len(), 2, "nothing fitted");
+    }
+
+    /// The check of a display in a basis of absolute angles refuses a tree of another
+    /// value, and passes the tree of the value itself.
+    #[test]
+    fn block_display_check_refuses_another_value() {
+        let b = AngleBasis::with_blocks(&[(1, 3)]).unwrap();
+        let sum = |s: &str| crate::symbolic::parse(s).unwrap().to_basis(&b);
+        let (e, other) = (sum("m1*cos(q2+q3)"), sum("m1*sin(q2+q3)"));
+        let node = unchecked_in_blocks(&e).expect("a display in blocks");
+        let wrong = unchecked_in_blocks(&other).expect("a display in blocks");
+        assert!(checked_in_blocks(node, &e).is_ok());
+        let err = checked_in_blocks(wrong, &e).unwrap_err();
+        assert!(err.display.contains("sin"), "{}", err.display);
+    }
+}

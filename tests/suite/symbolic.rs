@@ -1052,6 +1052,21 @@ fn display_op_counts_follow_sympy() {
     assert_eq!(ops("m2"), 0);
 }
 
+/// A candidate is fitted only where the value has its terms with the candidate's
+/// coefficients. cos(q1 − q2) = c1 c2 + s1 s2 has both monomials of c_12 = c1 c2 − s1 s2,
+/// but s1 s2 with the other sign: writing c_12 + 2 s1 s2 would be longer than the value
+/// itself, so it stays c1 c2 + s1 s2 (by hand: no sum of joint angles has these signs).
+#[test]
+fn a_candidate_needs_its_coefficients_not_only_its_monomials() {
+    for text in [
+        "cos(q1)*cos(q2) + sin(q1)*sin(q2)",
+        "m1*(cos(q1)*cos(q2) + sin(q1)*sin(q2)) + l1*cos(q1+q2)",
+    ] {
+        let e = parse(text).unwrap();
+        assert_eq!(e.display().unwrap().to_text(), text);
+    }
+}
+
 /// A value that holds only part of a squared angle sum is not written with that square.
 /// With q2 taken out, cos(q1+q2+q3) = c_13 c_2 − s_13 s_2, so the terms of c_123² without
 /// s_2 are c_13² c_2² + s_13² s_2², with s_2² = 1 − c_2², which is
