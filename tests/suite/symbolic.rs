@@ -371,6 +371,23 @@ fn parse_errors_name_the_column() {
             5,
             "an angle: integer multiples of joint angles q_i (at most 64) plus a rational multiple of pi",
         ),
+        // An angle is linear in the joint angles: no power of q_i, no parameter, no
+        // velocity.
+        (
+            "cos(q1^2)",
+            5,
+            "an angle: integer multiples of joint angles q_i (at most 64) plus a rational multiple of pi",
+        ),
+        (
+            "sin(2*q1 + m1)",
+            5,
+            "an angle: integer multiples of joint angles q_i (at most 64) plus a rational multiple of pi",
+        ),
+        (
+            "cos(qd1)",
+            5,
+            "an angle: integer multiples of joint angles q_i (at most 64) plus a rational multiple of pi",
+        ),
         (
             "sin(q1 + pi/3)",
             5,
