@@ -232,6 +232,34 @@ fn a_deliberately_wrong_key_is_caught_by_the_verification() {
     assert!(verify::check_robot(model, verify::Quantity::G, &g, 1).is_err());
 }
 
+/// The rigid-body key checks compare against quadrature, so a key worked out by hand
+/// passes and a key 0.1 % off fails. Box of mass 2 with sides 1, 2, 3 along x, y, z:
+/// I_c = diag(2·13, 2·10, 2·5)/12. With v_c = (1, 0, 0) m/s and ω = (0, 0, 1) rad/s,
+/// König gives T = ½·2·1 + ½·I_zz = 1 + 5/12 = 17/12 J.
+#[test]
+fn rigid_body_keys_are_checked_against_quadrature() {
+    use dynbook::rigid_body::{Body, Primitive};
+    use nalgebra::{Matrix3, Vector3};
+    let body = Body::new(
+        2.0,
+        Primitive::Parallelepiped {
+            a: 1.0,
+            b: 2.0,
+            c: 3.0,
+        },
+    )
+    .unwrap();
+    let i_c = Matrix3::from_diagonal(&Vector3::new(26.0, 20.0, 10.0)) / 12.0;
+    assert!(verify::check_inertia(&body, &Vector3::zeros(), &i_c).is_ok());
+    assert!(verify::check_inertia(&body, &Vector3::zeros(), &(i_c * 1.001)).is_err());
+    let (v_c, omega) = (Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 0.0, 1.0));
+    let t = 17.0 / 12.0;
+    let err = verify::check_kinetic(&body, &v_c, &omega, t).unwrap();
+    assert!(err <= verify::VERIFY_TOL);
+    let wrong = verify::check_kinetic(&body, &v_c, &omega, t * 1.001).unwrap_err();
+    assert!(wrong.contains("differs from quadrature"), "{wrong}");
+}
+
 /// A key of the wrong shape is refused with a message, whether a row or a column is
 /// missing (a key with all its rows but a short one must not be compared partly).
 #[test]

@@ -357,6 +357,22 @@ fn constructors_and_queries() {
     assert!(Expr::cos_q(1).eval(&nan).is_err());
 }
 
+/// A constant angle r·π is kept with 0 ≤ r < 2 (by hand: 7π/2 = 3π/2 + 2π, −π/2 = 3π/2 − 2π).
+#[test]
+fn pi_multiples_are_reduced_to_one_turn() {
+    use dynbook::symbolic::PiMultiple;
+    let r = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+    for (num, den, want) in [
+        (3, 2, r(3, 2)),
+        (7, 2, r(3, 2)),
+        (-1, 2, r(3, 2)),
+        (4, 1, r(0, 1)),
+        (1, 3, r(1, 3)),
+    ] {
+        assert_eq!(PiMultiple::new(num, den).ratio(), &want, "{num}/{den}");
+    }
+}
+
 #[test]
 fn parse_errors_name_the_column() {
     let cases = [
