@@ -915,3 +915,44 @@ fn shapes_are_named_described_and_sized() {
         ]
     );
 }
+
+/// Volumes and densities of the primitives by the school formulas: a 1 × 2 × 3 box has
+/// V = 6, a hollow cylinder of length 2 and radii 2 and 1 has V = π(4 − 1)·2 = 6π, a
+/// solid cylinder of length 2 and radius 1 has V = 2π, a sphere of radius 3 has
+/// V = 36π, and the thin rod has no volume (its density is per metre).
+#[test]
+fn body_volumes_and_densities_follow_the_school_formulas() {
+    use std::f64::consts::PI;
+    let cases = [
+        (
+            Primitive::Parallelepiped {
+                a: 1.0,
+                b: 2.0,
+                c: 3.0,
+            },
+            6.0,
+        ),
+        (
+            Primitive::HollowCylinder {
+                h: 2.0,
+                a: 2.0,
+                b: 1.0,
+            },
+            6.0 * PI,
+        ),
+        (Primitive::SolidCylinder { h: 2.0, r: 1.0 }, 2.0 * PI),
+        (Primitive::SolidSphere { r: 3.0 }, 36.0 * PI),
+    ];
+    for (shape, volume) in cases {
+        let body = Body::new(3.0, shape).unwrap();
+        // Closed forms of a few operations: rounding only, 1e-14 of the value.
+        assert!(
+            (body.volume() - volume).abs() <= 1e-14 * volume,
+            "{shape:?}"
+        );
+        assert!((body.density() - 3.0 / volume).abs() <= 1e-14 * (3.0 / volume));
+    }
+    let rod = Body::new(3.0, Primitive::ThinRod { l: 2.0 }).unwrap();
+    assert_eq!(rod.volume(), 0.0);
+    assert_eq!(rod.density(), 1.5);
+}
