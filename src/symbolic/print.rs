@@ -897,7 +897,9 @@ impl Expr {
 
 #[cfg(test)]
 mod tests {
-    use super::{any_pair_merges, display_terms, latex_param, pair_merges, recombine};
+    use super::{
+        any_pair_merges, display_terms, latex_param, least_plain_terms, pair_merges, recombine,
+    };
     use crate::symbolic::{Expr, parse};
 
     /// Sums of up to three signed pieces from a list of expanded angle sums, products
@@ -981,6 +983,23 @@ mod tests {
     fn a_precheck_without_the_sine_pattern_is_caught() {
         let (missed, _, _) = precheck_misses(|e| pair_merges(e, false));
         assert!(missed > 0);
+    }
+
+    /// The lower bound on the terms of the plain form, worked out by hand: m1 c_12
+    /// expands to two terms over two joints and recombines into one; m1 c1 + l1 s2 has
+    /// two non-trigonometric parts, so at least two terms; four terms with four
+    /// different non-trigonometric parts (m1, l1, d1 and 1) keep all four.
+    #[test]
+    fn least_plain_terms_is_a_lower_bound_met_by_hand_cases() {
+        for (text, least) in [
+            ("m1*cos(q1+q2)", 1),
+            ("m1*cos(q1) + l1*sin(q2)", 2),
+            ("m1*cos(q1) + l1*cos(q1)^2 + d1*sin(q1) + a1", 4),
+        ] {
+            let e = parse(text).unwrap();
+            assert_eq!(least_plain_terms(&e), least, "{text}");
+            assert_eq!(recombine(display_terms(&e)).len(), least, "{text}");
+        }
     }
 
     #[test]
