@@ -341,4 +341,19 @@ fn total_work_weighs_products_by_coefficient_words() {
     // The coefficient of the 300-digit product (about 1 994 bits) is within its own
     // limit: only the work stops it.
     assert!(parse(&product(300)).is_ok());
+
+    // Small coefficients still weigh one word: (a + b)(a − b) is 4 term products, and
+    // its value a² − b² fits a budget of two terms (50 weighted products in all), so 12
+    // of them add up to 48 and pass, 13 to 52 and fail.
+    let two_terms = Budget {
+        max_terms: 2,
+        ..Budget::default()
+    };
+    let sum = |n: usize| vec!["(a+b)*(a-b)"; n].join(" + ");
+    assert_eq!(
+        parse_within(&sum(12), two_terms).unwrap(),
+        parse("12*a^2 - 12*b^2").unwrap()
+    );
+    let err = parse_within(&sum(13), two_terms).unwrap_err().to_string();
+    assert!(err.contains("total work (term products) of 52"), "{err}");
 }
