@@ -1839,6 +1839,8 @@ fn display_shapes_worked_out_by_hand() {
     let square = expr_of("4*l1^2 - 12*l1*l2 + 9*l2^2").display().unwrap();
     assert_eq!(square.count_ops(), 4, "{}", square.to_text());
     assert!(square.to_text().ends_with(")^2"), "{}", square.to_text());
+    // Its terms in the order of their symbols, l1 before l2, the sign on the second.
+    assert_eq!(square.to_text(), "(2*l1 - 3*l2)^2");
     // l1 (a2 + d2) + d3: one product and two plus signs.
     let collected = expr_of("l1*a2 + l1*d2 + d3").display().unwrap();
     assert_eq!(collected.count_ops(), 3, "{}", collected.to_text());
