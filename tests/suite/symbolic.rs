@@ -1780,6 +1780,36 @@ fn block_values_display_as_textbook_angle_sums() {
     assert_eq!(square.to_text(), format!("m1*cos({})^2", sum(1, 10)));
 }
 
+/// Nine planar blocks of two joints: cos q_2b = cos(φ_2b − φ_2b−1) is two terms in its
+/// block, so the product over the nine blocks has 2^9 = 512 terms, and each of them
+/// expands into 512 products of block harmonics that all add up to one. The display in
+/// blocks gives back the nine cosines (its cap on those products is 4 × 400 = 1 600).
+#[test]
+fn block_products_display_as_cosines_within_the_cap() {
+    let pairs: Vec<(u32, u32)> = (1..=9).map(|b| (2 * b - 1, 2 * b)).collect();
+    let basis = AngleBasis::with_blocks(&pairs).unwrap();
+    let text = (1..=9)
+        .map(|b| format!("cos(q{})", 2 * b))
+        .collect::<Vec<_>>()
+        .join("*");
+    let v = expr_of(&text).to_basis(&basis);
+    assert_eq!(v.n_terms(), 512);
+    let shown = v.display_bounded().unwrap().expect("displayed in blocks");
+    assert_eq!(shown.to_text(), text);
+    // Eleven blocks: 2^11 = 2 048 products per term, past the cap, so the pass stops at
+    // the first term instead of expanding 2 048 × 2 048 products, and the value keeps
+    // its plain form (the work bound, not a wrong result).
+    let pairs: Vec<(u32, u32)> = (1..=11).map(|b| (2 * b - 1, 2 * b)).collect();
+    let basis = AngleBasis::with_blocks(&pairs).unwrap();
+    let text = (1..=11)
+        .map(|b| format!("cos(q{})", 2 * b))
+        .collect::<Vec<_>>()
+        .join("*");
+    let v = expr_of(&text).to_basis(&basis);
+    assert_eq!(v.n_terms(), 2048);
+    assert!(v.display_bounded().unwrap().is_none());
+}
+
 /// `ExprMap` finds a value by exact equality, in any angle basis, and tells apart
 /// values that are not equal even when they are given the same hash.
 #[test]
