@@ -1713,6 +1713,9 @@ fn decimal_exponents_are_bounded() {
     assert!(parse("1e1000").is_ok());
     assert!(parse("1e1001").is_err());
     assert!(parse("1e-1001").is_err());
+    // A signed exponent: 1e-3 is 1/1000 and 2.5E+2 is 250.
+    assert_eq!(parse("1e-3").unwrap(), Expr::ratio(1, 1000));
+    assert_eq!(parse("2.5E+2*m1").unwrap(), parse("250*m1").unwrap());
     // The exponent has at most six digits (leading zeros count): 000010 is 10.
     assert_eq!(parse("1e000010").unwrap(), Expr::int(10_000_000_000));
     assert!(parse("1e0000001").is_err());
