@@ -943,3 +943,21 @@ fn pages_built_alongside_the_checks_are_the_pages() {
         assert_eq!(md(&page), md(&robot_page::page(model, derived)));
     }
 }
+
+/// `Verification::get` finds the record of every Lagrange check that was made, by its id.
+#[test]
+fn verification_records_are_found_by_id() {
+    let model = load("rr_planar.toml");
+    let v = derive(&model, DeriveOptions::default())
+        .unwrap()
+        .verification;
+    let mut found = 0;
+    for c in &v.checks {
+        if let CheckId::Lagrange(id) = c.id {
+            let got = v.get(id).expect("a made check is found");
+            assert_eq!(got.id, c.id);
+            found += 1;
+        }
+    }
+    assert!(found >= 5, "{found} Lagrange checks");
+}
