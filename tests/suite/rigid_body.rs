@@ -546,6 +546,29 @@ fn triangle_check_uses_principal_moments() {
     ));
 }
 
+/// Positive definiteness is relative to the largest moment, so the verdict does not
+/// depend on the units: diag(λ, L, L) is refused when λ ≤ 1e-12 L and accepted above,
+/// for a heavy body (L = 1e4) as for a small one (L = 1e-4).
+#[test]
+fn positive_definiteness_is_relative_to_the_largest_moment() {
+    for large in [1e4, 1.0, 1e-4] {
+        let with_smallest =
+            |ratio: f64| Matrix3::from_diagonal(&Vector3::new(ratio * large, large, large));
+        assert!(
+            matches!(
+                validate_inertia(&with_smallest(1e-13)),
+                Err(InertiaError::NotPositiveDefinite { .. })
+            ),
+            "L = {large}"
+        );
+        assert_eq!(
+            validate_inertia(&with_smallest(1e-11)),
+            Ok(()),
+            "L = {large}"
+        );
+    }
+}
+
 /// Every validation message is one line and names the broken rule.
 #[test]
 fn validation_messages_are_one_line_and_teach() {
