@@ -1789,26 +1789,25 @@ fn block_values_display_as_textbook_angle_sums() {
 /// blocks gives back the nine cosines (its cap on those products is 4 × 400 = 1 600).
 #[test]
 fn block_products_display_as_cosines_within_the_cap() {
-    let pairs: Vec<(u32, u32)> = (1..=9).map(|b| (2 * b - 1, 2 * b)).collect();
-    let basis = AngleBasis::with_blocks(&pairs).unwrap();
-    let text = (1..=9)
-        .map(|b| format!("cos(q{})", 2 * b))
-        .collect::<Vec<_>>()
-        .join("*");
-    let v = expr_of(&text).to_basis(&basis);
+    // Π cos q_2b over `n` blocks (2b − 1, 2b), as text and in the basis of the blocks.
+    let product_over = |n: u32| {
+        let pairs: Vec<(u32, u32)> = (1..=n).map(|b| (2 * b - 1, 2 * b)).collect();
+        let basis = AngleBasis::with_blocks(&pairs).unwrap();
+        let text = (1..=n)
+            .map(|b| format!("cos(q{})", 2 * b))
+            .collect::<Vec<_>>()
+            .join("*");
+        let v = expr_of(&text).to_basis(&basis);
+        (text, v)
+    };
+    let (text, v) = product_over(9);
     assert_eq!(v.n_terms(), 512);
     let shown = v.display_bounded().unwrap().expect("displayed in blocks");
     assert_eq!(shown.to_text(), text);
     // Eleven blocks: 2^11 = 2 048 products per term, past the cap, so the pass stops at
     // the first term instead of expanding 2 048 × 2 048 products, and the value keeps
     // its plain form (the work bound, not a wrong result).
-    let pairs: Vec<(u32, u32)> = (1..=11).map(|b| (2 * b - 1, 2 * b)).collect();
-    let basis = AngleBasis::with_blocks(&pairs).unwrap();
-    let text = (1..=11)
-        .map(|b| format!("cos(q{})", 2 * b))
-        .collect::<Vec<_>>()
-        .join("*");
-    let v = expr_of(&text).to_basis(&basis);
+    let (_, v) = product_over(11);
     assert_eq!(v.n_terms(), 2048);
     assert!(v.display_bounded().unwrap().is_none());
 }
