@@ -300,15 +300,18 @@ mod tests {
     #[test]
     fn merge_into_multiplies_sorted_factor_lists() {
         let (c1, s1, c2) = (atom(Kind::Cos, 1), atom(Kind::Sin, 1), atom(Kind::Cos, 2));
-        let mut a = vec![factor(c1, 2), factor(s1, 1)];
-        a.sort_unstable();
-        let mut b = vec![factor(s1, 1), factor(c2, 3)];
-        b.sort_unstable();
+        let sorted = |mut v: Vec<Factor>| {
+            v.sort_unstable();
+            v
+        };
+        let a = sorted(vec![factor(c1, 2), factor(s1, 1)]);
+        let b = sorted(vec![factor(s1, 1), factor(c2, 3)]);
         let mut out = Vec::new();
         let merged = merge_into(&a, &b, &mut out);
-        let mut want = vec![factor(c1, 2), factor(s1, 2), factor(c2, 3)];
-        want.sort_unstable();
-        assert_eq!(out, want);
+        assert_eq!(
+            out,
+            sorted(vec![factor(c1, 2), factor(s1, 2), factor(c2, 3)])
+        );
         assert!(merged.sin && !merged.overflow);
         // Reusing the buffer: the old contents are gone.
         let merged = merge_into(&b, &[], &mut out);
