@@ -32,9 +32,10 @@ pub enum Coefficients {
     /// Numeric pages (every parameter a number): every coefficient that is not an
     /// integer prints as a decimal, exactly when it has at most `digits` significant
     /// digits (`1.5`, `1.7616`), else rounded to `digits` significant digits
-    /// (`1081/3750` → `0.288267`). With `mark`, a rounded number is preceded by
-    /// [`ROUNDED_MARK`], so that the page can write its relation as `≈`.
-    Decimal { digits: u32, mark: bool },
+    /// (`1081/3750` → `0.288267`). The printer says which values hold a rounded
+    /// number ([`crate::symbolic::Printed::rounded`]), so a page writes their relation
+    /// as `≈`.
+    Decimal { digits: u32 },
 }
 
 /// Significant digits of the decimals on a numeric page: as many as the inertial data
@@ -42,12 +43,6 @@ pub enum Coefficients {
 /// default `--digits` of the JSON and as [`Style::Latex`] for computed numbers. A
 /// rounded coefficient is then within `5·10⁻⁶` of its exact value, relatively.
 pub const PAGE_DIGITS: u32 = 6;
-
-/// Precedes a rounded coefficient in LaTeX printed with
-/// `Coefficients::Decimal { mark: true, .. }` (a private-use character, never in
-/// user text reaching a formula); the page producer replaces it by an `≈` relation
-/// and removes it.
-pub const ROUNDED_MARK: char = '\u{E000}';
 
 /// Formats `x` in `style`. `-0` prints as `0` in every style, and so does any value that
 /// rounds to zero in the style.

@@ -57,7 +57,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         return Ok(Outcome::Success);
     }
     let kinds = match &args.kinds {
-        Some(list) => exercise::parse_kinds(list)?,
+        Some(list) => exercise::parse_kinds(list).map_err(|e| anyhow::anyhow!(e.flagged()))?,
         None => Vec::new(),
     };
     let count = args.count.unwrap_or(if kinds.is_empty() {
@@ -65,7 +65,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     } else {
         kinds.len()
     });
-    let sheet = exercise::generate(args.seed.unwrap_or_default(), count, &kinds)?;
+    let sheet = exercise::generate(args.seed.unwrap_or_default(), count, &kinds)
+        .map_err(|e| anyhow::anyhow!(e.flagged()))?;
     let files = [
         ("sheet.md", render::markdown(&sheet, false)?),
         ("sheet.tex", render::latex(&sheet, false)?),

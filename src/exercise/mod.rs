@@ -149,9 +149,11 @@ impl<'de> Deserialize<'de> for Kind {
 /// Errors of the exercise generator.
 #[derive(Debug, thiserror::Error)]
 pub enum ExerciseError {
-    #[error("--kinds: unknown kind '{kind}' (known: {known})")]
+    // The fields of a sheet are named as in the library (`kinds`, `count`); the CLI
+    // shows them as its flags ([`ExerciseError::flagged`]).
+    #[error("kinds: unknown kind '{kind}' (known: {known})")]
     UnknownKind { kind: String, known: String },
-    #[error("--count: {count}: the count must be between 1 and {max}")]
+    #[error("count: {count}: the count must be between 1 and {max}")]
     Count { count: usize, max: usize },
     #[error(
         "exercise {exercise} ({kind}): no non-degenerate variant found in {tries} draws: {reason}"
@@ -175,6 +177,19 @@ pub enum ExerciseError {
         #[source]
         source: crate::lagrange::DeriveError,
     },
+}
+
+impl ExerciseError {
+    /// The message with the field it names written as the command-line flag
+    /// (`--kinds: unknown kind ...`); other errors as they are.
+    pub fn flagged(&self) -> String {
+        match self {
+            ExerciseError::UnknownKind { .. } | ExerciseError::Count { .. } => {
+                format!("--{self}")
+            }
+            other => other.to_string(),
+        }
+    }
 }
 
 /// A piece of an exercise text. Inline math is written `$...$` in the prose (valid in

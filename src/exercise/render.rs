@@ -15,7 +15,7 @@ fn page_block(b: &Block) -> page::Block {
             text: Prose::trusted(t),
         },
         Block::Math(m) => page::Block::Math {
-            math: Display::line(m.as_str()),
+            math: Display::tex(m.as_str()),
         },
         Block::Table(head, rows) => page::Block::Table {
             table: page::Table {

@@ -6,10 +6,12 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use super::Block;
+use crate::page::dh;
+use crate::robot::ModelError;
 use crate::robot::{
     DhConvention, DhRow, InertiaSpec, Joint, JointFrame, JointKind, Link, Model, Param,
 };
-use crate::symbolic::Expr;
+use crate::symbolic::{Expr, Notation};
 
 /// `k/100` as a decimal parameter with exact text (e.g. `0.35`).
 pub fn hundredths(k: i64) -> Param {
@@ -135,77 +137,65 @@ pub fn random_robot(rng: &mut ChaCha8Rng, n: usize, spatial: bool, name: &str) -
     }
 }
 
-/// LaTeX of a parameter.
-pub fn param_tex(p: &Param) -> String {
-    match p {
-        Param::Number { text, .. } => text.clone(),
-        Param::Symbol { name, negated } => {
-            format!(
-                "{}{}",
-                if *negated { "-" } else { "" },
-                Expr::param(name).to_latex()
-            )
-        }
-        Param::Pi { num, den } => {
-            let sign = if *num < 0 { "-" } else { "" };
-            let k = num.unsigned_abs();
-            let k = if k == 1 { String::new() } else { k.to_string() };
-            if *den == 1 {
-                format!("{sign}{k}\\pi")
-            } else {
-                format!("{sign}\\frac{{{k}\\pi}}{{{den}}}")
-            }
-        }
-    }
-}
-
-/// The description of a robot: DH table (standard convention), links, gravity.
-pub fn describe(model: &Model, numeric: bool) -> Vec<Block> {
-    let mut rows = Vec::new();
-    for (k, j) in model.joints.iter().enumerate() {
-        let i = k + 1;
-        let JointFrame::Dh(dh) = &j.frame else {
-            continue;
-        };
-        let (d, theta) = match j.kind {
-            JointKind::Revolute => (param_tex(&dh.d), format!("q_{i}")),
-            JointKind::Prismatic => (format!("q_{i}"), param_tex(&dh.theta)),
-        };
-        let value = |p: &Param| {
-            if numeric && let Some(name) = p.symbol_name() {
-                let v = model.values.get(name).map(|v| v.to_string());
+/// The description of a robot: DH table (standard convention), links, gravity; with
+/// `numeric`, each symbol written as its value from the file (a symbol without one is
+/// an error, never an empty cell).
+pub fn describe(model: &Model, numeric: bool) -> Result<Vec<Block>, ModelError> {
+    let value = |p: &Param| -> Result<String, ModelError> {
+        match p.symbol_name() {
+            Some(name) if numeric => {
+                let v = model
+                    .values
+                    .get(name)
+                    .ok_or_else(|| ModelError::UnboundSymbol {
+                        file: model.source.clone(),
+                        item: "exercise description".to_owned(),
+                        symbol: name.to_owned(),
+                    })?;
                 let sign = if matches!(p, Param::Symbol { negated: true, .. }) {
                     "-"
                 } else {
                     ""
                 };
-                return format!("{sign}{}", v.unwrap_or_default());
+                Ok(format!("{sign}{v}"))
             }
-            param_tex(p)
-        };
-        let link = &model.links[k];
+            _ => Ok(dh::param(p)),
+        }
+    };
+    let cells = dh::dh_rows(model, &Notation::exact(), value)?;
+    let mut rows = Vec::new();
+    for c in &cells {
+        let link = &model.links[c.i - 1];
         let InertiaSpec::Components(ic) = &link.inertia else {
-            continue;
+            return Err(ModelError::Invalid {
+                file: model.source.clone(),
+                item: format!("link {}", c.i),
+                rule: "an exercise robot gives its inertia by components".to_owned(),
+            });
         };
         rows.push(vec![
-            format!("${i}$"),
-            match j.kind {
-                JointKind::Revolute => "R".to_owned(),
-                JointKind::Prismatic => "P".to_owned(),
-            },
-            format!("${}$", value(&dh.a)),
-            format!("${}$", param_tex(&dh.alpha)),
-            format!("${d}$"),
-            format!("${theta}$"),
-            format!("${}$", value(&link.mass)),
-            format!("$({}, 0, 0)$", value(&link.com[0])),
+            format!("${}$", c.i),
+            c.kind.to_owned(),
+            format!("${}$", c.a),
+            format!("${}$", c.alpha),
+            format!("${}$", c.d),
+            format!("${}$", c.theta),
+            format!("${}$", value(&link.mass)?),
+            format!("$({}, 0, 0)$", value(&link.com[0])?),
             format!(
                 "$\\mathrm{{diag}}({}, {}, {})$",
-                value(&ic[0]),
-                value(&ic[1]),
-                value(&ic[2])
+                value(&ic[0])?,
+                value(&ic[1])?,
+                value(&ic[2])?
             ),
         ]);
+    }
+    if rows.len() != model.joints.len() {
+        return Err(ModelError::Invalid {
+            file: model.source.clone(),
+            item: "joints".to_owned(),
+            rule: "an exercise robot gives every joint by its DH parameters".to_owned(),
+        });
     }
     let axes = ["x", "y", "z"];
     let g: Vec<String> = model
@@ -215,7 +205,7 @@ pub fn describe(model: &Model, numeric: bool) -> Vec<Block> {
             if numeric && p.symbol_name().is_some() {
                 "-9.81".to_owned()
             } else {
-                param_tex(p)
+                dh::param(p)
             }
         })
         .collect();
@@ -224,7 +214,7 @@ pub fn describe(model: &Model, numeric: bool) -> Vec<Block> {
         .iter()
         .position(|p| p.symbol_name().is_some())
         .unwrap_or(2);
-    vec![
+    Ok(vec![
         Block::Text(format!(
             "A {}-joint serial robot, standard Denavit–Hartenberg convention (joint $i$ moves about or along $z_{{i-1}}$). The CoM $r_{{ci}}$ and the inertia $I_{{ci}}$ about the CoM are given in frame $i$.",
             model.joints.len()
@@ -253,5 +243,5 @@ pub fn describe(model: &Model, numeric: bool) -> Vec<Block> {
             axes[axis],
             if numeric { "" } else { ", $g_0 > 0$" }
         )),
-    ]
+    ])
 }

@@ -49,7 +49,9 @@ impl<'a> Resolver<'a> {
                     (true, None) => {
                         return Err(self.err(
                             item,
-                            format!("--numeric needs a value for symbol '{name}' in [values]"),
+                            format!(
+                                "a numeric derivation needs a value for symbol '{name}' in [values]"
+                            ),
                         ));
                     }
                     (false, _) => Expr::try_param(name)

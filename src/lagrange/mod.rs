@@ -8,6 +8,7 @@
 //! result.
 
 pub(crate) mod chain;
+mod check;
 pub mod facts;
 pub mod json;
 mod model;
@@ -15,6 +16,7 @@ pub mod sample;
 pub mod verify;
 
 pub use chain::{SymbolicRobot, symbolic_robot};
+pub use check::LagrangeCheck;
 pub use model::{LinkTerms, SymbolicData, symbolic_data};
 pub use verify::{Verification, planned_checks};
 
@@ -132,7 +134,7 @@ pub fn derive_alongside<R: Send>(
         let numeric =
             s.spawn(|| verify::numeric_checks(model, &d, opts.numeric, opts.points, opts.seed));
         let beside = s.spawn(|| alongside(&d));
-        let exact = verify::exact_checks(&d, &model.source);
+        let exact = verify::exact_checks(&d, &model.source, &model.joint_variables());
         let numeric = numeric.join();
         let beside = beside.join();
         (

@@ -7,10 +7,11 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use serde::ser::SerializeStruct;
 
+use super::LagrangeCheck as L;
 use super::model::SymbolicData;
 use super::{DeriveError, sample};
 use crate::dynamics::{self, Data, NumericModel};
-use crate::page::{Check, CheckId, LagrangeCheck as L, Outcome};
+use crate::page::{Check, CheckId, Outcome};
 use crate::robot::Model;
 use crate::symbolic::{Expr, Point, Symbol, is_skew_symmetric, is_symmetric};
 
@@ -143,8 +144,16 @@ fn quadratic_form(a: &DMatrix<Expr>, qd: &DVector<Expr>) -> Expr {
     parts.into_iter().sum()
 }
 
-/// The exact identities every Lagrangian model satisfies.
-pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveError> {
+/// The exact identities every Lagrangian model satisfies; `joints` names the joint
+/// variables in the records' text ([`crate::robot::Model::joint_variables`]).
+pub fn exact_checks(
+    d: &SymbolicData,
+    file: &str,
+    joints: &[Option<String>],
+) -> Result<Vec<Check>, DeriveError> {
+    let q1 = crate::symbolic::Notation::exact()
+        .with_joints(joints.to_vec())
+        .q(1);
     let n = d.n;
     let qd = DVector::from_fn(n, |i, _| Expr::qd(i as u32 + 1));
     let half = Expr::ratio(1, 2);
@@ -161,7 +170,7 @@ pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveEr
         exact(L::MSymmetric, "$M(q) = M^T(q)$", is_symmetric(&d.m), file)?,
         exact(
             L::MIndependentOfQ1,
-            "$M$ does not depend on $q_1$",
+            &format!("$M$ does not depend on ${q1}$"),
             d.m.iter().all(|e| !e.depends_on_q(1)),
             file,
         )?,

@@ -29,7 +29,8 @@
 //! factor (`\left( .. \right.` / `\left. .. \right)`); `lhs = ` a matrix too wide for
 //! the column is shown entry by entry (`[lhs]_{ij} = ..`), zero entries left out.
 
-use super::Display;
+use super::{Display, Row};
+use crate::symbolic::GREEK;
 
 /// The widest row, in em, that [`fit`] leaves on one line (see the module docs).
 pub const LINE_EM: f64 = 34.0;
@@ -67,40 +68,6 @@ fn glyph(c: char) -> f64 {
     }
 }
 
-const GREEK: &[&str] = &[
-    "alpha",
-    "beta",
-    "gamma",
-    "delta",
-    "epsilon",
-    "varepsilon",
-    "zeta",
-    "eta",
-    "theta",
-    "vartheta",
-    "iota",
-    "kappa",
-    "lambda",
-    "mu",
-    "nu",
-    "xi",
-    "pi",
-    "varpi",
-    "rho",
-    "varrho",
-    "sigma",
-    "varsigma",
-    "tau",
-    "upsilon",
-    "phi",
-    "varphi",
-    "chi",
-    "psi",
-    "omega",
-];
-const GREEK_UPPER: &[&str] = &[
-    "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Upsilon", "Phi", "Psi", "Omega",
-];
 const OPERATOR_NAMES: &[&str] = &[
     "sin", "cos", "tan", "cot", "sec", "csc", "exp", "log", "ln", "det", "max", "min", "arg",
     "sinh", "cosh", "tanh", "arctan", "arcsin", "arccos", "lim", "sup", "inf", "gcd", "dim", "ker",
@@ -312,8 +279,10 @@ impl Meter<'_> {
             }
             "sum" | "prod" | "int" | "oint" | "iint" | "iiint" | "bigoplus" => 1.45 * scale,
             o if OPERATOR_NAMES.contains(&o) => (o.len() as f64 * 0.5 + 0.17) * scale,
-            g if GREEK.contains(&g) => 0.6 * scale,
-            g if GREEK_UPPER.contains(&g) => 0.77 * scale,
+            g if GREEK.contains(&g) && g.starts_with(|c: char| c.is_ascii_lowercase()) => {
+                0.6 * scale
+            }
+            g if GREEK.contains(&g) => 0.77 * scale,
             "partial" => 0.57 * scale,
             "nabla" | "#" | "%" | "&" => 0.83 * scale,
             "infty" | "dots" | "ldots" | "cdots" | "vdots" | "ddots" => 1.2 * scale,
@@ -478,9 +447,9 @@ pub fn width_em(latex: &str) -> f64 {
     }
 }
 
-/// The estimated width of a display: rows aligned at their first `&`, so the widest
-/// left part plus the widest right part.
-pub fn display_width_em(d: &Display) -> f64 {
+/// The estimated width of a laid-out display: rows aligned at their first `&`, so the
+/// widest left part plus the widest right part.
+pub fn display_width_em(d: &Laid) -> f64 {
     let mut left: f64 = 0.0;
     let mut right: f64 = 0.0;
     for r in &d.rows {
@@ -503,6 +472,9 @@ struct TopLevel {
     amp: Option<usize>,
     /// Just after the first `=` (or `&=`) outside parentheses.
     after_eq: Option<usize>,
+    /// Where that relation starts, and whether it is `\approx` rather than `=`.
+    rel_start: usize,
+    approx: bool,
     /// Binary `+`/`-` signs: (byte position of the sign, the `\left..` openers around
     /// it, outermost first; parenthesis depth).
     signs: Vec<(usize, Vec<String>, usize)>,
@@ -570,6 +542,12 @@ fn top_level_from(row: &str, whole: bool) -> TopLevel {
                     "overset" if env == 0 && parens.is_empty() && t.after_eq.is_some() => {
                         t.chain.push(start);
                     }
+                    // `≈` relates like `=` (a formula with a rounded number).
+                    "approx" if env == 0 && parens.is_empty() && t.after_eq.is_none() => {
+                        t.after_eq = Some(i);
+                        t.rel_start = start;
+                        t.approx = true;
+                    }
                     "qquad" | "quad" if env == 0 && parens.is_empty() => {
                         let before = row[..start].trim_end();
                         if before.ends_with(',') {
@@ -599,7 +577,10 @@ fn top_level_from(row: &str, whole: bool) -> TopLevel {
         if brace == 0 && env == 0 {
             match c {
                 b'&' if t.amp.is_none() => t.amp = Some(i),
-                b'=' if parens.is_empty() && t.after_eq.is_none() => t.after_eq = Some(i + 1),
+                b'=' if parens.is_empty() && t.after_eq.is_none() => {
+                    t.after_eq = Some(i + 1);
+                    t.rel_start = i;
+                }
                 b'(' | b'[' => parens.push(None),
                 b')' | b']' => {
                     parens.pop();
@@ -619,11 +600,35 @@ fn top_level_from(row: &str, whole: bool) -> TopLevel {
     t
 }
 
+/// Display math as laid out: rows of LaTeX, and whether they form an aligned block.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Laid {
+    pub rows: Vec<String>,
+    pub aligned: bool,
+}
+
+impl Laid {
+    fn aligned(rows: Vec<String>) -> Laid {
+        Laid {
+            rows,
+            aligned: true,
+        }
+    }
+}
+
 /// Lays out a display so that each row fits [`LINE_EM`] where it can (see the module
-/// docs). A display that fits is returned unchanged.
-pub fn fit(d: &Display) -> Display {
-    if d.rows.iter().all(|r| width_em(r) <= LINE_EM) && display_width_em(d) <= LINE_EM {
-        return d.clone();
+/// docs), from the LaTeX of its rows ([`Display::latex_rows`]). A display that fits is
+/// left as it is.
+pub fn fit(d: &Display) -> Laid {
+    fit_laid(Laid {
+        rows: d.latex_rows(),
+        aligned: d.aligned,
+    })
+}
+
+fn fit_laid(d: Laid) -> Laid {
+    if d.rows.iter().all(|r| width_em(r) <= LINE_EM) && display_width_em(&d) <= LINE_EM {
+        return d;
     }
     let mut rows = Vec::new();
     for r in &d.rows {
@@ -632,7 +637,7 @@ pub fn fit(d: &Display) -> Display {
     // Rows that fit one by one can still be too wide together, aligned at their `&`
     // (a long left side above a long right side): then every row starts at the left
     // edge, its own `&` dropped, and continuation rows keep their indent.
-    let aligned = Display::aligned(rows.clone());
+    let aligned = Laid::aligned(rows.clone());
     if rows.len() > 1 && display_width_em(&aligned) > LINE_EM {
         for r in &mut rows {
             if r.starts_with('&') {
@@ -644,11 +649,66 @@ pub fn fit(d: &Display) -> Display {
             r.insert_str(0, "& ");
         }
     }
-    if rows.len() == 1 && !d.aligned {
-        Display::line(rows.pop().unwrap_or_default())
-    } else {
-        Display::aligned(rows)
+    Laid {
+        aligned: rows.len() != 1 || d.aligned,
+        rows,
     }
+}
+
+/// Whether a row fits the column on one line, by the width model.
+pub fn fits_line(row: &Row) -> bool {
+    width_em(&row.latex()) <= LINE_EM
+}
+
+/// The formulas a page prints whole only when their values are short, measured in
+/// bytes of LaTeX (the sum over the values shown): each limit is set where the line
+/// breaking of [`fit`] still gives a display a reader can follow, a few rows of one
+/// equation; past it the page shows the entries one by one, or names them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Budget {
+    /// A matrix printed whole (M), about six rows of the column.
+    Matrix,
+    /// The partial Jacobians J_L, J_A of a link, side by side.
+    Jacobians,
+    /// The angular velocity in the link frame and the inertia there, side by side.
+    LinkFrame,
+    /// A column vector (g), which breaks entry by entry only.
+    Column,
+    /// A Christoffel matrix C_k, and the construction of it from ∂M_k/∂q and ∂M/∂q_k.
+    Christoffel,
+    /// The three expansions of one Euler–Lagrange equation (∂L/∂q̇_k, d/dt, ∂L/∂q_k).
+    EulerLagrange,
+    /// The equations of the robot, one row per joint.
+    Equations,
+    /// The factorizations S, Ṁ, Ṁ − 2S, S_v, S′ printed whole.
+    Factorization,
+    /// The list of the non-zero Christoffel symbols (Q2).
+    Symbols,
+    /// The cofactors adj(M)_ji of the couplings (Q3).
+    Cofactors,
+}
+
+impl Budget {
+    /// The limit: a formula of fewer bytes is short.
+    fn limit(self) -> usize {
+        match self {
+            Budget::Matrix | Budget::Jacobians | Budget::LinkFrame => 600,
+            Budget::Column => 300,
+            Budget::Christoffel => 500,
+            Budget::EulerLagrange => 900,
+            // At most 900 bytes: the equations together.
+            Budget::Equations => 901,
+            Budget::Factorization => 700,
+            // At most 400 and 600 bytes.
+            Budget::Symbols => 401,
+            Budget::Cofactors => 601,
+        }
+    }
+}
+
+/// Whether `bytes` of LaTeX are within `budget` (see [`Budget`]).
+pub fn short(budget: Budget, bytes: usize) -> bool {
+    bytes < budget.limit()
 }
 
 fn fit_row(row: &str, out: &mut Vec<String>, depth: usize) {
@@ -668,13 +728,16 @@ fn fit_row(row: &str, out: &mut Vec<String>, depth: usize) {
     }
     if !t.chain.is_empty() && t.amp.is_none() {
         // `lhs = a \overset{..}{=} b`: one row per member, aligned at the relations.
-        let eq = t.after_eq.unwrap_or(0);
         let mut start = 0;
         let mut first = true;
         for &k in t.chain.iter().chain(std::iter::once(&row.len())) {
             let part = row[start..k].trim();
             let part = if first {
-                format!("{} &{}", row[..eq - 1].trim_end(), &row[eq - 1..k])
+                format!(
+                    "{} &{}",
+                    row[..t.rel_start].trim_end(),
+                    &row[t.rel_start..k]
+                )
             } else {
                 format!("& {part}")
             };
@@ -740,7 +803,8 @@ fn matrix_entries(row: &str, t: &TopLevel) -> Option<Vec<String>> {
     if body.contains("\\begin{") {
         return None;
     }
-    let name = row[..eq - 1].replace('&', "");
+    let name = row[..t.rel_start].replace('&', "");
+    let rel = if t.approx { "\\approx" } else { "=" };
     let name = name.trim();
     let cells: Vec<Vec<String>> = split_top(body, "\\\\")
         .into_iter()
@@ -763,7 +827,7 @@ fn matrix_entries(row: &str, t: &TopLevel) -> Option<Vec<String>> {
             } else {
                 format!("{}{}", i + 1, j + 1)
             };
-            rows.push(format!("\\left[{name}\\right]_{{{index}}} &= {e}"));
+            rows.push(format!("\\left[{name}\\right]_{{{index}}} &{rel} {e}"));
         }
     }
     if rows.is_empty() {
@@ -944,7 +1008,7 @@ mod tests {
     fn long_sums_break_at_terms_and_join_back() {
         let terms: Vec<String> = (0..40).map(|i| format!("a_{{{i}}} b_{{{i}}}")).collect();
         let row = format!("x = {}", terms.join(" + "));
-        let d = fit(&Display::line(row.clone()));
+        let d = fit(&Display::tex(row.clone()));
         assert!(d.rows.len() > 1);
         assert!(display_width_em(&d) <= LINE_EM, "{d:?}");
         let joined = d
@@ -960,7 +1024,7 @@ mod tests {
     fn a_long_factor_breaks_inside_its_parentheses() {
         let inner: Vec<String> = (0..30).map(|i| format!("a_{{{i}}} b")).collect();
         let row = format!("y = m_2 \\left({}\\right) + c", inner.join(" - "));
-        let d = fit(&Display::line(row));
+        let d = fit(&Display::tex(row));
         assert!(d.rows.len() > 1);
         assert!(display_width_em(&d) <= LINE_EM, "{d:?}");
         let lefts: usize = d.rows.iter().map(|r| r.matches("\\left").count()).sum();
@@ -981,7 +1045,7 @@ mod tests {
         let row = format!(
             "v = \\begin{{pmatrix}} {e} & 0 \\\\ {e} & {e} \\end{{pmatrix}}, \\qquad w = 1"
         );
-        let d = fit(&Display::line(row));
+        let d = fit(&Display::tex(row));
         assert_eq!(d.rows.len(), 4, "{d:?}");
         assert!(d.rows[0].starts_with("\\left[v\\right]_{11} &= a_1"));
         assert_eq!(d.rows[3], "w = 1");
@@ -991,7 +1055,7 @@ mod tests {
     fn a_long_left_side_breaks_too() {
         let terms: Vec<String> = (0..30).map(|i| format!("m_{{{i}}} \\ddot q_1")).collect();
         let row = format!("{} = u_1", terms.join(" + "));
-        let d = fit(&Display::line(row));
+        let d = fit(&Display::tex(row));
         assert!(d.rows.len() > 1, "{d:?}");
         assert!(d.rows.iter().all(|r| width_em(r) <= LINE_EM), "{d:?}");
         assert!(d.rows.last().unwrap().ends_with("= u_1"));
@@ -999,7 +1063,7 @@ mod tests {
 
     #[test]
     fn what_fits_is_left_alone() {
-        let d = Display::line("x = a + b");
-        assert_eq!(fit(&d), d);
+        let d = Display::tex("x = a + b");
+        assert_eq!(fit(&d).rows, ["x = a + b"]);
     }
 }

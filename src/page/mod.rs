@@ -13,56 +13,19 @@
 //! on a whitelist ([`prose::SAFE_COMMANDS`]).
 
 pub mod check;
+pub mod dh;
 pub mod layout;
+pub mod math;
 pub mod prose;
 pub mod render;
 pub mod tex;
 
-pub use check::{Check, CheckId, Comparison, LagrangeCheck, Outcome, PageError};
+pub use check::{Check, CheckId, Comparison, Outcome, PageError};
+pub use math::{Display, Math, Rel, Row};
 pub use prose::{Inline, Prose};
 pub use render::{Format, RenderError, render};
 
 use serde::Serialize;
-
-/// Display math: one or more rows. A single row is one equation; several rows are laid
-/// out as an aligned block (rows may contain `&` alignment points), so long formulas can
-/// break across lines.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Display {
-    pub rows: Vec<String>,
-    /// Laid out as an aligned block (always true for more than one row).
-    pub aligned: bool,
-}
-
-impl Display {
-    /// One equation on one line.
-    pub fn line(latex: impl Into<String>) -> Self {
-        Display {
-            rows: vec![latex.into()],
-            aligned: false,
-        }
-    }
-
-    /// Rows laid out as an aligned block (even a single one).
-    pub fn aligned(rows: Vec<String>) -> Self {
-        Display {
-            rows,
-            aligned: true,
-        }
-    }
-}
-
-impl From<String> for Display {
-    fn from(s: String) -> Self {
-        Display::line(s)
-    }
-}
-
-impl From<&str> for Display {
-    fn from(s: &str) -> Self {
-        Display::line(s)
-    }
-}
 
 /// A numbered step: display math, why it holds, and the checks it passed.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -177,20 +140,15 @@ impl Page {
 
     /// Appends an unchecked step (a definition or an algebraic rewrite). `why` is
     /// dynbook's own prose, with inline math between `$` signs.
-    pub fn step(&mut self, math: impl Into<Display>, why: impl AsRef<str>) {
+    pub fn step(&mut self, math: Display, why: impl AsRef<str>) {
         self.step_checked_by(math, why, Vec::new());
     }
 
     /// Appends a step shown with the checks `ids` (records already in [`Page::checks`]).
-    pub fn step_checked_by(
-        &mut self,
-        math: impl Into<Display>,
-        why: impl AsRef<str>,
-        checks: Vec<CheckId>,
-    ) {
+    pub fn step_checked_by(&mut self, math: Display, why: impl AsRef<str>, checks: Vec<CheckId>) {
         self.push(Block::Step {
             step: Step {
-                math: math.into(),
+                math,
                 why: Prose::trusted(why.as_ref()),
                 checks,
             },
@@ -201,7 +159,7 @@ impl Page {
     /// computations of the same quantity. Fails, and adds nothing, when they disagree.
     pub fn checked_step(
         &mut self,
-        math: impl Into<Display>,
+        math: Display,
         why: impl AsRef<str>,
         comparison: Comparison<'_>,
     ) -> Result<(), PageError> {
@@ -226,6 +184,19 @@ impl Page {
                 Block::Step { step } => step.checks.clone(),
                 Block::Verified { checks } => checks.clone(),
                 _ => Vec::new(),
+            })
+    }
+
+    /// Whether a rounded value is shown on the page (in a display or an answer).
+    pub fn rounded(&self) -> bool {
+        self.sections
+            .iter()
+            .flat_map(|s| s.blocks.iter())
+            .any(|b| match b {
+                Block::Step { step } => step.math.rounded(),
+                Block::Math { math } => math.rounded(),
+                Block::Answer { slot } => slot.solution.as_ref().is_some_and(Display::rounded),
+                _ => false,
             })
     }
 

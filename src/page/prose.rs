@@ -248,51 +248,11 @@ pub fn escape_html(s: &str) -> String {
     out
 }
 
-/// The LaTeX commands allowed in math from user files: symbols, fonts, accents,
+/// The LaTeX commands allowed in math from user files besides the Greek letters
+/// ([`crate::symbolic::GREEK`]): symbols, fonts, accents,
 /// fractions, roots, operators, spacing and delimiters. None of them reads or writes a
 /// file, defines a macro or changes category codes.
 pub const SAFE_COMMANDS: &[&str] = &[
-    // Greek letters.
-    "alpha",
-    "beta",
-    "gamma",
-    "delta",
-    "epsilon",
-    "varepsilon",
-    "zeta",
-    "eta",
-    "theta",
-    "vartheta",
-    "iota",
-    "kappa",
-    "lambda",
-    "mu",
-    "nu",
-    "xi",
-    "pi",
-    "varpi",
-    "rho",
-    "varrho",
-    "sigma",
-    "varsigma",
-    "tau",
-    "upsilon",
-    "phi",
-    "varphi",
-    "chi",
-    "psi",
-    "omega",
-    "Gamma",
-    "Delta",
-    "Theta",
-    "Lambda",
-    "Xi",
-    "Pi",
-    "Sigma",
-    "Upsilon",
-    "Phi",
-    "Psi",
-    "Omega",
     // Fractions, roots, accents, fonts.
     "frac",
     "tfrac",
@@ -457,7 +417,7 @@ pub fn is_safe_math(math: &str) -> bool {
                     }
                 }
                 let name = &math[start..end];
-                if !SAFE_COMMANDS.contains(&name) {
+                if !SAFE_COMMANDS.contains(&name) && !crate::symbolic::GREEK.contains(&name) {
                     return false;
                 }
                 if name == "begin" || name == "end" {

@@ -406,9 +406,9 @@ mod tests {
             Prose::user("Show $x = 1$."),
         );
         p.section("One", Some("Intro with $y$."));
-        p.step("a = b", "Because.");
+        p.step(Display::tex("a = b"), "Because.");
         p.checked_step(
-            "1 = 1",
+            Display::tex("1 = 1"),
             "Checked.",
             Comparison::new("one against one", &[1.0], &[1.0], 1.0, 1e-9),
         )
@@ -438,7 +438,7 @@ mod tests {
     #[test]
     fn a_step_naming_an_unrecorded_check_is_an_error() {
         let mut p = sample();
-        p.step_checked_by("x", "y", vec![CheckId::Local(7)]);
+        p.step_checked_by(Display::tex("x"), "y", vec![CheckId::Local(7)]);
         assert!(matches!(
             render(&p, Format::Md, true),
             Err(RenderError::MissingCheck { .. })

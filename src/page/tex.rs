@@ -154,12 +154,6 @@ pub fn display_block(d: &Display) -> String {
     }
 }
 
-/// `lhs = rhs`, with a sum too wide for the column broken at its `+`/`-` signs into
-/// aligned rows (see [`super::layout`] for the width model).
-pub fn equation(lhs: &str, rhs: &str) -> Display {
-    super::layout::fit(&Display::line(format!("{lhs} = {rhs}")))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,7 +162,7 @@ mod tests {
     fn long_sums_break_into_rows_that_join_back() {
         let rhs: Vec<String> = (0..40).map(|i| format!("a_{{{i}}} b_{{{i}}}")).collect();
         let rhs = rhs.join(" + ");
-        let d = equation("x", &rhs);
+        let d = super::super::layout::fit(&Display::tex(format!("x = {rhs}")));
         assert!(d.rows.len() > 1);
         assert!(super::super::layout::display_width_em(&d) <= super::super::layout::LINE_EM);
         let joined: String = d

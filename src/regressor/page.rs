@@ -5,7 +5,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use super::Regressor;
 use crate::lagrange::Derived;
-use crate::page::{Block, Check, CheckId, Page, Prose, tex};
+use crate::page::{Block, Check, CheckId, Display, Page, Prose, tex};
 use crate::robot::Model;
 use crate::symbolic::{Expr, Monomial, Symbol};
 
@@ -148,14 +148,15 @@ pub fn page(model: &Model, derived: &Derived, r: &Regressor) -> Page {
         );
         // a_j broken at top-level signs when long, and its column on a row of its own.
         let lhs = format!("a_{{{}}}", j + 1);
-        let eq = tex::equation(&lhs, &latex(aj));
+        let eq =
+            crate::page::layout::fit(&crate::page::Display::tex(format!("{lhs} = {}", latex(aj))));
         let mut rows = if eq.aligned {
             eq.rows
         } else {
             vec![format!("{lhs} = {{}} & {}", latex(aj))]
         };
         rows.push(format!("Y_{{\\cdot {}}} = {{}} & {col}", j + 1));
-        page.step(crate::page::Display::aligned(rows), why);
+        page.step(crate::page::Display::tex_rows(rows), why);
     }
     // Parameters of the file that no coefficient contains.
     let used: BTreeSet<String> = par.a.iter().flat_map(params_of).collect();
@@ -284,22 +285,22 @@ pub fn identification_page(
         ),
     );
     page.step(
-        format!(
+        Display::tex(format!(
             "q_i(t) = q_{{i0}} + \\sum_{{l=1}}^{{{HARMONICS}}} \\frac{{a_{{il}} \\sin(l\\omega_f t) - \
              b_{{il}} \\cos(l\\omega_f t)}}{{l\\,\\omega_f}}, \\quad \\omega_f = {}\\,\\mathrm{{rad/s}}",
             tex::num(OMEGA_F)
-        ),
+        )),
         "The coefficients $a_{il}$, $b_{il}$, $q_{i0}$ are drawn from the seeded generator; \
          $\\dot q$ and $\\ddot q$ are the exact derivatives, sampled evenly over one period.",
     );
     page.step(
-        format!(
+        Display::tex(format!(
             "u_s = M(q_s)\\ddot q_s + c(q_s,\\dot q_s) + g(q_s) + \\varepsilon_s, \\quad \
              \\varepsilon_s \\sim \\mathcal N(0, \\sigma^2), \\quad \\sigma = {}\\cdot \
              \\mathrm{{RMS}}(u) = {}",
             tex::num(noise),
             tex::num(e.noisy.sigma)
-        ),
+        )),
         "The torques by the recursive Newton–Euler algorithm; the noise is independent \
          on every joint and sample. The run without noise uses $\\varepsilon_s = 0$.",
     );
@@ -390,7 +391,7 @@ pub fn identification_page(
     });
     page.section("Checks", None);
     page.checked_step(
-        "\\hat\\beta_{\\text{no noise}} = \\beta",
+        Display::tex("\\hat\\beta_{\\text{no noise}} = \\beta"),
         "Noise-free samples recover the base parameters up to rounding.",
         crate::page::Comparison::new(
             "the noise-free estimate equals the true base parameters to $10^{-9}$ of \

@@ -243,6 +243,33 @@ impl Model {
         self.joints.len()
     }
 
+    /// The LaTeX names the file gives its joint variables: a joint whose `name` is a
+    /// Greek letter ([`crate::symbolic::GREEK`]), optionally followed by digits
+    /// (`theta`, `phi2`), is written with that letter (`\theta`, `\phi_{2}`) instead of
+    /// `q_i`; other names are labels (`None`).
+    pub fn joint_variables(&self) -> Vec<Option<String>> {
+        self.joints
+            .iter()
+            .map(|j| {
+                let letters: String = j
+                    .name
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphabetic())
+                    .collect();
+                let digits = &j.name[letters.len()..];
+                (crate::symbolic::GREEK.contains(&letters.as_str())
+                    && digits.chars().all(|c| c.is_ascii_digit()))
+                .then(|| {
+                    if digits.is_empty() {
+                        format!("\\{letters}")
+                    } else {
+                        format!("\\{letters}_{{{digits}}}")
+                    }
+                })
+            })
+            .collect()
+    }
+
     /// Every symbol the model uses, sorted.
     pub fn symbols(&self) -> BTreeSet<String> {
         let mut out = BTreeSet::new();

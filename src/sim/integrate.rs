@@ -435,10 +435,11 @@ pub fn simulate<P: Plant + ?Sized>(
     let values = samples.saturating_mul(4 * n + 3);
     if values > MAX_RECORDED_VALUES {
         return Err(SimError::option(
-            "--t",
+            "t",
             &format!(
                 "the trajectory would hold {samples} samples of {n} joints, more than \
-                 {MAX_RECORDED_VALUES} numbers in memory; use a shorter --t or a larger --dt"
+                 {MAX_RECORDED_VALUES} numbers in memory; shorten the duration or enlarge the \
+                 step"
             ),
             options.duration,
         ));

@@ -1226,7 +1226,10 @@ impl DisplayTree {
 /// text is known to be longer than `max_len` bytes. A display form that is too long is
 /// not checked: it is never printed.
 pub(super) fn print_within<S: Syntax>(e: &Expr, syn: &S, max_len: usize) -> Option<String> {
-    let plain = || super::print::render_plain_within(syn, e, max_len);
+    let plain = || {
+        syn.restart();
+        super::print::render_plain_within(syn, e, max_len)
+    };
     let fits = |s: String| (s.len() <= max_len).then_some(s);
     if e.basis != 0 && e.has_block_atoms() {
         return match e.in_joint_angles_within(PRINT_REBASE_LIMIT) {

@@ -364,6 +364,11 @@ pub(super) trait Syntax {
     fn coefficients(&self) -> crate::number::Coefficients {
         crate::number::Coefficients::Exact
     }
+    /// Told that a coefficient was printed rounded.
+    fn rounded(&self) {}
+    /// Told that the text printed so far is dropped and printing starts again (a
+    /// display form that failed its check gives way to the plain form).
+    fn restart(&self) {}
 }
 
 pub(super) struct Text;
@@ -412,12 +417,6 @@ fn sub(s: &str) -> String {
     }
 }
 
-const GREEK: &[&str] = &[
-    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
-    "lambda", "mu", "nu", "xi", "rho", "sigma", "tau", "upsilon", "phi", "chi", "psi", "omega",
-    "Gamma", "Delta", "Theta", "Lambda", "Xi", "Pi", "Sigma", "Phi", "Psi", "Omega",
-];
-
 /// `I_c2zz` → `I_{c2,zz}`, `d_c2` → `d_{c2}`, `m2` → `m_2`, `n_r` → `n_r`, `theta` → `\theta`.
 pub(crate) fn latex_param(name: &str) -> String {
     let (base, subscript) = match name.find('_') {
@@ -431,7 +430,7 @@ pub(crate) fn latex_param(name: &str) -> String {
     };
     let base = if base.is_empty() {
         return format!("\\mathit{{{}}}", name.replace('_', "\\_"));
-    } else if GREEK.contains(&base) {
+    } else if super::notation::GREEK.contains(&base) {
         format!("\\{base}")
     } else if base.len() == 1 {
         base.to_string()
@@ -759,7 +758,7 @@ fn pair_merges(e: &Expr, sines: bool) -> bool {
 pub(super) const PRINT_REBASE_LIMIT: u128 = 512;
 
 /// `e` in the form the printers use (see [`PRINT_REBASE_LIMIT`]).
-fn printable(e: &Expr) -> std::borrow::Cow<'_, Expr> {
+pub(super) fn printable(e: &Expr) -> std::borrow::Cow<'_, Expr> {
     if e.basis == 0 {
         return std::borrow::Cow::Borrowed(e);
     }
@@ -846,42 +845,34 @@ impl Expr {
 
     /// The display form (angle sums recombined, terms collected by masses and
     /// inertias) in the plain-text syntax, e.g. `l1*cos(q1) + l2*cos(q1+q2)`.
-    /// It parses back to the same value.
+    /// It parses back to the same value: [`Expr::print`] in [`Syntax::Text`](super::Syntax).
     pub fn to_display_text(&self) -> String {
-        let e = printable(self);
-        match e.display_bounded() {
-            Ok(Some(t)) => t.to_text(),
-            _ => render(&Text, &display_groups(&e)),
-        }
+        self.printed(super::Syntax::Text, &super::Notation::exact())
+            .text
     }
 
     /// LaTeX with joint variables given their own names: `names[i]` (LaTeX, e.g.
     /// `\theta`) replaces `q_{i+1}`, so `c_1` prints `\cos\theta`, `\dot q_1` prints
     /// `\dot\theta`; joints without a name, and angle sums, print as in [`Expr::to_latex`].
     pub fn to_latex_named(&self, names: &[Option<String>]) -> String {
-        let e = printable(self);
-        match e.display_bounded() {
-            Ok(Some(t)) => t.print_with(&NamedLatex { names }),
-            _ => render(&NamedLatex { names }, &display_groups(&e)),
-        }
+        let nt = super::Notation::exact().with_joints(names.to_vec());
+        self.printed(super::Syntax::Latex, &nt).text
     }
 
     /// LaTeX in the course notes' notation: `c_2`, `s_{12}`, `m_2`, `d_{c2}`,
     /// `I_{c2,zz}`, `\dot q_2`, with angle sums recombined where that shortens the
     /// expression and terms collected by masses and inertias.
     pub fn to_latex(&self) -> String {
-        let e = printable(self);
-        match e.display_bounded() {
-            Ok(Some(t)) => t.to_latex(),
-            _ => render(&Latex, &display_groups(&e)),
-        }
+        self.printed(super::Syntax::Latex, &super::Notation::exact())
+            .text
     }
 
     /// [`Expr::to_latex`], or `None` when that text is longer than `max_len` bytes,
     /// found out without printing all of it; then no display form is checked either,
     /// since none is printed (a page shows a placeholder for such a value).
     pub fn to_latex_within(&self, max_len: usize) -> Option<String> {
-        super::display::print_within(&printable(self), &Latex, max_len)
+        let nt = super::Notation::exact().within(max_len);
+        self.print(super::Syntax::Latex, &nt).map(|p| p.text)
     }
 
     /// [`Expr::to_latex_named`], or `None` when that text is longer than `max_len`
@@ -891,7 +882,10 @@ impl Expr {
         names: &[Option<String>],
         max_len: usize,
     ) -> Option<String> {
-        super::display::print_within(&printable(self), &NamedLatex { names }, max_len)
+        let nt = super::Notation::exact()
+            .with_joints(names.to_vec())
+            .within(max_len);
+        self.print(super::Syntax::Latex, &nt).map(|p| p.text)
     }
 }
 

@@ -6,9 +6,10 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
 use super::Expr;
+use super::Notation;
 use super::coeff::Coeff;
-use super::print::{DAtom, Syntax};
-use crate::number::{Coefficients, ROUNDED_MARK};
+use super::print::Syntax;
+use crate::number::Coefficients;
 
 /// `10^k` as a big integer.
 fn pow10(k: u32) -> BigInt {
@@ -147,62 +148,29 @@ pub(super) fn magnitude(c: &Coeff, style: Coefficients) -> (Printed, bool) {
     }
 }
 
-/// `|c|` in the syntax `syn` and its number style, with [`ROUNDED_MARK`] before a
-/// rounded number when the style asks for it.
+/// `|c|` in the syntax `syn` and its number style; `syn` is told when the number is
+/// rounded.
 pub(super) fn coeff_str<S: Syntax>(syn: &S, c: &Coeff) -> String {
     let style = syn.coefficients();
     match magnitude(c, style) {
-        (Printed::Plain(s), true) if matches!(style, Coefficients::Decimal { mark: true, .. }) => {
-            format!("{ROUNDED_MARK}{s}")
+        (Printed::Plain(s), rounded) => {
+            if rounded {
+                syn.rounded();
+            }
+            s
         }
-        (Printed::Plain(s), _) => s,
         (Printed::Fraction(n, d), _) => syn.fraction(&n, &d),
-    }
-}
-
-/// A syntax printing its coefficients in a [`Coefficients`] style.
-pub(super) struct Styled<'a, S> {
-    pub(super) inner: &'a S,
-    pub(super) style: Coefficients,
-}
-
-impl<S: Syntax> Syntax for Styled<'_, S> {
-    fn atom(&self, a: &DAtom) -> String {
-        self.inner.atom(a)
-    }
-    fn power(&self, base: String, exp: u32) -> String {
-        self.inner.power(base, exp)
-    }
-    fn times(&self) -> &'static str {
-        self.inner.times()
-    }
-    fn fraction(&self, n: &str, d: &str) -> String {
-        self.inner.fraction(n, d)
-    }
-    fn group(&self, key: String, inner: String) -> String {
-        self.inner.group(key, inner)
-    }
-    fn paren(&self, inner: String) -> String {
-        self.inner.paren(inner)
-    }
-    fn coefficients(&self) -> Coefficients {
-        self.style
     }
 }
 
 impl Expr {
     /// LaTeX as [`Expr::to_latex_named`] (joint `i + 1` written `names[i]` when given),
-    /// with the coefficients in the number style `style` of the page.
+    /// with the coefficients in the number style `style` of the page: [`Expr::print`].
     pub fn to_latex_styled(&self, names: &[Option<String>], style: Coefficients) -> String {
-        let named = super::print::NamedLatex { names };
-        let syn = Styled {
-            inner: &named,
-            style,
-        };
-        match self.display_bounded() {
-            Ok(Some(t)) => t.print_with(&syn),
-            _ => super::print::render_plain(&syn, self),
-        }
+        let nt = Notation::exact()
+            .with_joints(names.to_vec())
+            .with_coefficients(style);
+        self.printed(super::Syntax::Latex, &nt).text
     }
 
     /// [`Expr::to_latex_styled`], or `None` when that text is longer than `max_len`
@@ -214,33 +182,19 @@ impl Expr {
         style: Coefficients,
         max_len: usize,
     ) -> Option<String> {
-        let named = super::print::NamedLatex { names };
-        let syn = Styled {
-            inner: &named,
-            style,
-        };
-        super::display::print_within(self, &syn, max_len)
+        let nt = Notation::exact()
+            .with_joints(names.to_vec())
+            .with_coefficients(style)
+            .within(max_len);
+        self.print(super::Syntax::Latex, &nt).map(|p| p.text)
     }
 
     /// The display form in the plain-text syntax as [`Expr::to_display_text`], with the
-    /// coefficients in the number style `style` (never marked): with `Decimal` it
-    /// parses back to the value with every coefficient of the display form rounded.
+    /// coefficients in the number style `style`: with `Decimal` it parses back to the
+    /// value with every coefficient of the display form rounded.
     pub fn to_display_text_styled(&self, style: Coefficients) -> String {
-        let style = match style {
-            Coefficients::Decimal { digits, .. } => Coefficients::Decimal {
-                digits,
-                mark: false,
-            },
-            s => s,
-        };
-        let syn = Styled {
-            inner: &super::print::Text,
-            style,
-        };
-        match self.display_bounded() {
-            Ok(Some(t)) => t.print_with(&syn),
-            _ => super::print::render_plain(&syn, self),
-        }
+        let nt = Notation::exact().with_coefficients(style);
+        self.printed(super::Syntax::Text, &nt).text
     }
 }
 

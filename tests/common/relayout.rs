@@ -24,15 +24,15 @@ fn relayout_formula(line: &str, tex_document: bool) -> String {
         .and_then(|l| l.strip_suffix(" \\end{aligned}"));
     if let (true, Some(body)) = (tex_document, old_rows) {
         let rows = body.split(" \\\\ ").map(str::to_owned).collect();
-        return tex::display_block(&Display::aligned(rows));
+        return tex::display_block(&Display::tex_rows(rows));
     }
     if joined.contains("\\\\") && joined.starts_with("\\begin{aligned}") {
         return line.to_owned();
     }
     if tex_document {
-        tex::display_block(&Display::line(joined))
+        tex::display_block(&Display::tex(joined))
     } else {
-        tex::display(&Display::line(joined))
+        tex::display(&Display::tex(joined))
     }
 }
 

@@ -213,7 +213,7 @@ fn pendulum_matches_the_course_notes() {
 fn a_corrupted_step_is_caught() {
     let model = load("rr_planar.toml");
     let good = derive(&model, DeriveOptions::default()).unwrap().data;
-    assert!(verify::exact_checks(&good, "rr").is_ok());
+    assert!(verify::exact_checks(&good, "rr", &[]).is_ok());
     assert!(verify::numeric_checks(&model, &good, false, 3, 7).is_ok());
 
     let mut bad = good.clone();
@@ -224,14 +224,14 @@ fn a_corrupted_step_is_caught() {
 
     let mut bad = good.clone();
     bad.s[(0, 1)] = &bad.s[(0, 1)] * Expr::int(2);
-    let err = verify::exact_checks(&bad, "rr").unwrap_err();
+    let err = verify::exact_checks(&bad, "rr", &[]).unwrap_err();
     assert!(err.to_string().contains("check failed"), "{err}");
 
     let mut bad = good.clone();
     bad.m[(0, 0)] = &bad.m[(0, 0)] + Expr::param("m2");
     assert!(verify::numeric_checks(&model, &bad, false, 3, 7).is_err());
     assert!(
-        verify::exact_checks(&bad, "rr").is_err(),
+        verify::exact_checks(&bad, "rr", &[]).is_err(),
         "T no longer equals ½ q̇ᵀMq̇"
     );
 
@@ -247,7 +247,9 @@ fn each_new_step_is_caught() {
     let model = load("rr_planar.toml");
     let good = derive(&model, DeriveOptions::default()).unwrap().data;
     let fails_with = |bad: &dynbook::lagrange::SymbolicData, what: &str| {
-        let err = verify::exact_checks(bad, "rr").unwrap_err().to_string();
+        let err = verify::exact_checks(bad, "rr", &[])
+            .unwrap_err()
+            .to_string();
         assert!(
             err.contains(what),
             "expected a failure of {what}, got {err}"
@@ -474,10 +476,7 @@ inertia = { shape = "point" }
 #[test]
 fn the_pendulum_page_is_written_in_theta() {
     let model = load("pendulum.toml");
-    assert_eq!(
-        robot_page::joint_names(&model),
-        vec![Some("\\theta".to_owned())]
-    );
+    assert_eq!(model.joint_variables(), vec![Some("\\theta".to_owned())]);
     let d = derive(&model, DeriveOptions::default()).unwrap();
     let md = dynbook::page::render(
         &robot_page::page(&model, &d),
@@ -503,7 +502,7 @@ fn the_pendulum_page_is_written_in_theta() {
         "\\cos^{2} \\theta \\dot{\\theta}"
     );
     // A file whose joints are labels (q1, q2) keeps q_i.
-    assert_eq!(robot_page::joint_names(&load("pr.toml")), vec![None, None]);
+    assert_eq!(load("pr.toml").joint_variables(), vec![None, None]);
 }
 
 proptest! {
@@ -912,15 +911,6 @@ fn pages_built_alongside_the_checks_are_the_pages() {
         let wrong = robot_page::prepare(&model, &derived.data, opts.points + 1, opts.seed);
         let (page, reused) = robot_page::page_prepared_reused(&model, &derived, wrong);
         assert_eq!((md(&page), reused), (after.clone(), false), "{name}");
-        // A check record with a rounded number would change the page's statement: the
-        // page is built again.
-        let mut marked = derived.clone();
-        marked.verification.checks[0].what =
-            dynbook::page::Prose::trusted(&format!("$m_1 = 2{}$", dynbook::number::ROUNDED_MARK));
-        let ahead = robot_page::prepare(&model, &marked.data, opts.points, opts.seed);
-        let (page, reused) = robot_page::page_prepared_reused(&model, &marked, ahead);
-        assert!(!reused, "{name}");
-        assert_eq!(md(&page), md(&robot_page::page(&model, &marked)), "{name}");
         prepared_pages.push((model, derived));
     }
     assert!(with_alt > 0, "some robot has S'");

@@ -194,7 +194,7 @@ fn joint_counts_and_trajectories_are_bounded() {
             "--dt",
             "1e-3",
         ],
-        "shorter --t",
+        "--t: the trajectory would hold",
     );
 }
 

@@ -3,10 +3,10 @@
 use crate::common::proptest_config;
 use crate::common::symbolic_strategies;
 
-use dynbook::number::{Coefficients, ROUNDED_MARK};
+use dynbook::number::Coefficients;
 use dynbook::symbolic::{
-    Expr, ExprMatrix, PiMultiple, Point, Symbol, eval_matrix, is_skew_symmetric, is_symmetric,
-    parse,
+    Expr, ExprMatrix, Notation, PiMultiple, Point, Symbol, Syntax, eval_matrix, is_skew_symmetric,
+    is_symmetric, parse,
 };
 use nalgebra::Matrix3;
 use num_bigint::BigInt;
@@ -802,12 +802,9 @@ proptest! {
 
 // ------------------------------------------- the decimal number style of numeric pages
 
-/// The numeric pages' style with `digits` significant digits (unmarked, as in text).
+/// The numeric pages' style with `digits` significant digits.
 fn decimal_style(digits: u32) -> Coefficients {
-    Coefficients::Decimal {
-        digits,
-        mark: false,
-    }
+    Coefficients::Decimal { digits }
 }
 
 /// The check of one printed decimal: within `½·10^(1−digits)` of the exact value,
@@ -873,10 +870,10 @@ proptest! {
         prop_assert!(decimal_within_tolerance(coeff, exact, digits), "{coeff} vs {n}/{d}");
         // Exactly when it is exactly representable in `digits` digits.
         let back = parse(&text).unwrap();
-        let marked = e
-            .to_latex_styled(&[], Coefficients::Decimal { digits, mark: true })
-            .contains(ROUNDED_MARK);
-        prop_assert_eq!(marked, back != e, "{}", text);
+        let nt = Notation::exact().with_coefficients(decimal_style(digits));
+        let rounded = e.printed(Syntax::Latex, &nt).rounded;
+        prop_assert_eq!(rounded, back != e, "{}", text);
+        prop_assert_eq!(e.printed(Syntax::Text, &nt).rounded, rounded);
         if e.to_latex().contains("\\frac") {
             // Not a decimal of the robot file: the exact style keeps the fraction.
             prop_assert!(e.to_display_text_styled(Coefficients::Exact).contains('/'));
@@ -934,16 +931,15 @@ fn number_styles_of_symbolic_and_numeric_pages() {
     let exact = e.to_latex_styled(&[], Coefficients::Exact);
     assert_eq!(exact, e.to_latex());
     assert!(exact.contains("\\frac{1}{2}") && exact.contains("\\frac{1081}{3750}"));
-    let numeric = e.to_latex_styled(
-        &[],
-        Coefficients::Decimal {
-            digits: 6,
-            mark: true,
-        },
-    );
+    let nt = Notation::exact().with_coefficients(decimal_style(6));
+    let printed = e.printed(Syntax::Latex, &nt);
+    let numeric = printed.text;
     assert!(!numeric.contains("\\frac"), "{numeric}");
-    // Only the non-terminating 1081/3750 is rounded (and marked).
-    assert_eq!(numeric.matches(ROUNDED_MARK).count(), 1, "{numeric}");
+    // Only the non-terminating 1081/3750 is rounded: without it nothing is.
+    assert!(printed.rounded, "{numeric}");
+    let rest = parse("1/2*m1*qd1^2 + 3/2*qd3^2 + 0.96*cos(q2)").unwrap();
+    assert!(!rest.printed(Syntax::Latex, &nt).rounded);
+    assert!(Expr::ratio(1081, 3750).printed(Syntax::Latex, &nt).rounded);
     assert!(numeric.contains("0.96") && numeric.contains("1.5") && numeric.contains("0.5"));
 }
 
@@ -1342,10 +1338,7 @@ fn blocks_accept_exactly_the_joint_range() {
 /// print when it fits and `None` when it does not, at the boundary and around it.
 fn assert_bounded_prints_agree(x: &Expr) {
     let names = vec![Some("\\theta".to_owned()), None, Some("\\psi".to_owned())];
-    let style = Coefficients::Decimal {
-        digits: 4,
-        mark: true,
-    };
+    let style = Coefficients::Decimal { digits: 4 };
     let full = [
         x.to_latex(),
         x.to_latex_named(&names),
@@ -1687,10 +1680,7 @@ fn styled_display_text_is_the_display_form() {
         "m1*(a1 - d_c1)^2"
     );
     let half = expr_of("1/2*m1*(a1 - d_c1)^2");
-    let decimal = Coefficients::Decimal {
-        digits: 6,
-        mark: false,
-    };
+    let decimal = Coefficients::Decimal { digits: 6 };
     assert_eq!(half.to_display_text_styled(decimal), "0.5*m1*(a1 - d_c1)^2");
 }
 

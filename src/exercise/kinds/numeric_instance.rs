@@ -113,7 +113,10 @@ impl ExerciseKind for NumericInstance {
                 );
             }
         }
-        let mut statement = describe(&model, true);
+        let mut statement = describe(&model, true).map_err(|e| ExerciseError::Derive {
+            exercise: ctx.id.to_owned(),
+            source: e.into(),
+        })?;
         let list = |k: &[i64]| {
             k.iter()
                 .map(|x| decimal_text(*x))

@@ -58,7 +58,10 @@ pub fn draw_symbolic_robot(ctx: &Ctx, rng: &mut ChaCha8Rng) -> Result<RobotDraw,
     let seed: u64 = rng.random();
     let all: Vec<&Expr> = d.m.iter().chain(d.g.iter()).collect();
     let symbols = params_of(all);
-    let statement = describe(&model, false);
+    let statement = describe(&model, false).map_err(|e| ExerciseError::Derive {
+        exercise: ctx.id.to_owned(),
+        source: e.into(),
+    })?;
     Ok(RobotDraw {
         n: d.n,
         model,

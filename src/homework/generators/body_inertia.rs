@@ -8,7 +8,7 @@ use super::{
     inertia_scale, tube_body,
 };
 use crate::homework::{HomeworkError, Item};
-use crate::page::{Page, tex};
+use crate::page::{Display, Page, tex};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -27,11 +27,11 @@ pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
         "A homogeneous box of mass $m$ with side $a$ along $x$, $b$ along $y$, $c$ along $z$, centred at its centre of mass; its density is $\\rho = m/(abc)$.",
     ));
     d.step(
-        "\\int_B x^2\\,dm = \\rho\\, b\\, c \\int_{-a/2}^{a/2} x^2\\,dx = \\rho\\, b\\, c\\, \\frac{a^3}{12} = \\frac{m\\,a^2}{12}",
+        Display::tex("\\int_B x^2\\,dm = \\rho\\, b\\, c \\int_{-a/2}^{a/2} x^2\\,dx = \\rho\\, b\\, c\\, \\frac{a^3}{12} = \\frac{m\\,a^2}{12}"),
         "Integrate over $y$ and $z$ first, which gives the cross-section $bc$; the remaining one-dimensional integral is elementary. By the same steps $\\int y^2 dm = m b^2/12$ and $\\int z^2 dm = m c^2/12$.",
     );
     d.step(
-        "\\int_B xy\\,dm = \\rho\\, c \\int_{-a/2}^{a/2} x\\,dx \\int_{-b/2}^{b/2} y\\,dy = 0",
+        Display::tex("\\int_B xy\\,dm = \\rho\\, c \\int_{-a/2}^{a/2} x\\,dx \\int_{-b/2}^{b/2} y\\,dy = 0"),
         "Each product of inertia contains a factor integrated over an interval symmetric about zero with an odd integrand, so all of them vanish: the frame axes are axes of symmetry.",
     );
     let (m, a, b, c) = (
@@ -86,11 +86,11 @@ pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
         "A homogeneous tube of mass $m$, length $h$ along its axis $x$, outer radius $a$ and inner radius $b$. Use cylindrical coordinates $y = s\\cos\\varphi$, $z = s\\sin\\varphi$, with $b \\le s \\le a$; the volume element is $s\\,ds\\,d\\varphi\\,dx$ and the density $\\rho = m / (\\pi (a^2 - b^2) h)$.",
     ));
     d.step(
-        "I_{xx} = \\int_B (y^2+z^2)\\,dm = \\rho\\, h\\, 2\\pi \\int_b^a s^3\\,ds = \\rho\\,h\\,2\\pi\\,\\frac{a^4 - b^4}{4} = \\frac12\\, m\\,(a^2 + b^2)",
+        Display::tex("I_{xx} = \\int_B (y^2+z^2)\\,dm = \\rho\\, h\\, 2\\pi \\int_b^a s^3\\,ds = \\rho\\,h\\,2\\pi\\,\\frac{a^4 - b^4}{4} = \\frac12\\, m\\,(a^2 + b^2)"),
         "The squared distance from the axis is $s^2$; factor $a^4 - b^4 = (a^2-b^2)(a^2+b^2)$ and substitute the density.",
     );
     d.step(
-        "\\int_B x^2\\,dm = \\frac{m\\,h^2}{12}, \\qquad \\int_B y^2\\,dm = \\rho\\,h \\int_b^a s^3\\,ds \\int_0^{2\\pi} \\cos^2\\varphi\\,d\\varphi = \\frac14\\, m\\,(a^2+b^2)",
+        Display::tex("\\int_B x^2\\,dm = \\frac{m\\,h^2}{12}, \\qquad \\int_B y^2\\,dm = \\rho\\,h \\int_b^a s^3\\,ds \\int_0^{2\\pi} \\cos^2\\varphi\\,d\\varphi = \\frac14\\, m\\,(a^2+b^2)"),
         "Along the axis the tube behaves like a rod; around it, $\\cos^2\\varphi$ averages to one half, so $\\int y^2 dm$ is half of $I_{xx}$, and by symmetry $\\int z^2 dm$ is the same.",
     );
     let (m, h, a, b) = (p.cylinder.mass, p.cylinder.h, p.cylinder.a, p.cylinder.b);

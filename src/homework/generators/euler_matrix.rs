@@ -7,7 +7,7 @@ use super::{
     BoxInstance, Checked, QUAD_TOL, box_body, checked, euler_by_quadrature, inertia_scale,
 };
 use crate::homework::{HomeworkError, Item, quadrature};
-use crate::page::{Page, tex};
+use crate::page::{Display, Page, tex};
 use crate::rigid_body::{euler_from_inertia, inertia_from_euler};
 
 #[derive(Debug, Deserialize)]
@@ -41,23 +41,23 @@ pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
         "All vectors are expressed in a body frame $RF_c$ with its origin at the centre of mass, so that $\\int_B r\\,dm = 0$.",
     ));
     d.step(
-        "J_c = \\int_B r\\,r^T\\,dm, \\qquad r = \\begin{pmatrix} x \\\\ y \\\\ z \\end{pmatrix}",
+        Display::tex("J_c = \\int_B r\\,r^T\\,dm, \\qquad r = \\begin{pmatrix} x \\\\ y \\\\ z \\end{pmatrix}"),
         "The Euler matrix collects the second moments of the mass distribution: it integrates the dyad $r\\,r^T$ of each mass element.",
     );
     d.step(
-        "J_c = \\begin{pmatrix} \\int x^2\\,dm & \\int xy\\,dm & \\int xz\\,dm \\\\ \\int xy\\,dm & \\int y^2\\,dm & \\int yz\\,dm \\\\ \\int xz\\,dm & \\int yz\\,dm & \\int z^2\\,dm \\end{pmatrix}",
+        Display::tex("J_c = \\begin{pmatrix} \\int x^2\\,dm & \\int xy\\,dm & \\int xz\\,dm \\\\ \\int xy\\,dm & \\int y^2\\,dm & \\int yz\\,dm \\\\ \\int xz\\,dm & \\int yz\\,dm & \\int z^2\\,dm \\end{pmatrix}"),
         "Entry $(i,j)$ of $r\\,r^T$ is $r_i r_j$, and integration acts entry by entry. Since $r_i r_j = r_j r_i$, the matrix is symmetric.",
     );
     d.step(
-        "\\mathrm{tr}\\,J_c = \\int_B (x^2 + y^2 + z^2)\\,dm = \\int_B r^T r\\,dm",
+        Display::tex("\\mathrm{tr}\\,J_c = \\int_B (x^2 + y^2 + z^2)\\,dm = \\int_B r^T r\\,dm"),
         "The trace adds the three diagonal moments, that is the integral of the squared distance from the centre of mass.",
     );
     d.step(
-        "I_c = \\mathrm{tr}(J_c)\\,E - J_c = \\begin{pmatrix} \\int (y^2+z^2)\\,dm & -\\int xy\\,dm & -\\int xz\\,dm \\\\ -\\int xy\\,dm & \\int (x^2+z^2)\\,dm & -\\int yz\\,dm \\\\ -\\int xz\\,dm & -\\int yz\\,dm & \\int (x^2+y^2)\\,dm \\end{pmatrix}",
+        Display::tex("I_c = \\mathrm{tr}(J_c)\\,E - J_c = \\begin{pmatrix} \\int (y^2+z^2)\\,dm & -\\int xy\\,dm & -\\int xz\\,dm \\\\ -\\int xy\\,dm & \\int (x^2+z^2)\\,dm & -\\int yz\\,dm \\\\ -\\int xz\\,dm & -\\int yz\\,dm & \\int (x^2+y^2)\\,dm \\end{pmatrix}"),
         "Subtracting $J_c$ from its trace times the identity $E$ leaves, on the diagonal, the moments of inertia about the axes (the squared distance from each axis), and off the diagonal the products of inertia with a minus sign.",
     );
     d.step(
-        "\\mathrm{tr}\\,I_c = 3\\,\\mathrm{tr}\\,J_c - \\mathrm{tr}\\,J_c = 2\\,\\mathrm{tr}\\,J_c \\quad\\Longrightarrow\\quad J_c = \\tfrac{1}{2}\\,\\mathrm{tr}(I_c)\\,E - I_c",
+        Display::tex("\\mathrm{tr}\\,I_c = 3\\,\\mathrm{tr}\\,J_c - \\mathrm{tr}\\,J_c = 2\\,\\mathrm{tr}\\,J_c \\quad\\Longrightarrow\\quad J_c = \\tfrac{1}{2}\\,\\mathrm{tr}(I_c)\\,E - I_c"),
         "The map can be inverted: taking the trace of the previous line gives $\\mathrm{tr}\\,J_c$ from $I_c$, so either matrix determines the other.",
     );
 

@@ -4,7 +4,7 @@ use serde::Deserialize;
 
 use super::{BoxInstance, Checked, QUAD_TOL, box_body, checked, inertia_scale, vector};
 use crate::homework::{HomeworkError, Item, quadrature};
-use crate::page::{Page, tex};
+use crate::page::{Display, Page, tex};
 use crate::rigid_body::{koenig_kinetic_energy, rotational_energy_trace};
 
 #[derive(Debug, Deserialize)]
@@ -38,19 +38,19 @@ pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
         "Every point of a rigid body moves with the velocity of the centre of mass plus the rotation about it; $r$ is the position of the mass element relative to the centre of mass.",
     ));
     d.step(
-        "T = \\tfrac12 \\int_B v^T v\\,dm, \\qquad v = v_c + \\omega \\times r = v_c + S(\\omega)\\,r",
+        Display::tex("T = \\tfrac12 \\int_B v^T v\\,dm, \\qquad v = v_c + \\omega \\times r = v_c + S(\\omega)\\,r"),
         "The kinetic energy sums $\\frac12 v^Tv$ over all mass elements; the velocity field of a rigid body is the fundamental kinematic relation.",
     );
     d.step(
-        "T = \\tfrac12 \\int_B v_c^T v_c\\,dm + \\int_B v_c^T S(\\omega)\\,r\\,dm + \\tfrac12 \\int_B r^T S^T(\\omega) S(\\omega)\\,r\\,dm",
+        Display::tex("T = \\tfrac12 \\int_B v_c^T v_c\\,dm + \\int_B v_c^T S(\\omega)\\,r\\,dm + \\tfrac12 \\int_B r^T S^T(\\omega) S(\\omega)\\,r\\,dm"),
         "Expand the product of the two sums; the two mixed terms are equal scalars and combine into one.",
     );
     d.step(
-        "\\int_B v_c^T S(\\omega)\\,r\\,dm = v_c^T S(\\omega) \\int_B r\\,dm = 0",
+        Display::tex("\\int_B v_c^T S(\\omega)\\,r\\,dm = v_c^T S(\\omega) \\int_B r\\,dm = 0"),
         "$v_c$ and $\\omega$ are the same for every mass element, so they leave the integral, and the first moment about the centre of mass vanishes.",
     );
     d.step(
-        "T = \\tfrac12\\, m\\, v_c^T v_c + \\tfrac12\\,\\mathrm{tr}\\{S(\\omega)\\,J_c\\,S^T(\\omega)\\} = \\tfrac12\\, m\\, v_c^T v_c + \\tfrac12\\,\\omega^T I_c\\,\\omega",
+        Display::tex("T = \\tfrac12\\, m\\, v_c^T v_c + \\tfrac12\\,\\mathrm{tr}\\{S(\\omega)\\,J_c\\,S^T(\\omega)\\} = \\tfrac12\\, m\\, v_c^T v_c + \\tfrac12\\,\\omega^T I_c\\,\\omega"),
         "The first term is the energy of a point mass $m$ moving with the centre of mass; the last is the rotational energy, rewritten with the trace identity of Homework 2. This is the König theorem.",
     );
 

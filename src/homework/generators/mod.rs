@@ -53,7 +53,7 @@ struct Checked<'a> {
 
 fn checked(item: &Item, d: &mut Page, c: Checked<'_>) -> Result<(), HomeworkError> {
     d.checked_step(
-        c.equation,
+        crate::page::Display::tex(c.equation),
         c.why,
         Comparison::new(c.what, c.left, c.right, c.scale, c.tolerance),
     )

@@ -9,7 +9,7 @@ use super::{
     tube_body, vector,
 };
 use crate::homework::{HomeworkError, Item};
-use crate::page::{Page, tex};
+use crate::page::{Display, Page, tex};
 use crate::rigid_body::{steiner, steiner_skew};
 
 #[derive(Debug, Deserialize)]
@@ -40,15 +40,15 @@ pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
 
     d.section("The skew-symmetric form", None);
     d.step(
-        "S(r) = \\begin{pmatrix} 0 & -z & y \\\\ z & 0 & -x \\\\ -y & x & 0 \\end{pmatrix}, \\qquad S(r)\\,v = r \\times v",
+        Display::tex("S(r) = \\begin{pmatrix} 0 & -z & y \\\\ z & 0 & -x \\\\ -y & x & 0 \\end{pmatrix}, \\qquad S(r)\\,v = r \\times v"),
         "Write the cross-product matrix of $r = (x, y, z)^T$.",
     );
     d.step(
-        "S^T(r)\\,S(r) = \\begin{pmatrix} 0 & z & -y \\\\ -z & 0 & x \\\\ y & -x & 0 \\end{pmatrix} \\begin{pmatrix} 0 & -z & y \\\\ z & 0 & -x \\\\ -y & x & 0 \\end{pmatrix} = \\begin{pmatrix} y^2+z^2 & -xy & -xz \\\\ -xy & x^2+z^2 & -yz \\\\ -xz & -yz & x^2+y^2 \\end{pmatrix}",
+        Display::tex("S^T(r)\\,S(r) = \\begin{pmatrix} 0 & z & -y \\\\ -z & 0 & x \\\\ y & -x & 0 \\end{pmatrix} \\begin{pmatrix} 0 & -z & y \\\\ z & 0 & -x \\\\ -y & x & 0 \\end{pmatrix} = \\begin{pmatrix} y^2+z^2 & -xy & -xz \\\\ -xy & x^2+z^2 & -yz \\\\ -xz & -yz & x^2+y^2 \\end{pmatrix}"),
         "Multiply row by column: each diagonal entry collects the squares of the two other coordinates, each off-diagonal entry a single product with a minus sign.",
     );
     d.step(
-        "S^T(r)\\,S(r) = (x^2+y^2+z^2)\\,E - \\begin{pmatrix} x^2 & xy & xz \\\\ xy & y^2 & yz \\\\ xz & yz & z^2 \\end{pmatrix} = r^T r\\,E - r\\,r^T",
+        Display::tex("S^T(r)\\,S(r) = (x^2+y^2+z^2)\\,E - \\begin{pmatrix} x^2 & xy & xz \\\\ xy & y^2 & yz \\\\ xz & yz & z^2 \\end{pmatrix} = r^T r\\,E - r\\,r^T"),
         "Adding and subtracting $x^2$, $y^2$, $z^2$ on the diagonal separates a multiple of the identity from the dyad $r\\,r^T$, which proves the equality of the two forms.",
     );
 
@@ -56,15 +56,15 @@ pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
         "Let the centre of mass sit at $r$ in a new frame with the same orientation, and let $p$ be the position of a mass element relative to the centre of mass, so its position in the new frame is $r + p$ and $\\int_B p\\,dm = 0$.",
     ));
     d.step(
-        "J = \\int_B (r + p)(r + p)^T dm = m\\,r\\,r^T + r \\left(\\int_B p\\,dm\\right)^T + \\left(\\int_B p\\,dm\\right) r^T + J_c = J_c + m\\,r\\,r^T",
+        Display::tex("J = \\int_B (r + p)(r + p)^T dm = m\\,r\\,r^T + r \\left(\\int_B p\\,dm\\right)^T + \\left(\\int_B p\\,dm\\right) r^T + J_c = J_c + m\\,r\\,r^T"),
         "The Euler matrix about the new origin splits into four terms; the two mixed ones vanish because the first moment about the centre of mass is zero.",
     );
     d.step(
-        "I = \\mathrm{tr}(J)\\,E - J = I_c + m\\,(r^T r\\,E - r\\,r^T) = I_c + m\\,S^T(r)\\,S(r)",
+        Display::tex("I = \\mathrm{tr}(J)\\,E - J = I_c + m\\,(r^T r\\,E - r\\,r^T) = I_c + m\\,S^T(r)\\,S(r)"),
         "Apply $I = \\mathrm{tr}(J)E - J$ on both sides, with $\\mathrm{tr}(r\\,r^T) = r^T r$, then use the identity of the first section.",
     );
     d.step(
-        "r = \\begin{pmatrix} h/2 \\\\ 0 \\\\ 0 \\end{pmatrix}: \\qquad I'_{xx} = I_{xx}, \\qquad I'_{yy} = I_{yy} + m\\left(\\frac{h}{2}\\right)^2, \\qquad I'_{zz} = I_{zz} + m\\left(\\frac{h}{2}\\right)^2",
+        Display::tex("r = \\begin{pmatrix} h/2 \\\\ 0 \\\\ 0 \\end{pmatrix}: \\qquad I'_{xx} = I_{xx}, \\qquad I'_{yy} = I_{yy} + m\\left(\\frac{h}{2}\\right)^2, \\qquad I'_{zz} = I_{zz} + m\\left(\\frac{h}{2}\\right)^2"),
         "For a cylinder with its axis along $x$, moving the frame to the centre of one end face shifts by half the length along the axis: the moment about the axis itself does not change, while the two transverse ones grow by $m(h/2)^2$.",
     );
 

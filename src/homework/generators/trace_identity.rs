@@ -5,7 +5,7 @@ use serde::Deserialize;
 
 use super::{Checked, QUAD_TOL, TubeInstance, checked, inertia_scale, tube_body, vector};
 use crate::homework::{HomeworkError, Item, quadrature};
-use crate::page::{Page, tex};
+use crate::page::{Display, Page, tex};
 use crate::rigid_body::{rotational_energy_trace, skew};
 
 #[derive(Debug, Deserialize)]
@@ -37,23 +37,23 @@ pub fn generate(item: &Item) -> Result<Page, HomeworkError> {
 
     d.section("From the trace to the quadratic form", None);
     d.step(
-        "\\tfrac12 \\int_B r^T S^T(\\omega) S(\\omega)\\, r\\,dm = \\tfrac12 \\int_B \\mathrm{tr}\\{S(\\omega)\\, r\\, r^T S^T(\\omega)\\}\\,dm = \\tfrac12\\,\\mathrm{tr}\\{S(\\omega)\\, J_c\\, S^T(\\omega)\\}",
+        Display::tex("\\tfrac12 \\int_B r^T S^T(\\omega) S(\\omega)\\, r\\,dm = \\tfrac12 \\int_B \\mathrm{tr}\\{S(\\omega)\\, r\\, r^T S^T(\\omega)\\}\\,dm = \\tfrac12\\,\\mathrm{tr}\\{S(\\omega)\\, J_c\\, S^T(\\omega)\\}"),
         "The rotational part of the kinetic energy integrates $\\|S(\\omega) r\\|^2$. Writing the scalar $a^T a$ as $\\mathrm{tr}\\{a\\,a^T\\}$ with $a = S(\\omega) r$, and using that trace and integral are both linear while $S(\\omega)$ does not depend on the mass element, the integral moves onto $r\\,r^T$ and produces the Euler matrix.",
     );
     d.step(
-        "S(\\omega)\\, r = \\omega \\times r = -\\, r \\times \\omega = -S(r)\\,\\omega",
+        Display::tex("S(\\omega)\\, r = \\omega \\times r = -\\, r \\times \\omega = -S(r)\\,\\omega"),
         "To reach a quadratic form in $\\omega$, swap the roles of the two vectors with the antisymmetry of the cross product.",
     );
     d.step(
-        "r^T S^T(\\omega) S(\\omega)\\, r = \\omega^T S^T(r) S(r)\\, \\omega, \\qquad S^T(r) S(r) = r^T r\\,E - r\\,r^T",
+        Display::tex("r^T S^T(\\omega) S(\\omega)\\, r = \\omega^T S^T(r) S(r)\\, \\omega, \\qquad S^T(r) S(r) = r^T r\\,E - r\\,r^T"),
         "Both minus signs cancel in the squared norm. The product $S^T(r)S(r)$ is the identity proved in Homework 3: it has $y^2+z^2$, $x^2+z^2$, $x^2+y^2$ on the diagonal and $-xy$, $-xz$, $-yz$ off it.",
     );
     d.step(
-        "\\int_B S^T(r) S(r)\\,dm = \\mathrm{tr}(J_c)\\,E - J_c = I_c \\quad\\Longrightarrow\\quad \\tfrac12\\,\\mathrm{tr}\\{S(\\omega) J_c S^T(\\omega)\\} = \\tfrac12\\,\\omega^T I_c\\,\\omega",
+        Display::tex("\\int_B S^T(r) S(r)\\,dm = \\mathrm{tr}(J_c)\\,E - J_c = I_c \\quad\\Longrightarrow\\quad \\tfrac12\\,\\mathrm{tr}\\{S(\\omega) J_c S^T(\\omega)\\} = \\tfrac12\\,\\omega^T I_c\\,\\omega"),
         "Integrating that matrix over the body gives exactly the body inertia matrix, and $\\omega$ comes out of the integral.",
     );
     d.step(
-        "I_c = \\begin{pmatrix} \\int (y^2+z^2)\\,dm & -\\int xy\\,dm & -\\int xz\\,dm \\\\ -\\int xy\\,dm & \\int (x^2+z^2)\\,dm & -\\int yz\\,dm \\\\ -\\int xz\\,dm & -\\int yz\\,dm & \\int (x^2+y^2)\\,dm \\end{pmatrix}",
+        Display::tex("I_c = \\begin{pmatrix} \\int (y^2+z^2)\\,dm & -\\int xy\\,dm & -\\int xz\\,dm \\\\ -\\int xy\\,dm & \\int (x^2+z^2)\\,dm & -\\int yz\\,dm \\\\ -\\int xz\\,dm & -\\int yz\\,dm & \\int (x^2+y^2)\\,dm \\end{pmatrix}"),
         "Reading the integral entry by entry gives the elements of $I_c$: moments of inertia on the diagonal, negated products of inertia elsewhere.",
     );
 

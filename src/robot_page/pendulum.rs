@@ -1,0 +1,100 @@
+//! The one-joint model with a motor, in q = θ (the link angle) and in q = θ_m = n_r θ
+//! (the motor angle), as the course notes write the pendulum.
+
+use super::Printer;
+use crate::lagrange::SymbolicData;
+use crate::page::{Display, Math, Page, Row};
+use crate::symbolic::{ExprMap, Notation};
+
+/// A printer of the page's notation with joint 1 named `name`.
+fn named(pr: &Printer, name: &str) -> Printer {
+    let nt = Notation {
+        joints: vec![Some(name.to_owned())],
+        ..pr.nt.clone()
+    };
+    Printer::new(nt, ExprMap::new())
+}
+
+pub(super) fn pendulum_forms(p: &mut Page, d: &SymbolicData, pr: &Printer) {
+    // In the link angle θ, and with the angle written θ_m / n_r inside sines and
+    // cosines (the values below depend on q through them only).
+    let th = named(pr, "\\theta");
+    let motor = named(pr, "\\frac{\\theta_m}{n_r}");
+    let inertia = th.factor(&d.m[(0, 0)]);
+    let b = d.damping[0].as_ref().map(|b| th.factor(b));
+    let tip = d.tip_torque.as_ref().map(|t| &t[0]);
+    // The notes' intermediate results, read off the quantities derived above.
+    p.step(
+        Display::aligned(vec![
+            Row(vec![
+                Math::tex("T_l"),
+                Math::aligned_eq(),
+                th.value(&d.links[0].kinetic),
+            ]),
+            Row(vec![
+                Math::tex("T_m"),
+                Math::aligned_eq(),
+                th.value(&d.rotor_kinetic[0]),
+            ]),
+            Row(vec![
+                Math::tex("T"),
+                Math::aligned_eq(),
+                Math::tex("T_l + T_m = \\frac12 I\\,\\dot\\theta^2, \\qquad I"),
+                Math::eq(),
+                th.value(&d.m[(0, 0)]),
+            ]),
+        ]),
+        "In the notes' terms: the link's kinetic energy $T_l$ carries its own inertia about the centre of mass and the Steiner term $m d^2$ of the offset of the centre of mass from the axis; the rotor, spinning at $\\dot\\theta_m = n_r\\dot\\theta$, adds $T_m = \\frac12 I_m \\dot\\theta_m^2$. Together they give the inertia $I$ seen at the joint.",
+    );
+    if let Some(t) = tip {
+        p.step(
+            Display::equation("J_x F_x", [th.value(t)]),
+            "The tip force does work through the Jacobian of the tip position: with $p_x$ the horizontal coordinate of the tip, $J_x = \\partial p_x/\\partial\\theta$ and the generalized force is $J_x F_x$.",
+        );
+    }
+    p.step(
+        Display::tex("u = n_r\\,\\tau_m - b_l\\,\\dot\\theta - n_r\\, b_m\\,\\dot\\theta_m + J_x F_x, \\qquad \\dot\\theta_m = n_r\\dot\\theta"),
+        "The non-conservative force on the link: the motor torque amplified by the reduction, friction on the link side, friction on the motor side brought through the gear (a torque $b_m\\dot\\theta_m$ at the motor is $n_r b_m\\dot\\theta_m = n_r^2 b_m\\dot\\theta$ at the link) and the tip force.",
+    );
+    let mut row = inertia.clone();
+    row.push(Math::tex(" \\ddot\\theta + "));
+    row.push(th.value(&d.g[0]));
+    row.push(Math::eq());
+    row.push(Math::tex("n_r \\tau_m"));
+    if let Some(b) = &b {
+        row.push(Math::tex(" - "));
+        row.extend(b.iter().cloned());
+        row.push(Math::tex(" \\dot\\theta"));
+    }
+    if let Some(t) = tip {
+        row.push(Math::tex(" + "));
+        row.push(th.value(t));
+    }
+    p.step(
+        Display::line(Row(row)),
+        "The model in $q = \\theta$, the link angle.",
+    );
+    let mut row = vec![Math::tex("\\frac{")];
+    row.extend(inertia);
+    row.push(Math::tex(
+        "}{n_r^2}\\,\\ddot\\theta_m + \\frac{1}{n_r}\\left(",
+    ));
+    row.push(motor.value(&d.g[0]));
+    row.push(Math::tex("\\right)"));
+    row.push(Math::eq());
+    row.push(Math::tex("\\tau_m"));
+    if let Some(b) = &b {
+        row.push(Math::tex(" - \\frac{"));
+        row.extend(b.iter().cloned());
+        row.push(Math::tex("}{n_r^2}\\,\\dot\\theta_m"));
+    }
+    if let Some(t) = tip {
+        row.push(Math::tex(" + \\frac{1}{n_r}\\left("));
+        row.push(motor.value(t));
+        row.push(Math::tex("\\right)"));
+    }
+    p.step(
+        Display::line(Row(row)),
+        "Dividing by $n_r$ and substituting $\\theta = \\theta_m / n_r$ gives the model in $q = \\theta_m$, the motor angle: the link inertia is seen from the motor divided by $n_r^2$.",
+    );
+}
