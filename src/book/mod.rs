@@ -25,6 +25,7 @@
 //! `dynbook mdbook-preprocessor` under the stock `mdbook` command.
 
 pub mod figures;
+pub mod init;
 mod mathml;
 
 pub use mathml::{MathError, latex_to_mathml, markdown_math_to_mathml};
@@ -60,12 +61,33 @@ pub enum BookError {
 /// the HTML renderer, converts `$...$` / `$$...$$` math to MathML.
 pub struct DynbookPreprocessor {
     catalog: Catalog,
+    needs: std::sync::Arc<std::sync::Mutex<Needs>>,
+}
+
+/// What the expanded chapters need besides themselves: MathML styles and fonts when a
+/// page has math, the checker script when a page has practice boxes.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Needs {
+    pub math: bool,
+    pub practice: bool,
 }
 
 impl DynbookPreprocessor {
     /// A preprocessor using the given homework catalogue.
     pub fn new(catalog: Catalog) -> Self {
-        DynbookPreprocessor { catalog }
+        DynbookPreprocessor {
+            catalog,
+            needs: Default::default(),
+        }
+    }
+
+    /// What the chapters processed so far need (see [`missing_assets`]).
+    pub fn needs(&self) -> Needs {
+        *self.needs.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn note(&self, f: impl FnOnce(&mut Needs)) {
+        f(&mut self.needs.lock().unwrap_or_else(|e| e.into_inner()));
     }
 
     /// Expands every directive of one chapter's Markdown.
@@ -159,7 +181,10 @@ impl DynbookPreprocessor {
             ["exercise", ..] => Err(err(
                 "expected `exercise sheet|solutions SEED [kinds...]`".to_owned()
             )),
-            ["practice", seed, kinds @ ..] => practice_page(chapter, seed, kinds).map_err(err),
+            ["practice", seed, kinds @ ..] => {
+                self.note(|n| n.practice = true);
+                practice_page(chapter, seed, kinds).map_err(err)
+            }
             ["practice"] => Err(err("expected `practice SEED [kinds...]`".to_owned())),
             [kind, ..] => Err(err(format!(
                 "unknown directive kind '{kind}' (known: {KINDS})"
@@ -183,10 +208,15 @@ impl DynbookPreprocessor {
                     .unwrap_or_else(|| ch.name.clone());
                 let expanded = self.expand(&name, &ch.content, root).and_then(|text| {
                     if html {
-                        markdown_math_to_mathml(&text).map_err(|source| BookError::Math {
-                            chapter: name.clone(),
-                            source,
-                        })
+                        let converted =
+                            markdown_math_to_mathml(&text).map_err(|source| BookError::Math {
+                                chapter: name.clone(),
+                                source,
+                            });
+                        if converted.as_ref().is_ok_and(|t| t.contains("<math")) {
+                            self.note(|n| n.math = true);
+                        }
+                        converted
                     } else {
                         Ok(text)
                     }
@@ -331,8 +361,63 @@ fn identification_page(path: &Path, seed: u64, noise: f64) -> anyhow::Result<Str
 }
 
 /// Builds the workbook in `book_dir` with the in-process preprocessor and returns the
-/// path of the HTML entry page.
+/// path of the HTML entry page (see [`build_report`], which also says which assets the
+/// pages miss).
 pub fn build(book_dir: &Path, catalog: Catalog) -> anyhow::Result<PathBuf> {
+    build_report(book_dir, catalog).map(|b| b.index)
+}
+
+/// A built workbook: its HTML entry page, and the assets its pages point to that the
+/// book folder lacks (relative to the book folder, e.g. `src/practice/practice.js`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Built {
+    pub index: PathBuf,
+    pub missing: Vec<String>,
+}
+
+/// The assets of [`init::ASSETS`] that pages with `needs` point to and the book folder
+/// lacks: `theme/head.hbs` (which links the math styles; it must name
+/// `mathml/styles.css`), the styles and fonts under the source folder `src_dir` when a
+/// page has math, the checker script when a page has practice boxes.
+pub fn missing_assets(
+    book_dir: &Path,
+    src_dir: &Path,
+    theme_dir: &Path,
+    needs: Needs,
+) -> Vec<String> {
+    let mut missing = Vec::new();
+    for (rel, _) in init::ASSETS {
+        let wanted = match *rel {
+            "theme/head.hbs" => needs.math,
+            r if r.starts_with("src/mathml/") => {
+                needs.math && (r.ends_with(".css") || r.ends_with(".woff2"))
+            }
+            r if r.starts_with("src/practice/") => needs.practice,
+            _ => false,
+        };
+        if !wanted {
+            continue;
+        }
+        let path = match (rel.strip_prefix("src/"), rel.strip_prefix("theme/")) {
+            (Some(r), _) => src_dir.join(r),
+            (_, Some(r)) => theme_dir.join(r),
+            _ => book_dir.join(rel),
+        };
+        let present = if *rel == "theme/head.hbs" {
+            std::fs::read_to_string(&path).is_ok_and(|t| t.contains("mathml/styles.css"))
+        } else {
+            path.is_file()
+        };
+        if !present {
+            let shown = path.strip_prefix(book_dir).unwrap_or(&path);
+            missing.push(shown.display().to_string());
+        }
+    }
+    missing
+}
+
+/// Builds the workbook in `book_dir` (see [`build`]) and lists the assets its pages miss.
+pub fn build_report(book_dir: &Path, catalog: Catalog) -> anyhow::Result<Built> {
     use anyhow::Context as _;
     let toml = book_dir.join("book.toml");
     if !toml.is_file() {
@@ -343,7 +428,9 @@ pub fn build(book_dir: &Path, catalog: Catalog) -> anyhow::Result<PathBuf> {
     }
     let mut book = mdbook_driver::MDBook::load(book_dir)
         .with_context(|| format!("{}: cannot load the book", book_dir.display()))?;
-    book.with_preprocessor(DynbookPreprocessor::new(catalog));
+    let pre = DynbookPreprocessor::new(catalog);
+    let needs = std::sync::Arc::clone(&pre.needs);
+    book.with_preprocessor(pre);
     // All or nothing: build into a hidden sibling of the build folder and rename it
     // into place only when the whole book built, so a failed or killed build never
     // wipes or half-replaces the previous one.
@@ -374,7 +461,12 @@ pub fn build(book_dir: &Path, catalog: Catalog) -> anyhow::Result<PathBuf> {
         .to_path_buf();
     crate::fsutil::replace_dir(tmp, &final_dir, &parent, &base)
         .with_context(|| format!("{}: cannot replace", final_dir.display()))?;
-    Ok(final_dir.join(rel).join("index.html"))
+    let needs = *needs.lock().unwrap_or_else(|e| e.into_inner());
+    let missing = missing_assets(&book.root, &book.source_dir(), &book.theme_dir(), needs);
+    Ok(Built {
+        index: final_dir.join(rel).join("index.html"),
+        missing,
+    })
 }
 
 /// The sheet or the solutions of `{{#dynbook exercise sheet|solutions SEED [kinds...]}}`,

@@ -10,10 +10,13 @@ use super::Outcome;
 /// converted to MathML at build time, so the HTML works offline, with no JavaScript
 /// for math and no remote fonts or scripts.
 ///
-/// Example:
-///   dynbook book                # writes book/build/index.html
-///   dynbook book --open         # ... and opens it in the browser
-///   dynbook book --book-dir my-course
+/// Without --book-dir it builds the workbook of the dynbook repository (book/, writing
+/// book/build/index.html). A course of your own starts with `dynbook init`, which writes
+/// the assets the pages need; a book folder that lacks one builds with a warning.
+///
+/// Examples:
+///   dynbook init my-course
+///   dynbook book --book-dir my-course     # writes my-course/build/index.html
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {
@@ -31,7 +34,16 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let catalog = super::homework::catalog(args.homework_dir.as_deref())?;
-    let index = dynbook::book::build(&args.book_dir, catalog)?;
+    let built = dynbook::book::build_report(&args.book_dir, catalog)?;
+    let index = built.index;
+    if !built.missing.is_empty() {
+        eprintln!(
+            "dynbook: warning: {}: the pages need {}, which this book folder lacks \
+             (`dynbook init NEW_DIR` writes them; copy them from there)",
+            args.book_dir.display(),
+            built.missing.join(", ")
+        );
+    }
     super::println(&format!(
         "Workbook built: open {} in a browser.",
         index.display()

@@ -20,6 +20,7 @@ mod expr;
 mod grade;
 mod homework;
 mod identify;
+mod init;
 mod inverse;
 mod learn;
 mod preprocessor;
@@ -31,7 +32,20 @@ mod simulate;
 /// Every formula dynbook prints has been checked against independent numeric
 /// algorithms first; a formula that fails its check is an error, never a page.
 #[derive(Debug, Parser)]
-#[command(name = "dynbook", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "dynbook",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    after_help = "Examples:
+  dynbook init course
+  dynbook book --book-dir course --homework-dir course/homework
+  dynbook derive robots/rr_planar.toml --out rr.md
+  dynbook exercise --seed 7 --count 3 --out week3
+
+Every command has examples in its --help (dynbook COMMAND --help)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -91,6 +105,7 @@ impl BudgetArgs {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    Init(init::Args),
     Homework(homework::Args),
     Book(book::Args),
     Expr(expr::Args),
@@ -131,6 +146,7 @@ pub fn main() -> ExitCode {
         }
     }
     let result = match cli.command {
+        Command::Init(args) => init::run(args),
         Command::Homework(args) => homework::run(args),
         Command::Book(args) => book::run(args),
         Command::Expr(args) => expr::run(args),

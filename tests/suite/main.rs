@@ -13,6 +13,7 @@ mod cli_derive;
 mod cli_exercise;
 mod cli_robot;
 mod cli_sim;
+mod course;
 mod display_memo;
 mod dynamics_identities;
 mod exact_overflow;

@@ -50,15 +50,15 @@ fn build_book(tmp: &Path, directive: &str) -> PathBuf {
 
 /// One scripted answer: the slot and its entries (rows of texts).
 #[derive(serde::Serialize, Clone, Debug)]
-struct Case {
-    slot: String,
-    values: Vec<Vec<String>>,
+pub(crate) struct Case {
+    pub(crate) slot: String,
+    pub(crate) values: Vec<Vec<String>>,
 }
 
 #[derive(serde::Deserialize, Debug)]
-struct Outcome {
+pub(crate) struct Outcome {
     slot: String,
-    verdict: String,
+    pub(crate) verdict: String,
     message: String,
     ms: f64,
     first: f64,
@@ -76,7 +76,7 @@ fn chromium() -> Option<&'static str> {
 
 /// Opens the practice page of `book` with `cases` in headless Chromium and returns the
 /// verdicts; `None` when Chromium is missing and `DYNBOOK_SKIP_BROWSER=1`.
-fn run_in_browser(book: &Path, cases: &[Case]) -> Option<Vec<Outcome>> {
+pub(crate) fn run_in_browser(book: &Path, cases: &[Case]) -> Option<Vec<Outcome>> {
     // One browser at a time: the check times are measured, and the machine is small.
     static BROWSER: std::sync::Mutex<()> = std::sync::Mutex::new(());
     let _one = BROWSER.lock().unwrap_or_else(|e| e.into_inner());
@@ -166,7 +166,7 @@ fn grade_verdict(key: &Key, case: &Case) -> String {
 }
 
 /// The key's texts of a symbolic slot, as rows.
-fn key_rows(e: &Expected) -> Vec<Vec<String>> {
+pub(crate) fn key_rows(e: &Expected) -> Vec<Vec<String>> {
     match e {
         Expected::Matrix { entries, .. } => entries
             .iter()
