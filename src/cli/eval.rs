@@ -22,7 +22,7 @@ use super::Outcome;
 ///   dynbook eval robots/pr.toml --q 0.1,0.5 --qd 0.3,-0.1
 ///   dynbook eval robots/pr.toml --q 0.1,0.5 --qd 0.3,-0.1 --set m2=2.5,d_c2=0.4 --json
 ///   dynbook eval robots/panda.toml --q 0,0,0,-1.5,0,1.5,0 --qd 0,0,0,0,0,0,0 --qdd 1,0,0,0,0,0,0
-///   dynbook eval arm.urdf --tip tool0 --gravity 0,0,-9.81 --q 0,0.3 --qd 0,0
+///   dynbook eval tests/fixtures/arm_chain.urdf --tip tool_tip --gravity 0,0,-9.81 --q 0,0.3,0.1,0 --qd 0,0,0,0
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {
@@ -66,7 +66,11 @@ pub(super) fn parse_numbers(flag: &str, text: &str) -> anyhow::Result<Vec<f64>> 
 fn parse_vector(flag: &str, text: &str, n: usize) -> anyhow::Result<Vec<f64>> {
     let v = parse_numbers(flag, text)?;
     if v.len() != n {
-        bail!("--{flag}: the robot has {n} joints, got {} values", v.len());
+        bail!(
+            "--{flag}: the robot has {}, got {}",
+            dynbook::number::count(n, "joint"),
+            dynbook::number::count(v.len(), "value")
+        );
     }
     Ok(v)
 }

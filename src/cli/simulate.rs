@@ -15,8 +15,9 @@ use super::eval::{RobotOptions, load_robot};
 
 /// Direct dynamics: integrate the robot's model M(q) q̈ + c + g = u + f_nc over [0, T].
 ///
-/// Writes a CSV with header t,q1..qN,qd1..qdN,u1..uN,T,U,E (kinetic, potential and total
-/// energy in J). Friction and the tip force of the model act as non-conservative forces;
+/// Prints a summary (the final state and the energy balance) or, with --out FILE or
+/// --format csv, writes the whole series as a CSV with header t,q1..qN,qd1..qdN,u1..uN,T,U,E
+/// (kinetic, potential and total energy in J). Friction and the tip force of the model act as non-conservative forces;
 /// u is the actuator torque: zero, gravity compensation g(q), or a table read from a CSV
 /// file with columns t,u1..uN (linear interpolation between its rows).
 ///
@@ -24,10 +25,11 @@ use super::eval::{RobotOptions, load_robot};
 /// builtin:pendulum (the actuated pendulum) or builtin:rr-planar (the planar RR arm).
 ///
 /// Examples:
-///   dynbook simulate robots/pendulum.toml --q0 1.5 --t 5 --out traj.csv --plot energy.svg
+///   dynbook simulate robots/pendulum.toml --q0 1.5                 # the summary
 ///   dynbook simulate builtin:pendulum --q0 1.5 --t 5 --out traj.csv --plot energy.svg
 ///   dynbook simulate builtin:rr-planar --q0 0.3,1 --torque gravity --integrator semi-implicit-euler
-///   dynbook simulate builtin:rr-planar --torque u.csv --out traj.csv
+///   dynbook inverse builtin:rr-planar --trajectory quintic --q0 -1.5708,0 --q1 -0.5708,0.8 --out u.csv
+///   dynbook simulate builtin:rr-planar --q0 -1.5708,0 --torque u.csv --out traj.csv
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {
@@ -58,12 +60,94 @@ pub struct Args {
     /// rk4 or semi-implicit-euler.
     #[arg(long, value_name = "METHOD", default_value = "rk4")]
     integrator: String,
-    /// Write the trajectory CSV here instead of standard output.
+    /// Write the trajectory CSV here (`-`: standard output).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
+    /// What standard output shows without --out: a summary table, or the whole CSV.
+    #[arg(long, value_enum, default_value = "table")]
+    format: SimFormat,
     /// Write an SVG plot of the energies and of the energy balance here.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+}
+
+/// The output of `simulate` on standard output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum SimFormat {
+    /// The final state and the energy balance.
+    Table,
+    /// The whole series (as --out writes it).
+    Csv,
+}
+
+/// `x` with six significant digits for the terminal (exponent form outside
+/// [1e-4, 1e6)); the CSV keeps every digit.
+fn num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&mag) {
+        let decimals = (5 - mag).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        };
+        if s == "-0" { "0".to_owned() } else { s }
+    } else {
+        format!("{x:.5e}")
+    }
+}
+
+/// The final state of `traj` and its energy balance, as a short table for the terminal.
+fn summary_table(robot: &str, traj: &dynbook::sim::Trajectory, head: &str) -> String {
+    let last = traj.len() - 1;
+    let e = traj.total_energy();
+    let work = traj.work()[last];
+    let mut out = format!("{head}\n\nfinal state at t = {} s:\n", num(traj.t[last]));
+    let cells: Vec<[String; 4]> = (0..traj.dof)
+        .map(|j| {
+            [
+                (j + 1).to_string(),
+                num(traj.q_at(last)[j]),
+                num(traj.qd_at(last)[j]),
+                num(traj.u_at(last)[j]),
+            ]
+        })
+        .collect();
+    let header = ["joint", "q", "qd", "u"].map(str::to_owned);
+    let widths: Vec<usize> = (0..4)
+        .map(|c| {
+            cells
+                .iter()
+                .chain(std::iter::once(&header))
+                .map(|r| r[c].chars().count())
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    for row in std::iter::once(&header).chain(&cells) {
+        let line: Vec<String> = row
+            .iter()
+            .zip(&widths)
+            .map(|(cell, w)| format!("{cell:>w$}"))
+            .collect();
+        out.push_str(&format!("  {}\n", line.join("  ")));
+    }
+    out.push_str(&format!(
+        "\nenergy (J): E(0) = {}, E(T) = {}, max |E - E(0)| = {}\n\
+         work W of u + f_nc (J): {}\n\
+         energy drift (J): E(T) - E(0) - W = {} (zero for an exact integration)\n\
+         \n{robot}: the whole series with --out FILE.csv or --format csv\n",
+        num(e[0]),
+        num(e[last]),
+        num(traj.energy_drift()),
+        num(work),
+        num(e[last] - e[0] - work),
+    ));
+    out
 }
 
 /// The plant of `robot`: a built-in closed-form model or a robot file.
@@ -94,7 +178,8 @@ pub(super) fn parse_vector(
     let v = parse_numbers(text).map_err(|e| anyhow::anyhow!("{option}: {e}"))?;
     if v.len() != n {
         anyhow::bail!(
-            "{option}: expected {n} comma-separated values, one per joint (got {})",
+            "{option}: expected {}, one per joint (got {})",
+            dynbook::number::count(n, "comma-separated value"),
             v.len()
         );
     }
@@ -152,7 +237,6 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     };
     let options = SimOptions::new(duration, args.dt, integrator);
     let traj = simulate(plant.as_mut(), &q0, &qd0, &torque, &options).map_err(flag_form)?;
-    let csv = traj.to_csv();
     let svg = match &args.plot {
         Some(_) => Some(render_svg(
             &figures::energy_charts(&traj, args.robot.trim_start_matches("builtin:")),
@@ -176,6 +260,23 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         dynbook::sim::format_number(traj.energy_drift()),
     );
     let plot = args.plot.as_deref().zip(svg.as_deref().map(str::as_bytes));
+    if args.out.is_none() && args.format == SimFormat::Table {
+        let head = format!(
+            "{}: {} steps of {} s ({})",
+            args.robot,
+            last,
+            dynbook::sim::format_number(duration / last as f64),
+            integrator.name(),
+        );
+        let table = summary_table(&args.robot, &traj, &head);
+        if let Some((path, bytes)) = plot {
+            dynbook::fsutil::write_atomic(path, bytes)
+                .with_context(|| format!("{}: cannot write", path.display()))?;
+        }
+        super::print(&table)?;
+        return Ok(Outcome::Success);
+    }
+    let csv = traj.to_csv();
     super::emit_with_plot(args.out.as_deref(), csv.as_bytes(), plot)?;
     if args.out.as_deref().is_some_and(|p| !super::is_stdout(p)) {
         super::println(&summary)?;

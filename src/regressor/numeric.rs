@@ -335,7 +335,9 @@ impl BaseParameters {
         newton_euler_regressor(model, data, q, qd, qdd).select_columns(&self.base)
     }
 
-    /// The relations as text, one line per base parameter: `beta3 = Izz2 + 0.25 m2 ...`.
+    /// The relations as text, one line per base parameter: `beta3 = Izz2 + 0.25 m2 ...`,
+    /// a coefficient that is a short rational to the accuracy of the least squares (see
+    /// [`exact_ratio`]) as that rational (`25/9`, `0.25`), any other one rounded.
     pub fn relations_text(&self) -> Vec<String> {
         (0..self.base.len())
             .map(|j| {
@@ -344,17 +346,71 @@ impl BaseParameters {
                     let k = self.relations[(j, d)];
                     if k != 0.0 {
                         let sign = if k < 0.0 { " - " } else { " + " };
-                        s.push_str(&format!(
-                            "{sign}{} {}",
-                            crate::page::tex::num(k.abs()),
-                            self.names[pd]
-                        ));
+                        let shown = match exact_ratio(k.abs()) {
+                            Some((1, 1)) => String::new(),
+                            Some((p, 1)) => format!("{p} "),
+                            Some((p, q)) if terminates(q) => format!("{} ", p as f64 / q as f64),
+                            Some((p, q)) => format!("{p}/{q} "),
+                            None => format!("{} ", crate::page::tex::num(k.abs())),
+                        };
+                        s.push_str(&format!("{sign}{shown}{}", self.names[pd]));
                     }
                 }
                 s
             })
             .collect()
     }
+}
+
+/// Largest denominator [`exact_ratio`] tries: products and squares of lengths with two
+/// decimals (0.45² = 81/400) stay under it.
+pub const MAX_RATIO_DENOMINATOR: u64 = 10_000;
+
+/// The rational p/q (q ≤ [`MAX_RATIO_DENOMINATOR`], lowest terms) that `x ≥ 0` equals to
+/// 1e-11 of max(1, x), if any: the first convergent of the continued fraction of `x` that
+/// close. The grouping coefficients come from a least-squares fit accurate to about 1e-14
+/// relative, so an exact ratio of the robot's numbers (1/0.36 = 25/9) is found, while a
+/// number that is no short ratio has a convergent that close only by a coincidence of
+/// odds about q²·1e-11 ≤ 1e-3.
+pub fn exact_ratio(x: f64) -> Option<(u64, u64)> {
+    if !x.is_finite() || x < 0.0 || x > 1e12 {
+        return None;
+    }
+    let tol = 1e-11 * x.max(1.0);
+    // Convergents h/k of the continued fraction of x.
+    let (mut h0, mut h1) = (0u64, 1u64);
+    let (mut k0, mut k1) = (1u64, 0u64);
+    let mut r = x;
+    for _ in 0..64 {
+        let a = r.floor();
+        let a_int = a as u64;
+        let h = a_int.checked_mul(h1)?.checked_add(h0)?;
+        let k = a_int.checked_mul(k1)?.checked_add(k0)?;
+        if k > MAX_RATIO_DENOMINATOR {
+            return None;
+        }
+        if (x - h as f64 / k as f64).abs() <= tol {
+            return Some((h, k));
+        }
+        (h0, h1, k0, k1) = (h1, h, k1, k);
+        let frac = r - a;
+        if frac <= 0.0 {
+            return None;
+        }
+        r = 1.0 / frac;
+    }
+    None
+}
+
+/// True when 1/q has a finite decimal expansion (q = 2^a 5^b).
+fn terminates(mut q: u64) -> bool {
+    while q % 2 == 0 {
+        q /= 2;
+    }
+    while q % 5 == 0 {
+        q /= 5;
+    }
+    q == 1
 }
 
 /// A random state (q, q̇, q̈) with entries in [−π, π], [−2, 2], [−2, 2] (lengths N).

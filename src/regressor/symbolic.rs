@@ -6,7 +6,7 @@ use nalgebra::DMatrix;
 use num_bigint::BigInt;
 use num_integer::Integer;
 use num_rational::BigRational;
-use num_traits::{One, Signed, Zero};
+use num_traits::{One, Zero};
 
 use super::RegressorError;
 use crate::lagrange::SymbolicData;
@@ -81,19 +81,33 @@ fn column_key(k: usize, s: &Monomial) -> ColumnKey {
     (k, class, Monomial(rates), config.degree(), config)
 }
 
-/// The positive rational κ (with the sign of the first coefficient) such that p / κ
-/// has coprime integer coefficients, the first one positive.
+/// The integer content of `p`: the positive integer g, the gcd of the numerators of its
+/// coefficients (in lowest terms), so that p / g has no common integer factor left while
+/// keeping the fractions a parameter brings (`13/12 l_1^2 m_1` of a rod stays).
 fn content(p: &Poly) -> BigRational {
     let mut num = BigInt::zero();
-    let mut den = BigInt::one();
     for c in p.values() {
         num = num.gcd(c.numer());
-        den = den.lcm(c.denom());
     }
-    let k = BigRational::new(num, den);
-    match p.values().next() {
-        Some(c) if c.is_negative() => -k,
-        _ => k,
+    if num.is_zero() {
+        num = BigInt::one();
+    }
+    BigRational::from_integer(num)
+}
+
+/// `x / κ` as an expression, where κ is ± the integer [`content`] of `x`, with the sign
+/// that makes the printed form (as the pages print it) start with a plus: the first term
+/// a reader sees is positive. Returns the expression and κ.
+fn normalized(x: &Poly, budget: Budget) -> Result<(Expr, BigRational), RegressorError> {
+    let kappa = content(x);
+    let terms: Vec<(Monomial, BigRational)> =
+        x.iter().map(|(m, c)| (m.clone(), c / &kappa)).collect();
+    let e = Expr::from_monomials(terms.iter().map(|(m, c)| (m, c)));
+    budget.check(&e)?;
+    if e.to_latex().trim_start().starts_with('-') {
+        Ok((-e, -kappa))
+    } else {
+        Ok((e, kappa))
     }
 }
 
@@ -127,8 +141,9 @@ fn axpy<K: Ord + Clone>(
 /// the coefficient of s in τ_k is a polynomial P_ks in the parameters. The span of all
 /// P_ks (as vectors over the monomials μ) has a dimension p, found exactly by Gaussian
 /// elimination over ℚ taking the P_ks in the order of [`column_key`]: each one outside
-/// the span of the previous becomes a coefficient a_j = P_ks / κ (κ its content, so a_j
-/// has coprime integer coefficients), every other one gets its coordinates,
+/// the span of the previous becomes a coefficient a_j = P_ks / κ (κ ± its integer content,
+/// the sign making the printed a_j start with a positive term), every other one gets its
+/// coordinates,
 /// P_ks = Σ_j C_j,(k,s) a_j, and Y_kj = Σ_s C_j,(k,s) s. The state monomials are linearly
 /// independent functions (normal form of [`Expr`]), so this is a factorization of τ's
 /// coefficient matrix through its rank: minimal (see [`super::check::check`], which
@@ -211,17 +226,12 @@ pub fn parametrize(tau: &[Expr], budget: Budget) -> Result<Parametrization, Regr
     }
     debug_assert!(basis.iter().all(|b| b.v.contains_key(&b.pivot)));
     let p = raw_a.len();
-    let scales: Vec<BigRational> = raw_a.iter().map(content).collect();
-    let a: Vec<Expr> = raw_a
+    let (a, scales): (Vec<Expr>, Vec<BigRational>) = raw_a
         .iter()
-        .zip(&scales)
-        .map(|(x, kappa)| {
-            let terms: Vec<(Monomial, BigRational)> =
-                x.iter().map(|(m, c)| (m.clone(), c / kappa)).collect();
-            let e = Expr::from_monomials(terms.iter().map(|(m, c)| (m, c)));
-            budget.check(&e).map(|()| e)
-        })
-        .collect::<Result<_, _>>()?;
+        .map(|x| normalized(x, budget))
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .unzip();
     // Y_kj = Σ_s C_j,(k,s) s with C = coordinates × κ_j.
     let mut entries: Vec<Vec<(Monomial, BigRational)>> = vec![Vec::new(); n * p];
     for (k, s, w) in coords_of {

@@ -120,8 +120,11 @@ pub(crate) fn check_vector(option: &str, v: &[f64], n: usize) -> Result<(), SimE
     if v.len() != n {
         return Err(SimError::option(
             option,
-            &format!("expected {n} comma-separated values, one per joint"),
-            format!("{} values", v.len()),
+            &format!(
+                "expected {} one per joint",
+                crate::number::count(n, "comma-separated value") + ","
+            ),
+            crate::number::count(v.len(), "value"),
         ));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {

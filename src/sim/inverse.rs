@@ -18,8 +18,11 @@ pub fn inverse_dynamics<P: Plant + ?Sized>(
     if desired.dof() != n {
         return Err(SimError::option(
             "q0",
-            &format!("expected {n} comma-separated values, one per joint"),
-            format!("{} values", desired.dof()),
+            &format!(
+                "expected {} one per joint",
+                crate::number::count(n, "comma-separated value") + ","
+            ),
+            crate::number::count(desired.dof(), "value"),
         ));
     }
     let (steps, h) = step_count(duration, dt)?;

@@ -132,7 +132,7 @@ fn eval_bad_inputs() {
     };
     assert_usage_error(
         &with(&["--q", "0.1", "--qd", "0,0"]),
-        "--q: the robot has 2 joints, got 1 values",
+        "--q: the robot has 2 joints, got 1 value",
     );
     assert_usage_error(
         &with(&["--q", "0.1,0.2", "--qd", "0,0,0"]),

@@ -279,7 +279,9 @@ fn robot_files_simulate_like_the_closed_form_models() {
     // dynbook::dynamics and the closed form; the CSVs agree to rounding (1e-9 relative).
     let root = env!("CARGO_MANIFEST_DIR");
     let file = format!("{root}/robots/pendulum.toml");
-    let a = dynbook(&["simulate", &file, "--q0", "1.5", "--t", "1", "--dt", "0.01"]);
+    let a = dynbook(&[
+        "simulate", &file, "--q0", "1.5", "--t", "1", "--dt", "0.01", "--format", "csv",
+    ]);
     let b = dynbook(&[
         "simulate",
         "builtin:pendulum",
@@ -289,6 +291,8 @@ fn robot_files_simulate_like_the_closed_form_models() {
         "1",
         "--dt",
         "0.01",
+        "--format",
+        "csv",
     ]);
     assert!(a.status.success() && b.status.success(), "{}", stderr(&a));
     let parse = |o: &Output| -> Vec<Vec<f64>> {
@@ -305,7 +309,8 @@ fn robot_files_simulate_like_the_closed_form_models() {
     }
     // Overrides reach the model: a heavier link changes the energy.
     let c = dynbook(&[
-        "simulate", &file, "--q0", "1.5", "--t", "0.1", "--dt", "0.01", "--set", "m=3",
+        "simulate", &file, "--q0", "1.5", "--t", "0.1", "--dt", "0.01", "--set", "m=3", "--format",
+        "csv",
     ]);
     assert!(c.status.success(), "{}", stderr(&c));
     assert_ne!(
@@ -320,4 +325,63 @@ fn robot_files_simulate_like_the_closed_form_models() {
         &["learn", &file, "--trajectory", "quintic", "--q0", "1,2"],
         &["--q0", "expected 1"],
     );
+}
+
+/// Without --out, `simulate` prints a summary, not the series: a few lines whose final
+/// state and energies are those of the last row of the CSV that `--format csv` prints.
+#[test]
+fn simulate_prints_a_summary_unless_the_series_is_asked_for() {
+    let args = [
+        "simulate",
+        "builtin:rr-planar",
+        "--q0",
+        "0.3,1",
+        "--t",
+        "0.5",
+    ];
+    let table = dynbook(&args);
+    assert!(table.status.success(), "{}", stderr(&table));
+    let text = String::from_utf8_lossy(&table.stdout).into_owned();
+    assert!(text.lines().count() < 20, "{text}");
+    let mut with_csv = args.to_vec();
+    with_csv.extend(["--format", "csv"]);
+    let csv = dynbook(&with_csv);
+    assert!(csv.status.success(), "{}", stderr(&csv));
+    let csv = String::from_utf8_lossy(&csv.stdout).into_owned();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let last: Vec<f64> = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert_eq!(csv.lines().count(), 502, "t = 0 and 500 steps");
+    let col = |name: &str| last[header.iter().position(|h| *h == name).unwrap()];
+    // The table's numbers have six significant digits: within 1e-5 relative of the CSV's.
+    let close = |shown: &str, x: f64| {
+        let v: f64 = shown.trim_end_matches(',').parse().unwrap();
+        (v - x).abs() <= 1e-5 * x.abs().max(1e-12)
+    };
+    for j in 1..=2 {
+        let row = text
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(&j.to_string()))
+            .unwrap_or_else(|| panic!("no row for joint {j}: {text}"));
+        let cells: Vec<&str> = row.split_whitespace().collect();
+        assert!(close(cells[1], col(&format!("q{j}"))), "{row} vs {last:?}");
+        assert!(close(cells[2], col(&format!("qd{j}"))), "{row} vs {last:?}");
+    }
+    let energies = text.lines().find(|l| l.starts_with("energy (J)")).unwrap();
+    let e_t = energies
+        .split("E(T) = ")
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap();
+    assert!(close(e_t, col("E")), "{energies} vs {}", col("E"));
+    assert!(text.contains("energy drift"), "{text}");
+    // The comparison tells states apart: the initial q1 would not pass as the final one.
+    assert!(!close("0.3", col("q1")), "the arm moved");
 }

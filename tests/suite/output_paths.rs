@@ -187,6 +187,14 @@ fn stdout_commands(dir: &Path) -> Vec<Vec<String>> {
             "2",
         ]),
         s(&["simulate", "robots/pendulum.toml", "--t", "0.05"]),
+        s(&[
+            "simulate",
+            "robots/pendulum.toml",
+            "--t",
+            "0.05",
+            "--format",
+            "csv",
+        ]),
         s(&INVERSE),
     ]
 }
