@@ -865,3 +865,118 @@ mod worked_example {
         }
     }
 }
+
+/// The normalisation of a coefficient (see `regressor::parametrize`): its printed form
+/// leads with a plus, and no integer > 1 divides all its coefficients. `None` when it
+/// holds, else what is wrong.
+fn normalisation_fault(a: &Expr) -> Option<String> {
+    use num_integer::Integer;
+    let latex = a.to_latex();
+    if latex.trim_start().starts_with('-') {
+        return Some(format!("leads with a minus: {latex}"));
+    }
+    let mut g = num_bigint::BigInt::from(0);
+    for (_, c) in a.monomials() {
+        g = g.gcd(c.numer());
+    }
+    (g != num_bigint::BigInt::from(1)).then(|| format!("integer content {g}: {latex}"))
+}
+
+proptest! {
+    #![proptest_config(proptest_config::config("regressor_normalised", 24))]
+
+    /// Every coefficient of a random robot is normalised and Y a still equals τ; a
+    /// coefficient flipped, or scaled to integers with a common factor (Y scaled back
+    /// would keep the product), is caught by the same test.
+    #[test]
+    fn coefficients_lead_positive_without_integer_content(
+        model in derive_strategies::symbolic_robot(1..=3)
+    ) {
+        let (tau, a, y) = parametrized(&model);
+        for aj in &a {
+            prop_assert!(normalisation_fault(aj).is_none(), "{:?}", normalisation_fault(aj));
+        }
+        prop_assert!(check(&tau, &a, &y, Budget::default()).is_ok());
+        let flipped = -&a[0];
+        prop_assert!(normalisation_fault(&flipped).is_some());
+        // Scaled by twice the lcm of its denominators: integer coefficients, content ≥ 2.
+        let lcm = a[0].monomials().iter().fold(num_bigint::BigInt::from(1), |l, (_, c)| {
+            num_integer::Integer::lcm(&l, c.denom())
+        });
+        let scaled = Expr::rational(BigRational::from_integer(lcm * 2)) * &a[0];
+        prop_assert!(normalisation_fault(&scaled).is_some());
+    }
+}
+
+/// The issue's 2R with a rod and a point mass: a_1 is the constant part of m_11 itself
+/// (Y_11 = q̈_1), with the rod's 1/12 kept, and positive at the file's values.
+#[test]
+fn a_rod_keeps_its_twelfth_and_a_positive_sign() {
+    let text = "name = \"rods\"\ndh = \"modified\"\ngravity = [0, \"-g0\", 0]\n\
+                [values]\nm1 = 1\nm2 = 1\nl1 = 0.6\nl2 = 0.4\ng0 = 9.81\n\
+                [[joints]]\nkind = \"revolute\"\n[[joints]]\nkind = \"revolute\"\na = \"l1\"\n\
+                [[links]]\nmass = \"m1\"\ncom = [\"l1\", 0, 0]\ninertia = { shape = \"rod\", length = \"l1\" }\n\
+                [[links]]\nmass = \"m2\"\ncom = [\"l2\", 0, 0]\ninertia = { shape = \"point\" }\n";
+    let model = Model::from_toml_str(text, "rods.toml").unwrap();
+    let (tau, a, y) = parametrized(&model);
+    assert_eq!(y[(0, 0)], expr("qdd1"));
+    // Second computation: m_11 at q2 = π/2 (cos q2 = 0) by hand, rod about its end
+    // m1 l1²/12 + m1 l1² plus the point mass m2 (l1² + l2²).
+    let by_hand = expr("13/12*m1*l1^2 + m2*l1^2 + m2*l2^2");
+    assert_eq!(a[0], by_hand, "{}", a[0].to_latex());
+    assert!(normalisation_fault(&a[0]).is_none());
+    assert!(check(&tau, &a, &y, Budget::default()).is_ok());
+}
+
+mod exact_ratios {
+    use super::*;
+    use dynbook::regressor::numeric::{MAX_RATIO_DENOMINATOR, base_parameters, exact_ratio};
+    use num_integer::Integer;
+
+    proptest! {
+        #![proptest_config(proptest_config::config("regressor_ratios", 256))]
+
+        /// p/q is found in lowest terms (for x < 1000, two ratios with denominators
+        /// ≤ 10⁴ differ by ≥ 10⁻⁸, more than the 1e-11·x accepted), even off by one ulp
+        /// of noise; whatever is returned is within the tolerance.
+        #[test]
+        fn short_ratios_are_recovered(p in 0u64..1_000_000, q in 1u64..=MAX_RATIO_DENOMINATOR, noise in -4i32..=4) {
+            prop_assume!(p < 1000 * q);
+            let g = p.gcd(&q).max(1);
+            let x = p as f64 / q as f64 * (1.0 + f64::from(noise) * f64::EPSILON);
+            prop_assert_eq!(exact_ratio(x), Some((p / g, q / g)));
+        }
+
+        #[test]
+        fn anything_returned_is_within_the_tolerance(x in 0.0f64..1000.0) {
+            if let Some((h, k)) = exact_ratio(x) {
+                prop_assert!(k <= MAX_RATIO_DENOMINATOR);
+                prop_assert!((x - h as f64 / k as f64).abs() <= 1e-11 * x.max(1.0));
+            }
+        }
+    }
+
+    /// A ratio off by 1e-8 relative is no exact ratio, π and √2 are none either.
+    #[test]
+    fn near_misses_and_irrationals_are_no_ratios() {
+        assert_eq!(exact_ratio(25.0 / 9.0 * (1.0 + 1e-8)), None);
+        assert_eq!(exact_ratio(std::f64::consts::PI), None);
+        assert_eq!(exact_ratio(std::f64::consts::SQRT_2), None);
+        assert_eq!(exact_ratio(-1.0), None);
+        assert_eq!(exact_ratio(f64::NAN), None);
+    }
+
+    /// The SCARA's second link (a = 0.3 in the file) groups its inertia with the masses
+    /// through 1/a² = 100/9: computed here exactly from the file's decimal, and printed
+    /// so by the relations, not as 11.1111.
+    #[test]
+    fn relations_print_the_exact_ratio_of_the_lengths() {
+        let model = load("scara.toml").numeric(&Default::default()).unwrap();
+        let a2 = BigRational::new(3.into(), 10.into());
+        let inv = BigRational::from_integer(1.into()) / (&a2 * &a2);
+        let expected = format!("{}/{} Izz2", inv.numer(), inv.denom());
+        let relations = base_parameters(&model, 60, 1).unwrap().relations_text().join("\n");
+        assert!(relations.contains(&expected), "{expected} not in {relations}");
+        assert!(!relations.contains("11.11"), "{relations}");
+    }
+}
