@@ -19,7 +19,7 @@ use super::eval::{RobotOptions, load_robot};
 /// Examples:
 ///   dynbook check robots/panda.toml
 ///   dynbook check robots/pr.toml --samples 1000 --seed 42 --set m2=3
-///   dynbook check arm.urdf --tip tool0
+///   dynbook check tests/fixtures/arm_chain.urdf --tip tool_tip
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {

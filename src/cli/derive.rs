@@ -78,7 +78,7 @@ impl From<Include> for Extra {
 ///   dynbook derive robots/pr.toml
 ///   dynbook derive robots/rr_planar.toml --format tex --out rr.tex
 ///   dynbook derive robots/puma560.toml --numeric --format json
-///   dynbook derive robots/panda.toml --numeric --format json --include c
+///   dynbook derive robots/puma560.toml --numeric --format json --include c
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {

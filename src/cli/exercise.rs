@@ -25,7 +25,8 @@ use super::Outcome;
 ///   dynbook exercise --seed 7
 ///   dynbook exercise --seed 7 --count 4 --kinds inertia-matrix,gravity --out week3
 ///   pdflatex -output-directory week3 week3/sheet.tex
-///   dynbook grade --key week3/key.json --answers alice.toml
+///
+/// Grading the answers: see `dynbook grade --help`.
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {

@@ -21,7 +21,7 @@ expressions are equal exactly when their normal forms are.
 Examples:
   dynbook expr 'm2*(qd1 - d_c2*sin(q2)*qd2)^2'
   dynbook expr --latex 'I_c2zz + m2*d_c2^2 + l1*cos(q1) + l2*cos(q1+q2)'
-  dynbook expr --diff q2 '-m2*d_c2*sin(q2)'
+  dynbook expr --diff q2 -- '-m2*d_c2*sin(q2)'
   dynbook expr --equal 'sin(q1+q2)' 'sin(q1)*cos(q2) + cos(q1)*sin(q2)'
 
 Exit status: 0 success (or equal), 1 not equal, 2 bad input (with the column).";

@@ -14,13 +14,13 @@ use super::Outcome;
 /// `1/2*qd1^2`, `sin(q1+q2)`), a number, or for matrices an array of rows (a vector may be
 /// a flat array). yes/no slots take "yes" or "no"; joint-set slots "q2, q3" or "none".
 ///
-/// Symbolic answers are correct when their exact normal form equals the key (so
-/// c2^2 and 1 - s2^2, expanded or collected forms all count); an answer with only known
-/// symbols that is not exactly equal is also compared at random points with the slot's
-/// tolerance (decimals rounded to 7 digits pass). Matrices get credit per entry. Numbers
-/// are compared with the slot's tolerance (0.1 %).
-///
-/// Numbers are compared with the slot's tolerance (0.1 % of the key: give 4
+/// Symbolic answers are correct when their exact normal form equals the key, so every
+/// equivalent form counts: cos(q2)^2 and 1 - sin(q2)^2, expanded or collected. Write
+/// sines and cosines out (cos(q2), sin(q1+q2)): the short names of the printed pages
+/// (c2, s12) are not functions there, they would be unknown parameters. An answer with
+/// only known symbols that is not exactly equal is also compared at random points with
+/// the slot's tolerance (decimals rounded to 7 digits pass). Matrices get credit per
+/// entry. Numbers are compared with the slot's tolerance (0.1 % of the key: give 4
 /// significant digits). A wrong entry gets a hint: the sign, a factor of 2, the
 /// difference from the key when it is short, the expected value of a number.
 ///
@@ -34,15 +34,22 @@ use super::Outcome;
 /// file), or a bad key or folder.
 ///
 /// Examples:
-///   dynbook grade --key exercises/key.json --answers alice.toml
-///   dynbook grade --key exercises/key.json --answers alice.json --json
-///   dynbook grade --key exercises/key.json --answers week3-answers/ --out week3-report
+///   dynbook exercise --seed 7 --count 2 --kinds inertia-matrix,gravity --out week3
+///   dynbook grade --key week3/key.json --answers alice.toml
+///   dynbook grade --key week3/key.json --answers alice.toml --json
+///   dynbook grade --key week3/key.json --answers class/ --out week3-report
 ///
 /// alice.toml:
-///   e4-M = [["I_c1zz + m1*d_c1^2", "0"], ["0", "m2"]]
-///   e6-g = ["m1*g0*d_c1*cos(q1)", "0"]
-///   e7-valid = "yes"
-///   e9-m11 = 1.234
+///   e1-M = [["I_c1yy + m1*(a1 - d_c1)^2 + I_c2zz + m2*((a1 - d_c2)^2 + q2^2)", "m2*(d_c2 - a1)"],
+///           ["m2*(d_c2 - a1)", "m2"]]
+///   e2-g = ["-g0*(m1*(a1 - d_c1)*sin(q1) + m2*(a1*sin(q1) + (a2 - d_c2)*sin(q1+q2)))",
+///           "m2*g0*(a2 - d_c2)*sin(q1+q2)"]
+///
+/// class/bob.json:
+///   {"e1-M": [["m1*a1^2", "0"], ["0", "m2"]], "e2-g": ["0", "0"]}
+///
+/// Other slot kinds: a number (e9-m11 = 1.234), "yes"/"no" (e7-valid = "yes"), a set of
+/// joints (e8-Q1 = "q2, q3").
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {

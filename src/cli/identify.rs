@@ -21,13 +21,15 @@ use super::Outcome;
 ///
 /// The CSV has a header `t,...` and the columns q1..qN, qd1..qdN, u1..uN and, optionally,
 /// qdd1..qddN (without them q̈ is the central difference of q̇); other columns are
-/// ignored. The CSV of `dynbook simulate` is accepted as it is. Friction and tip forces
-/// are not part of the model identified.
+/// ignored, so the CSVs of `dynbook inverse` and `dynbook simulate` are accepted as they
+/// are. The motion must excite the model: a free motion (`simulate` with zero torque) has
+/// u = 0 and identifies nothing; `inverse --trajectory sine` gives an exciting one.
+/// Friction and tip forces are not part of the model identified.
 ///
 /// Examples:
-///   dynbook simulate robots/rr_planar.toml --out run.csv
-///   dynbook identify robots/rr_planar.toml --data run.csv
-///   dynbook identify robots/rr_planar.toml --data run.csv --json
+///   dynbook inverse robots/rr_planar.toml --trajectory sine --out u.csv
+///   dynbook identify robots/rr_planar.toml --data u.csv
+///   dynbook identify robots/rr_planar.toml --data u.csv --json
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {

@@ -216,8 +216,8 @@ pub fn read_answers(file: &str, text: &str) -> Result<BTreeMap<String, Answer>, 
         rule,
     };
     let value: serde_json::Value = if file.ends_with(".toml") {
-        let t: toml::Table =
-            toml::from_str(text).map_err(|e| malformed("TOML", e.message().to_owned()))?;
+        let t: toml::Table = toml::from_str(text)
+            .map_err(|e| malformed("TOML", crate::robot::toml_error(text, &e)))?;
         serde_json::to_value(t).map_err(|e| malformed("TOML", e.to_string()))?
     } else {
         serde_json::from_str(text).map_err(|e| malformed("JSON", e.to_string()))?

@@ -27,6 +27,7 @@ pub use error::ModelError;
 pub use numeric::{JointGeometry, NumericJoint, NumericLink, NumericModel, NumericTip};
 pub use param::Param;
 pub use shapes::inertia_tensor;
+pub(crate) use toml_format::toml_error;
 
 /// Largest magnitude of the gravity vector accepted, m/s² (about 100 g: anything
 /// larger is a typo, and 1e308 would overflow to NaN in the dynamics).

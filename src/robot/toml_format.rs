@@ -89,8 +89,24 @@ struct RawTip {
     force: Vec<Value>,
 }
 
-fn line_of(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())].matches('\n').count() + 1
+/// `line L, column C: MESSAGE` for a TOML error in `text` (line and column 1-based,
+/// the column in characters; the message's first line only), or just the message when
+/// the error has no position.
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> String {
+    let msg = e.message().lines().next().unwrap_or("").trim();
+    match e.span() {
+        Some(span) => {
+            let mut start = span.start.min(text.len());
+            while !text.is_char_boundary(start) {
+                start -= 1;
+            }
+            let before = &text[..start];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().unwrap_or("").chars().count() + 1;
+            format!("line {line}, column {column}: {msg}")
+        }
+        None => msg.to_owned(),
+    }
 }
 
 fn param(file: &str, item: &str, v: &Value) -> Result<Param, ModelError> {
@@ -240,14 +256,16 @@ fn inertia(file: &str, item: &str, t: &toml::Table) -> Result<InertiaSpec, Model
 /// Parses the TOML text into a [`Model`] (structure only; [`super::validate`] checks physics).
 pub(crate) fn parse(text: &str, file: &str) -> Result<Model, ModelError> {
     let raw: RawRobot = toml::from_str(text).map_err(|e| {
-        let line = e
-            .span()
-            .map(|s| format!("line {}: ", line_of(text, s.start)))
-            .unwrap_or_default();
-        let msg = e.message().lines().next().unwrap_or("").trim().to_string();
-        ModelError::Toml {
-            file: file.to_string(),
-            message: format!("{line}{msg}"),
+        let message = toml_error(text, &e);
+        if text.parse::<toml::Table>().is_ok() {
+            // Well-formed TOML: an unknown field, a missing one or a wrong type.
+            let (item, rule) = message.split_once(": ").unwrap_or(("file", &message));
+            ModelError::invalid(file, item, rule)
+        } else {
+            ModelError::Toml {
+                file: file.to_string(),
+                message,
+            }
         }
     })?;
     let convention = match raw.dh.as_deref() {

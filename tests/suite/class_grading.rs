@@ -618,3 +618,26 @@ fn the_moodle_check_catches_broken_questions() {
         );
     }
 }
+
+/// A malformed TOML answer file is named with the line and the column (in characters)
+/// of the problem, as JSON ones are: here the second `=` of line 2, found independently.
+#[test]
+fn toml_answer_errors_give_line_and_column() {
+    for line2 in ["e2-g = = 3", "e2 = \"ü\" = 3", "   e3 = [1, ="] {
+        let text = format!("e1-M = \"m2\"\n{line2}\n");
+        let err = dynbook::exercise::grade::read_answers("alice.toml", &text)
+            .unwrap_err()
+            .to_string();
+        let column = line2
+            .char_indices()
+            .filter(|(_, c)| *c == '=')
+            .nth(1)
+            .map(|(i, _)| line2[..i].chars().count() + 1)
+            .unwrap();
+        assert!(
+            err.starts_with("alice.toml: ") && err.contains(&format!("line 2, column {column}:")),
+            "{err} (expected column {column})"
+        );
+        assert_eq!(err.lines().count(), 1, "{err}");
+    }
+}

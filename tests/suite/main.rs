@@ -15,6 +15,7 @@ mod cli_robot;
 mod cli_sim;
 mod course;
 mod display_memo;
+mod documented_examples;
 mod dynamics_identities;
 mod exact_overflow;
 mod exercises;

@@ -218,7 +218,7 @@ fn validation_errors_name_file_item_and_rule() {
     assert!(e.contains("need one link per joint"), "{e}");
     let e = err_of("name = \"x\"\nmas = 3\n");
     assert!(
-        e.starts_with("robots/x.toml: malformed TOML: line 2: unknown field `mas`"),
+        e.starts_with("robots/x.toml: line 2, column 1: unknown field `mas`"),
         "{e}"
     );
     // Symbols without values are fine for symbolic use, an error for numeric use.
