@@ -148,6 +148,16 @@ fn round_trip(x: f64) -> String {
     }
 }
 
+/// `n` and a noun in the right number: `count(1, "value")` is `1 value`,
+/// `count(3, "value")` is `3 values` (nouns with a plain `s` plural).
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -172,15 +182,5 @@ mod tests {
         assert_eq!(format(1e-12, Style::LatexError), "10^{-12}");
         assert_eq!(format(0.0, Style::LatexError), "0");
         assert_eq!(format(3.0, Style::LatexError), "3");
-    }
-}
-
-/// `n` and a noun in the right number: `count(1, "value")` is `1 value`,
-/// `count(3, "value")` is `3 values` (nouns with a plain `s` plural).
-pub fn count(n: usize, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{n} {noun}s")
     }
 }

@@ -14,15 +14,19 @@
 //!   NOISE × RMS(u), seeded by SEED ([`crate::regressor::example`]);
 //! * `{{#dynbook simulate|inverse|learn ROBOT key=value ...}}`: a simulation, an
 //!   inverse-dynamics or an iterative-learning figure (inline SVG), see
-//!   [`figures::book_directive`].
-//!
+//!   [`figures::book_directive`];
+//! * `{{#dynbook exercise sheet|solutions SEED [kinds...]}}`: an exercise sheet or its
+//!   solutions, generated with a fixed seed;
 //! * `{{#dynbook practice SEED [kinds...]}}`: the exercises of a sheet with answer boxes
 //!   that check themselves in the browser, see [`crate::exercise::practice`].
 //!
 //! A backslash before the directive (`\{{#dynbook ...}}`) prints it literally.
 //!
 //! The same [`DynbookPreprocessor`] runs in-process in `dynbook book` and as
-//! `dynbook mdbook-preprocessor` under the stock `mdbook` command.
+//! `dynbook mdbook-preprocessor` under the stock `mdbook` command. The pages point to
+//! the assets of [`init::ASSETS`] (math styles and fonts, the practice checker);
+//! [`build_report`] names those a book folder lacks, and [`init::init`] writes a new
+//! course folder with all of them.
 
 pub mod figures;
 pub mod init;

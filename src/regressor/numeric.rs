@@ -373,7 +373,7 @@ pub const MAX_RATIO_DENOMINATOR: u64 = 10_000;
 /// number that is no short ratio has a convergent that close only by a coincidence of
 /// odds about q²·1e-11 ≤ 1e-3.
 pub fn exact_ratio(x: f64) -> Option<(u64, u64)> {
-    if !x.is_finite() || x < 0.0 || x > 1e12 {
+    if !(0.0..=1e12).contains(&x) {
         return None;
     }
     let tol = 1e-11 * x.max(1.0);
@@ -404,10 +404,10 @@ pub fn exact_ratio(x: f64) -> Option<(u64, u64)> {
 
 /// True when 1/q has a finite decimal expansion (q = 2^a 5^b).
 fn terminates(mut q: u64) -> bool {
-    while q % 2 == 0 {
+    while q.is_multiple_of(2) {
         q /= 2;
     }
-    while q % 5 == 0 {
+    while q.is_multiple_of(5) {
         q /= 5;
     }
     q == 1
