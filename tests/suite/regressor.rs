@@ -975,8 +975,14 @@ mod exact_ratios {
         let a2 = BigRational::new(3.into(), 10.into());
         let inv = BigRational::from_integer(1.into()) / (&a2 * &a2);
         let expected = format!("{}/{} Izz2", inv.numer(), inv.denom());
-        let relations = base_parameters(&model, 60, 1).unwrap().relations_text().join("\n");
-        assert!(relations.contains(&expected), "{expected} not in {relations}");
+        let relations = base_parameters(&model, 60, 1)
+            .unwrap()
+            .relations_text()
+            .join("\n");
+        assert!(
+            relations.contains(&expected),
+            "{expected} not in {relations}"
+        );
         assert!(!relations.contains("11.11"), "{relations}");
     }
 }
