@@ -8,7 +8,8 @@
 //! 3. [`dynamics`] — numeric algorithms on a model (CRBA, RNEA, Christoffel symbols,
 //!    gravity), and [`symbolic`] — exact trigonometric polynomials;
 //! 4. [`lagrange`] — the exact Lagrangian model of a robot and its verification
-//!    (data only, no layout);
+//!    (data only, no layout); [`export`] prints it as verified C, Python, Rust or
+//!    MATLAB/Octave code;
 //! 5. [`page`] — the typed document model, its checks and its Markdown/LaTeX layout;
 //! 6. the producers of pages: [`robot_page`], [`homework`], [`exercise`], and the
 //!    workbook [`book`]; [`sim`] adds simulation figures;
@@ -23,6 +24,7 @@ pub mod robot;
 pub mod dynamics;
 pub mod symbolic;
 
+pub mod export;
 pub mod lagrange;
 pub mod regressor;
 

@@ -13,27 +13,58 @@ use serde_json::json;
 
 use super::Outcome;
 
-/// Evaluate M(q), c(q, q̇), g(q), S(q, q̇), the Christoffel matrices C_k, Ṁ and u at one state.
+/// Evaluate M(q), c(q, q̇), g(q), S(q, q̇), the Christoffel matrices C_k, Ṁ and u at one state,
+/// or M, c, g and u at every state of a CSV file (--states).
 ///
 /// u = M q̈ + c + g is the generalized force the model needs (q̈ = 0 unless --qdd is given);
 /// it equals the sum of the non-conservative forces (motor torques, friction, tip force).
+///
+/// Batch mode (--states FILE.csv, or - for standard input): one state per line,
+/// q1..qN,qd1..qdN[,qdd1..qddN] (an optional header line naming exactly these columns;
+/// blank lines and lines starting with # are skipped). Each state is read, evaluated
+/// and written before the next one is read, as CSV (a header
+/// row,M1_1,..,MN_N,c1..cN,g1..gN,u1..uN; `row` is the line number of the state) or,
+/// with --json, as one JSON object {"row","M","c","g","u"} per line. Limits: at most
+/// 100000000 states and 65536 bytes per line; every value a finite number. A bad line
+/// (too few or too many values, NaN, not a number) stops the batch with a one-line error
+/// naming the file and the line (exit 2): with --out FILE nothing is written; on standard
+/// output the rows before it have been printed.
 ///
 /// Examples:
 ///   dynbook eval robots/pr.toml --q 0.1,0.5 --qd 0.3,-0.1
 ///   dynbook eval robots/pr.toml --q 0.1,0.5 --qd 0.3,-0.1 --set m2=2.5,d_c2=0.4 --json
 ///   dynbook eval robots/panda.toml --q 0,0,0,-1.5,0,1.5,0 --qd 0,0,0,0,0,0,0 --qdd 1,0,0,0,0,0,0
 ///   dynbook eval arm.urdf --tip tool0 --gravity 0,0,-9.81 --q 0,0.3 --qd 0,0
+///   dynbook eval robots/rr_planar.toml --states states.csv --out model.csv
+///   dynbook eval robots/panda.toml --states - --json < states.csv > model.jsonl
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {
     /// Robot file: a .toml DH description or a .urdf.
     pub robot: PathBuf,
     /// Joint positions q, comma-separated (one per joint).
-    #[arg(long, allow_hyphen_values = true, value_name = "Q1,Q2,..")]
-    pub q: String,
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "Q1,Q2,..",
+        required_unless_present = "states"
+    )]
+    pub q: Option<String>,
     /// Joint velocities q̇, comma-separated.
-    #[arg(long, allow_hyphen_values = true, value_name = "QD1,QD2,..")]
-    pub qd: String,
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "QD1,QD2,..",
+        required_unless_present = "states"
+    )]
+    pub qd: Option<String>,
+    /// Batch mode: evaluate every state of this CSV file (- for standard input).
+    #[arg(long, value_name = "FILE.csv", conflicts_with_all = ["q", "qd", "qdd"])]
+    pub states: Option<PathBuf>,
+    /// Batch mode: write to FILE (atomically, when the batch is complete) instead of
+    /// standard output.
+    #[arg(long, value_name = "FILE", requires = "states")]
+    pub out: Option<PathBuf>,
     /// Joint accelerations q̈ for u = M q̈ + c + g (default 0).
     #[arg(long, allow_hyphen_values = true, value_name = "QDD1,QDD2,..")]
     pub qdd: Option<String>,
@@ -155,9 +186,15 @@ fn text_matrix(out: &mut String, name: &str, m: &DMatrix<f64>) {
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
     let model = load_robot(&args.robot, &args.robot_options)?;
+    if let Some(states) = &args.states {
+        return batch(&model, states, args.out.as_deref(), args.json);
+    }
     let n = model.dof();
-    let q = parse_vector("q", &args.q, n)?;
-    let qd = parse_vector("qd", &args.qd, n)?;
+    let (Some(q), Some(qd)) = (&args.q, &args.qd) else {
+        bail!("--q and --qd are needed (or --states FILE.csv)");
+    };
+    let q = parse_vector("q", q, n)?;
+    let qd = parse_vector("qd", qd, n)?;
     let qdd = match &args.qdd {
         Some(t) => parse_vector("qdd", t, n)?,
         None => vec![0.0; n],
@@ -210,4 +247,76 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     }
     super::print(&out)?;
     Ok(Outcome::Success)
+}
+
+/// `eval --states`: streams the batch from `states` to `out` (a temporary file renamed
+/// when the batch is complete, or standard output).
+fn batch(
+    model: &NumericModel,
+    states: &std::path::Path,
+    out: Option<&std::path::Path>,
+    json: bool,
+) -> anyhow::Result<Outcome> {
+    use anyhow::Context as _;
+    use dynbook::export::batch::{BatchError, BatchFormat, StateReader, run};
+    use std::io::{BufReader, BufWriter};
+    let format = if json {
+        BatchFormat::JsonLines
+    } else {
+        BatchFormat::Csv
+    };
+    let name = states.display().to_string();
+    let input: Box<dyn std::io::BufRead> = if super::is_stdout(states) {
+        Box::new(BufReader::new(std::io::stdin().lock()))
+    } else {
+        let f = std::fs::File::open(states).with_context(|| format!("{name}: cannot read"))?;
+        Box::new(BufReader::with_capacity(1 << 16, f))
+    };
+    let mut reader = StateReader::new(input, &name, model.dof());
+    let to_file = out.filter(|p| !super::is_stdout(p));
+    match to_file {
+        None => {
+            let mut w = BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+            match run(model, &mut reader, format, &mut w) {
+                Err(BatchError::Write { source }) => {
+                    Err(anyhow::Error::new(super::StdoutError(source)))
+                }
+                r => r.map(|_| Outcome::Success).map_err(Into::into),
+            }
+        }
+        Some(path) => {
+            let target = dynbook::fsutil::output_target(path)
+                .with_context(|| format!("{}: cannot write", path.display()))?;
+            match target {
+                dynbook::fsutil::Target::Stream(p) => {
+                    let f = std::fs::OpenOptions::new()
+                        .write(true)
+                        .open(&p)
+                        .with_context(|| format!("{}: cannot write", p.display()))?;
+                    let mut w = BufWriter::with_capacity(1 << 16, f);
+                    run(model, &mut reader, format, &mut w)
+                        .with_context(|| format!("{}", path.display()))
+                        .map(|_| Outcome::Success)
+                }
+                dynbook::fsutil::Target::File(p) => {
+                    let dir = match p.parent() {
+                        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                        _ => PathBuf::from("."),
+                    };
+                    let tmp = tempfile::NamedTempFile::new_in(&dir)
+                        .with_context(|| format!("{}: cannot write", p.display()))?;
+                    let mut w = BufWriter::with_capacity(1 << 16, tmp);
+                    run(model, &mut reader, format, &mut w)?;
+                    let tmp = w
+                        .into_inner()
+                        .map_err(|e| e.into_error())
+                        .with_context(|| format!("{}: cannot write", p.display()))?;
+                    tmp.persist(&p)
+                        .map_err(|e| e.error)
+                        .with_context(|| format!("{}: cannot write", p.display()))?;
+                    Ok(Outcome::Success)
+                }
+            }
+        }
+    }
 }

@@ -16,6 +16,7 @@ mod check;
 mod derive;
 mod eval;
 mod exercise;
+mod export;
 mod expr;
 mod grade;
 mod homework;
@@ -101,6 +102,7 @@ enum Command {
     Inverse(inverse::Args),
     Learn(learn::Args),
     Exercise(exercise::Args),
+    Export(export::Args),
     Grade(grade::Args),
     Regressor(regressor::Args),
     Identify(identify::Args),
@@ -141,6 +143,7 @@ pub fn main() -> ExitCode {
         Command::Inverse(args) => inverse::run(args),
         Command::Learn(args) => learn::run(args),
         Command::Exercise(args) => exercise::run(args),
+        Command::Export(args) => export::run(args),
         Command::Grade(args) => grade::run(args),
         Command::Regressor(args) => regressor::run(args),
         Command::Identify(args) => identify::run(args),

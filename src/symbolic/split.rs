@@ -76,6 +76,15 @@ impl Expr {
         if self.basis != 0 {
             return self.rebase(0).monomials();
         }
+        self.monomials_in_basis()
+    }
+
+    /// The terms as (monomial, coefficient) in the value's own basis ([`Expr::basis`]):
+    /// in a block `a..=b` of that basis, `Cos(j)` and `Sin(j)` stand for the cosine and
+    /// sine of the absolute angle φ_j = q_a + ⋯ + q_j (see [`super::AngleBasis`]), not of
+    /// q_j. Sorted by monomial. Code generation reads these (one cosine per absolute
+    /// angle instead of the 2^(j−a) products of the default basis).
+    pub fn monomials_in_basis(&self) -> Vec<(Monomial, BigRational)> {
         let mut out: Vec<(Monomial, BigRational)> = self
             .iter()
             .map(|(m, c)| {
