@@ -392,6 +392,11 @@ fn generated_rust_compiles_and_matches_the_library() {
         let c = case(name);
         let id = &ex.ident;
         let _ = writeln!(main, "mod {id};");
+        let _ = writeln!(
+            body,
+            "  assert_eq!({id}::N, {n});\n  assert!({id}::PARAMS.is_empty());",
+            n = c.n
+        );
         let _ = write!(
             body,
             "  {{\n    let q: [[f64; {n}]; {STATES}] = {q};\n    let qd: [[f64; {n}]; {STATES}] = {qd};\n    \
@@ -545,9 +550,13 @@ fn the_comparison_catches_generated_c_with_one_wrong_term() {
         .find(|f| f.name.ends_with(".c"))
         .unwrap()
         .text;
-    // One operation changed: the first product of the file becomes a sum.
-    let pos = source.find(" * ").expect("a product");
-    let wrong = format!("{} + {}", &source[..pos], &source[pos + 3..]);
+    // One operation changed: the first product of the code becomes a sum.
+    let line = source
+        .lines()
+        .find(|l| l.starts_with("  const double") && l.contains(" * "))
+        .expect("a product");
+    let wrong = source.replacen(line, &line.replacen(" * ", " + ", 1), 1);
+    assert_ne!(wrong, source);
     let out = run_c(dir.path(), ex, &c, Some(&wrong));
     let err = compare("rr_planar", "C", &c, &out).expect_err("the wrong term is caught");
     assert!(err.contains("relative"), "{err}");
