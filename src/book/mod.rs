@@ -16,6 +16,8 @@
 //!   inverse-dynamics or an iterative-learning figure (inline SVG), see
 //!   [`figures::book_directive`].
 //!
+//! * `{{#dynbook export PATH LANG [LIST]}}`: the verified code of `dynbook export PATH
+//!   --lang LANG [--what LIST]` as listings ([`crate::export`]);
 //! * `{{#dynbook practice SEED [kinds...]}}`: the exercises of a sheet with answer boxes
 //!   that check themselves in the browser, see [`crate::exercise::practice`].
 //!
@@ -159,6 +161,13 @@ impl DynbookPreprocessor {
             ["exercise", ..] => Err(err(
                 "expected `exercise sheet|solutions SEED [kinds...]`".to_owned()
             )),
+            ["export", path, lang, what @ ..] => {
+                let path = resolve(root, path).map_err(err)?;
+                export_listing(&path, lang, what).map_err(err)
+            }
+            ["export", ..] => Err(err(
+                "expected `export PATH c|python|rust|matlab [M,c,g,u,fd]`".to_owned(),
+            )),
             ["practice", seed, kinds @ ..] => practice_page(chapter, seed, kinds).map_err(err),
             ["practice"] => Err(err("expected `practice SEED [kinds...]`".to_owned())),
             [kind, ..] => Err(err(format!(
@@ -222,7 +231,41 @@ impl Preprocessor for DynbookPreprocessor {
 
 /// The directive kinds, for error messages.
 const KINDS: &str =
-    "homework, derive, regressor, identify, simulate, inverse, learn, exercise, practice";
+    "homework, derive, regressor, identify, simulate, inverse, learn, exercise, practice, export";
+
+/// `export PATH LANG [LIST]`: the verified code `dynbook export PATH --lang LANG --what
+/// LIST` writes, as fenced listings (one per file, each after its file name).
+fn export_listing(path: &Path, lang: &str, what: &[&str]) -> Result<String, String> {
+    use crate::export::emit::{Lang, emit};
+    use crate::export::{ExportOptions, Quantity, export};
+    let (lang, fence) = match lang {
+        "c" => (Lang::C, "c"),
+        "python" => (Lang::Python, "python"),
+        "rust" => (Lang::Rust, "rust"),
+        "matlab" => (Lang::Matlab, "matlab"),
+        other => {
+            return Err(format!(
+                "unknown language {other:?} (c, python, rust, matlab)"
+            ));
+        }
+    };
+    let mut opts = ExportOptions::default();
+    if let [list] = what {
+        opts.what = list
+            .split(',')
+            .map(|w| Quantity::parse(w).ok_or_else(|| format!("unknown quantity {w:?}")))
+            .collect::<Result<_, _>>()?;
+    } else if !what.is_empty() {
+        return Err("expected one comma-separated list of quantities".to_owned());
+    }
+    let model = crate::robot::Model::load(path).map_err(|e| e.to_string())?;
+    let ex = export(&model, &opts).map_err(|e| e.to_string())?;
+    let mut out = String::new();
+    for f in emit(&ex, lang) {
+        out.push_str(&format!("`{}`:\n\n```{fence}\n{}```\n\n", f.name, f.text));
+    }
+    Ok(out)
+}
 
 /// A simulation, inverse-dynamics or learning figure (inline SVG) for `robot`: a
 /// built-in closed-form model (`builtin:pendulum`, `builtin:rr-planar`) or a robot file.

@@ -744,3 +744,93 @@ fn export_writes_c_pairs_and_directories_and_rejects_bad_requests_in_one_line() 
         assert!(help.contains(word), "{word}");
     }
 }
+
+/// The simulation loop of book/src/running-the-model.md, run on the exported module.
+#[test]
+fn the_books_python_simulation_loop_runs_and_agrees_with_the_library() {
+    if !have("python3", "--version") {
+        return;
+    }
+    let chapter = include_str!("../../book/src/running-the-model.md");
+    let listing = chapter
+        .split("```python\n")
+        .skip(1)
+        .map(|b| b.split("```").next().unwrap())
+        .find(|b| b.contains("import rr_planar as arm"))
+        .expect("the chapter has the loop");
+    let dir = tempfile::tempdir().unwrap();
+    write_files(dir.path(), &exports()["rr_planar"], Lang::Python);
+    std::fs::write(dir.path().join("sim.py"), listing).unwrap();
+    let out = run_ok(
+        Command::new("python3")
+            .arg("sim.py")
+            .current_dir(dir.path()),
+        "the chapter's loop",
+    );
+    let read = |label: &str| -> Vec<f64> {
+        let line = out
+            .lines()
+            .find_map(|l| l.strip_prefix(label))
+            .unwrap_or_else(|| panic!("no `{label}` in {out}"));
+        line.trim()
+            .trim_start_matches('[')
+            .trim_end_matches(']')
+            .split(',')
+            .map(|x| x.trim().parse().unwrap())
+            .collect()
+    };
+    let (q_py, qd_py) = (read("q(2 s) ="), read("qd(2 s) ="));
+    // The same RK4 loop on the library's forward dynamics (CRBA + Newton–Euler +
+    // Cholesky), an independent evaluation of q̈.
+    let model = Model::load(robot_path("rr_planar")).unwrap();
+    let num = model.numeric(&BTreeMap::new()).unwrap();
+    let mut data = Data::new(&num);
+    let mut fd = |q: &[f64], qd: &[f64]| -> Vec<f64> {
+        dynamics::forward_dynamics(&num, &mut data, q, qd, &[0.0, 0.0])
+            .unwrap()
+            .iter()
+            .copied()
+            .collect()
+    };
+    let axpy = |x: &[f64], a: f64, y: &[f64]| -> Vec<f64> {
+        x.iter().zip(y).map(|(x, y)| x + a * y).collect()
+    };
+    let (mut q, mut qd) = (vec![0.3, -0.2], vec![0.0, 0.0]);
+    let h = 1e-3;
+    for _ in 0..2000 {
+        let (k1q, k1v) = (qd.clone(), fd(&q, &qd));
+        let (k2q, k2v) = (
+            axpy(&qd, h / 2.0, &k1v),
+            fd(&axpy(&q, h / 2.0, &k1q), &axpy(&qd, h / 2.0, &k1v)),
+        );
+        let (k3q, k3v) = (
+            axpy(&qd, h / 2.0, &k2v),
+            fd(&axpy(&q, h / 2.0, &k2q), &axpy(&qd, h / 2.0, &k2v)),
+        );
+        let (k4q, k4v) = (
+            axpy(&qd, h, &k3v),
+            fd(&axpy(&q, h, &k3q), &axpy(&qd, h, &k3v)),
+        );
+        for i in 0..2 {
+            q[i] += h / 6.0 * (k1q[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
+            qd[i] += h / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
+        }
+    }
+    // 8000 evaluations of q̈ that differ by rounding (~1e-14 of its scale each), carried
+    // through two seconds of a swinging double pendulum, which amplifies differences by
+    // at most a few orders of magnitude: 1e-8 of the joint ranges holds with margin.
+    for i in 0..2 {
+        assert!(
+            (q[i] - q_py[i]).abs() <= 1e-8,
+            "q{i}: {} against {}",
+            q_py[i],
+            q[i]
+        );
+        assert!(
+            (qd[i] - qd_py[i]).abs() <= 1e-8 * qd.iter().fold(1.0f64, |a, x| a.max(x.abs())),
+            "qd{i}: {} against {}",
+            qd_py[i],
+            qd[i]
+        );
+    }
+}
