@@ -36,6 +36,17 @@ fn bench(c: &mut Criterion) {
     c.bench_function("panda/factorization_matrix", |b| {
         b.iter(|| factorization_matrix(&model, &mut data, black_box(&q), &qd)[(0, 0)])
     });
+    c.bench_function("panda/recursive_factorization_matrix", |b| {
+        b.iter(|| recursive_factorization_matrix(&model, &mut data, black_box(&q), &qd)[(0, 0)])
+    });
+    c.bench_function("panda/inertia_matrix_derivative", |b| {
+        b.iter(|| inertia_matrix_derivative(&model, &mut data, black_box(&q), &qd)[(0, 0)])
+    });
+    c.bench_function("panda/recursive_inertia_matrix_derivative", |b| {
+        b.iter(|| {
+            recursive_inertia_matrix_derivative(&model, &mut data, black_box(&q), &qd)[(0, 0)]
+        })
+    });
     c.bench_function("panda/forward_dynamics", |b| {
         b.iter(|| forward_dynamics(&model, &mut data, black_box(&q), &qd, &u).unwrap()[0])
     });

@@ -27,6 +27,14 @@ pub struct Data {
     pub(crate) acc: Vec<Motion>,
     pub(crate) force: Vec<Force>,
     pub(crate) scratch_force: Vec<Force>,
+    /// Link velocities `v_i = Σ_{k≤i} S_k q̇_k` (recursive S and Ṁ).
+    pub(crate) velocity: Vec<Motion>,
+    /// `Ṡ_i = v_i × S_i`.
+    pub(crate) motion_rate: Vec<Motion>,
+    /// `İ^c_i = Σ_{k≥i} İ_k` (mass part 0).
+    pub(crate) composite_rate: Vec<SpatialInertia>,
+    /// Composite momentum `H^c_i = Σ_{k≥i} I_k v_k`.
+    pub(crate) composite_momentum: Vec<Force>,
     /// Inertia matrix M(q).
     pub m: DMatrix<f64>,
     /// `∂M/∂q_k`, k = 1..N (index k−1).
@@ -67,6 +75,10 @@ impl Data {
             acc: vec![Motion::ZERO; n],
             force: vec![Force::ZERO; n],
             scratch_force: vec![Force::ZERO; n],
+            velocity: vec![Motion::ZERO; n],
+            motion_rate: vec![Motion::ZERO; n],
+            composite_rate: vec![SpatialInertia::default(); n],
+            composite_momentum: vec![Force::ZERO; n],
             m: DMatrix::zeros(n, n),
             dm: vec![DMatrix::zeros(n, n); n],
             christoffel: vec![DMatrix::zeros(n, n); n],

@@ -5,7 +5,10 @@
 //!   preallocated per-configuration workspace (model/data split as in Pinocchio).
 //! * Fast `f64` algorithms in base-frame spatial algebra: [`crba`], [`rnea`], [`gravity`],
 //!   [`coriolis_vector`], [`inertia_matrix_partials`], [`christoffel`],
-//!   [`factorization_matrix`], [`inertia_matrix_derivative`], [`forward_dynamics`].
+//!   [`factorization_matrix`], [`inertia_matrix_derivative`], [`forward_dynamics`]; and
+//!   S and Ṁ in O(N²) by recursion over spatial quantities,
+//!   [`recursive_factorization_matrix`], [`recursive_inertia_matrix_derivative`] (the same
+//!   Christoffel S, without the N³ symbols).
 //! * The definitions, generic over [`Scalar`](crate::scalar::Scalar) so the symbolic type
 //!   reuses them: [`forward_kinematics`], [`com_jacobians`], [`inertia_matrix_definition`],
 //!   [`potential_energy`], on [`ChainValues`].
@@ -32,6 +35,8 @@ mod gravity;
 mod inertia_partials;
 mod kinematics;
 pub mod properties;
+mod recursive_factorization;
+mod recursive_mdot;
 mod rnea;
 pub mod spatial;
 
@@ -50,6 +55,8 @@ pub use forward::{NotPositiveDefinite, forward_dynamics};
 pub use gravity::gravity;
 pub use inertia_partials::{inertia_matrix_derivative, inertia_matrix_partials};
 pub use kinematics::{joint_transform, kinematics};
+pub use recursive_factorization::recursive_factorization_matrix;
+pub use recursive_mdot::recursive_inertia_matrix_derivative;
 pub use rnea::rnea;
 // The numeric model is built (and validated) by `robot`; re-exported here so the
 // algorithms and their callers name it next to [`Data`].

@@ -123,6 +123,28 @@ impl SpatialInertia {
         }
     }
 
+    /// Time derivative `İ = v ×* I − I v×` of the inertia of a body moving with the
+    /// spatial velocity `v = (ω, u)` (Featherstone 2008 eq. 2.65), in the same
+    /// (m, h, I_O) form: the mass is constant, `ḣ = m u + ω × h` and
+    /// `İ_O = [ω]× I_O − I_O [ω]× + 2 (h·u) 1 − u hᵀ − h uᵀ` (differentiate
+    /// `h = Σ m_p r_p` and `I_O = Σ m_p (|r_p|² 1 − r_p r_pᵀ)` with `ṙ_p = u + ω × r_p`).
+    /// [`apply`](Self::apply) of the result is `İ x`.
+    #[inline]
+    pub fn rate(&self, v: &Motion) -> SpatialInertia {
+        // [ω]× I_O − I_O [ω]× = A + Aᵀ with A = [ω]× I_O, since I_O is symmetric.
+        let a = v.w.cross_matrix() * self.i_o - v.v * self.h.transpose();
+        let mut i_o = a + a.transpose();
+        let hu = 2.0 * self.h.dot(&v.v);
+        i_o[(0, 0)] += hu;
+        i_o[(1, 1)] += hu;
+        i_o[(2, 2)] += hu;
+        SpatialInertia {
+            m: 0.0,
+            h: v.v * self.m + v.w.cross(&self.h),
+            i_o,
+        }
+    }
+
     #[inline]
     pub fn add_assign(&mut self, o: &SpatialInertia) {
         self.m += o.m;

@@ -29,6 +29,7 @@ mod page_snapshots;
 mod practice;
 mod properties_measures;
 mod recipes;
+mod recursive_coriolis;
 mod regressor;
 mod rigid_body;
 mod robot_model;
