@@ -49,18 +49,45 @@ pub fn joint_transform(joint: &NumericJoint, q: f64) -> (Matrix3<f64>, Vector3<f
             translation,
             axis,
         } => match joint.kind {
-            JointKind::Revolute => {
-                let r = Rotation3::from_axis_angle(&Unit::new_unchecked(*axis), q);
-                (rotation * r.matrix(), *translation)
-            }
+            JointKind::Revolute => (placement_rotation(rotation, axis, q), *translation),
             JointKind::Prismatic => (*rotation, translation + rotation * axis * q),
         },
     }
 }
 
+/// `R · Rot(axis, q)` of a URDF revolute joint. For the axis-aligned axes ±x, ±y, ±z (most
+/// URDF joints) the elementary rotation only mixes two columns of R:
+/// `R Rot_z(q) = [r_x c + r_y s, −r_x s + r_y c, r_z]` and cyclically, with the sign of the
+/// axis folded into sin q; other axes by Rodrigues' formula (`Rotation3::from_axis_angle`).
+#[inline]
+fn placement_rotation(rotation: &Matrix3<f64>, axis: &Vector3<f64>, q: f64) -> Matrix3<f64> {
+    // (the axis index, the two columns it mixes in the order of the rotation, its sign)
+    let aligned = match (axis.x, axis.y, axis.z) {
+        (x, 0.0, 0.0) if x.abs() == 1.0 => Some((1, 2, x)),
+        (0.0, y, 0.0) if y.abs() == 1.0 => Some((2, 0, y)),
+        (0.0, 0.0, z) if z.abs() == 1.0 => Some((0, 1, z)),
+        _ => None,
+    };
+    let Some((a, b, sign)) = aligned else {
+        let r = Rotation3::from_axis_angle(&Unit::new_unchecked(*axis), q);
+        return rotation * r.matrix();
+    };
+    let (s, c) = q.sin_cos();
+    let s = s * sign;
+    let (ca, cb) = (
+        rotation.column(a).into_owned(),
+        rotation.column(b).into_owned(),
+    );
+    let mut r = *rotation;
+    r.set_column(a, &(ca * c + cb * s));
+    r.set_column(b, &(cb * c - ca * s));
+    r
+}
+
 /// Forward kinematics: fills `data.rotation`, `data.origin` (link frames in the base
 /// frame), `data.com` (CoM positions) and `data.motion` (joint motion subspaces
 /// `S_i` in base coordinates). `q` has N entries.
+#[inline]
 pub fn kinematics(model: &NumericModel, data: &mut Data, q: &[f64]) {
     let n = model.dof();
     assert_eq!(q.len(), n, "q must have {n} entries");
@@ -95,6 +122,7 @@ pub fn kinematics(model: &NumericModel, data: &mut Data, q: &[f64]) {
 
 /// Spatial inertias of the links about the base origin (needs [`kinematics`] first):
 /// `I_O,i` from `R_i I_ci R_iᵀ`, `m_i` and the CoM (Steiner).
+#[inline]
 pub(crate) fn body_inertias(model: &NumericModel, data: &mut Data) {
     for i in 0..model.dof() {
         let l = &model.links[i];
@@ -105,6 +133,7 @@ pub(crate) fn body_inertias(model: &NumericModel, data: &mut Data) {
 }
 
 /// Composite inertias `I^c_i = Σ_{k≥i} I_k` (needs [`body_inertias`]).
+#[inline]
 pub(crate) fn composite_inertias(model: &NumericModel, data: &mut Data) {
     let n = model.dof();
     let mut acc = SpatialInertia::default();

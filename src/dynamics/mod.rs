@@ -63,6 +63,7 @@ pub use rnea::rnea;
 pub use crate::robot::{JointGeometry, NumericJoint, NumericLink, NumericModel, NumericTip};
 
 /// Panics unless the slice `v` named `name` has `n` entries (a caller bug, not user input).
+#[inline]
 pub(super) fn check_len(name: &str, v: &[f64], n: usize) {
     assert_eq!(v.len(), n, "{name} must have {n} entries (got {})", v.len());
 }

@@ -79,6 +79,7 @@ pub fn recursive_factorization_matrix<'a>(
 /// inertias `I^c_j`, link velocities `v_j = v_{j−1} + S_j q̇_j`, `Ṡ_j = v_j × S_j`, and the
 /// composites `İ^c_j = Σ_{k≥j} İ_k` and `H^c_j = Σ_{k≥j} I_k v_k` (one forward and one
 /// backward sweep, O(N)). `q`, `qd`: N entries.
+#[inline]
 pub(super) fn coriolis_quantities(model: &NumericModel, data: &mut Data, q: &[f64], qd: &[f64]) {
     let n = model.dof();
     kinematics(model, data, q);

@@ -13,6 +13,7 @@ use super::{Data, NumericModel};
 /// `v_i = v_{i-1} + S_i q̇_i`, `a_i = a_{i-1} + S_i q̈_i + v_i × S_i q̇_i`, `a_0 = (0, −g)`,
 /// `f_i = I_i a_i + v_i ×* I_i v_i`, `F_i = f_i + F_{i+1}`. Featherstone (2008) §5.3.
 /// `qd` and `qdd` (when given): N entries; needs [`kinematics`] and [`body_inertias`] first.
+#[inline]
 pub(super) fn newton_euler(
     model: &NumericModel,
     data: &mut Data,

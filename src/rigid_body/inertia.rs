@@ -52,8 +52,15 @@ pub fn euler_from_inertia<S: Scalar>(i: &Matrix3<S>) -> Matrix3<S> {
 /// the new point, in the same orientation. Reference: course notes, "Steiner
 /// theorem"; Siciliano et al., eq. (7.20).
 pub fn steiner<S: Scalar>(i_c: &Matrix3<S>, m: S, r: &Vector3<S>) -> Matrix3<S> {
-    let shift = Matrix3::identity() * r.dot(r) - r * r.transpose();
-    i_c + shift * m
+    // I_c − (m r) rᵀ, then m rᵀr on the diagonal: the same value with 15 products
+    // instead of the 27 of `(rᵀr E − r rᵀ) m` (the numeric kernels call this per link).
+    let mr = r * m;
+    let mut i = i_c - &mr * r.transpose();
+    let d = mr.dot(r);
+    for k in 0..3 {
+        i[(k, k)] += d.clone();
+    }
+    i
 }
 
 /// Steiner (parallel axis) theorem, second form: I = I_c + m Sᵀ(r) S(r).

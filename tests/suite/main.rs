@@ -19,6 +19,7 @@ mod exact_overflow;
 mod exercises;
 mod fuzz;
 mod homework;
+mod joint_transforms;
 mod lagrange;
 mod limits;
 mod mutants_dynamics;
