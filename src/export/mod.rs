@@ -521,8 +521,8 @@ fn forward_dynamics(dag: &mut Dag, m: &DMatrix<NodeId>, c: &[NodeId], g: &[NodeI
     let one = dag.konst(1.0);
     for j in 0..n {
         let mut d = m[(j, j)];
-        for k in 0..j {
-            let sq = dag.mul(l[j][k], l[j][k]);
+        for &ljk in &l[j][..j] {
+            let sq = dag.mul(ljk, ljk);
             d = dag.sub(d, sq);
         }
         let d = dag.sqrt(d);
@@ -530,8 +530,8 @@ fn forward_dynamics(dag: &mut Dag, m: &DMatrix<NodeId>, c: &[NodeId], g: &[NodeI
         r[j] = dag.div(one, d);
         for i in j + 1..n {
             let mut s = m[(i, j)];
-            for k in 0..j {
-                let p = dag.mul(l[i][k], l[j][k]);
+            for (&lik, &ljk) in l[i][..j].iter().zip(&l[j][..j]) {
+                let p = dag.mul(lik, ljk);
                 s = dag.sub(s, p);
             }
             l[i][j] = dag.mul(s, r[j]);
@@ -656,7 +656,7 @@ pub fn verify(
                 let got = values[id];
                 let rel = (got - want).abs() / scale;
                 // NaN (a failed factorization, a zero scale) is a mismatch too.
-                if !(rel <= TOLERANCE) {
+                if rel.is_nan() || rel > TOLERANCE {
                     return Err(ExportError::Mismatch {
                         file: ex.source.clone(),
                         quantity: f.quantity,
