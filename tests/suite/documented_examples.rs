@@ -301,9 +301,16 @@ fn every_readme_example_runs_as_written() {
             Step::Run { command, output } => {
                 let out = run(dir.path(), command, "README");
                 if let Some(expected) = output {
+                    // Line by line, without trailing blanks (which a README does not keep).
+                    let lines = |t: &str| -> Vec<String> {
+                        t.trim_end()
+                            .lines()
+                            .map(|l| l.trim_end().to_owned())
+                            .collect()
+                    };
                     assert_eq!(
-                        out.trim_end(),
-                        expected.trim_end(),
+                        lines(&out),
+                        lines(expected),
                         "README: the output of `{command}`"
                     );
                 }
