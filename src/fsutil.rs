@@ -60,6 +60,55 @@ pub fn output_target(path: &Path) -> io::Result<Target> {
     ))
 }
 
+/// Largest input file read by any command (robot files, answers, keys, CSV data,
+/// torque tables, book directives): 64 MiB, far above any real input (the largest
+/// shipped robot file is a few KB, an `identify` CSV of 100 000 samples of a 7-joint arm
+/// about 40 MB). Reading stops one byte past it, so `/dev/urandom` or an endless FIFO
+/// costs at most this much memory and time.
+pub const MAX_INPUT_BYTES: u64 = 64 << 20;
+
+/// Reads the UTF-8 text of `path`, at most `limit` bytes: a longer input (a device, a
+/// FIFO fed without end, a huge file) is an error, not a hang or an out-of-memory.
+pub fn read_text_limited(path: &Path, limit: u64) -> io::Result<String> {
+    use std::io::Read;
+    let f = std::fs::File::open(path)?;
+    if f.metadata()?.is_dir() {
+        return Err(io::Error::new(
+            io::ErrorKind::IsADirectory,
+            "is a directory, expected a file",
+        ));
+    }
+    let mut bytes = Vec::new();
+    f.take(limit.saturating_add(1)).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            format!("is larger than the input limit of {limit} bytes"),
+        ));
+    }
+    String::from_utf8(bytes)
+        .map_err(|_| io::Error::new(io::ErrorKind::InvalidData, "is not UTF-8 text"))
+}
+
+/// [`read_text_limited`] with [`MAX_INPUT_BYTES`].
+pub fn read_text(path: &Path) -> io::Result<String> {
+    read_text_limited(path, MAX_INPUT_BYTES)
+}
+
+/// [`read_text`] of a file that must be a regular file (after following symbolic
+/// links): a FIFO or a device is refused before it is opened, so nothing can block
+/// (a book directive naming a FIFO would hang the whole build).
+pub fn read_regular_text(path: &Path) -> io::Result<String> {
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "is not a regular file (a folder, FIFO or device)",
+        ));
+    }
+    read_text(path)
+}
+
 #[cfg(unix)]
 fn is_stream(ft: &std::fs::FileType) -> bool {
     use std::os::unix::fs::FileTypeExt;
@@ -158,6 +207,17 @@ fn replace_file(path: &Path, bytes: &[u8]) -> io::Result<()> {
 /// or the new one, or (between the two renames of a replacement) the old one under
 /// a hidden `.NAME.old-*` name beside it; never a mix.
 pub fn write_dir_atomic(dir: &Path, files: &[(&str, &[u8])]) -> io::Result<()> {
+    write_dir_atomic_owning(dir, files, |_| false)
+}
+
+/// [`write_dir_atomic`] where an existing `dir` may also hold files for which `ours`
+/// is true (the names a previous run of the same command writes, e.g. the feedback of a
+/// student no longer in the class): they go with the old folder.
+pub fn write_dir_atomic_owning(
+    dir: &Path,
+    files: &[(&str, &[u8])],
+    ours: impl Fn(&str) -> bool,
+) -> io::Result<()> {
     let dir = match output_target(dir) {
         Ok(Target::File(p)) => p,
         Ok(Target::Stream(_)) => {
@@ -181,8 +241,9 @@ pub fn write_dir_atomic(dir: &Path, files: &[(&str, &[u8])]) -> io::Result<()> {
         for entry in std::fs::read_dir(&dir)? {
             let entry = entry?;
             let name = entry.file_name();
-            let ours = files.iter().any(|(n, _)| name.as_os_str() == *n);
-            if !ours || !entry.file_type()?.is_file() {
+            let known = files.iter().any(|(n, _)| name.as_os_str() == *n)
+                || name.to_str().is_some_and(&ours);
+            if !known || !entry.file_type()?.is_file() {
                 return Err(io::Error::new(
                     io::ErrorKind::AlreadyExists,
                     format!(
@@ -214,17 +275,24 @@ pub fn write_dir_atomic(dir: &Path, files: &[(&str, &[u8])]) -> io::Result<()> {
 
 /// Renames the finished temporary folder `tmp` (a sibling of `dir` in `parent`,
 /// `base` being the file name of `dir`) to `dir`, moving an existing `dir` aside
-/// first and deleting it after. The new folder gets mode `rwxr-xr-x`.
+/// first and deleting it after. The new folder gets the mode of the one it replaces, or
+/// `rwxr-xr-x`.
 pub fn replace_dir(
     tmp: tempfile::TempDir,
     dir: &Path,
     parent: &Path,
     base: &str,
 ) -> io::Result<()> {
+    // A new folder gets rwxr-xr-x; a replaced one keeps its mode (a private 700
+    // folder of keys stays private).
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(0o755))?;
+        let mode = match std::fs::metadata(dir) {
+            Ok(m) if m.is_dir() => m.permissions().mode() & 0o7777,
+            _ => 0o755,
+        };
+        std::fs::set_permissions(tmp.path(), std::fs::Permissions::from_mode(mode))?;
     }
     if dir.exists() {
         let old = tempfile::Builder::new()

@@ -741,15 +741,7 @@ fn setup(p: &mut Page, model: &Model, d: &SymbolicData) {
         ),
         "The DH table: each revolute joint adds its variable to $\\theta_i$, each prismatic joint to $d_i$.",
     );
-    let g: Vec<Expr> = model
-        .gravity
-        .iter()
-        .map(|g| {
-            crate::lagrange::chain::Resolver::new(model, false)
-                .scalar("gravity", g)
-                .unwrap_or_else(|_| Expr::zero())
-        })
-        .collect();
+    let g: Vec<Expr> = d.gravity_written.iter().cloned().collect();
     p.step(
         format!("g = {}", column(&g)),
         if g.iter().all(Expr::is_zero) {

@@ -60,12 +60,47 @@ fn directive(
         .filter(|c| !matches!(c, '<' | '>' | '&' | '"' | '\'' | '$' | '\\') && !c.is_control())
         .collect();
     let name = safe.as_str();
+    let known: &[&str] = match kind {
+        "simulate" => &["q0", "qd0", "t", "dt", "integrator", "torque"],
+        "inverse" => &[
+            "q0",
+            "t",
+            "dt",
+            "integrator",
+            "trajectory",
+            "q1",
+            "amplitude",
+            "frequency",
+        ],
+        _ => &[
+            "q0",
+            "t",
+            "dt",
+            "integrator",
+            "trajectory",
+            "q1",
+            "amplitude",
+            "frequency",
+            "gains",
+            "tc",
+            "trials",
+        ],
+    };
     let mut kv = std::collections::BTreeMap::new();
     for a in args {
         let (k, v) = a
             .split_once('=')
             .ok_or_else(|| SimError::option(a, "expected key=value", a))?;
-        kv.insert(k, v);
+        if !known.contains(&k) {
+            return Err(SimError::option(
+                k,
+                &format!("unknown key for {kind} (known: {})", known.join(", ")),
+                v,
+            ));
+        }
+        if kv.insert(k, v).is_some() {
+            return Err(SimError::option(k, "given more than once", v));
+        }
     }
     let get = |k: &str, d: &str| kv.get(k).copied().unwrap_or(d).to_owned();
     let zeros = vec!["0"; n].join(",");

@@ -60,17 +60,25 @@ pub enum BookError {
 /// the HTML renderer, converts `$...$` / `$$...$$` math to MathML.
 pub struct DynbookPreprocessor {
     catalog: Catalog,
+    /// Practice directives expanded so far in the current chapter (their element ids
+    /// are numbered by it); reset by [`DynbookPreprocessor::expand`].
+    practice_blocks: std::sync::atomic::AtomicUsize,
 }
 
 impl DynbookPreprocessor {
     /// A preprocessor using the given homework catalogue.
     pub fn new(catalog: Catalog) -> Self {
-        DynbookPreprocessor { catalog }
+        DynbookPreprocessor {
+            catalog,
+            practice_blocks: std::sync::atomic::AtomicUsize::new(0),
+        }
     }
 
     /// Expands every directive of one chapter's Markdown.
     pub fn expand(&self, chapter: &str, content: &str, root: &Path) -> Result<String, BookError> {
         const OPEN: &str = "{{#dynbook";
+        self.practice_blocks
+            .store(0, std::sync::atomic::Ordering::Relaxed);
         let mut out = String::with_capacity(content.len());
         let mut rest = content;
         while let Some(start) = rest.find(OPEN) {
@@ -85,7 +93,11 @@ impl DynbookPreprocessor {
             let after = &rest[start..];
             let end = after.find("}}").ok_or_else(|| BookError::Unterminated {
                 chapter: chapter.to_owned(),
-                start: after.chars().take(40).collect(),
+                start: after
+                    .chars()
+                    .take(40)
+                    .map(|c| if c.is_control() { ' ' } else { c })
+                    .collect(),
             })?;
             let directive = &after[..end + 2];
             let body = &after[OPEN.len()..end];
@@ -105,8 +117,8 @@ impl DynbookPreprocessor {
     ) -> Result<String, BookError> {
         let err = |message: String| BookError::Directive {
             chapter: chapter.to_owned(),
-            directive: directive.to_owned(),
-            message,
+            directive: shorten(directive),
+            message: shorten(&message),
         };
         let words: Vec<&str> = body.split_whitespace().collect();
         match words.as_slice() {
@@ -159,7 +171,12 @@ impl DynbookPreprocessor {
             ["exercise", ..] => Err(err(
                 "expected `exercise sheet|solutions SEED [kinds...]`".to_owned()
             )),
-            ["practice", seed, kinds @ ..] => practice_page(chapter, seed, kinds).map_err(err),
+            ["practice", seed, kinds @ ..] => {
+                let block = self
+                    .practice_blocks
+                    .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                practice_page(chapter, seed, kinds, block).map_err(err)
+            }
             ["practice"] => Err(err("expected `practice SEED [kinds...]`".to_owned())),
             [kind, ..] => Err(err(format!(
                 "unknown directive kind '{kind}' (known: {KINDS})"
@@ -218,6 +235,25 @@ impl Preprocessor for DynbookPreprocessor {
     fn supports_renderer(&self, _renderer: &str) -> mdbook_preprocessor::errors::Result<bool> {
         Ok(true)
     }
+}
+
+/// Longest directive or message quoted in an error, in characters: a 10 MB directive
+/// gives a one-line error of a few hundred bytes, not a 20 MB one.
+const QUOTE_CHARS: usize = 200;
+
+/// `text` on one line (newlines and other control characters as spaces), cut to
+/// [`QUOTE_CHARS`] characters with `…` and the number of characters left out.
+fn shorten(text: &str) -> String {
+    let mut out: String = text
+        .chars()
+        .take(QUOTE_CHARS)
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    let total = text.chars().count();
+    if total > QUOTE_CHARS {
+        out.push_str(&format!("… ({} more characters)", total - QUOTE_CHARS));
+    }
+    out
 }
 
 /// The directive kinds, for error messages.
@@ -287,6 +323,14 @@ fn resolve(root: &Path, path: &str) -> Result<PathBuf, String> {
         && !real.starts_with(&top)
     {
         return Err(confined());
+    }
+    // Only regular files: reading a FIFO (or a device) would block the whole build.
+    if let Ok(meta) = std::fs::metadata(&chosen)
+        && !meta.is_file()
+    {
+        return Err(format!(
+            "path {path:?} is not a regular file (a folder, FIFO or device)"
+        ));
     }
     Ok(chosen)
 }
@@ -358,6 +402,18 @@ pub fn build(book_dir: &Path, catalog: Catalog) -> anyhow::Result<PathBuf> {
         .unwrap_or_else(|| "build".into());
     std::fs::create_dir_all(&parent)
         .with_context(|| format!("{}: cannot create", parent.display()))?;
+    // One build of a folder at a time: a second `dynbook book` of the same folder waits
+    // here (an OS lock on `.NAME.lock`, released when the build ends or is killed), so it
+    // never deletes the temporary folder of the first.
+    let lock_path = parent.join(format!(".{base}.lock"));
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .with_context(|| format!("{}: cannot create the build lock", lock_path.display()))?;
+    lock.lock()
+        .with_context(|| format!("{}: cannot take the build lock", lock_path.display()))?;
     crate::fsutil::remove_stale_siblings(&final_dir)
         .with_context(|| format!("{}: cannot clean up", parent.display()))?;
     let tmp = tempfile::Builder::new()
@@ -396,7 +452,12 @@ fn exercise_page(part: &str, seed: &str, kinds: &[&str]) -> Result<String, Strin
 
 /// The practice page of `{{#dynbook practice SEED [kinds...]}}`: the sheet's exercises
 /// with self-checking answer boxes; the script is found relative to the chapter.
-fn practice_page(chapter: &str, seed: &str, kinds: &[&str]) -> Result<String, String> {
+fn practice_page(
+    chapter: &str,
+    seed: &str,
+    kinds: &[&str],
+    block: usize,
+) -> Result<String, String> {
     let seed: u64 = seed
         .parse()
         .map_err(|_| format!("seed '{seed}': expected a non-negative integer"))?;
@@ -408,5 +469,6 @@ fn practice_page(chapter: &str, seed: &str, kinds: &[&str]) -> Result<String, St
     };
     let sheet = crate::exercise::generate(seed, count, &kinds).map_err(|e| e.to_string())?;
     let depth = Path::new(chapter).components().count().saturating_sub(1);
-    crate::exercise::practice::markdown(&sheet, &"../".repeat(depth)).map_err(|e| e.to_string())
+    crate::exercise::practice::markdown_numbered(&sheet, &"../".repeat(depth), block)
+        .map_err(|e| e.to_string())
 }

@@ -25,9 +25,9 @@ use super::eval::{RobotOptions, load_robot};
 pub struct Args {
     /// Robot file: a .toml DH description or a .urdf.
     pub robot: PathBuf,
-    /// Number of random configurations.
-    #[arg(long, default_value_t = 100)]
-    pub samples: usize,
+    /// Number of random configurations (1 to 100000).
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub samples: u32,
     /// Seed of the random configurations (same seed, same output).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -45,9 +45,6 @@ fn fmt_list(v: &[f64]) -> String {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    if args.samples == 0 {
-        anyhow::bail!("--samples: must be at least 1");
-    }
     let model = load_robot(&args.robot, &args.robot_options)?;
     if model.dof() > args.max_joints {
         anyhow::bail!(
@@ -57,7 +54,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             args.max_joints
         );
     }
-    let results = properties::check_properties(&model, args.samples, args.seed);
+    let results = properties::check_properties(&model, args.samples as usize, args.seed);
     let mut out = String::new();
     out.push_str(&format!(
         "robot: {} ({} joints), {} samples, seed {}\n",

@@ -139,21 +139,41 @@ fn report_progress(stage: &str) {
 
 /// Seconds after which progress is reported: 1, or `DYNBOOK_PROGRESS_AFTER` (e.g. 0 to
 /// see every stage of a small robot).
+/// Set once by [`read_progress_after`] at the start of `run`.
 fn progress_after() -> f64 {
-    static AFTER: OnceLock<f64> = OnceLock::new();
-    *AFTER.get_or_init(|| {
-        std::env::var("DYNBOOK_PROGRESS_AFTER")
+    PROGRESS_AFTER.get().copied().unwrap_or(1.0)
+}
+
+static PROGRESS_AFTER: OnceLock<f64> = OnceLock::new();
+
+/// Reads `DYNBOOK_PROGRESS_AFTER` (seconds, a finite number ≥ 0): a value that is not
+/// one is an error, not silently the default.
+fn read_progress_after() -> anyhow::Result<()> {
+    let after = match std::env::var("DYNBOOK_PROGRESS_AFTER") {
+        Ok(s) => s
+            .trim()
+            .parse::<f64>()
             .ok()
-            .and_then(|s| s.trim().parse::<f64>().ok())
             .filter(|v| v.is_finite() && *v >= 0.0)
-            .unwrap_or(1.0)
-    })
+            .ok_or_else(|| {
+                anyhow::anyhow!(
+                    "environment variable DYNBOOK_PROGRESS_AFTER: expected a number of seconds (0 or more), found {s:?}"
+                )
+            })?,
+        Err(std::env::VarError::NotPresent) => 1.0,
+        Err(std::env::VarError::NotUnicode(_)) => anyhow::bail!(
+            "environment variable DYNBOOK_PROGRESS_AFTER: expected a number of seconds, found text that is not UTF-8"
+        ),
+    };
+    let _ = PROGRESS_AFTER.set(after);
+    Ok(())
 }
 
 /// Default of `--max-joints` (every robot of the course has at most 7).
 const MAX_JOINTS: usize = 7;
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    read_progress_after()?;
     let model = Model::load(&args.robot)?;
     if model.joints.len() > args.max_joints {
         anyhow::bail!(

@@ -71,7 +71,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         ("sheet.tex", render::latex(&sheet, false)?),
         ("solutions.md", render::markdown(&sheet, true)?),
         ("solutions.tex", render::latex(&sheet, true)?),
-        ("key.json", render::key_json(&sheet)),
+        ("key.json", render::key_json(&sheet)?),
         ("moodle.xml", render::moodle_xml(&sheet)?),
     ];
     write_all(&args.out, &files)?;

@@ -61,7 +61,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let key_text = std::fs::read_to_string(&args.key)
+    let key_text = dynbook::fsutil::read_text(&args.key)
         .with_context(|| format!("{}: cannot read", args.key.display()))?;
     let key: Key = serde_json::from_str(&key_text)
         .with_context(|| format!("{}: not a dynbook exercise key", args.key.display()))?;
@@ -84,8 +84,8 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         );
     }
     let file = args.answers.display().to_string();
-    let text =
-        std::fs::read_to_string(&args.answers).with_context(|| format!("{file}: cannot read"))?;
+    let text = dynbook::fsutil::read_text(&args.answers)
+        .with_context(|| format!("{file}: cannot read"))?;
     let answers = grade::read_answers(&file, &text)?;
     let report = grade(&key, &answers, &file)?;
     if args.json {
@@ -108,53 +108,64 @@ fn class(key: &Key, args: &Args) -> anyhow::Result<Outcome> {
     if args.json {
         anyhow::bail!("--json: only for one answer file (a class run writes REPORT_DIR)");
     }
+    // Every entry is accounted for: answer files (.toml/.json) are graded, a name of
+    // that kind that is not a regular file (a folder, a FIFO, a dangling link) is
+    // reported as malformed, anything else is listed as skipped in the summary.
     let mut names = Vec::new();
+    let mut skipped = Vec::new();
     for entry in
         std::fs::read_dir(dir).with_context(|| format!("{}: cannot read", dir.display()))?
     {
         let entry = entry.with_context(|| format!("{}: cannot read", dir.display()))?;
         let name = entry.file_name().to_string_lossy().into_owned();
-        if name.starts_with('.') || !entry.path().is_file() {
+        if name.starts_with('.') {
             continue;
         }
-        names.push(name);
+        if name.ends_with(".toml") || name.ends_with(".json") {
+            names.push(name);
+        } else {
+            skipped.push(name);
+        }
+        if names.len() + skipped.len() > grade::MAX_CLASS_FILES {
+            anyhow::bail!(
+                "--answers {}: more than {} files",
+                dir.display(),
+                grade::MAX_CLASS_FILES
+            );
+        }
     }
     names.sort();
-    if names.len() > grade::MAX_CLASS_FILES {
-        anyhow::bail!(
-            "--answers {}: {} files, above the limit of {}",
-            dir.display(),
-            names.len(),
-            grade::MAX_CLASS_FILES
-        );
-    }
-    let (answer_files, skipped): (Vec<String>, Vec<String>) = names
-        .into_iter()
-        .partition(|n| n.ends_with(".toml") || n.ends_with(".json"));
-    let files: Vec<(String, Result<String, String>)> = answer_files
-        .into_iter()
-        .map(|name| {
-            let path = dir.join(&name);
-            let text = match std::fs::metadata(&path) {
-                Ok(m) if m.len() > grade::MAX_ANSWER_BYTES => Err(format!(
-                    "{name}: {} bytes, above the limit of {} for an answer file",
-                    m.len(),
-                    grade::MAX_ANSWER_BYTES
-                )),
-                _ => {
-                    std::fs::read_to_string(&path).map_err(|e| format!("{name}: cannot read: {e}"))
-                }
-            };
-            (name, text)
-        })
-        .collect();
-    let report = grade::grade_class(key, &files, skipped);
+    skipped.sort();
+    let read = |name: &str| -> Result<String, String> {
+        let path = dir.join(name);
+        match std::fs::metadata(&path) {
+            Err(e) => Err(format!("{name}: cannot read: {e}")),
+            Ok(m) if !m.is_file() => Err(format!(
+                "{name}: is not a regular file (a folder, FIFO, device or link to one)"
+            )),
+            Ok(m) if m.len() > grade::MAX_ANSWER_BYTES => Err(format!(
+                "{name}: {} bytes, above the limit of {} for an answer file",
+                m.len(),
+                grade::MAX_ANSWER_BYTES
+            )),
+            Ok(_) => dynbook::fsutil::read_text_limited(&path, grade::MAX_ANSWER_BYTES)
+                .map_err(|e| format!("{name}: cannot read: {e}")),
+        }
+    };
+    let report = grade::grade_class_with(key, &names, read, skipped);
     let outputs = report.files();
     let refs: Vec<(&str, &[u8])> = outputs
         .iter()
         .map(|(n, t)| (n.as_str(), t.as_bytes()))
         .collect();
-    dynbook::fsutil::write_dir_atomic(out, &refs)
+    // A rerun replaces the whole report folder (no stale feedback of a student who is
+    // no longer in the class), in one rename.
+    let ours = |name: &str| {
+        name == "grades.csv"
+            || name == "summary.md"
+            || (name.starts_with("feedback-") && name.ends_with(".txt"))
+    };
+    dynbook::fsutil::write_dir_atomic_owning(out, &refs, ours)
         .with_context(|| format!("--out {}", out.display()))?;
     let bad = report
         .submissions

@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use anyhow::Context;
 use dynbook::regressor::identify::{identify, read_samples};
 use dynbook::regressor::numeric::base_parameters;
-use dynbook::robot::Model;
 use serde_json::json;
 
 use super::Outcome;
@@ -33,6 +32,8 @@ use super::Outcome;
 pub struct Args {
     /// The robot file (TOML or URDF).
     robot: PathBuf,
+    #[command(flatten)]
+    robot_options: super::eval::RobotOptions,
     /// The samples (CSV).
     #[arg(long, value_name = "FILE.csv")]
     data: PathBuf,
@@ -51,18 +52,20 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
-    let model = Model::load(&args.robot)?;
-    let numeric = model.numeric(&Default::default())?;
+    let numeric = super::eval::load_robot(&args.robot, &args.robot_options)?;
+    let robot_file = args.robot.display().to_string();
     let file = args.data.display().to_string();
     let text =
-        std::fs::read_to_string(&args.data).with_context(|| format!("{file}: cannot read"))?;
+        dynbook::fsutil::read_text(&args.data).with_context(|| format!("{file}: cannot read"))?;
     let samples = read_samples(&text, &file, numeric.dof())?;
-    let bp = base_parameters(&numeric, args.states as usize, args.seed)?;
+    // Errors name the robot file (a URDF's <robot name> may say nothing about it).
+    let bp = base_parameters(&numeric, args.states as usize, args.seed)
+        .map_err(|e| e.in_file(&robot_file))?;
     let est = identify(&numeric, &bp, &samples, &file)?;
     let relations = bp.relations_text();
     let out = if args.json {
         let mut s = serde_json::to_string_pretty(&json!({
-            "robot": model.name,
+            "robot": numeric.name,
             "base": relations.iter().enumerate().map(|(j, r)| json!({
                 "relation": r,
                 "model": bp.beta[j],
@@ -79,7 +82,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     } else {
         let mut s = format!(
             "{}: {} base parameters from {} samples\n",
-            model.name,
+            numeric.name,
             bp.base.len(),
             est.samples
         );

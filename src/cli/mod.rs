@@ -60,8 +60,17 @@ impl BudgetArgs {
     /// The budget from the flags, else the environment, else the defaults.
     fn resolve(&self) -> anyhow::Result<dynbook::symbolic::Budget> {
         let mut b = dynbook::symbolic::Budget::default();
+        // 0 is refused from the flag as from the environment (it would mean no value
+        // at all may be built; `Budget::install` used to turn it into 1 for the flag).
         let pick = |flag: Option<u64>, var: &str, dflt: u64| -> anyhow::Result<u64> {
             if let Some(v) = flag {
+                if v == 0 {
+                    let name = var.trim_start_matches("DYNBOOK_").to_ascii_lowercase();
+                    anyhow::bail!(
+                        "--{} 0: expected a positive integer",
+                        name.replace('_', "-")
+                    );
+                }
                 return Ok(v);
             }
             match std::env::var(var) {

@@ -114,8 +114,8 @@ pub(super) fn parse_integrator(text: &str) -> anyhow::Result<Integrator> {
 /// Reads a torque table (columns t,u1..uN, in any order among other columns).
 fn read_torque(path: &Path, n: usize) -> anyhow::Result<TimeSeries> {
     let file = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("{file}: cannot read (--torque)"))?;
+    let text = dynbook::fsutil::read_text(path)
+        .with_context(|| format!("{file}: cannot read (--torque)"))?;
     let table = TimeSeries::from_csv(&text, &file)?;
     let names: Vec<String> = (1..=n).map(|i| format!("u{i}")).collect();
     Ok(table.select(&names, &file)?)

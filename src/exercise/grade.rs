@@ -449,6 +449,22 @@ pub fn compare_expr(slot: &KeySlot, key_text: &str, answer: &str) -> EntryResult
     compare_expr_with(slot, key_text, answer, numerically_equal)
 }
 
+/// The feedback on an answer that does not parse: where and what was expected, or,
+/// for an answer above the size budget, that it is too large (not a syntax error).
+fn parse_feedback(e: &crate::symbolic::ParseError) -> String {
+    if e.is_too_large() {
+        format!(
+            "is too large to check: {}",
+            e.found.as_deref().unwrap_or("above the size budget")
+        )
+    } else {
+        format!(
+            "did not parse at column {}: expected {}",
+            e.column, e.expected
+        )
+    }
+}
+
 /// [`compare_expr`] with the numeric comparison passed in (tests pass a broken one to
 /// show that the class statistics and the practice pages depend on it).
 pub fn compare_expr_with(
@@ -463,13 +479,7 @@ pub fn compare_expr_with(
     let got = match parse(answer) {
         Ok(e) => e,
         Err(e) => {
-            let mut r = entry(
-                Verdict::DidNotParse,
-                format!(
-                    "did not parse at column {}: expected {}",
-                    e.column, e.expected
-                ),
-            );
+            let mut r = entry(Verdict::DidNotParse, parse_feedback(&e));
             r.given = Some(answer.trim().to_owned());
             return r;
         }
@@ -619,13 +629,7 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
         Expected::Number { value, .. } => match one(answer) {
             None => vec![entry(Verdict::Wrong, "expected one number")],
             Some(a) => match parse(&a) {
-                Err(e) => vec![entry(
-                    Verdict::DidNotParse,
-                    format!(
-                        "did not parse at column {}: expected {}",
-                        e.column, e.expected
-                    ),
-                )],
+                Err(e) => vec![entry(Verdict::DidNotParse, parse_feedback(&e))],
                 Ok(e) => {
                     let mut r = number_entry(slot, *value, &e);
                     r.given = Some(e.to_text());
@@ -640,7 +644,14 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
                 if &a == value {
                     vec![entry(Verdict::Correct, "")]
                 } else if options.contains(&a) {
-                    vec![entry(Verdict::Wrong, "")]
+                    // Feedback and a `given` for the class statistics, like any wrong
+                    // answer (it was an empty message and never counted).
+                    let mut r = entry(
+                        Verdict::Wrong,
+                        format!("'{a}' is not the answer: look at the argument again"),
+                    );
+                    r.given = Some(a.clone());
+                    vec![r]
                 } else {
                     vec![entry(
                         Verdict::DidNotParse,
@@ -681,7 +692,25 @@ fn grade_slot(slot: &KeySlot, answer: Option<&Answer>) -> SlotResult {
                     format!("'{b}' is not a joint variable q<i>"),
                 )],
                 None if set == want => vec![entry(Verdict::Correct, "")],
-                None => vec![entry(Verdict::Wrong, "")],
+                None => {
+                    let missing = want.difference(&set).count();
+                    let extra = set.difference(&want).count();
+                    let mut r = entry(
+                        Verdict::Wrong,
+                        format!(
+                            "{missing} joint variable(s) of the set missing, {extra} given that do not belong"
+                        ),
+                    );
+                    r.given = Some(if set.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        set.iter()
+                            .map(|i| format!("q{i}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    });
+                    vec![r]
+                }
             }
         }
     };
@@ -857,10 +886,7 @@ pub fn grade_parametrization(
     let mut parse_at = |what: String, t: &str| match parse(t) {
         Ok(e) => e,
         Err(e) => {
-            bad.push(format!(
-                "{what} did not parse at column {}: expected {}",
-                e.column, e.expected
-            ));
+            bad.push(format!("{what} {}", parse_feedback(&e)));
             Expr::zero()
         }
     };
@@ -883,10 +909,15 @@ pub fn grade_parametrization(
             vec![entry(Verdict::DidNotParse, bad.join("; "))],
         );
     }
-    let tau: Vec<Expr> = tau
+    // The key's u (validated with the key, so it parses; a key entry that does not is
+    // never graded against 0).
+    let Ok(tau) = tau
         .iter()
-        .map(|e| parse(&e.text).unwrap_or_else(|_| Expr::zero()))
-        .collect();
+        .map(|e| parse(&e.text))
+        .collect::<Result<Vec<Expr>, _>>()
+    else {
+        return wrong("the key entry u does not parse".to_owned());
+    };
     let lines = parametrization_faults(&tau, *p_min, &a, &y);
     if lines.is_empty() {
         return both(
@@ -1086,20 +1117,41 @@ pub fn grade_class(
             _ => f.to_owned(),
         }
     };
-    let mut stems: BTreeMap<String, usize> = BTreeMap::new();
-    for (f, _) in files {
-        *stems.entry(stem(f)).or_default() += 1;
-    }
+    let names: Vec<String> = files.iter().map(|(f, _)| f.clone()).collect();
+    let students = student_names(&names, stem);
     let submissions = files
         .iter()
-        .map(|(file, text)| {
-            let s = stem(file);
-            let student = if stems[&s] > 1 { file.clone() } else { s };
-            let outcome = text.clone().and_then(|text| {
-                read_answers(file, &text)
-                    .and_then(|a| grade(key, &a, file))
-                    .map_err(|e| e.to_string())
-            });
+        .zip(students)
+        .map(|((file, text), student)| Submission {
+            student,
+            file: file.clone(),
+            outcome: grade_text(key, file, text.clone()),
+        })
+        .collect();
+    class_report(key, submissions, skipped)
+}
+
+/// [`grade_class`] reading each file only when it is graded (`read` gives its contents
+/// or the one-line reason it could not be read): one answer file is in memory at a
+/// time, so a class of 3 000 files of 1 MB needs a few MB, not 3 GB.
+pub fn grade_class_with(
+    key: &Key,
+    names: &[String],
+    mut read: impl FnMut(&str) -> Result<String, String>,
+    skipped: Vec<String>,
+) -> ClassReport {
+    let stem = |f: &str| -> String {
+        match f.rsplit_once('.') {
+            Some((s, _)) if !s.is_empty() => s.to_owned(),
+            _ => f.to_owned(),
+        }
+    };
+    let students = student_names(names, stem);
+    let submissions = names
+        .iter()
+        .zip(students)
+        .map(|(file, student)| {
+            let outcome = grade_text(key, file, read(file));
             Submission {
                 student,
                 file: file.clone(),
@@ -1107,6 +1159,75 @@ pub fn grade_class(
             }
         })
         .collect();
+    class_report(key, submissions, skipped)
+}
+
+/// Longest answer kept, in characters, for the class statistics (the most common wrong
+/// answers): a longer one is cut (with `…`), so a class of huge answers stays small.
+const MAX_KEPT_ANSWER: usize = 200;
+
+fn grade_text(key: &Key, file: &str, text: Result<String, String>) -> Result<Report, String> {
+    let mut report = text.and_then(|text| {
+        read_answers(file, &text)
+            .and_then(|a| grade(key, &a, file))
+            .map_err(|e| e.to_string())
+    })?;
+    for slot in &mut report.slots {
+        for e in &mut slot.entries {
+            if let Some(g) = &mut e.given
+                && g.chars().count() > MAX_KEPT_ANSWER
+            {
+                *g = g.chars().take(MAX_KEPT_ANSWER).collect::<String>() + "…";
+            }
+        }
+    }
+    Ok(report)
+}
+
+/// The student of each file: its stem (`alice` for `alice.toml`), or its whole name
+/// when another file has the same stem, or when that name is some other file's student
+/// (`a.json` next to `a.toml` and `a.json.toml`): names are unique, so no feedback
+/// file is written twice.
+fn student_names(files: &[String], stem: impl Fn(&str) -> String) -> Vec<String> {
+    let mut names: Vec<String> = files.iter().map(|f| stem(f)).collect();
+    loop {
+        let mut count: BTreeMap<String, usize> = BTreeMap::new();
+        for n in &names {
+            *count.entry(feedback_file(n)).or_default() += 1;
+        }
+        let mut changed = false;
+        for (n, f) in names.iter_mut().zip(files) {
+            if count[&feedback_file(n)] > 1 && n != f {
+                *n = f.clone();
+                changed = true;
+            }
+        }
+        if !changed {
+            return names;
+        }
+    }
+}
+
+/// The feedback file of a student, `feedback-<student>.txt`, with the name cut to 120
+/// bytes and a hash of the whole name appended when longer (a file name has at most
+/// 255 bytes; a 250-character answer file must not fail the whole class).
+pub fn feedback_file(student: &str) -> String {
+    const KEEP: usize = 120;
+    if student.len() <= KEEP {
+        return format!("feedback-{student}.txt");
+    }
+    let mut cut = KEEP;
+    while !student.is_char_boundary(cut) {
+        cut -= 1;
+    }
+    // FNV-1a, 64 bits: deterministic across runs and platforms.
+    let hash = student.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    });
+    format!("feedback-{}-{hash:016x}.txt", &student[..cut])
+}
+
+fn class_report(key: &Key, submissions: Vec<Submission>, skipped: Vec<String>) -> ClassReport {
     ClassReport {
         seed: key.seed,
         slots: key
@@ -1119,15 +1240,17 @@ pub fn grade_class(
     }
 }
 
-/// A CSV field: quoted when it holds a comma, quote or line break; a leading `=`, `+`,
-/// `-`, `@` (a spreadsheet formula) is prefixed with `'`.
-fn csv_field(s: &str) -> String {
+/// A CSV field: quoted when it holds a comma, a semicolon or a tab (the separators of
+/// other spreadsheet locales: `x;=1+1;` read with `;` would start a formula), a quote
+/// or a line break; a leading `=`, `+`, `-`, `@` (a spreadsheet formula) is prefixed
+/// with `'`.
+pub fn csv_field(s: &str) -> String {
     let s = if s.starts_with(['=', '+', '-', '@', '\t', '\r']) {
         format!("'{s}")
     } else {
         s.to_owned()
     };
-    if s.contains([',', '"', '\n', '\r']) {
+    if s.contains([',', ';', '\t', '"', '\n', '\r']) {
         format!("\"{}\"", s.replace('"', "\"\""))
     } else {
         s
@@ -1357,7 +1480,7 @@ impl ClassReport {
             ("summary.md".to_owned(), self.summary_md()),
         ];
         for s in &self.submissions {
-            out.push((format!("feedback-{}.txt", s.student), self.feedback(s)));
+            out.push((feedback_file(&s.student), self.feedback(s)));
         }
         out
     }

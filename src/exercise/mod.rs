@@ -175,6 +175,13 @@ pub enum ExerciseError {
         #[source]
         source: crate::lagrange::DeriveError,
     },
+    /// A key entry that cannot be written out as it is (a formula that does not parse
+    /// back or evaluate, a number that is not finite): the key is refused, never
+    /// written with a default in its place.
+    #[error("answer key, slot {slot}: {detail}")]
+    Key { slot: String, detail: String },
+    #[error(transparent)]
+    Render(#[from] crate::page::RenderError),
 }
 
 /// A piece of an exercise text. Inline math is written `$...$` in the prose (valid in

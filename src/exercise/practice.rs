@@ -16,8 +16,7 @@
 use serde::Serialize;
 
 use super::grade::{self, SamplePoint};
-use super::{Exercise, Expected, KeySlot, Sheet};
-use crate::page::RenderError;
+use super::{Exercise, ExerciseError, Expected, KeySlot, Sheet};
 use crate::page::prose::escape_html;
 use crate::symbolic::parse;
 
@@ -58,8 +57,14 @@ pub struct PracticeSlot {
     pub answer: Option<String>,
 }
 
-/// The embedded data of one slot: the key evaluated at the grading points.
-pub fn slot_data(slot: &KeySlot) -> PracticeSlot {
+/// The embedded data of one slot: the key evaluated at the grading points. A key entry
+/// that does not parse, or does not evaluate to a finite value at a point, is an error
+/// (a page that cannot check it must not be built).
+pub fn slot_data(slot: &KeySlot) -> Result<PracticeSlot, ExerciseError> {
+    let key_error = |detail: String| ExerciseError::Key {
+        slot: slot.id.clone(),
+        detail,
+    };
     let mut d = PracticeSlot {
         id: slot.id.clone(),
         kind: "expr",
@@ -89,19 +94,25 @@ pub fn slot_data(slot: &KeySlot) -> PracticeSlot {
         }
         Expected::Number { value, .. } => {
             d.kind = "number";
+            if !value.is_finite() || !slot.tolerance.is_finite() {
+                return Err(key_error(format!(
+                    "the value {value} and tolerance {} must be finite",
+                    slot.tolerance
+                )));
+            }
             d.value = Some(*value);
-            return d;
+            return Ok(d);
         }
         Expected::Choice { value, options } => {
             d.kind = "choice";
             d.options = options.clone();
             d.answer = Some(value.clone());
-            return d;
+            return Ok(d);
         }
         Expected::Joints { text, .. } => {
             d.kind = "joints";
             d.answer = Some(text.clone());
-            return d;
+            return Ok(d);
         }
         // A parametrization (shape chosen by the student, any valid one correct) needs
         // the exact checker: no boxes, `dynbook grade` checks it.
@@ -109,17 +120,30 @@ pub fn slot_data(slot: &KeySlot) -> PracticeSlot {
             d.kind = "free";
             d.rows = 0;
             d.cols = 0;
-            return d;
+            return Ok(d);
         }
     };
     d.points = grade::sample_points(slot);
     for t in texts {
-        let key = parse(t).unwrap_or_else(|_| crate::symbolic::Expr::zero());
+        let key = parse(t)
+            .map_err(|e| key_error(format!("the key formula {t:?} does not parse: {e}")))?;
         let (mut vs, mut ss) = (Vec::new(), Vec::new());
         for sp in &d.points {
             let p = sp.point();
-            let v = key.eval(&p).unwrap_or(f64::NAN);
-            let mut scale = key.eval_magnitude(&p).unwrap_or(v.abs());
+            let evaluated = key.eval(&p).and_then(|v| Ok((v, key.eval_magnitude(&p)?)));
+            let (v, mut scale) = match evaluated {
+                Ok((v, s)) if v.is_finite() && s.is_finite() => (v, s),
+                Ok((v, _)) => {
+                    return Err(key_error(format!(
+                        "the key formula {t:?} is not finite ({v}) at a grading point"
+                    )));
+                }
+                Err(e) => {
+                    return Err(key_error(format!(
+                        "the key formula {t:?} does not evaluate at a grading point: {e}"
+                    )));
+                }
+            };
             if key.is_constant() {
                 // As in grade::numerically_equal.
                 scale = scale.max(1e-3);
@@ -131,17 +155,17 @@ pub fn slot_data(slot: &KeySlot) -> PracticeSlot {
         d.values.push(vs);
         d.scales.push(ss);
     }
-    d
+    Ok(d)
 }
 
 /// The grammar shown above the answer boxes.
 const GRAMMAR: &str = r#"<div class="dynbook-grammar">
-<p><b>How to type an answer</b> (the plain-text syntax of <code>dynbook expr</code>): <code>+ - * / ^</code> and parentheses; <code>sin(q1+q2)</code>, <code>cos(q2)^2</code> (angles are whole multiples of the joint angles plus a multiple of <code>pi/2</code>); <code>q2</code> for q<sub>2</sub>, <code>qd2</code> for q̇<sub>2</sub>; parameters as on the sheet: <code>m2</code>, <code>a1</code>, <code>g0</code>, <code>d_c1</code> for d<sub>c1</sub>, <code>I_c1yy</code> for I<sub>c1,yy</sub>; division only by numbers (<code>1/2*m1</code>); decimals are read exactly. Write <code>2*m1</code>, not <code>2m1</code>. A formula is checked at random points against the key; a number is accepted within 0.1 % of the key (give 4 significant digits). yes/no boxes take <code>yes</code> or <code>no</code>, joint sets <code>q2, q3</code> or <code>none</code>.</p>
+<p><b>How to type an answer</b> (the plain-text syntax of <code>dynbook expr</code>): <code>+ - * / ^</code> and parentheses; <code>sin(q1+q2)</code>, <code>cos(q2)^2</code> (angles are whole multiples of the joint angles plus a multiple of <code>pi/2</code>); <code>q2</code> for q<sub>2</sub>, <code>qd2</code> for q̇<sub>2</sub>; parameters as on the sheet: <code>m2</code>, <code>a1</code>, <code>g0</code>, <code>d_c1</code> for d<sub>c1</sub>, <code>I_c1yy</code> for I<sub>c1,yy</sub>; division only by numbers (<code>1/2*m1</code>); decimals are read exactly. Write <code>2*m1</code>, not <code>2m1</code>. A formula is checked at random points against the key; a number is accepted within 0.1 % of the key (give 4 significant digits). yes/no boxes take <code>yes</code> or <code>no</code>, joint sets <code>q2, q3</code> or <code>none</code>. The boxes are checked in your browser, without a server: the page source holds what they are compared with (the key's values at the check points, and the yes/no and joint-set answers themselves), so try before you look, as with the solution.</p>
 </div>
 "#;
 
 /// The HTML of the answer boxes of one slot (a single HTML block: no blank lines).
-fn slot_html(slot: &KeySlot, d: &PracticeSlot) -> String {
+fn slot_html(slot: &KeySlot, d: &PracticeSlot, block: usize) -> String {
     let id = escape_html(&slot.id);
     let mut uses: Vec<String> = Vec::new();
     for i in 1..=slot.dof {
@@ -152,7 +176,7 @@ fn slot_html(slot: &KeySlot, d: &PracticeSlot) -> String {
     }
     uses.extend(slot.symbols.iter().cloned());
     let mut out = format!(
-        "<div class=\"dynbook-slot\" data-slot=\"{id}\" data-verdict=\"missing\">\n<p><code>{id}</code>: {}",
+        "<div class=\"dynbook-slot\" data-practice=\"{block}\" data-slot=\"{id}\" data-verdict=\"missing\">\n<p><code>{id}</code>: {}",
         escape_html(&slot.prompt)
     );
     match d.kind {
@@ -165,10 +189,7 @@ fn slot_html(slot: &KeySlot, d: &PracticeSlot) -> String {
         ),
         "number" => out.push_str(&format!(
             " <small>(a number, within {} of the key: 4 significant digits)</small>",
-            escape_html(&crate::number::format(
-                slot.tolerance,
-                crate::number::Style::RoundTrip
-            ))
+            tolerance_label(slot.tolerance, d.value.unwrap_or(0.0))
         )),
         _ => {}
     }
@@ -190,10 +211,31 @@ fn slot_html(slot: &KeySlot, d: &PracticeSlot) -> String {
     out
 }
 
+/// The tolerance of a number slot as the reader sees it: relative to the key, rounded
+/// to one significant digit in percent ("0.1 %"), so that it does not give the key away
+/// (1e-3 × 1.433928125 printed in full is the key).
+pub fn tolerance_label(tol: f64, value: f64) -> String {
+    if value == 0.0 || !value.is_finite() || !tol.is_finite() {
+        return format!("{:.0e}", tol);
+    }
+    let percent = 100.0 * tol / value.abs();
+    let e = percent.log10().floor();
+    let rounded = (percent / 10f64.powf(e)).round() * 10f64.powf(e);
+    format!(
+        "{} %",
+        crate::number::format(rounded, crate::number::Style::RoundTrip)
+    )
+}
+
 /// Styles of the practice widgets (inline, so the page needs no theme change).
 const STYLE: &str = "<style>\n.dynbook-slot { margin: 0.8em 0; padding: 0.4em 0.8em; border-left: 4px solid #999; }\n.dynbook-slot[data-verdict=\"correct\"] { border-color: #2a2; }\n.dynbook-slot[data-verdict=\"wrong\"] { border-color: #c33; }\n.dynbook-slot[data-verdict=\"did-not-parse\"] { border-color: #c90; }\n.dynbook-grid input { font-family: monospace; min-width: 14em; }\n.dynbook-grid input.wrong { outline: 2px solid #c33; }\n.dynbook-grid input.did-not-parse { outline: 2px solid #c90; }\n.dynbook-grammar { font-size: 0.9em; border: 1px solid #ccc; padding: 0 0.8em; }\n</style>\n";
 
-fn exercise_md(e: &Exercise, n: usize, out: &mut String) -> Result<(), RenderError> {
+fn exercise_md(
+    e: &Exercise,
+    n: usize,
+    block: usize,
+    out: &mut String,
+) -> Result<(), ExerciseError> {
     out.push_str(&format!(
         "## Exercise {n}: {} [{}]\n\n",
         e.title,
@@ -202,7 +244,7 @@ fn exercise_md(e: &Exercise, n: usize, out: &mut String) -> Result<(), RenderErr
     out.push_str(&super::render::statement_markdown(e)?);
     out.push_str("\n\n");
     for s in &e.slots {
-        out.push_str(&slot_html(s, &slot_data(s)));
+        out.push_str(&slot_html(s, &slot_data(s)?, block));
         out.push('\n');
     }
     out.push_str("<details class=\"dynbook-solution\">\n<summary>Show solution</summary>\n\n");
@@ -215,22 +257,35 @@ fn exercise_md(e: &Exercise, n: usize, out: &mut String) -> Result<(), RenderErr
 /// each exercise's statement, answer boxes and solution toggle, the embedded data and
 /// the script tag (`root` is the relative path from the chapter to the book root, e.g.
 /// `../`).
-pub fn markdown(sheet: &Sheet, root: &str) -> Result<String, RenderError> {
+pub fn markdown(sheet: &Sheet, root: &str) -> Result<String, ExerciseError> {
+    markdown_numbered(sheet, root, 0)
+}
+
+/// [`markdown`] for the `block`-th practice directive of a chapter (0 for the first):
+/// its boxes and data carry `data-practice="block"` and the data element the id
+/// `dynbook-practice-data` (first) or `dynbook-practice-data-<block>`, so two sheets
+/// on one page never share an id (their slots are both called `e1-M`, ...).
+pub fn markdown_numbered(sheet: &Sheet, root: &str, block: usize) -> Result<String, ExerciseError> {
     let mut out = String::from(STYLE);
     out.push('\n');
     out.push_str(GRAMMAR);
     out.push('\n');
     for (k, e) in sheet.exercises.iter().enumerate() {
-        exercise_md(e, k + 1, &mut out)?;
+        exercise_md(e, k + 1, block, &mut out)?;
     }
-    let data: Vec<PracticeSlot> = sheet
+    let data = sheet
         .exercises
         .iter()
         .flat_map(|e| e.slots.iter().map(slot_data))
-        .collect();
+        .collect::<Result<Vec<PracticeSlot>, _>>()?;
+    let id = if block == 0 {
+        "dynbook-practice-data".to_owned()
+    } else {
+        format!("dynbook-practice-data-{block}")
+    };
     out.push_str(&format!(
-        "<script type=\"application/json\" id=\"dynbook-practice-data\">{}</script>\n",
-        json_for_script(&data)
+        "<script type=\"application/json\" class=\"dynbook-practice-data\" id=\"{id}\" data-practice=\"{block}\">{}</script>\n",
+        json_for_script(&data)?
     ));
     out.push_str(&format!(
         "<script src=\"{}{SCRIPT}\"></script>\n",
@@ -240,11 +295,15 @@ pub fn markdown(sheet: &Sheet, root: &str) -> Result<String, RenderError> {
 }
 
 /// JSON safe inside a `<script>` element: `<`, `>` and `&` as `\u` escapes (so no
-/// `</script>` can end it); NaN (a key entry that does not evaluate) as null.
-fn json_for_script<T: Serialize>(v: &T) -> String {
-    serde_json::to_string(v)
-        .unwrap_or_else(|_| "[]".into())
+/// `</script>` can end it). [`slot_data`] refuses non-finite numbers, so none reaches
+/// the JSON as null.
+fn json_for_script<T: Serialize>(v: &T) -> Result<String, ExerciseError> {
+    Ok(serde_json::to_string(v)
+        .map_err(|e| ExerciseError::Key {
+            slot: "practice page data".to_owned(),
+            detail: format!("cannot be written as JSON: {e}"),
+        })?
         .replace('<', "\\u003c")
         .replace('>', "\\u003e")
-        .replace('&', "\\u0026")
+        .replace('&', "\\u0026"))
 }

@@ -3,7 +3,7 @@
 
 use serde::Serialize;
 
-use super::{Block, Exercise, Expected, KeySlot, Sheet};
+use super::{Block, Exercise, ExerciseError, Expected, KeySlot, Sheet};
 use crate::number::{Style, format};
 use crate::page::{self, Display, Format, Page, Prose, RenderError};
 use crate::symbolic::Expr;
@@ -191,11 +191,31 @@ fn blocks_markdown(e: &Exercise, blocks: &[Block]) -> Result<String, RenderError
 }
 
 /// The key as pretty JSON (deterministic: the slots in sheet order, fields in
-/// declaration order).
-pub fn key_json(sheet: &Sheet) -> String {
-    let mut s = serde_json::to_string_pretty(&sheet.key()).unwrap_or_default();
+/// declaration order). A tolerance or number that is not finite (JSON would write it as
+/// `null`) or a failure to serialise is an error: no key is better than a wrong one.
+pub fn key_json(sheet: &Sheet) -> Result<String, ExerciseError> {
+    let key = sheet.key();
+    for slot in &key.slots {
+        let value = match slot.expected {
+            Expected::Number { value, .. } => value,
+            _ => 0.0,
+        };
+        if !slot.tolerance.is_finite() || !value.is_finite() {
+            return Err(ExerciseError::Key {
+                slot: slot.id.clone(),
+                detail: format!(
+                    "the value {value} and tolerance {} must be finite",
+                    slot.tolerance
+                ),
+            });
+        }
+    }
+    let mut s = serde_json::to_string_pretty(&key).map_err(|e| ExerciseError::Key {
+        slot: "key.json".to_owned(),
+        detail: format!("cannot be written as JSON: {e}"),
+    })?;
     s.push('\n');
-    s
+    Ok(s)
 }
 
 /// XML character escaping for text and attribute values (control characters, which

@@ -225,7 +225,7 @@ impl Catalog {
         }
         let mut items = BTreeMap::new();
         for path in paths {
-            let text = std::fs::read_to_string(&path).map_err(|source| HomeworkError::Io {
+            let text = crate::fsutil::read_text(&path).map_err(|source| HomeworkError::Io {
                 path: path.clone(),
                 source,
             })?;

@@ -96,6 +96,10 @@ pub struct SymbolicRobot {
     pub damping: Vec<Option<Expr>>,
     /// A tip force: application point in the last link's frame and force in the base frame.
     pub tip: Option<(Vector3<Expr>, Vector3<Expr>)>,
+    /// The gravity vector as the file writes it (its symbols kept even in a numeric
+    /// derivation), for the page's setup; resolved here so that a failure is an error of
+    /// the derivation, never a 0 on the page.
+    pub gravity_written: Vector3<Expr>,
 }
 
 /// The blocks of consecutive revolute joints with parallel axes (a planar sub-chain):
@@ -255,6 +259,12 @@ pub fn symbolic_robot_in(
         res.scalar("gravity", &model.gravity[1])?,
         res.scalar("gravity", &model.gravity[2])?,
     );
+    let written = Resolver::new(model, false);
+    let gravity_written = Vector3::new(
+        written.scalar("gravity", &model.gravity[0])?,
+        written.scalar("gravity", &model.gravity[1])?,
+        written.scalar("gravity", &model.gravity[2])?,
+    );
     let tip = match &model.tip {
         Some(t) => {
             let v = |what: &str, p: &[Param; 3]| -> Result<Vector3<Expr>, DeriveError> {
@@ -282,5 +292,6 @@ pub fn symbolic_robot_in(
         },
         damping,
         tip,
+        gravity_written,
     })
 }

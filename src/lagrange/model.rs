@@ -86,6 +86,8 @@ pub struct SymbolicData {
     pub tip_torque: Option<DVector<Expr>>,
     /// The tip force components, if any.
     pub tip_force: Option<Vector3<Expr>>,
+    /// The gravity vector as the robot file writes it ([`SymbolicRobot::gravity_written`]).
+    pub gravity_written: Vector3<Expr>,
 }
 
 /// ½ xᵀ A y for vectors of expressions.
@@ -326,6 +328,7 @@ pub fn symbolic_data_within(
         n_r,
         tip_torque,
         tip_force,
+        gravity_written: robot.gravity_written.clone(),
     })
 }
 

@@ -87,6 +87,16 @@ fn exact(key: L, what: &str, holds: bool, file: &str) -> Result<Check, DeriveErr
     }
 }
 
+/// The total time derivative of `e` (the entry `what` of the model), for a check: one
+/// that does not exist (an acceleration inside `e`) fails the check, never reads as 0.
+fn time_derivative(e: &Expr, what: &str, file: &str) -> Result<Expr, DeriveError> {
+    e.time_derivative().map_err(|err| DeriveError::CheckFailed {
+        file: file.to_owned(),
+        what: format!("the time derivative of {what}"),
+        detail: err.to_string(),
+    })
+}
+
 /// The checks [`exact_checks`] and then [`numeric_checks`] report for `d` when every
 /// one passes, in their order: what a page can be laid out for before the checks have
 /// run (`tests/suite/lagrange.rs` compares it with the verification of every robot).
@@ -198,8 +208,13 @@ pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveEr
         is_skew_symmetric(&n_mat),
         file,
     )?);
-    let time_dot =
-        d.m.map(|e| e.time_derivative().unwrap_or_else(|_| Expr::zero()));
+    let mut time_dot = DMatrix::from_element(n, n, Expr::zero());
+    for k in 0..n {
+        for j in 0..n {
+            time_dot[(k, j)] =
+                time_derivative(&d.m[(k, j)], &format!("m_{}{}", k + 1, j + 1), file)?;
+        }
+    }
     out.push(exact(
         L::MDot,
         "$\\dot M = \\sum_i \\frac{\\partial M}{\\partial q_i}\\dot q_i = \\frac{d}{dt} M(q)$",
@@ -246,9 +261,7 @@ pub fn exact_checks(d: &SymbolicData, file: &str) -> Result<Vec<Check>, DeriveEr
         file,
     )?);
     // Ė along the motion: d/dt(T + U) with the q̈ of the model left symbolic.
-    let e_dot = (&d.t + &d.u)
-        .time_derivative()
-        .unwrap_or_else(|_| Expr::zero());
+    let e_dot = time_derivative(&(&d.t + &d.u), "T + U", file)?;
     let qd_t = qd.transpose();
     let m_term = (&qd_t * &m_qdd)[(0, 0)].clone();
     let mdot_term = quadratic_form(&d.mdot, &qd) * Expr::ratio(1, 2);

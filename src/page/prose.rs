@@ -224,6 +224,9 @@ pub fn escape_markdown(s: &str) -> String {
             '&' => out.push_str("&amp;"),
             '<' => out.push_str("&lt;"),
             '>' => out.push_str("&gt;"),
+            // No link or image syntax from user text: `[x](javascript:...)` stays text.
+            '[' => out.push_str("\\["),
+            ']' => out.push_str("\\]"),
             c if c.is_control() && c != '\n' => out.push(' '),
             c => out.push(c),
         }

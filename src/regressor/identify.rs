@@ -66,16 +66,28 @@ pub fn read_samples(text: &str, file: &str, n: usize) -> Result<Samples, Identif
                     .to_owned(),
             });
         }
-        qd.iter()
-            .map(|v| {
-                (0..m)
-                    .map(|i| {
-                        let (a, b) = (i.saturating_sub(1), (i + 1).min(m - 1));
-                        (v[b] - v[a]) / (ts.t[b] - ts.t[a])
-                    })
-                    .collect()
-            })
-            .collect()
+        let mut qdd = Vec::with_capacity(n);
+        for (k, v) in qd.iter().enumerate() {
+            let mut col = Vec::with_capacity(m);
+            for i in 0..m {
+                let (a, b) = (i.saturating_sub(1), (i + 1).min(m - 1));
+                let x = (v[b] - v[a]) / (ts.t[b] - ts.t[a]);
+                if !x.is_finite() {
+                    return Err(IdentifyError::Data {
+                        file: file.to_owned(),
+                        rule: format!(
+                            "sample {} (t = {}): the central difference of qd{} is not finite (a time step too small for the values; give qdd columns)",
+                            i + 1,
+                            ts.t[i],
+                            k + 1
+                        ),
+                    });
+                }
+                col.push(x);
+            }
+            qdd.push(col);
+        }
+        qdd
     };
     let by_sample = |cols: &Vec<Vec<f64>>| -> Vec<Vec<f64>> {
         (0..m)
@@ -121,6 +133,16 @@ pub fn identify(
     let p = base.base.len();
     let m = samples.q.len();
     let rows = m * n;
+    let entries = rows.saturating_mul(p);
+    if entries > super::numeric::MAX_STACKED_ENTRIES {
+        return Err(IdentifyError::Data {
+            file: file.to_owned(),
+            rule: format!(
+                "{m} samples of {n} joints and {p} base parameters need a regressor of {entries} entries, above the limit of {} (use fewer samples)",
+                super::numeric::MAX_STACKED_ENTRIES
+            ),
+        });
+    }
     let mut a = DMatrix::zeros(rows, p);
     let mut b = DVector::zeros(rows);
     let mut data = Data::new(model);
@@ -136,6 +158,26 @@ pub fn identify(
         for k in 0..n {
             b[s * n + k] = samples.u[s][k];
         }
+    }
+    // Values too large for the dynamics (1e308 in a column) overflow to infinity or
+    // NaN; a least-squares solve on them would loop or give null estimates.
+    if let Some(row) =
+        (0..rows).find(|&r| !b[r].is_finite() || a.row(r).iter().any(|x| !x.is_finite()))
+    {
+        return Err(IdentifyError::Data {
+            file: file.to_owned(),
+            rule: format!(
+                "sample {} (joint {}): the regressor or the torque is not finite (values too large)",
+                row / n + 1,
+                row % n + 1
+            ),
+        });
+    }
+    if b.norm() > f64::MAX.sqrt() || (0..p).any(|j| a.column(j).norm() > f64::MAX.sqrt()) {
+        return Err(IdentifyError::Data {
+            file: file.to_owned(),
+            rule: "the torques or the regressor are too large to be solved in floating point (above 1e154)".to_owned(),
+        });
     }
     if b.amax() == 0.0 {
         return Err(IdentifyError::Data {
@@ -179,11 +221,25 @@ pub fn identify(
         .ok_or_else(|| unexcited(p.saturating_sub(1)))?;
     let beta: Vec<f64> = (0..p).map(|j| x[j] / scale[j]).collect();
     let residual = qtb.rows(p, rows - p).norm();
-    Ok(Estimate {
+    let est = Estimate {
         beta,
         condition: smax / smin,
         residual_rms: residual / (rows.max(1) as f64).sqrt(),
         relative_residual: residual / b.norm().max(f64::MIN_POSITIVE),
         samples: m,
-    })
+    };
+    // Never a null in the JSON: an estimate that overflowed is an error.
+    if !(est.beta.iter().all(|x| x.is_finite())
+        && est.condition.is_finite()
+        && est.residual_rms.is_finite()
+        && est.relative_residual.is_finite())
+    {
+        return Err(IdentifyError::Data {
+            file: file.to_owned(),
+            rule:
+                "the least-squares estimate is not finite (values too large or too small to solve)"
+                    .to_owned(),
+        });
+    }
+    Ok(est)
 }

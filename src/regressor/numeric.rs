@@ -27,13 +27,31 @@ pub const STANDARD: [&str; 10] = [
 pub enum NumericError {
     #[error("{robot}: {what}")]
     Invalid { robot: String, what: String },
-    #[error("{robot}: check failed: {what}: relative error {rel:.3e} above {tol:.0e}")]
+    #[error("{robot}: check failed: {what}: relative error {rel:.3e} above {tol:.1e}")]
     CheckFailed {
         robot: String,
         what: String,
         rel: f64,
         tol: f64,
     },
+}
+
+impl NumericError {
+    /// The same error naming `file` (the robot file) instead of the model's name.
+    pub fn in_file(self, file: &str) -> NumericError {
+        match self {
+            NumericError::Invalid { what, .. } => NumericError::Invalid {
+                robot: file.to_owned(),
+                what,
+            },
+            NumericError::CheckFailed { what, rel, tol, .. } => NumericError::CheckFailed {
+                robot: file.to_owned(),
+                what,
+                rel,
+                tol,
+            },
+        }
+    }
 }
 
 /// The standard parameters of `model`: ten per link, then I_m n_r² of each joint with a
@@ -301,13 +319,18 @@ pub struct BaseParameters {
     pub base: Vec<usize>,
     /// Indices of the standard parameters that never enter the model (zero columns).
     pub absent: Vec<usize>,
-    /// The grouping relations: β_j = π_{base[j]} + Σ_d `relations[(j, d)]` π_{dependent[d]}.
+    /// The grouping relations: β_j = π_{base[j]} + Σ_d `relations[(j, d)]` π_{dependent[d]}
+    /// (coefficients below 1e-10 of the largest shown as 0; `beta` is computed with the
+    /// relations as solved).
     pub dependent: Vec<usize>,
     pub relations: DMatrix<f64>,
     /// The base parameter values β for the model.
     pub beta: Vec<f64>,
     /// The largest relative error of W_B β against RNEA at fresh random states.
     pub max_rel_err: f64,
+    /// The tolerance that error was checked against (from the elimination cut and the
+    /// condition of W_B, see [`base_parameters`]).
+    pub tolerance: f64,
 }
 
 impl BaseParameters {
@@ -372,10 +395,21 @@ pub fn random_state(rng: &mut impl Rng, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f6
 /// about 1e-15 relative, and a well-excited independent column is far above 1e-8).
 const RANK_TOL: f64 = 1e-8;
 
+/// Most entries of a stacked regressor (random states × joints × standard parameters in
+/// [`base_parameters`], samples × joints × base parameters in `identify`): 2·10⁷ f64,
+/// 160 MB, and a QR of at most a few seconds. The default 60 states of a 7-joint arm
+/// need 60 · 7 · 77 ≈ 3·10⁴.
+pub const MAX_STACKED_ENTRIES: usize = 20_000_000;
+
+/// The check of [`base_parameters`] allows CHECK_FACTOR × the largest relative residual
+/// of a column the elimination counted as dependent (see there).
+const CHECK_FACTOR: f64 = 100.0;
+
 /// The base parameters of `model` from `samples` random states (seeded by `seed`), checked
-/// at as many fresh states: W_B β must equal RNEA's M q̈ + c + g to 1e-12 relative to the
-/// scale Σ_j |W_Bj β_j| + |u| + |u(π⁰)| Σ_j |β_j| (both sides are sums of that many
-/// rounded products, and the columns carry the rounding of [`reference_torques`]).
+/// at as many fresh states: W_B β must equal RNEA's M q̈ + c + g relative to the scale
+/// Σ_j |W_Bj β_j| + Σ_i |W_i π_i| + |u|, within a tolerance that follows the elimination
+/// (the largest residual of a column counted as dependent, the condition of W_B) with a
+/// floor of 1e-12 per joint for the rounding of the recursions; see the comments inside.
 pub fn base_parameters(
     model: &NumericModel,
     samples: usize,
@@ -386,6 +420,15 @@ pub fn base_parameters(
     let names = standard_names(model);
     let pcount = names.len();
     let samples = samples.max(pcount.div_ceil(n.max(1)) * 2);
+    let entries = samples.saturating_mul(n).saturating_mul(pcount);
+    if entries > MAX_STACKED_ENTRIES {
+        return Err(NumericError::Invalid {
+            robot: model.name.clone(),
+            what: format!(
+                "{samples} random states of {n} joints and {pcount} standard parameters need a regressor of {entries} entries, above the limit of {MAX_STACKED_ENTRIES} (use fewer --states)"
+            ),
+        });
+    }
     let mut stacked = DMatrix::zeros(samples * n, pcount);
     let mut data = Data::new(model);
     for s in 0..samples {
@@ -398,6 +441,10 @@ pub fn base_parameters(
         .fold(0.0, f64::max);
     let mut basis: Vec<DVector<f64>> = Vec::new();
     let (mut base, mut dependent, mut absent) = (Vec::new(), Vec::new(), Vec::new());
+    // The largest relative distance (below RANK_TOL) of a column declared dependent to
+    // the span of the kept ones: what the regrouping leaves out, so the final check
+    // must allow it (an exactly dependent column leaves ~1e-15).
+    let mut cut: f64 = 0.0;
     for c in 0..pcount {
         let w = stacked.column(c).into_owned();
         let norm = w.norm();
@@ -417,13 +464,18 @@ pub fn base_parameters(
             basis.push(r / rn);
             base.push(c);
         } else {
+            cut = cut.max(rn / norm);
             dependent.push(c);
         }
     }
     let wb = stacked.select_columns(&base);
     let wd = stacked.select_columns(&dependent);
-    let relations = if dependent.is_empty() {
-        DMatrix::zeros(base.len(), 0)
+    // The relations as solved (for β) and with the rounding noise of exact zeros
+    // cleared (for the printed relations): clearing a tiny true coefficient (a product
+    // of millimetre offsets in a URDF) must not change β, or the check below would
+    // measure the clearing instead of the model.
+    let (raw, relations) = if dependent.is_empty() {
+        (DMatrix::zeros(base.len(), 0), DMatrix::zeros(base.len(), 0))
     } else {
         let svd = wb.clone().svd(true, true);
         let solve = |rhs: &DMatrix<f64>| {
@@ -437,13 +489,14 @@ pub fn base_parameters(
         let correction = solve(&(&wd - &wb * &k))?;
         k += correction;
         // Relations are exact small numbers; clear the rounding noise of exact zeros.
+        let raw = k.clone();
         let scale = k.amax().max(1.0);
         k.apply(|x| {
             if x.abs() < 1e-10 * scale {
                 *x = 0.0
             }
         });
-        k
+        (raw, k)
     };
     let standard = standard_parameters(model);
     let beta: Vec<f64> = (0..base.len())
@@ -452,7 +505,7 @@ pub fn base_parameters(
                 + dependent
                     .iter()
                     .enumerate()
-                    .map(|(d, &pd)| relations[(j, d)] * standard[pd])
+                    .map(|(d, &pd)| raw[(j, d)] * standard[pd])
                     .sum::<f64>()
         })
         .collect();
@@ -465,26 +518,73 @@ pub fn base_parameters(
         relations,
         beta,
         max_rel_err: 0.0,
+        tolerance: 0.0,
     };
-    // Verification at fresh states against RNEA of the model itself.
-    let tol = 1e-12;
+    // Verification at fresh states against RNEA of the model itself. The tolerance is
+    // the one the elimination used: a column counted as dependent may lie up to `cut`
+    // (≤ RANK_TOL) of its norm off the span of the kept ones, and its term π_d w_d is
+    // then carried by β with that relative error; the scale holds every standard term
+    // |w_i π_i| as well as the base terms and |u|. CHECK_FACTOR covers the gap between a
+    // column norm over the stacked states and one entry at a fresh state; 1e-12 is the
+    // floor for exactly dependent columns (both sides are sums of a few hundred rounded
+    // products, ~1e-14).
+    //
+    // The relations K solve W_B K = W_D by least squares, which loses cond(W_B) · ε
+    // (columns scaled to unit norm, so the units of the parameters do not count): a
+    // well-conditioned arm keeps the floor, a real one (xarm7: links from 0.1 to 2 kg,
+    // offsets of mm to 0.3 m) needs a little more.
+    let cond = {
+        let mut scaled = wb.clone();
+        for mut c in scaled.column_iter_mut() {
+            let norm = c.norm();
+            if norm > 0.0 {
+                c /= norm;
+            }
+        }
+        let sv = scaled.singular_values();
+        if sv.is_empty() {
+            1.0
+        } else {
+            sv.max() / sv.min()
+        }
+    };
+    //
+    // The floor is the rounding of the two recursions themselves, which the scale of
+    // the terms does not see: each of the N link transforms rounds quantities (spatial
+    // forces on long levers, the gravity of the links beyond) that can be far larger than
+    // the torque they project to, so it grows with N: 1e-12 per joint (xarm7 reaches
+    // 1.1e-12 on some seeds with exactly dependent columns and a condition of 5).
+    let rounding = CHECK_FACTOR * f64::EPSILON * cond;
+    let floor = 1e-12 * n.max(1) as f64;
+    let tol = (CHECK_FACTOR * cut)
+        .max(rounding)
+        .clamp(floor, CHECK_FACTOR * RANK_TOL);
     for _ in 0..samples.min(20) {
         let (q, qd, qdd) = random_state(&mut rng, n);
-        let yb = bp.regressor_with(model, &mut data, &q, &qd, &qdd);
+        let w = newton_euler_regressor(model, &mut data, &q, &qd, &qdd);
         let u = rnea(model, &mut data, &q, &qd, &qdd).clone();
         for k in 0..n {
             let terms: Vec<f64> = (0..bp.base.len())
-                .map(|j| yb[(k, j)] * bp.beta[j])
+                .map(|j| w[(k, bp.base[j])] * bp.beta[j])
                 .collect();
             let ya: f64 = terms.iter().sum();
-            let scale = terms.iter().map(|t| t.abs()).sum::<f64>() + u[k].abs() + f64::MIN_POSITIVE;
+            let standard_terms: f64 = (0..pcount)
+                .map(|i| (w[(k, i)] * bp.standard[i]).abs())
+                .sum();
+            let scale = terms.iter().map(|t| t.abs()).sum::<f64>()
+                + standard_terms
+                + u[k].abs()
+                + f64::MIN_POSITIVE;
             bp.max_rel_err = bp.max_rel_err.max((ya - u[k]).abs() / scale);
         }
     }
+    bp.tolerance = tol;
     if bp.max_rel_err > tol {
         return Err(NumericError::CheckFailed {
             robot: model.name.clone(),
-            what: "W_B beta = M qdd + c + g at random states".to_owned(),
+            what: format!(
+                "W_B beta = M qdd + c + g at random states (tolerance from the elimination cut {cut:.1e} and the condition {cond:.1e} of W_B)"
+            ),
             rel: bp.max_rel_err,
             tol,
         });

@@ -32,6 +32,12 @@ pub use shapes::inertia_tensor;
 /// larger is a typo, and 1e308 would overflow to NaN in the dynamics).
 pub const MAX_GRAVITY: f64 = 1000.0;
 
+/// Most joints (degrees of freedom) of a robot file, TOML or URDF: far above any arm of
+/// the course (7) or a humanoid's limb, and small enough that every numeric algorithm
+/// (the N³ Christoffel symbols, the 11 N-column regressor of `identify`) stays within a
+/// few megabytes.
+pub const MAX_DOF: usize = 64;
+
 /// Kind of a joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {
@@ -201,7 +207,7 @@ impl Model {
     pub fn load_with(path: impl AsRef<Path>, options: &LoadOptions) -> Result<Model, ModelError> {
         let path = path.as_ref();
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io {
+        let text = crate::fsutil::read_text(path).map_err(|e| ModelError::Io {
             file: file.clone(),
             message: e.to_string(),
         })?;

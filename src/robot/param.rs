@@ -54,6 +54,12 @@ impl Param {
             return Ok(p);
         }
         if looks_numeric(t) {
+            if t.len() > MAX_NUMBER_CHARS {
+                return Err(format!(
+                    "a number of {} characters, more than the {MAX_NUMBER_CHARS} a robot parameter may have (17 significant digits are all an f64 holds)",
+                    t.len()
+                ));
+            }
             return match t.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(Param::Number {
                     value: v,
@@ -124,6 +130,11 @@ impl fmt::Display for Param {
         }
     }
 }
+
+/// Longest decimal text of a number in a robot file: room for 17 significant digits,
+/// a sign, a point, leading zeros and an exponent. Every number becomes an exact
+/// rational in the derivation, so a 5 000-digit decimal would make it crawl.
+pub const MAX_NUMBER_CHARS: usize = 64;
 
 fn looks_numeric(t: &str) -> bool {
     let body = t.strip_prefix(['-', '+']).unwrap_or(t);

@@ -272,7 +272,7 @@ pub(crate) fn import(text: &str, file: &str, options: &LoadOptions) -> Result<Mo
                             file,
                             format!("link {cur}"),
                             format!(
-                                "the robot is a tree that branches here (into {}); choose the end of the chain with --tip LINK",
+                                "the robot is a tree that branches here (into {}); choose the end of the chain with --tip LINK (an option of eval, check, simulate, inverse, learn and identify)",
                                 names.join(", ")
                             ),
                         ));

@@ -9,6 +9,17 @@ use crate::rigid_body::validate_inertia;
 /// number in a file is reported when the file is loaded.
 pub(crate) fn validate_model(model: &Model) -> Result<(), ModelError> {
     let file = &model.source;
+    if model.joints.len() > super::MAX_DOF {
+        return Err(ModelError::invalid(
+            file,
+            "joints",
+            format!(
+                "{} joints, more than the {} a robot may have",
+                model.joints.len(),
+                super::MAX_DOF
+            ),
+        ));
+    }
     if model.joints.is_empty() {
         return Err(ModelError::invalid(
             file,

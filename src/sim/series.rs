@@ -5,6 +5,10 @@ use std::fmt::Write as _;
 
 use super::SimError;
 
+/// Most columns of a CSV read by [`TimeSeries::from_csv`]: a robot of
+/// [`crate::robot::MAX_DOF`] joints writes 4 per joint (q, q̇, q̈, u) and a few more.
+pub const MAX_CSV_COLUMNS: usize = 1000;
+
 /// A sampled signal `t ↦ (x_1, ..., x_W)`: strictly increasing finite times and finite
 /// values, stored row by row.
 #[derive(Debug, Clone, PartialEq)]
@@ -149,8 +153,18 @@ impl TimeSeries {
                 ),
             ));
         }
+        if names.len() > MAX_CSV_COLUMNS {
+            return Err(err(
+                1,
+                format!(
+                    "{} columns, more than the {MAX_CSV_COLUMNS} accepted",
+                    names.len()
+                ),
+            ));
+        }
+        let mut seen = std::collections::BTreeSet::new();
         for (j, name) in names.iter().enumerate() {
-            if name.is_empty() || names[..j].contains(name) {
+            if name.is_empty() || !seen.insert(name.as_str()) {
                 return Err(err(
                     1,
                     format!("column {} has an empty or repeated name '{name}'", j + 1),

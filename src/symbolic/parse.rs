@@ -23,7 +23,7 @@ use super::{Budget, Expr, PiMultiple, SymbolicError};
 
 /// A syntax error in an expression.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("expression {src:?} at column {column}: expected {expected}{}", found_suffix(.found))]
+#[error("expression {} at column {column}: expected {expected}{}", quoted_src(.src), found_suffix(.found))]
 pub struct ParseError {
     /// The whole source text.
     pub src: String,
@@ -33,6 +33,32 @@ pub struct ParseError {
     pub expected: String,
     /// What was found instead (`None` at the end of the input).
     pub found: Option<String>,
+}
+
+impl ParseError {
+    /// The expression is well formed but larger than the size [`Budget`] allows (a
+    /// term count, an exponent or a coefficient above its limit): not a syntax error.
+    pub fn is_too_large(&self) -> bool {
+        self.expected == TOO_LARGE
+    }
+}
+
+/// The `expected` of a budget error ([`ParseError::is_too_large`]).
+const TOO_LARGE: &str = "a smaller expression";
+
+/// Longest source quoted in a parse error, in characters (a 65 536-digit literal gives
+/// a short error line, not a 65 KB one).
+const QUOTE_CHARS: usize = 120;
+
+/// The source as a quoted string (escapes shown), cut to [`QUOTE_CHARS`] characters.
+fn quoted_src(src: &str) -> String {
+    let n = src.chars().count();
+    if n <= QUOTE_CHARS {
+        format!("{src:?}")
+    } else {
+        let head: String = src.chars().take(QUOTE_CHARS).collect();
+        format!("{head:?}… ({n} characters)")
+    }
 }
 
 fn found_suffix(found: &Option<String>) -> String {
@@ -46,6 +72,10 @@ const MAX_EXPONENT: u32 = 64;
 const MAX_MULTIPLE: i64 = 64;
 const MAX_DEPTH: usize = 200;
 const MAX_DECIMAL_EXPONENT: i64 = 1000;
+/// Most digits of a decimal literal (integer and fraction part): 1000 digits are about
+/// 3 300 bits, within the default coefficient budget of 4 096 bits; longer literals are
+/// refused before any big-number arithmetic runs.
+pub(crate) const MAX_DECIMAL_DIGITS: usize = 1000;
 
 /// The exact value of `[+-]digits[.digits][e[+-]digits]`.
 pub(crate) fn decimal(s: &str) -> Option<BigRational> {
@@ -62,7 +92,11 @@ pub(crate) fn decimal(s: &str) -> Option<BigRational> {
         None => (mant, ""),
     };
     let digits = |t: &str| t.bytes().all(|b| b.is_ascii_digit());
-    if int.len() + frac.len() == 0 || !digits(int) || !digits(frac) {
+    if int.len() + frac.len() == 0
+        || int.len() + frac.len() > MAX_DECIMAL_DIGITS
+        || !digits(int)
+        || !digits(frac)
+    {
         return None;
     }
     let mut e: i64 = -(frac.len() as i64);
@@ -214,8 +248,16 @@ fn lex(src: &str) -> Result<Vec<(Tok, usize)>, ParseError> {
                 None => {
                     return Err(err(
                         col,
-                        "a number with a decimal exponent of at most 1000",
-                        Some(format!("'{text}'")),
+                        "a number of at most 1000 digits with a decimal exponent of at most 1000",
+                        Some(if text.chars().count() > 40 {
+                            format!(
+                                "'{}…' ({} characters)",
+                                text.chars().take(20).collect::<String>(),
+                                text.chars().count()
+                            )
+                        } else {
+                            format!("'{text}'")
+                        }),
                     ));
                 }
             }
@@ -320,7 +362,7 @@ impl Parser<'_> {
 
     /// A budget error at `column`.
     fn too_big(&self, column: usize, e: SymbolicError) -> ParseError {
-        self.error_at(column, "a smaller expression", Some(e.to_string()))
+        self.error_at(column, TOO_LARGE, Some(e.to_string()))
     }
 
     fn expr(&mut self) -> Result<Expr, ParseError> {

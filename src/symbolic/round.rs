@@ -101,7 +101,11 @@ pub(super) fn decimal(r: &BigRational) -> Option<String> {
     // n / (2^a 5^b) = n 2^(k-a) 5^(k-b) / 10^k with k = max(a, b).
     let k = a.max(b);
     let scaled = r.numer().abs() * num_traits::pow(two, k - a) * num_traits::pow(five, k - b);
-    let digits = format!("{scaled:0>width$}", width = k + 1);
+    // Zero-padded to k + 1 digits by hand: `format!` widths stop at 65 535.
+    let mut digits = scaled.to_string();
+    if digits.len() < k + 1 {
+        digits.insert_str(0, &"0".repeat(k + 1 - digits.len()));
+    }
     let sign = if r.is_negative() { "-" } else { "" };
     if k == 0 {
         return Some(format!("{sign}{digits}"));

@@ -73,7 +73,7 @@ fn key_answer(slot: &KeySlot) -> toml::Value {
 fn write_key(dir: &Path, seed: u64) -> (Key, std::path::PathBuf) {
     let sheet = generate(seed, 9, &[]).unwrap();
     let path = dir.join("key.json");
-    std::fs::write(&path, render::key_json(&sheet)).unwrap();
+    std::fs::write(&path, render::key_json(&sheet).unwrap()).unwrap();
     (sheet.key(), path)
 }
 

@@ -23,7 +23,7 @@ fn files(sheet: &Sheet) -> Vec<String> {
         render::latex(sheet, false).unwrap(),
         render::markdown(sheet, true).unwrap(),
         render::latex(sheet, true).unwrap(),
-        render::key_json(sheet),
+        render::key_json(sheet).unwrap(),
         render::moodle_xml(sheet).unwrap(),
     ]
 }
@@ -34,7 +34,7 @@ fn same_seed_same_files_and_distinct_seeds_distinct_variants() {
     let b = generate(11, 9, &[]).unwrap();
     assert_eq!(files(&a), files(&b));
     let c = generate(12, 9, &[]).unwrap();
-    assert_ne!(render::key_json(&a), render::key_json(&c));
+    assert_ne!(render::key_json(&a).unwrap(), render::key_json(&c).unwrap());
     // Every exercise of a different seed differs from its counterpart.
     let differs = a
         .exercises

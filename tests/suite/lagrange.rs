@@ -240,6 +240,31 @@ fn a_corrupted_step_is_caught() {
     assert!(verify::numeric_checks(&model, &bad, false, 3, 7).is_err());
 }
 
+/// A time derivative that does not exist fails its check instead of reading as 0: the
+/// pendulum's M is constant (Ṁ = 0), so an m_11 carrying an acceleration q̈_1 (with T
+/// changed to match, so the earlier checks still hold) passed the Ṁ check when the failed
+/// derivative was taken as 0.
+#[test]
+fn a_failed_time_derivative_fails_the_check() {
+    let model = load("pendulum.toml");
+    let good = derive(&model, DeriveOptions::default()).unwrap().data;
+    assert!(good.mdot[(0, 0)].is_zero());
+    let mut bad = good.clone();
+    let extra = Expr::qdd(1) * Expr::param("m");
+    bad.m[(0, 0)] = &bad.m[(0, 0)] + &extra;
+    let dt = Expr::ratio(1, 2) * Expr::qd(1).pow(2) * extra;
+    bad.links[0].kinetic = &bad.links[0].kinetic + &dt;
+    bad.t = &bad.t + &dt;
+    let err = verify::exact_checks(&bad, "pendulum.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("pendulum.toml: check failed: the time derivative of m_11"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
+}
+
 /// The Euler–Lagrange, vector-format, energy and S' energy steps are each caught by their
 /// own check when their formula is wrong.
 #[test]

@@ -177,9 +177,14 @@ fn long_chain(n: usize) -> String {
 fn joint_counts_and_trajectories_are_bounded() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path().join("long.toml");
+    // Above the robot files' bound (issue 29): refused when the file is read.
     std::fs::write(&p, long_chain(1000)).unwrap();
     let path = p.to_str().unwrap();
-    assert_one_line_error(&["check", path], "--max-joints");
+    assert_one_line_error(&["check", path], "more than the 64 a robot may have");
+    assert_one_line_error(&["derive", path], "more than the 64 a robot may have");
+    // Within it, each command's own joint limit.
+    std::fs::write(&p, long_chain(20)).unwrap();
+    assert_one_line_error(&["check", path, "--max-joints", "10"], "--max-joints");
     assert_one_line_error(&["derive", path], "--max-joints");
     assert_one_line_error(
         &["derive", "robots/pendulum.toml", "--max-joints", "0"],

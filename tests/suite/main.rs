@@ -30,6 +30,7 @@ mod practice;
 mod properties_measures;
 mod recipes;
 mod regressor;
+mod reliability;
 mod rigid_body;
 mod robot_model;
 mod simulation;

@@ -445,7 +445,7 @@ fn the_page_holds_values_at_the_grading_points_not_the_key_formula() {
     let sheet = generate(31, 1, &[Kind::InertiaMatrix]).unwrap();
     let key = sheet.key();
     let slot = &key.slots[0];
-    let d = dynbook::exercise::practice::slot_data(slot);
+    let d = dynbook::exercise::practice::slot_data(slot).unwrap();
     assert_eq!(d.points, grade::sample_points(slot));
     assert_eq!(d.points.len(), grade::GRADE_POINTS);
     // Second computation: the values are M(q) from CRBA of the robot with the point's
@@ -483,4 +483,47 @@ fn the_page_holds_values_at_the_grading_points_not_the_key_formula() {
             e.text
         );
     }
+}
+
+/// A key formula that does not parse, or does not evaluate at a grading point, stops the
+/// page with an error naming the slot; it is never embedded as 0 (a page that would
+/// accept 0 as the answer).
+#[test]
+fn a_key_that_does_not_parse_or_evaluate_is_an_error() {
+    let mut sheet = generate(31, 1, &[Kind::InertiaMatrix]).unwrap();
+    assert!(dynbook::exercise::practice::markdown(&sheet, "../").is_ok());
+    let slot = &mut sheet.exercises[0].slots[0];
+    let id = slot.id.clone();
+    let Expected::Matrix { entries, .. } = &mut slot.expected else {
+        panic!("{id}: not a matrix slot")
+    };
+    entries[0][0].text = "m1 +* 2".to_owned();
+    let err = dynbook::exercise::practice::slot_data(slot)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains(&format!("slot {id}")) && err.contains("does not parse"),
+        "{err}"
+    );
+    let err = dynbook::exercise::practice::markdown(&sheet, "../").unwrap_err();
+    assert!(err.to_string().contains("does not parse"), "{err}");
+
+    // A number slot whose value is not finite (JSON would write null).
+    let mut sheet = generate(31, 1, &[Kind::NumericInstance]).unwrap();
+    let slot = sheet.exercises[0]
+        .slots
+        .iter_mut()
+        .find(|s| matches!(s.expected, Expected::Number { .. }))
+        .expect("a number slot");
+    let Expected::Number { value, .. } = &mut slot.expected else {
+        unreachable!()
+    };
+    *value = f64::NAN;
+    let err = dynbook::exercise::practice::slot_data(slot).unwrap_err();
+    assert!(err.to_string().contains("must be finite"), "{err}");
+    let err = dynbook::exercise::render::key_json(&sheet).unwrap_err();
+    assert!(
+        err.to_string().contains("must be finite") && err.to_string().lines().count() == 1,
+        "{err}"
+    );
 }

@@ -550,6 +550,91 @@ mod numeric_base_parameters {
         }
     }
 
+    /// A 7-joint arm with the proportions of a real one (xarm7-like: spatial, offsets
+    /// from millimetres to 0.35 m, links of 0.2 to 3 kg with inertias of 1e-4 to 1e-2
+    /// kg m², CoMs a few mm to 5 cm off the frame origin).
+    fn realistic_arm(seed: u64) -> NumericModel {
+        use rand::Rng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let h = std::f64::consts::FRAC_PI_2;
+        let joints: Vec<_> = (0..7)
+            .map(|i| {
+                let alpha = if i % 2 == 0 { -h } else { h };
+                let a = if rng.random_bool(0.5) {
+                    0.0
+                } else {
+                    rng.random_range(0.001..0.08)
+                };
+                let d = if i % 2 == 0 {
+                    rng.random_range(0.1..0.35)
+                } else {
+                    0.0
+                };
+                let mass = rng.random_range(0.2..3.0);
+                let com = [
+                    rng.random_range(-0.05..0.05),
+                    rng.random_range(-0.05..0.05),
+                    rng.random_range(-0.005..0.005),
+                ];
+                let sides = [
+                    rng.random_range(0.03..0.12),
+                    rng.random_range(0.03..0.12),
+                    rng.random_range(0.03..0.15),
+                ];
+                let euler = [
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-0.3..0.3),
+                ];
+                (false, [a, alpha, d, 0.0], mass, com, sides, euler, None)
+            })
+            .collect();
+        robot_strategies::build_model(&joints, false, [0.0, 0.0, -9.81])
+            .numeric(&Default::default())
+            .unwrap()
+    }
+
+    /// Real arms pass the check of the base parameters on every seed (xarm7 failed at
+    /// 1.03e-12 above a fixed 1e-12): its tolerance follows the elimination and the
+    /// condition of W_B, stays far below any wrong grouping, and a β off by 1e-4 of its
+    /// scale in one entry is still caught.
+    #[test]
+    fn realistic_seven_joint_arms_pass_on_every_seed() {
+        for arm in 1..=4 {
+            let model = realistic_arm(arm);
+            for seed in 1..=6 {
+                let bp = base_parameters(&model, 60, seed)
+                    .unwrap_or_else(|e| panic!("arm {arm}, seed {seed}: {e}"));
+                assert!(bp.max_rel_err <= bp.tolerance && bp.tolerance <= 1e-6);
+                // A wrong β: one entry off by 1e-4 of the largest, against RNEA.
+                let mut bad = bp.clone();
+                let scale = bad.beta.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let j = bad.beta.len() / 2;
+                bad.beta[j] += 1e-4 * scale;
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed + 100);
+                let mut data = Data::new(&model);
+                let mut worst: f64 = 0.0;
+                for _ in 0..10 {
+                    let (q, qd, qdd) = random_state(&mut rng, 7);
+                    let w = bad.regressor_with(&model, &mut data, &q, &qd, &qdd);
+                    let u = rnea(&model, &mut data, &q, &qd, &qdd).clone();
+                    for k in 0..7 {
+                        let terms: Vec<f64> = (0..bad.base.len())
+                            .map(|c| w[(k, c)] * bad.beta[c])
+                            .collect();
+                        let scale: f64 = terms.iter().map(|t| t.abs()).sum::<f64>() + u[k].abs();
+                        worst = worst.max((terms.iter().sum::<f64>() - u[k]).abs() / scale);
+                    }
+                }
+                assert!(
+                    worst > bp.tolerance,
+                    "arm {arm}, seed {seed}: a wrong beta passes ({worst:e} <= {:e})",
+                    bp.tolerance
+                );
+            }
+        }
+    }
+
     /// The planar 2R in a vertical plane with the full ten parameters per link: the
     /// classical base set (Khalil & Dombre, *Modeling, identification and control of
     /// robots*, the planar 2R example; Gautier 1990) has six members, ZZR1, MXR1, MY1, ZZ2,

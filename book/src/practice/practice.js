@@ -385,8 +385,13 @@
   // ---------------------------------------------------------------- the page
   var slots = {};
 
+  // Slots of every practice block of the page, by "block/slot id".
+  function slotKey(box) {
+    return (box.getAttribute("data-practice") || "0") + "/" + box.getAttribute("data-slot");
+  }
+
   function checkSlot(box) {
-    var slot = slots[box.getAttribute("data-slot")];
+    var slot = slots[slotKey(box)];
     var inputs = box.querySelectorAll("input");
     var preview = box.querySelector(".dynbook-preview"), verdict = box.querySelector(".dynbook-verdict");
     var results = [], anyEmpty = false, rows = [];
@@ -459,13 +464,19 @@
   }
 
   function init() {
-    var data = document.getElementById("dynbook-practice-data");
-    if (!data) return;
-    JSON.parse(data.textContent).forEach(function (s) { slots[s.id] = s; });
+    // Two practice directives in one chapter load this script twice: set up once.
+    if (window.dynbookPracticeReady) return;
+    window.dynbookPracticeReady = true;
+    var blocks = document.querySelectorAll("script.dynbook-practice-data");
+    if (!blocks.length) return;
+    for (var b = 0; b < blocks.length; b++) {
+      var block = blocks[b].getAttribute("data-practice") || "0";
+      JSON.parse(blocks[b].textContent).forEach(function (s) { slots[block + "/" + s.id] = s; });
+    }
     var boxes = document.querySelectorAll(".dynbook-slot");
     for (var j = 0; j < boxes.length; j++) {
       (function (box) {
-        if (!slots[box.getAttribute("data-slot")]) return;
+        if (!slots[slotKey(box)]) return;
         box.addEventListener("input", function () { checkSlot(box); });
       })(boxes[j]);
     }

@@ -78,7 +78,7 @@ mod tests {
         let md = render::markdown(&sheet, true).unwrap();
         assert!(md.contains("Kinetic energy of a point mass [demo]"), "{md}");
         let key = sheet.key();
-        let json = render::key_json(&sheet);
+        let json = render::key_json(&sheet).unwrap();
         assert!(json.contains("\"kind\": \"demo\""), "{json}");
         // The key itself scores full marks; a wrong number does not.
         let mut answers = BTreeMap::new();

@@ -92,12 +92,21 @@ impl ExerciseKind for Factorization {
             let mut data = Data::new(&nm);
             let c = verify::numeric(&nm, &mut data, Quantity::Coriolis, &q, &qdv);
             let mdot = verify::numeric(&nm, &mut data, Quantity::MDot, &q, &qdv);
-            let sn = s.map(|e| e.eval(&point).unwrap_or(f64::NAN));
-            let scale = 1.0
-                + s.iter()
-                    .map(|e| e.eval_magnitude(&point).unwrap_or(0.0))
-                    .fold(0.0, f64::max)
-                    * (1.0 + qdv.iter().map(|x| x.abs()).sum::<f64>());
+            // An entry that does not evaluate fails the verification (a NaN would pass
+            // every comparison below, and a magnitude of 0 would shrink the tolerance).
+            let eval_err = |e: crate::symbolic::SymbolicError| ctx.verification("S", e.to_string());
+            let mut sn = DMatrix::zeros(n, n);
+            let mut largest: f64 = 0.0;
+            for r in 0..n {
+                for c in 0..n {
+                    sn[(r, c)] = s[(r, c)].eval(&point).map_err(eval_err)?;
+                    largest = largest.max(s[(r, c)].eval_magnitude(&point).map_err(eval_err)?);
+                }
+            }
+            if !sn.iter().all(|x: &f64| x.is_finite()) {
+                return Err(ctx.verification("S", "an entry of S is not finite".to_owned()));
+            }
+            let scale = 1.0 + largest * (1.0 + qdv.iter().map(|x| x.abs()).sum::<f64>());
             let sq = &sn * DVector::from_column_slice(&qdv);
             worst = (0..n).fold(worst, |w, i| w.max((sq[i] - c[(i, 0)]).abs() / scale));
             if (0..n).any(|i| (sq[i] - c[(i, 0)]).abs() > verify::VERIFY_TOL * scale) {

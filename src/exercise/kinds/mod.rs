@@ -227,7 +227,10 @@ impl<'a> Ctx<'a> {
             for (c, e) in row.iter().enumerate() {
                 verify::roundtrip(&e.text, &m[(r, c)])
                     .map_err(|d| self.verification(&slot.id, d))?;
-                v.push(crate::symbolic::parse(&e.text).unwrap_or_else(|_| Expr::zero()));
+                v.push(
+                    crate::symbolic::parse(&e.text)
+                        .map_err(|err| self.verification(&slot.id, err.to_string()))?,
+                );
             }
             out.push(v);
         }
