@@ -68,7 +68,7 @@ fn bench_grading(c: &mut Criterion) {
 
     let tmp = tempfile::tempdir().unwrap();
     let key_path = tmp.path().join("key.json");
-    std::fs::write(&key_path, render::key_json(&sheet)).unwrap();
+    std::fs::write(&key_path, render::key_json(&sheet).unwrap()).unwrap();
     let dir = tmp.path().join("answers");
     std::fs::create_dir(&dir).unwrap();
     for (name, text) in &files {
