@@ -49,8 +49,8 @@ pub(super) fn setup(p: &mut Page, model: &Model, d: &SymbolicData, pr: &Printer)
         "The DH table: each revolute joint adds its variable to $\\theta_i$, each prismatic joint to $d_i$.",
     );
     p.step(
-        Display::equation("g", [pr.vec3(&d.gravity)]),
-        if d.gravity.iter().all(|g| g.is_zero()) {
+        Display::equation("g", [pr.vec3(&d.gravity_written)]),
+        if d.gravity_written.iter().all(|g| g.is_zero()) {
             "The robot moves in a horizontal plane (or gravity is ignored): the potential energy is constant."
         } else {
             "The gravity acceleration vector in the base frame."

@@ -36,6 +36,7 @@ mod properties_measures;
 mod recipes;
 mod recursive_coriolis;
 mod regressor;
+mod reliability;
 mod rigid_body;
 mod robot_model;
 mod simulation;
