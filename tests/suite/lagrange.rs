@@ -255,7 +255,7 @@ fn a_failed_time_derivative_fails_the_check() {
     let dt = Expr::ratio(1, 2) * Expr::qd(1).pow(2) * extra;
     bad.links[0].kinetic = &bad.links[0].kinetic + &dt;
     bad.t = &bad.t + &dt;
-    let err = verify::exact_checks(&bad, "pendulum.toml")
+    let err = verify::exact_checks(&bad, "pendulum.toml", &[])
         .unwrap_err()
         .to_string();
     assert!(
