@@ -513,6 +513,7 @@ fn build_in(
 
 /// q̈ = M⁻¹ (τ − c − g) as nodes: M = L Lᵀ (Cholesky, L lower triangular), then
 /// L y = τ − c − g and Lᵀ q̈ = y (Featherstone 2008 §6.1, unrolled).
+#[allow(clippy::needless_range_loop)] // the index formulas of the factorization
 fn forward_dynamics(dag: &mut Dag, m: &DMatrix<NodeId>, c: &[NodeId], g: &[NodeId]) -> Vec<NodeId> {
     let n = c.len();
     let mut l = vec![vec![0usize; n]; n];
@@ -656,7 +657,7 @@ pub fn verify(
                 let got = values[id];
                 let rel = (got - want).abs() / scale;
                 // NaN (a failed factorization, a zero scale) is a mismatch too.
-                if !(rel <= TOLERANCE) {
+                if rel.is_nan() || rel > TOLERANCE {
                     return Err(ExportError::Mismatch {
                         file: ex.source.clone(),
                         quantity: f.quantity,

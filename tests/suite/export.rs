@@ -192,7 +192,7 @@ fn compare(name: &str, lang: &str, c: &Case, printed: &str) -> Result<f64, Strin
             };
             let want = c.expected[s][k];
             let rel = (got[s * per + k] - want).abs() / c.scales[s][block];
-            if !(rel <= TOL) {
+            if rel.is_nan() || rel > TOL {
                 return Err(format!(
                     "{name} {lang}: state {s}, {} entry {k}: {} against {want} (relative {rel:.2e})",
                     ["M", "c", "g", "u", "fd"][block],
@@ -512,7 +512,8 @@ fn the_export_check_catches_one_wrong_term_in_each_quantity() {
     // A term of 1e-6 of the scale (kg m² for M, N m for c and g) is far above the
     // tolerance, far below what a reader would notice in the numbers.
     let small = Expr::ratio(1, 1_000_000);
-    let wrong: [(Quantity, Box<dyn Fn(&mut dynbook::lagrange::SymbolicData)>); 3] = [
+    type Tamper<'a> = Box<dyn Fn(&mut dynbook::lagrange::SymbolicData) + 'a>;
+    let wrong: [(Quantity, Tamper); 3] = [
         (
             Quantity::M,
             Box::new(|s| s.m[(1, 0)] += &small * Expr::cos_q(2)),
@@ -648,10 +649,10 @@ fn export_with_params_takes_them_as_an_argument_and_still_matches() {
     let mut m = format!("#include <stdio.h>\n#include \"{id}.h\"\n");
     m += &c_array("Q", &c.q);
     m += &format!("static const double P[] = {{{}}};\n", p.join(", "));
-    let _ = write!(
+    let _ = writeln!(
         m,
         "int main(void) {{ double M[4]; for (int s = 0; s < {STATES}; s++) {{ {id}_M(Q[s], P, M); \
-         for (int i = 0; i < 4; i++) printf(\"%.17g\\n\", M[i]); }} return 0; }}\n"
+         for (int i = 0; i < 4; i++) printf(\"%.17g\\n\", M[i]); }} return 0; }}"
     );
     std::fs::write(dir.path().join("main.c"), m).unwrap();
     let exe = dir.path().join("main");
