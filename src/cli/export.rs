@@ -64,7 +64,7 @@ impl From<LangArg> for Lang {
 ///
 /// Output: standard output by default (several files one after the other, each after a
 /// `==== file: NAME ====` comment). --out DIR/ (an existing directory or a path ending
-/// in /) writes the files there under their names; --out FILE writes one file (C: FILE.c
+/// in /, made if missing) writes the files there under their names; --out FILE writes one file (C: FILE.c
 /// and the header FILE.h next to it; MATLAB needs a directory). Files are written
 /// atomically, all or none.
 ///
@@ -72,7 +72,7 @@ impl From<LangArg> for Lang {
 ///   dynbook export robots/rr_planar.toml --lang python --out rr.py
 ///   dynbook export robots/puma560.toml --lang c --what M,c,g --out gen/
 ///     gcc -std=c99 -Wall -Wextra -Werror -O2 -c gen/puma560.c
-///   dynbook export robots/panda.toml --lang rust --what fd --out src/panda.rs
+///   dynbook export robots/panda.toml --lang rust --what fd --out panda.rs
 ///   dynbook export robots/rr_planar.toml --lang matlab --params --out matlab/
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
@@ -159,6 +159,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         None => print_all(lang, &files),
         Some(p) if super::is_stdout(p) => print_all(lang, &files),
         Some(p) if p.is_dir() || p.as_os_str().to_string_lossy().ends_with('/') => {
+            // A folder named with a final `/` that does not exist yet is made, as the
+            // help says; nothing is written when that fails.
+            if !p.is_dir() {
+                std::fs::create_dir_all(p)
+                    .with_context(|| format!("--out {}: cannot make the folder", p.display()))?;
+            }
             let named: Vec<(PathBuf, &File)> = files.iter().map(|f| (p.join(&f.name), f)).collect();
             write(&named)
         }

@@ -245,7 +245,7 @@ fn run(dir: &Path, command: &str, origin: &str) -> String {
 
 /// Lines a help may show in an example block without running them: other programs
 /// reading what the examples wrote.
-const OTHER_TOOLS: &[&str] = &["pdflatex "];
+const OTHER_TOOLS: &[&str] = &["pdflatex ", "gcc "];
 
 #[test]
 fn every_help_example_runs_as_written() {
