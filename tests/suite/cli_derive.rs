@@ -6,7 +6,8 @@ use std::process::{Command, Output};
 
 use crate::common::latex;
 
-const ROBOTS: &[&str] = &[
+/// The shipped robots that every format is rendered for (shared by the export suite).
+pub(crate) const ROBOTS: &[&str] = &[
     "pendulum",
     "pr",
     "rr_planar",
@@ -19,7 +20,7 @@ const ROBOTS: &[&str] = &[
     "panda",
 ];
 
-fn robot(name: &str) -> String {
+pub(crate) fn robot(name: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("robots")
         .join(format!("{name}.toml"))

@@ -4,7 +4,6 @@
 
 use std::collections::BTreeMap;
 use std::io::Write as _;
-use std::path::PathBuf;
 use std::process::{Command, Output, Stdio};
 
 use dynbook::dynamics::{self, Data};
@@ -12,13 +11,7 @@ use dynbook::robot::Model;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn robot(name: &str) -> String {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("robots")
-        .join(format!("{name}.toml"))
-        .display()
-        .to_string()
-}
+use crate::cli_derive::robot;
 
 fn dynbook(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dynbook"))

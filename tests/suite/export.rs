@@ -18,19 +18,7 @@ use dynbook::symbolic::Expr;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// The shipped robots (the list of `cli_derive.rs`).
-const ROBOTS: &[&str] = &[
-    "pendulum",
-    "pr",
-    "rr_planar",
-    "rrr_planar",
-    "rp_planar",
-    "anthropomorphic",
-    "scara",
-    "cylindrical",
-    "puma560",
-    "panda",
-];
+use crate::cli_derive::ROBOTS;
 
 /// Random states per robot, all evaluated by one run of the generated program.
 const STATES: usize = 6;
