@@ -13,6 +13,7 @@
 //! random points, rigid-body answers against exact Gauss quadrature of the defining
 //! integrals. A failed verification is an error, never a sheet.
 
+pub mod expected;
 mod generate;
 pub mod grade;
 pub mod kinds;
@@ -23,6 +24,7 @@ pub mod verify;
 
 use serde::{Deserialize, Serialize};
 
+pub use expected::{AnswerKind, Entry, Expected, NumericAnswer};
 pub use generate::generate;
 pub use grade::{GradeError, Report, SlotResult, grade};
 pub use kinds::ExerciseKind;
@@ -209,55 +211,6 @@ pub enum Block {
     Math(String),
     /// A table: header cells and rows, each cell prose with inline math.
     Table(Vec<String>, Vec<Vec<String>>),
-}
-
-/// The expected value of an answer slot.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "kebab-case")]
-pub enum Expected {
-    /// A symbolic expression (plain-text syntax of [`crate::symbolic::parse`]).
-    Expr { text: String, latex: String },
-    /// A matrix (a vector is a one-column matrix) of symbolic entries, row by row.
-    Matrix {
-        rows: usize,
-        cols: usize,
-        entries: Vec<Vec<Entry>>,
-    },
-    /// A number; `tolerance` of the slot is absolute.
-    Number {
-        value: f64,
-        text: String,
-        latex: String,
-    },
-    /// One of a few short answers (e.g. `yes` / `no`).
-    Choice { value: String, options: Vec<String> },
-    /// A set of joint variables, e.g. `q2, q3` (`none` for the empty set).
-    Joints { joints: Vec<u32>, text: String },
-    /// The coefficients `a` of a linear parametrization u = Y a (a column of any
-    /// length: the student chooses p). Graded together with the slot `regressor`
-    /// ([`Expected::Regressor`]); `entries` is the key's `a`.
-    Coefficients {
-        regressor: String,
-        entries: Vec<Entry>,
-    },
-    /// The regressor Y (N rows, any number of columns) of a linear parametrization
-    /// u = Y a, graded together with the slot `coefficients` ([`Expected::Coefficients`]):
-    /// any (Y, a) with Y a = `tau` exactly, Y in q, q̇, q̈ only, a in the parameters only,
-    /// `p` coefficients (the minimal number) and independent columns is correct
-    /// ([`grade::grade`]). `entries` is the key's Y.
-    Regressor {
-        coefficients: String,
-        tau: Vec<Entry>,
-        p: usize,
-        entries: Vec<Vec<Entry>>,
-    },
-}
-
-/// One entry of a matrix answer.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Entry {
-    pub text: String,
-    pub latex: String,
 }
 
 /// One answer slot of the key.

@@ -16,7 +16,7 @@
 use serde::Serialize;
 
 use super::grade::{self, SamplePoint};
-use super::{Exercise, ExerciseError, Expected, KeySlot, Sheet};
+use super::{AnswerKind, Exercise, ExerciseError, KeySlot, Sheet};
 use crate::page::prose::escape_html;
 use crate::symbolic::parse;
 
@@ -27,10 +27,10 @@ pub const SCRIPT: &str = "practice/practice.js";
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PracticeSlot {
     pub id: String,
-    /// `expr`, `matrix`, `number`, `choice`, `joints` or `free` (no boxes: a
-    /// parametrization, checked by `dynbook grade` only).
+    /// The type of the boxes ([`AnswerKind`]; `free` has none: a parametrization,
+    /// checked by `dynbook grade` only).
     #[serde(rename = "type")]
-    pub kind: &'static str,
+    pub kind: AnswerKind,
     pub rows: usize,
     pub cols: usize,
     /// Relative tolerance (symbolic slots) or absolute tolerance (numbers).
@@ -67,7 +67,7 @@ pub fn slot_data(slot: &KeySlot) -> Result<PracticeSlot, ExerciseError> {
     };
     let mut d = PracticeSlot {
         id: slot.id.clone(),
-        kind: "expr",
+        kind: slot.expected.kind(),
         rows: 1,
         cols: 1,
         tol: slot.tolerance,
@@ -80,48 +80,8 @@ pub fn slot_data(slot: &KeySlot) -> Result<PracticeSlot, ExerciseError> {
         options: Vec::new(),
         answer: None,
     };
-    let texts: Vec<&str> = match &slot.expected {
-        Expected::Expr { text, .. } => vec![text.as_str()],
-        Expected::Matrix {
-            rows,
-            cols,
-            entries,
-        } => {
-            d.kind = "matrix";
-            d.rows = *rows;
-            d.cols = *cols;
-            entries.iter().flatten().map(|e| e.text.as_str()).collect()
-        }
-        Expected::Number { value, .. } => {
-            d.kind = "number";
-            if !value.is_finite() || !slot.tolerance.is_finite() {
-                return Err(key_error(format!(
-                    "the value {value} and tolerance {} must be finite",
-                    slot.tolerance
-                )));
-            }
-            d.value = Some(*value);
-            return Ok(d);
-        }
-        Expected::Choice { value, options } => {
-            d.kind = "choice";
-            d.options = options.clone();
-            d.answer = Some(value.clone());
-            return Ok(d);
-        }
-        Expected::Joints { text, .. } => {
-            d.kind = "joints";
-            d.answer = Some(text.clone());
-            return Ok(d);
-        }
-        // A parametrization (shape chosen by the student, any valid one correct) needs
-        // the exact checker: no boxes, `dynbook grade` checks it.
-        Expected::Coefficients { .. } | Expected::Regressor { .. } => {
-            d.kind = "free";
-            d.rows = 0;
-            d.cols = 0;
-            return Ok(d);
-        }
+    let Some(texts) = slot.expected.practice_fill(slot, &mut d)? else {
+        return Ok(d);
     };
     d.points = grade::sample_points(slot);
     for t in texts {
@@ -180,18 +140,21 @@ fn slot_html(slot: &KeySlot, d: &PracticeSlot, block: usize) -> String {
         escape_html(&slot.prompt)
     );
     match d.kind {
-        "expr" | "matrix" if !uses.is_empty() => out.push_str(&format!(
+        AnswerKind::Expr | AnswerKind::Matrix if !uses.is_empty() => out.push_str(&format!(
             " <small>(may use {})</small>",
             escape_html(&uses.join(", "))
         )),
-        "free" => out.push_str(
+        AnswerKind::Free => out.push_str(
             " <small>(its shape is yours to choose and any valid answer is correct, so this page cannot check it: write it in an answer file for <code>dynbook grade</code>, or compare with the solution)</small>",
         ),
-        "number" => out.push_str(&format!(
+        AnswerKind::Number => out.push_str(&format!(
             " <small>(a number, within {} of the key: 4 significant digits)</small>",
             tolerance_label(slot.tolerance, d.value.unwrap_or(0.0))
         )),
-        _ => {}
+        AnswerKind::Expr
+        | AnswerKind::Matrix
+        | AnswerKind::Choice
+        | AnswerKind::Joints => {}
     }
     out.push_str("</p>\n<table class=\"dynbook-grid\">\n");
     for r in 0..d.rows {

@@ -3,10 +3,9 @@
 
 use serde::Serialize;
 
-use super::{Block, Exercise, ExerciseError, Expected, KeySlot, Sheet};
+use super::{Block, Exercise, ExerciseError, NumericAnswer, Sheet};
 use crate::number::{Style, format};
 use crate::page::{self, Display, Format, Page, Prose, RenderError};
-use crate::symbolic::Expr;
 
 /// An exercise block as a page block: dynbook's own prose, display math, a table.
 fn page_block(b: &Block) -> page::Block {
@@ -72,7 +71,7 @@ pub fn page(sheet: &Sheet, solutions: bool) -> Page {
             items: e
                 .slots
                 .iter()
-                .map(|s| Prose::trusted(&format!("`{}`: {}", s.id, key_md(&s.expected))))
+                .map(|s| Prose::trusted(&format!("`{}`: {}", s.id, s.expected.key_markdown())))
                 .collect(),
         });
         // The checks of this exercise, renumbered to be unique on the page.
@@ -100,53 +99,6 @@ pub fn markdown_fragment(sheet: &Sheet, solutions: bool) -> Result<String, Rende
     let mut p = page(sheet, solutions);
     p.statement = Prose::default();
     page::render(&p, Format::Md, false)
-}
-
-fn key_md(e: &Expected) -> String {
-    match e {
-        Expected::Expr { latex, .. } => format!("${latex}$"),
-        Expected::Matrix {
-            rows,
-            cols,
-            entries,
-        } => {
-            let matrix =
-                crate::page::tex::pmatrix(*rows, *cols, |r, c| entries[r][c].latex.clone());
-            // A matrix too wide for a list item (the item's indent and label take
-            // about 4 em) is given entry by entry, so the line can break between them.
-            if crate::page::layout::width_em(&matrix) <= crate::page::layout::LINE_EM - 4.0 {
-                format!("${matrix}$")
-            } else {
-                let mut parts = Vec::new();
-                for (r, row) in entries.iter().enumerate() {
-                    for (c, e) in row.iter().enumerate() {
-                        // Plain parentheses: TeX breaks an inline formula only at
-                        // its top level, and `\left( .. \right)` is one unbreakable box.
-                        let latex = e.latex.replace("\\left(", "(").replace("\\right)", ")");
-                        parts.push(format!("entry $({},{})$: ${latex}$", r + 1, c + 1));
-                    }
-                }
-                parts.join("; ")
-            }
-        }
-        Expected::Number { latex, text, .. } => {
-            if latex == text {
-                format!("${latex}$")
-            } else {
-                format!("${latex}$ (`{text}`)")
-            }
-        }
-        Expected::Choice { value, .. } => format!("**{value}**"),
-        Expected::Joints { text, .. } => format!("**{text}**"),
-        Expected::Coefficients { entries, .. } => format!(
-            "$a = {}$ (or any other valid minimal parametrization)",
-            crate::page::tex::pmatrix(entries.len(), 1, |r, _| entries[r].latex.clone())
-        ),
-        Expected::Regressor { entries, p, .. } => format!(
-            "$Y = {}$ (or any other valid minimal parametrization)",
-            crate::page::tex::pmatrix(entries.len(), *p, |r, c| entries[r][c].latex.clone())
-        ),
-    }
 }
 
 /// The sheet or the solutions as a standalone LaTeX document, through the same page
@@ -196,17 +148,17 @@ fn blocks_markdown(e: &Exercise, blocks: &[Block]) -> Result<String, RenderError
 pub fn key_json(sheet: &Sheet) -> Result<String, ExerciseError> {
     let key = sheet.key();
     for slot in &key.slots {
-        let value = match slot.expected {
-            Expected::Number { value, .. } => value,
-            _ => 0.0,
-        };
-        if !slot.tolerance.is_finite() || !value.is_finite() {
+        let value = slot.expected.number();
+        if !slot.tolerance.is_finite() || value.is_some_and(|v| !v.is_finite()) {
             return Err(ExerciseError::Key {
                 slot: slot.id.clone(),
-                detail: format!(
-                    "the value {value} and tolerance {} must be finite",
-                    slot.tolerance
-                ),
+                detail: match value {
+                    Some(v) => format!(
+                        "the value {v} and tolerance {} must be finite",
+                        slot.tolerance
+                    ),
+                    None => format!("the tolerance {} must be finite", slot.tolerance),
+                },
             });
         }
     }
@@ -237,65 +189,19 @@ struct MoodleQuestion {
 /// slot, with its absolute tolerance. The question text is the exercise statement
 /// (Markdown through pulldown-cmark: HTML with `\(..\)` math for Moodle's MathJax
 /// filter) followed by what the slot asks; every text is XML-escaped.
-/// The numeric answers of a slot as Moodle "numerical" questions: (id, prompt, value, key
-/// text, absolute tolerance). A number slot gives one; a matrix of numbers (the rigid-body
-/// kinds) one per entry, `ID-rc`, with the absolute tolerance the grader applies to that
-/// entry, `tol · max(|value|, 10⁻³)`; symbolic slots give none (so the kind
-/// `parametrization`, whose answer is symbolic and of free shape, is not exported).
-pub fn numeric_answers(s: &KeySlot) -> Vec<(String, String, f64, String, f64)> {
-    match &s.expected {
-        Expected::Number { value, text, .. } => {
-            vec![(
-                s.id.clone(),
-                s.prompt.clone(),
-                *value,
-                text.clone(),
-                s.tolerance,
-            )]
-        }
-        Expected::Matrix { entries, .. } => {
-            let values: Option<Vec<Vec<f64>>> = entries
-                .iter()
-                .map(|row| {
-                    row.iter()
-                        .map(|e| {
-                            crate::symbolic::parse(&e.text)
-                                .ok()
-                                .filter(Expr::is_constant)
-                                .and_then(|x| {
-                                    x.eval(&crate::symbolic::Point::new(&[], &[], &[])).ok()
-                                })
-                        })
-                        .collect()
-                })
-                .collect();
-            let Some(values) = values else {
-                return Vec::new();
-            };
-            let mut out = Vec::new();
-            for (r, row) in values.iter().enumerate() {
-                for (c, v) in row.iter().enumerate() {
-                    out.push((
-                        format!("{}-{}{}", s.id, r + 1, c + 1),
-                        format!("{}: entry ({}, {})", s.prompt, r + 1, c + 1),
-                        *v,
-                        entries[r][c].text.clone(),
-                        s.tolerance * v.abs().max(1e-3),
-                    ));
-                }
-            }
-            out
-        }
-        _ => Vec::new(),
-    }
-}
-
-pub fn moodle_xml(sheet: &Sheet) -> Result<String, RenderError> {
+pub fn moodle_xml(sheet: &Sheet) -> Result<String, ExerciseError> {
     let mut questions = Vec::new();
     for e in &sheet.exercises {
         let html = md_to_moodle_html(&statement_markdown(e)?);
         for s in &e.slots {
-            for (id, prompt, value, text, tolerance) in numeric_answers(s) {
+            for NumericAnswer {
+                id,
+                prompt,
+                value,
+                text,
+                tolerance,
+            } in s.expected.numeric_answers(s)?
+            {
                 let body = format!(
                     "{html}<p><b>{}</b>: {}</p>",
                     escape_xml(&id),
@@ -314,7 +220,7 @@ pub fn moodle_xml(sheet: &Sheet) -> Result<String, RenderError> {
     let mut ctx = tera::Context::new();
     ctx.insert("seed", &sheet.seed);
     ctx.insert("questions", &questions);
-    page::render::render_template("moodle.xml", &ctx)
+    Ok(page::render::render_template("moodle.xml", &ctx)?)
 }
 
 /// Markdown of a statement as HTML for Moodle, through pulldown-cmark with tables and

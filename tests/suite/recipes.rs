@@ -102,3 +102,105 @@ inertia = { shape = "point" }
     assert!(html.contains("The inertia matrix"));
     assert!(html.contains("<math"));
 }
+
+/// Recipe "add a quantity to the robot page", followed with public parts: the value
+/// (here the generalized momentum p = M(q) q̇ of the planar 2R, from the derived
+/// `SymbolicData`), its check (exactly against a second derivation, ∂T/∂q̇ of the
+/// Euler–Lagrange steps, and numerically against CRBA at random states), and its
+/// section (typed rows printed in the page's notation, a layout budget asked before
+/// printing, rendered to Markdown and LaTeX). A wrong formula (½ M q̇) fails the check.
+#[test]
+fn recipe_add_a_quantity_to_the_robot_page() {
+    use dynbook::dynamics::{self, Data, NumericModel};
+    use dynbook::lagrange::{DeriveOptions, derive};
+    use dynbook::page::{Display, Format, Page, Prose, layout, render};
+    use dynbook::robot::Model;
+    use dynbook::symbolic::{Expr, Point, Syntax};
+    use rand::{Rng, SeedableRng};
+
+    let model = Model::load("robots/rr_planar.toml").unwrap();
+    let d = derive(&model, DeriveOptions::default()).unwrap().data;
+    let n = d.n;
+    // 1. The value.
+    let momentum = |m_scale: &Expr| -> Vec<Expr> {
+        (0..n)
+            .map(|k| {
+                let mut p = Expr::zero();
+                for j in 0..n {
+                    p += &(&(m_scale * &d.m[(k, j)]) * &Expr::qd(j as u32 + 1));
+                }
+                p
+            })
+            .collect()
+    };
+    // 2. Its check: exact against ∂L/∂q̇_k, numeric against CRBA.
+    let check = |p: &[Expr]| -> Result<(), String> {
+        for (k, el) in d.euler_lagrange.iter().enumerate() {
+            if p[k] != el.dl_dqd {
+                return Err(format!("p_{} differs from dL/dqd_{}", k + 1, k + 1));
+            }
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(24);
+        let values: std::collections::BTreeMap<String, f64> = model
+            .symbols()
+            .into_iter()
+            .map(|s| (s, rng.random_range(0.2..1.5)))
+            .collect();
+        let nm = NumericModel::from_model(&model, &values).unwrap();
+        let mut data = Data::new(&nm);
+        for _ in 0..5 {
+            let q: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+            let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+            let mut point = Point::new(&q, &qd, &vec![0.0; n]);
+            for (k, v) in &values {
+                point = point.with_param(k, *v);
+            }
+            let m = dynamics::crba(&nm, &mut data, &q).clone();
+            for k in 0..n {
+                let want: f64 = (0..n).map(|j| m[(k, j)] * qd[j]).sum();
+                let got = p[k].eval(&point).unwrap();
+                // Sums of a few products of O(1) numbers: 1e-12 of the scale.
+                if (got - want).abs() > 1e-12 * (1.0 + want.abs()) {
+                    return Err(format!(
+                        "p_{} = {got} at a state where M q̇ gives {want}",
+                        k + 1
+                    ));
+                }
+            }
+        }
+        Ok(())
+    };
+    let p = momentum(&Expr::int(1));
+    check(&p).unwrap();
+    let half = Expr::ratio(1, 2);
+    assert!(
+        check(&momentum(&half)).is_err(),
+        "a wrong formula is caught"
+    );
+    // 3. Its section: typed rows in the page's notation, within a budget.
+    let nt = dynbook::robot_page::notation(&model, &d);
+    let printed: Vec<_> = p.iter().map(|e| e.printed(Syntax::Latex, &nt)).collect();
+    let bytes: usize = printed.iter().map(|x| x.text.len()).sum();
+    // The momentum is the first Euler–Lagrange expansion, ∂L/∂q̇: its budget.
+    assert!(
+        layout::short(layout::Budget::EulerLagrange, bytes),
+        "{bytes} bytes"
+    );
+    let mut page = Page::new("momentum", Prose::trusted("Momentum"), Prose::default());
+    page.section("The generalized momentum", None);
+    for (k, x) in printed.into_iter().enumerate() {
+        page.step(
+            Display::equation(format!("p_{}", k + 1), [x.into()]),
+            format!(
+                "The momentum of joint {}, $\\partial T / \\partial {}$.",
+                k + 1,
+                nt.qd(k + 1)
+            ),
+        );
+    }
+    for format in [Format::Md, Format::Tex] {
+        let text = render(&page, format, false).unwrap();
+        assert!(text.contains("p_1") && text.contains("p_2"), "{text}");
+        assert!(text.contains("\\dot q_2"), "{text}");
+    }
+}

@@ -402,7 +402,8 @@
       else if (slot.type === "expr" || slot.type === "matrix") res = checkEntry(slot, r * slot.cols + c, text);
       else if (slot.type === "number") res = checkNumber(slot, text);
       else if (slot.type === "choice") res = checkChoice(slot, text);
-      else res = checkJoints(slot, text);
+      else if (slot.type === "joints") res = checkJoints(slot, text);
+      else throw new Error("dynbook practice: unknown answer type " + slot.type);
       res.r = r; res.c = c;
       inp.className = res.v === "correct" || res.v === "missing" ? "" : res.v;
       results.push(res);
