@@ -117,10 +117,11 @@ pub fn text(s: &str) -> String {
 }
 
 /// What is printed instead of an expression of `terms` terms that is too long for a
-/// page.
+/// page. The flag is two `\texttt` groups: in one, the typewriter fonts of the PDF
+/// would set `--` as an en dash.
 pub fn too_long(terms: usize) -> String {
     format!(
-        "\\text{{(a polynomial of {terms} terms, too long to print: see }}\\texttt{{--format json}}\\text{{)}}"
+        "\\text{{(a polynomial of {terms} terms, too long to print: see }}\\texttt{{-}}\\texttt{{-format json}}\\text{{)}}"
     )
 }
 

@@ -80,9 +80,17 @@ pub(super) fn factorization(p: &mut Page, d: &SymbolicData, checks: &Checks, pr:
                 checks.at(Place::AltEnergy),
             );
         }
-        None => p.step(
-            Display::tex(format!("S = s_{{11}}(q,\\dot q) = c_1 / {}", pr.nt.qd(1))),
-            "With a single joint, $c = s\\,\\dot q$ determines $s$: the factorization is unique.",
-        ),
+        None => {
+            let (q, qd) = (pr.nt.q(1), pr.nt.qd(1));
+            let mut row = vec![Math::tex(format!(
+                "S = s_{{11}} = c_{{111}}\\,{qd} = \\frac12 \\frac{{\\partial m_{{11}}}}{{\\partial {q}}}\\,{qd}"
+            ))];
+            row.push(Math::eq());
+            row.push(pr.value(&d.s[(0, 0)]));
+            p.step(
+                Display::line(Row(row)),
+                "With a single joint, $c = s\\,\\dot q$ determines $s$: the factorization is unique, and it is the one Christoffel symbol times the velocity.",
+            );
+        }
     }
 }

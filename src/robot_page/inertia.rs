@@ -16,7 +16,11 @@ pub(super) fn inertia(p: &mut Page, d: &SymbolicData, checks: &Checks, pr: &Prin
         "The total kinetic energy.",
         checks.at(Place::KineticEnergy),
     );
-    let rotors = " (plus $I_m n_r^2$ on the diagonal for each rotor)";
+    let rotors = if d.rotor_kinetic.iter().any(|t| !t.is_zero()) {
+        " (plus $I_m n_r^2$ on the diagonal for each rotor)"
+    } else {
+        ""
+    };
     p.step_checked_by(
         Display::tex("T = \\frac12 \\dot q^T \\left(\\sum_{i=1}^N m_i J_{Li}^T(q) J_{Li}(q) + J_{Ai}^T(q)\\,{}^0R_i(q)\\,{}^iI_{ci}\\,{}^0R_i^T(q)\\,J_{Ai}(q)\\right)\\dot q"),
         format!("Substituting the velocities into König's formula for each link: the matrix in parentheses is $M(q)$, built from the Jacobians above{rotors}."),

@@ -23,7 +23,12 @@ pub(super) fn full_model(p: &mut Page, d: &SymbolicData, checks: &Checks, pr: &P
         match &d.n_r[k] {
             Some(nr) => {
                 row.extend(pr.factor(nr));
-                row.push(Math::tex(format!(" \\tau_{{m{i}}}")));
+                // One motor is the notes' τ_m; several are τ_{m1}, τ_{m2}, ...
+                if n == 1 {
+                    row.push(Math::tex(" \\tau_m"));
+                } else {
+                    row.push(Math::tex(format!(" \\tau_{{m{i}}}")));
+                }
             }
             None => row.push(Math::tex(format!("\\tau_{i}"))),
         }
@@ -102,7 +107,7 @@ pub(super) fn full_model(p: &mut Page, d: &SymbolicData, checks: &Checks, pr: &P
     if !nc_steps.is_empty() {
         p.step_checked_by(
             Display::aligned(nc_steps),
-            "The non-conservative forces: a motor torque $\\tau_m$ reaches the link multiplied by the reduction ratio $n_r$, viscous friction on the link side ($b_l$) and on the motor side ($b_m$, moved to the link side with the factor $n_r^2$) opposes the motion, and a force $F$ at the tip acts through the transpose of the tip Jacobian, $J^T F$.",
+            format!("The non-conservative forces: a motor torque {} reaches the link multiplied by the reduction ratio $n_r$, viscous friction on the link side ($b_l$) and on the motor side ($b_m$, moved to the link side with the factor $n_r^2$) opposes the motion, and a force $F$ at the tip acts through the transpose of the tip Jacobian, $J^T F$.", if n == 1 { "$\\tau_m$" } else { "$\\tau_{mi}$ of motor $i$" }),
             checks.at(Place::NonConservative),
         );
     }

@@ -4,7 +4,7 @@
 use super::Printer;
 use crate::lagrange::SymbolicData;
 use crate::page::{Display, Math, Page, Row};
-use crate::symbolic::{ExprMap, Notation};
+use crate::symbolic::{Expr, ExprMap, Notation, Symbol};
 
 /// A printer of the page's notation with joint 1 named `name`.
 fn named(pr: &Printer, name: &str) -> Printer {
@@ -15,14 +15,37 @@ fn named(pr: &Printer, name: &str) -> Printer {
     Printer::new(nt, ExprMap::new())
 }
 
+/// `(b_0, b_2)` with `b = b_0 + b_2 n^2`, neither depending on the gear ratio `n` (a
+/// parameter) and `b_2 ≠ 0`: the friction seen from the motor is then
+/// `b / n^2 = b_0 / n^2 + b_2`, as the notes write it. Checked exactly; `None` when `b`
+/// has another form.
+fn split_by_gear(b: &Expr, n: &Expr) -> Option<(Expr, Expr)> {
+    let name = match n.symbols().into_iter().collect::<Vec<_>>().as_slice() {
+        [Symbol::Param(s)] if *n == Expr::param(s) => s.clone(),
+        _ => return None,
+    };
+    let lo = b.subs(&name, &Expr::zero());
+    let hi = &b.diff_param(&name).diff_param(&name) * &Expr::ratio(1, 2);
+    let whole = &(&hi * &n.pow(2)) + &lo;
+    (!hi.is_zero()
+        && hi.diff_param(&name).is_zero()
+        && lo.diff_param(&name).is_zero()
+        && whole == *b)
+        .then_some((lo, hi))
+}
+
 pub(super) fn pendulum_forms(p: &mut Page, d: &SymbolicData, pr: &Printer) {
     // In the link angle θ, and with the angle written θ_m / n_r inside sines and
     // cosines (the values below depend on q through them only).
     let th = named(pr, "\\theta");
     let motor = named(pr, "\\frac{\\theta_m}{n_r}");
-    let inertia = th.factor(&d.m[(0, 0)]);
-    let b = d.damping[0].as_ref().map(|b| th.factor(b));
-    let tip = d.tip_torque.as_ref().map(|t| &t[0]);
+    let b_expr = d.damping[0].as_ref().filter(|b| !b.is_zero());
+    let b = b_expr.map(|b| th.factor(b));
+    let tip = d
+        .tip_torque
+        .as_ref()
+        .map(|t| &t[0])
+        .filter(|t| !t.is_zero());
     // The notes' intermediate results, read off the quantities derived above.
     p.step(
         Display::aligned(vec![
@@ -56,8 +79,8 @@ pub(super) fn pendulum_forms(p: &mut Page, d: &SymbolicData, pr: &Printer) {
         Display::tex("u = n_r\\,\\tau_m - b_l\\,\\dot\\theta - n_r\\, b_m\\,\\dot\\theta_m + J_x F_x, \\qquad \\dot\\theta_m = n_r\\dot\\theta"),
         "The non-conservative force on the link: the motor torque amplified by the reduction, friction on the link side, friction on the motor side brought through the gear (a torque $b_m\\dot\\theta_m$ at the motor is $n_r b_m\\dot\\theta_m = n_r^2 b_m\\dot\\theta$ at the link) and the tip force.",
     );
-    let mut row = inertia.clone();
-    row.push(Math::tex(" \\ddot\\theta + "));
+    // `I` is the inertia at the joint defined in the step above.
+    let mut row = vec![Math::tex("I \\ddot\\theta + ")];
     row.push(th.value(&d.g[0]));
     row.push(Math::eq());
     row.push(Math::tex("n_r \\tau_m"));
@@ -74,19 +97,28 @@ pub(super) fn pendulum_forms(p: &mut Page, d: &SymbolicData, pr: &Printer) {
         Display::line(Row(row)),
         "The model in $q = \\theta$, the link angle.",
     );
-    let mut row = vec![Math::tex("\\frac{")];
-    row.extend(inertia);
-    row.push(Math::tex(
-        "}{n_r^2}\\,\\ddot\\theta_m + \\frac{1}{n_r}\\left(",
-    ));
+    let mut row = vec![Math::tex(
+        "\\frac{I}{n_r^2}\\,\\ddot\\theta_m + \\frac{1}{n_r}\\left(",
+    )];
     row.push(motor.value(&d.g[0]));
     row.push(Math::tex("\\right)"));
     row.push(Math::eq());
     row.push(Math::tex("\\tau_m"));
-    if let Some(b) = &b {
-        row.push(Math::tex(" - \\frac{"));
-        row.extend(b.iter().cloned());
-        row.push(Math::tex("}{n_r^2}\\,\\dot\\theta_m"));
+    if let Some(b) = b_expr {
+        match d.n_r[0].as_ref().and_then(|n| split_by_gear(b, n)) {
+            Some((lo, hi)) => {
+                row.push(Math::tex(" - \\left(\\frac{"));
+                row.push(th.value(&lo));
+                row.push(Math::tex("}{n_r^2} + "));
+                row.push(th.value(&hi));
+                row.push(Math::tex("\\right)\\dot\\theta_m"));
+            }
+            None => {
+                row.push(Math::tex(" - \\frac{"));
+                row.push(th.value(b));
+                row.push(Math::tex("}{n_r^2}\\,\\dot\\theta_m"));
+            }
+        }
     }
     if let Some(t) = tip {
         row.push(Math::tex(" + \\frac{1}{n_r}\\left("));

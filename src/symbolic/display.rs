@@ -1020,7 +1020,16 @@ impl N {
             N::Prod(v) => {
                 let mut parts: Vec<String> = Vec::new();
                 let mut sign = "";
-                for (k, x) in v.iter().enumerate() {
+                let trig = |x: &N| match x {
+                    N::Atom(a) => super::print::is_trig_atom(a),
+                    N::Pow(b, _) => matches!(&**b, N::Atom(a) if super::print::is_trig_atom(a)),
+                    _ => false,
+                };
+                let mut order: Vec<(usize, &N)> = v.iter().enumerate().collect();
+                if syn.trig_last() {
+                    order.sort_by_key(|&(k, x)| k > 0 && trig(x));
+                }
+                for (k, x) in order {
                     match x {
                         N::Num(c) if k == 0 => {
                             if c.is_negative() {

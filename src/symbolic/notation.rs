@@ -182,6 +182,9 @@ impl<W: Writer> Writer for Noted<'_, W> {
     fn times(&self) -> &'static str {
         self.inner.times()
     }
+    fn trig_last(&self) -> bool {
+        self.inner.trig_last()
+    }
     fn fraction(&self, n: &str, d: &str) -> String {
         self.inner.fraction(n, d)
     }

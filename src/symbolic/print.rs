@@ -364,6 +364,12 @@ pub(super) trait Syntax {
     fn coefficients(&self) -> crate::number::Coefficients {
         crate::number::Coefficients::Exact
     }
+    /// Whether sines and cosines go after the other factors of a product: a named
+    /// angle prints `\cos \theta`, and `d \cos \theta \dot{\theta}` would read as
+    /// the cosine of θθ̇, so textbooks write `d \dot{\theta} \cos \theta`.
+    fn trig_last(&self) -> bool {
+        false
+    }
     /// Told that a coefficient was printed rounded.
     fn rounded(&self) {}
     /// Told that the text printed so far is dropped and printing starts again (a
@@ -485,6 +491,9 @@ impl NamedLatex<'_> {
 }
 
 impl Syntax for NamedLatex<'_> {
+    fn trig_last(&self) -> bool {
+        true
+    }
     fn atom(&self, a: &DAtom) -> String {
         match a {
             DAtom::Q(i) => match self.name(&[*i]) {
@@ -566,7 +575,16 @@ impl Syntax for Latex {
     }
 }
 
+/// Whether a factor is a sine or cosine (see [`Syntax::trig_last`]).
+pub(super) fn is_trig_atom(a: &DAtom) -> bool {
+    matches!(a, DAtom::Cos(_) | DAtom::Sin(_))
+}
+
 fn factors_str<S: Syntax>(syn: &S, fs: &[DFactor]) -> String {
+    let mut fs: Vec<&DFactor> = fs.iter().collect();
+    if syn.trig_last() {
+        fs.sort_by_key(|f| is_trig_atom(&f.atom));
+    }
     fs.iter()
         .map(|f| {
             let a = syn.atom(&f.atom);
