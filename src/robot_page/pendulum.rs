@@ -130,3 +130,31 @@ pub(super) fn pendulum_forms(p: &mut Page, d: &SymbolicData, pr: &Printer) {
         "Dividing by $n_r$ and substituting $\\theta = \\theta_m / n_r$ gives the model in $q = \\theta_m$, the motor angle: the link inertia is seen from the motor divided by $n_r^2$.",
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::split_by_gear;
+    use crate::symbolic::{Expr, parse};
+
+    /// b_l + b_m n_r² splits into (b_l, b_m); forms that are not b_0 + b_2 n_r² with
+    /// b_0, b_2 free of n_r are refused, so a wrong split is never printed.
+    #[test]
+    fn friction_splits_by_the_gear_ratio_only_when_exact() {
+        let n = Expr::param("n_r");
+        let b = parse("b_l + b_m*n_r^2").unwrap();
+        assert_eq!(
+            split_by_gear(&b, &n),
+            Some((Expr::param("b_l"), Expr::param("b_m")))
+        );
+        for other in [
+            "b_l + b_m*n_r^3",
+            "b_l*n_r + b_m*n_r^2",
+            "b_l",
+            "b_m*n_r^2*n_r",
+        ] {
+            let b = parse(other).unwrap();
+            assert_eq!(split_by_gear(&b, &n), None, "{other}");
+        }
+        assert_eq!(split_by_gear(&b, &Expr::int(50)), None);
+    }
+}

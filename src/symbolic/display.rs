@@ -1027,7 +1027,7 @@ impl N {
                 };
                 let mut order: Vec<(usize, &N)> = v.iter().enumerate().collect();
                 if syn.trig_last() {
-                    order.sort_by_key(|&(k, x)| k > 0 && trig(x));
+                    order.sort_by_key(|&(_, x)| trig(x));
                 }
                 for (k, x) in order {
                     match x {

@@ -520,12 +520,43 @@ fn the_pendulum_page_is_written_in_theta() {
     ] {
         assert!(md.contains(present), "{present} missing");
     }
-    // Named printing is a display pass: powers of a named cosine read cos² θ.
+    // Named printing is a display pass: powers of a named cosine read cos² θ, and a
+    // sine or cosine goes last (`\cos \theta \dot{\theta}` would read as cos(θθ̇)).
     let e = expr("cos(q1)^2*qd1");
     assert_eq!(
         e.to_latex_named(&[Some("\\theta".to_owned())]),
-        "\\cos^{2} \\theta \\dot{\\theta}"
+        "\\dot{\\theta} \\cos^{2} \\theta"
     );
+    for bad in ["\\theta \\dot", "\\theta \\ddot"] {
+        assert!(
+            !md.contains(bad),
+            "{bad}: an angle read into the next factor"
+        );
+    }
+    // The notes' forms: one motor torque τ_m, the motor-side friction b_l/n_r² + b_m,
+    // the inertia I; the single factorization is c_111 θ̇, never c_1 divided by θ̇.
+    assert!(!md.contains("\\tau_{m1}"), "one motor is τ_m");
+    assert!(md.contains("\\left(\\frac{b_l}{n_r^2} + b_m\\right)\\dot\\theta_m"));
+    assert!(md.contains("\\frac{I}{n_r^2}\\,\\ddot\\theta_m"));
+    assert!(md.contains("S = s_{11} = c_{111}") && !md.contains("c_1 /"));
+    // A numeric page without a tip force shows no zero term.
+    let numeric = dynbook::page::render(
+        &robot_page::page(
+            &model,
+            &derive(
+                &model,
+                DeriveOptions {
+                    numeric: true,
+                    ..Default::default()
+                },
+            )
+            .unwrap(),
+        ),
+        dynbook::page::Format::Md,
+        true,
+    )
+    .unwrap();
+    assert!(!numeric.contains("\\left(0\\right)") && !numeric.contains("+ 0\n"));
     // A file whose joints are labels (q1, q2) keeps q_i.
     assert_eq!(load("pr.toml").joint_variables(), vec![None, None]);
 }
