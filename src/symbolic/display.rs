@@ -1020,15 +1020,13 @@ impl N {
             N::Prod(v) => {
                 let mut parts: Vec<String> = Vec::new();
                 let mut sign = "";
-                let trig = |x: &N| match x {
-                    N::Atom(a) => super::print::is_trig_atom(a),
-                    N::Pow(b, _) => matches!(&**b, N::Atom(a) if super::print::is_trig_atom(a)),
+                let last = |x: &N| match x {
+                    N::Atom(a) => syn.goes_last(a),
+                    N::Pow(b, _) => matches!(&**b, N::Atom(a) if syn.goes_last(a)),
                     _ => false,
                 };
                 let mut order: Vec<(usize, &N)> = v.iter().enumerate().collect();
-                if syn.trig_last() {
-                    order.sort_by_key(|&(_, x)| trig(x));
-                }
+                order.sort_by_key(|&(_, x)| last(x));
                 for (k, x) in order {
                     match x {
                         N::Num(c) if k == 0 => {

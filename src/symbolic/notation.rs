@@ -182,8 +182,8 @@ impl<W: Writer> Writer for Noted<'_, W> {
     fn times(&self) -> &'static str {
         self.inner.times()
     }
-    fn trig_last(&self) -> bool {
-        self.inner.trig_last()
+    fn goes_last(&self, a: &DAtom) -> bool {
+        self.inner.goes_last(a)
     }
     fn fraction(&self, n: &str, d: &str) -> String {
         self.inner.fraction(n, d)

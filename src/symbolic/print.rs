@@ -364,10 +364,10 @@ pub(super) trait Syntax {
     fn coefficients(&self) -> crate::number::Coefficients {
         crate::number::Coefficients::Exact
     }
-    /// Whether sines and cosines go after the other factors of a product: a named
+    /// Whether the factor `a` goes after the other factors of a product: a named
     /// angle prints `\cos \theta`, and `d \cos \theta \dot{\theta}` would read as
     /// the cosine of θθ̇, so textbooks write `d \dot{\theta} \cos \theta`.
-    fn trig_last(&self) -> bool {
+    fn goes_last(&self, _a: &DAtom) -> bool {
         false
     }
     /// Told that a coefficient was printed rounded.
@@ -491,8 +491,8 @@ impl NamedLatex<'_> {
 }
 
 impl Syntax for NamedLatex<'_> {
-    fn trig_last(&self) -> bool {
-        true
+    fn goes_last(&self, a: &DAtom) -> bool {
+        matches!(a, DAtom::Cos(v) | DAtom::Sin(v) if self.name(v).is_some())
     }
     fn atom(&self, a: &DAtom) -> String {
         match a {
@@ -575,16 +575,9 @@ impl Syntax for Latex {
     }
 }
 
-/// Whether a factor is a sine or cosine (see [`Syntax::trig_last`]).
-pub(super) fn is_trig_atom(a: &DAtom) -> bool {
-    matches!(a, DAtom::Cos(_) | DAtom::Sin(_))
-}
-
 fn factors_str<S: Syntax>(syn: &S, fs: &[DFactor]) -> String {
     let mut fs: Vec<&DFactor> = fs.iter().collect();
-    if syn.trig_last() {
-        fs.sort_by_key(|f| is_trig_atom(&f.atom));
-    }
+    fs.sort_by_key(|f| syn.goes_last(&f.atom));
     fs.iter()
         .map(|f| {
             let a = syn.atom(&f.atom);
@@ -869,41 +862,12 @@ impl Expr {
             .text
     }
 
-    /// LaTeX with joint variables given their own names: `names[i]` (LaTeX, e.g.
-    /// `\theta`) replaces `q_{i+1}`, so `c_1` prints `\cos\theta`, `\dot q_1` prints
-    /// `\dot\theta`; joints without a name, and angle sums, print as in [`Expr::to_latex`].
-    pub fn to_latex_named(&self, names: &[Option<String>]) -> String {
-        let nt = super::Notation::exact().with_joints(names.to_vec());
-        self.printed(super::Syntax::Latex, &nt).text
-    }
-
     /// LaTeX in the course notes' notation: `c_2`, `s_{12}`, `m_2`, `d_{c2}`,
     /// `I_{c2,zz}`, `\dot q_2`, with angle sums recombined where that shortens the
     /// expression and terms collected by masses and inertias.
     pub fn to_latex(&self) -> String {
         self.printed(super::Syntax::Latex, &super::Notation::exact())
             .text
-    }
-
-    /// [`Expr::to_latex`], or `None` when that text is longer than `max_len` bytes,
-    /// found out without printing all of it; then no display form is checked either,
-    /// since none is printed (a page shows a placeholder for such a value).
-    pub fn to_latex_within(&self, max_len: usize) -> Option<String> {
-        let nt = super::Notation::exact().within(max_len);
-        self.print(super::Syntax::Latex, &nt).map(|p| p.text)
-    }
-
-    /// [`Expr::to_latex_named`], or `None` when that text is longer than `max_len`
-    /// bytes (see [`Expr::to_latex_within`]).
-    pub fn to_latex_named_within(
-        &self,
-        names: &[Option<String>],
-        max_len: usize,
-    ) -> Option<String> {
-        let nt = super::Notation::exact()
-            .with_joints(names.to_vec())
-            .within(max_len);
-        self.print(super::Syntax::Latex, &nt).map(|p| p.text)
     }
 }
 

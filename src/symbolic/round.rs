@@ -6,7 +6,6 @@ use num_rational::BigRational;
 use num_traits::{One, Signed, Zero};
 
 use super::Expr;
-use super::Notation;
 use super::coeff::Coeff;
 use super::print::Syntax;
 use crate::number::Coefficients;
@@ -164,41 +163,6 @@ pub(super) fn coeff_str<S: Syntax>(syn: &S, c: &Coeff) -> String {
             s
         }
         (Printed::Fraction(n, d), _) => syn.fraction(&n, &d),
-    }
-}
-
-impl Expr {
-    /// LaTeX as [`Expr::to_latex_named`] (joint `i + 1` written `names[i]` when given),
-    /// with the coefficients in the number style `style` of the page: [`Expr::print`].
-    pub fn to_latex_styled(&self, names: &[Option<String>], style: Coefficients) -> String {
-        let nt = Notation::exact()
-            .with_joints(names.to_vec())
-            .with_coefficients(style);
-        self.printed(super::Syntax::Latex, &nt).text
-    }
-
-    /// [`Expr::to_latex_styled`], or `None` when that text is longer than `max_len`
-    /// bytes, found out without printing all of it (and then without checking a display
-    /// form that is not printed).
-    pub fn to_latex_styled_within(
-        &self,
-        names: &[Option<String>],
-        style: Coefficients,
-        max_len: usize,
-    ) -> Option<String> {
-        let nt = Notation::exact()
-            .with_joints(names.to_vec())
-            .with_coefficients(style)
-            .within(max_len);
-        self.print(super::Syntax::Latex, &nt).map(|p| p.text)
-    }
-
-    /// The display form in the plain-text syntax as [`Expr::to_display_text`], with the
-    /// coefficients in the number style `style`: with `Decimal` it parses back to the
-    /// value with every coefficient of the display form rounded.
-    pub fn to_display_text_styled(&self, style: Coefficients) -> String {
-        let nt = Notation::exact().with_coefficients(style);
-        self.printed(super::Syntax::Text, &nt).text
     }
 }
 

@@ -13,7 +13,7 @@ use dynbook::lagrange::{DeriveOptions, derive, facts, verify};
 use dynbook::page::{CheckId, Outcome};
 use dynbook::robot::Model;
 use dynbook::robot_page;
-use dynbook::symbolic::{Expr, Point, is_skew_symmetric, is_symmetric, parse};
+use dynbook::symbolic::{Expr, Notation, Point, Syntax, is_skew_symmetric, is_symmetric, parse};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 
@@ -524,7 +524,11 @@ fn the_pendulum_page_is_written_in_theta() {
     // sine or cosine goes last (`\cos \theta \dot{\theta}` would read as cos(θθ̇)).
     let e = expr("cos(q1)^2*qd1");
     assert_eq!(
-        e.to_latex_named(&[Some("\\theta".to_owned())]),
+        e.printed(
+            Syntax::Latex,
+            &Notation::exact().with_joints(vec![Some("\\theta".to_owned())])
+        )
+        .text,
         "\\dot{\\theta} \\cos^{2} \\theta"
     );
     for bad in ["\\theta \\dot", "\\theta \\ddot"] {

@@ -862,7 +862,7 @@ proptest! {
     fn decimal_style_is_within_the_stated_tolerance(n in -10i64.pow(9)..10i64.pow(9), d in 1i64..100000, digits in 1u32..9) {
         prop_assume!(n != 0);
         let e = Expr::ratio(n, d) * Expr::param("m1");
-        let text = e.to_display_text_styled(decimal_style(digits));
+        let text = e.printed(Syntax::Text, &Notation::exact().with_coefficients(decimal_style(digits))).text;
         prop_assert!(!text.contains('/'), "{text}");
         let coeff = text.strip_suffix("*m1").unwrap_or(&text);
         let coeff = if coeff == "m1" { "1" } else if coeff == "-m1" { "-1" } else { coeff };
@@ -876,7 +876,7 @@ proptest! {
         prop_assert_eq!(e.printed(Syntax::Text, &nt).rounded, rounded);
         if e.to_latex().contains("\\frac") {
             // Not a decimal of the robot file: the exact style keeps the fraction.
-            prop_assert!(e.to_display_text_styled(Coefficients::Exact).contains('/'));
+            prop_assert!(e.printed(Syntax::Text, &Notation::exact().with_coefficients(Coefficients::Exact)).text.contains('/'));
         }
     }
 
@@ -886,7 +886,7 @@ proptest! {
     /// at most ((1 + ε)^FACTOR_DEPTH − 1) times the sum of the absolute values of the terms.
     #[test]
     fn decimal_style_sums_stay_within_the_bound(e in polynomial(), p in point(), digits in 3u32..9) {
-        let text = e.to_display_text_styled(decimal_style(digits));
+        let text = e.printed(Syntax::Text, &Notation::exact().with_coefficients(decimal_style(digits))).text;
         prop_assert!(!text.contains('/'), "{text}");
         let back = parse(&text).unwrap();
         let eps = 0.5 * 10f64.powi(1 - digits as i32);
@@ -902,7 +902,12 @@ proptest! {
 #[test]
 fn decimal_tolerance_check_catches_a_wrong_rounding() {
     let printed = |e: &Expr, digits| {
-        let t = e.to_display_text_styled(decimal_style(digits));
+        let t = e
+            .printed(
+                Syntax::Text,
+                &Notation::exact().with_coefficients(decimal_style(digits)),
+            )
+            .text;
         t.strip_suffix("*m1").unwrap().to_owned()
     };
     let seventh = Expr::ratio(1, 7) * Expr::param("m1");
@@ -928,7 +933,12 @@ fn decimal_tolerance_check_catches_a_wrong_rounding() {
 #[test]
 fn number_styles_of_symbolic_and_numeric_pages() {
     let e = parse("1/2*m1*qd1^2 + 1081/3750*qd1*qd2 + 3/2*qd3^2 + 0.96*cos(q2)").unwrap();
-    let exact = e.to_latex_styled(&[], Coefficients::Exact);
+    let exact = e
+        .printed(
+            Syntax::Latex,
+            &Notation::exact().with_coefficients(Coefficients::Exact),
+        )
+        .text;
     assert_eq!(exact, e.to_latex());
     assert!(exact.contains("\\frac{1}{2}") && exact.contains("\\frac{1081}{3750}"));
     let nt = Notation::exact().with_coefficients(decimal_style(6));
@@ -1273,8 +1283,8 @@ proptest! {
         prop_assert_eq!(x.to_latex(), a.to_latex());
         // So do the styled printers, which take the display pass of the value as it is.
         let exact = Coefficients::Exact;
-        prop_assert_eq!(x.to_display_text_styled(exact), a.to_display_text_styled(exact));
-        prop_assert_eq!(x.to_latex_styled(&[], exact), a.to_latex_styled(&[], exact));
+        prop_assert_eq!(x.printed(Syntax::Text, &Notation::exact().with_coefficients(exact)).text, a.printed(Syntax::Text, &Notation::exact().with_coefficients(exact)).text);
+        prop_assert_eq!(x.printed(Syntax::Latex, &Notation::exact().with_coefficients(exact)).text, a.printed(Syntax::Latex, &Notation::exact().with_coefficients(exact)).text);
     }
 }
 
@@ -1333,7 +1343,7 @@ fn blocks_accept_exactly_the_joint_range() {
     }
 }
 
-/// Every printer that stops at a length (`to_latex_within` and its named and styled
+/// Every printer that stops at a length (`Expr::print` with a budget, named and styled
 /// forms, used by pages that show a placeholder past a length) gives exactly the full
 /// print when it fits and `None` when it does not, at the boundary and around it.
 fn assert_bounded_prints_agree(x: &Expr) {
@@ -1341,16 +1351,41 @@ fn assert_bounded_prints_agree(x: &Expr) {
     let style = Coefficients::Decimal { digits: 4 };
     let full = [
         x.to_latex(),
-        x.to_latex_named(&names),
-        x.to_latex_styled(&names, style),
+        x.printed(
+            Syntax::Latex,
+            &Notation::exact().with_joints(names.to_vec()),
+        )
+        .text,
+        x.printed(
+            Syntax::Latex,
+            &Notation::exact()
+                .with_joints(names.to_vec())
+                .with_coefficients(style),
+        )
+        .text,
     ];
     for (k, f) in full.iter().enumerate() {
         let n = f.len();
         for max in [0, n / 2, n.saturating_sub(1), n, n + 1, usize::MAX] {
             let got = match k {
-                0 => x.to_latex_within(max),
-                1 => x.to_latex_named_within(&names, max),
-                _ => x.to_latex_styled_within(&names, style, max),
+                0 => x
+                    .print(Syntax::Latex, &Notation::exact().within(max))
+                    .map(|p| p.text),
+                1 => x
+                    .print(
+                        Syntax::Latex,
+                        &Notation::exact().with_joints(names.to_vec()).within(max),
+                    )
+                    .map(|p| p.text),
+                _ => x
+                    .print(
+                        Syntax::Latex,
+                        &Notation::exact()
+                            .with_joints(names.to_vec())
+                            .with_coefficients(style)
+                            .within(max),
+                    )
+                    .map(|p| p.text),
             };
             let want = (n <= max).then(|| f.clone());
             assert_eq!(got, want, "printer {k}, max {max}, value {}", x.to_text());
@@ -1423,8 +1458,16 @@ fn a_bounded_printer_that_ignores_its_bound_is_caught() {
         Some(x.to_latex())
     };
     let n = x.to_latex().len();
-    assert_ne!(ignoring(n - 1), x.to_latex_within(n - 1));
-    assert_eq!(x.to_latex_within(n), Some(x.to_latex()));
+    assert_ne!(
+        ignoring(n - 1),
+        x.print(Syntax::Latex, &Notation::exact().within(n - 1))
+            .map(|p| p.text)
+    );
+    assert_eq!(
+        x.print(Syntax::Latex, &Notation::exact().within(n))
+            .map(|p| p.text),
+        Some(x.to_latex())
+    );
 }
 
 /// Powers of sines written in an expression reduce by sin² = 1 − cos² to one normal form
@@ -1676,12 +1719,20 @@ fn pi_multiples_as_numbers() {
 fn styled_display_text_is_the_display_form() {
     let e = expr_of("m1*(a1 - d_c1)^2");
     assert_eq!(
-        e.to_display_text_styled(Coefficients::Exact),
+        e.printed(
+            Syntax::Text,
+            &Notation::exact().with_coefficients(Coefficients::Exact)
+        )
+        .text,
         "m1*(a1 - d_c1)^2"
     );
     let half = expr_of("1/2*m1*(a1 - d_c1)^2");
     let decimal = Coefficients::Decimal { digits: 6 };
-    assert_eq!(half.to_display_text_styled(decimal), "0.5*m1*(a1 - d_c1)^2");
+    assert_eq!(
+        half.printed(Syntax::Text, &Notation::exact().with_coefficients(decimal))
+            .text,
+        "0.5*m1*(a1 - d_c1)^2"
+    );
 }
 
 /// Parse errors say what was found where something else was expected, so a student
@@ -1878,11 +1929,22 @@ fn display_shapes_worked_out_by_hand() {
     // Named joints: q_1 is θ, q_2 keeps its name.
     let names = vec![Some("\\theta".to_owned()), None];
     assert_eq!(
-        expr_of("m1*cos(q1)*qd2").to_latex_named(&names),
-        "m_1 \\cos \\theta \\dot q_2"
+        expr_of("m1*cos(q1)*qd2")
+            .printed(
+                Syntax::Latex,
+                &Notation::exact().with_joints(names.to_vec())
+            )
+            .text,
+        // A named angle's cosine goes last: `\\cos \\theta \\dot q_2` reads as cos(θ q̇_2).
+        "m_1 \\dot q_2 \\cos \\theta"
     );
     assert_eq!(
-        expr_of("m1*sin(q2)*qd1").to_latex_named(&names),
+        expr_of("m1*sin(q2)*qd1")
+            .printed(
+                Syntax::Latex,
+                &Notation::exact().with_joints(names.to_vec())
+            )
+            .text,
         "m_1 s_2 \\dot{\\theta}"
     );
 }
@@ -1931,8 +1993,16 @@ fn bounded_printing_of_one_group_at_its_length() {
     assert_eq!(x.n_terms(), 84);
     let full = x.to_latex();
     assert!(full.starts_with("m_1 \\left("), "{full}");
-    assert_eq!(x.to_latex_within(full.len()), Some(full.clone()));
-    assert_eq!(x.to_latex_within(full.len() - 1), None);
+    assert_eq!(
+        x.print(Syntax::Latex, &Notation::exact().within(full.len()))
+            .map(|p| p.text),
+        Some(full.clone())
+    );
+    assert_eq!(
+        x.print(Syntax::Latex, &Notation::exact().within(full.len() - 1))
+            .map(|p| p.text),
+        None
+    );
     assert_bounded_prints_agree(&x);
 }
 
