@@ -1347,7 +1347,7 @@ fn blocks_accept_exactly_the_joint_range() {
 /// forms, used by pages that show a placeholder past a length) gives exactly the full
 /// print when it fits and `None` when it does not, at the boundary and around it.
 fn assert_bounded_prints_agree(x: &Expr) {
-    let names = vec![Some("\\theta".to_owned()), None, Some("\\psi".to_owned())];
+    let names = [Some("\\theta".to_owned()), None, Some("\\psi".to_owned())];
     let style = Coefficients::Decimal { digits: 4 };
     let full = [
         x.to_latex(),
@@ -1927,7 +1927,7 @@ fn display_shapes_worked_out_by_hand() {
     assert_eq!(expr_of("k1_x").to_latex(), "\\mathrm{k1}_x");
     assert_eq!(expr_of("d_c2").to_latex(), "d_{c2}");
     // Named joints: q_1 is θ, q_2 keeps its name.
-    let names = vec![Some("\\theta".to_owned()), None];
+    let names = [Some("\\theta".to_owned()), None];
     assert_eq!(
         expr_of("m1*cos(q1)*qd2")
             .printed(
