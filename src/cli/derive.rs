@@ -1,8 +1,9 @@
 //! `dynbook derive`: the worked, verified symbolic derivation of a robot's dynamic model.
 
-use std::io::Write;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::Context;
@@ -67,7 +68,8 @@ impl From<Include> for Extra {
 /// (default 20000, enough for every shipped robot, the symbolic Panda included), checked
 /// before each heavy product, so a robot too large to derive exactly stops with a
 /// one-line error instead of running for minutes. A derivation that runs longer than a
-/// second reports its stages on stderr (DYNBOOK_PROGRESS_AFTER=SECONDS changes when).
+/// second reports its stages on a terminal, as one status line erased when it ends (so a
+/// failure leaves only the error line; DYNBOOK_PROGRESS_AFTER=SECONDS changes when).
 ///
 /// The JSON (--format json) holds every entry as {text, latex, display}: the normal form,
 /// LaTeX and the display form, both read by `dynbook expr`. With --numeric the
@@ -126,14 +128,34 @@ pub struct Args {
 /// When the derivation started (for the progress report).
 static START: OnceLock<Instant> = OnceLock::new();
 
-/// Progress on stderr, one line per stage, once the derivation has run for more than a
-/// second (small robots print nothing): `dynbook derive: 2.3 s: Christoffel symbols ...`.
+/// Progress on stderr once the derivation has run for more than a second (small robots
+/// print nothing): `dynbook derive: 2.3 s: Christoffel symbols ...`, as one status line
+/// that each stage rewrites in place and that is erased before the command ends
+/// ([`clear_progress`]), so a terminal is left with nothing on success and with exactly
+/// the one error line on failure. Only when stderr is a terminal: a log file or a
+/// script reading stderr gets no progress at all, only the error line if there is one.
 fn report_progress(stage: &str) {
     let Some(start) = START.get() else { return };
     let t = start.elapsed().as_secs_f64();
-    if t > progress_after() {
+    if t > progress_after() && std::io::stderr().is_terminal() {
         // Progress is advisory: a closed or full stderr must not stop the derivation.
-        let _ = writeln!(std::io::stderr(), "dynbook derive: {t:.1} s: {stage}");
+        // `\r` and `ESC [ K` (erase to the end of the line) rewrite the status line.
+        let mut err = std::io::stderr().lock();
+        let _ = write!(err, "\r\x1b[Kdynbook derive: {t:.1} s: {stage}");
+        let _ = err.flush();
+        SHOWN.store(true, Ordering::Relaxed);
+    }
+}
+
+/// Whether a status line is on the terminal (to be erased by [`clear_progress`]).
+static SHOWN: AtomicBool = AtomicBool::new(false);
+
+/// Erases the status line of [`report_progress`], if one is shown.
+fn clear_progress() {
+    if SHOWN.swap(false, Ordering::Relaxed) {
+        let mut err = std::io::stderr().lock();
+        let _ = write!(err, "\r\x1b[K");
+        let _ = err.flush();
     }
 }
 
@@ -173,6 +195,14 @@ fn read_progress_after() -> anyhow::Result<()> {
 const MAX_JOINTS: usize = 7;
 
 pub fn run(args: Args) -> anyhow::Result<Outcome> {
+    // The status line goes before anything else is written: the page on success, the
+    // error line (written by the caller) on failure.
+    let result = derive_command(args);
+    clear_progress();
+    result
+}
+
+fn derive_command(args: Args) -> anyhow::Result<Outcome> {
     read_progress_after()?;
     let model = Model::load(&args.robot)?;
     if model.joints.len() > args.max_joints {
@@ -220,5 +250,6 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             render(&page, format, true)?
         }
     };
+    clear_progress();
     super::emit(args.out.as_deref(), &text)
 }

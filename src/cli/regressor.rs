@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use dynbook::lagrange::{DeriveOptions, derive};
 use dynbook::page::{Block, Format, Prose, render};
-use dynbook::regressor::{self, page, regressor};
+use dynbook::regressor::{self, page};
 use dynbook::robot::Model;
 use dynbook::symbolic::{Budget, Expr};
 use serde_json::{Value, json};
@@ -63,6 +63,13 @@ pub struct Args {
     /// Refuse robots with more joints than N (the exact derivation grows steeply).
     #[arg(long, value_name = "N", default_value_t = MAX_JOINTS)]
     max_joints: usize,
+    /// Refuse a robot whose torques take more than N term products to write in the
+    /// joint angles (an upper bound counted before the work starts; it grows about
+    /// sixfold per joint of a planar chain: a fully symbolic planar 8R needs 8.0e6, a
+    /// 10R 2.3e8). A count, not a time: the same robot gives the same answer anywhere.
+    #[arg(long, value_name = "N", default_value_t = regressor::MAX_WORK as u64,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    max_work: u64,
 }
 
 /// Default of `--max-joints` (every robot of the course has at most 7).
@@ -83,7 +90,12 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         );
     }
     let derived = derive(&model, DeriveOptions::default())?;
-    let r = regressor(&derived, &model.source, Budget::current())?;
+    let r = regressor::regressor_within(
+        &derived,
+        &model.source,
+        Budget::current(),
+        u128::from(args.max_work),
+    )?;
     let par = &r.parametrization;
     let values = if args.numeric {
         Some(regressor::values(&par.a, &model)?)

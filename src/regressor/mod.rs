@@ -35,6 +35,15 @@ pub enum RegressorError {
     /// The parametrization found failed its own exact check (a bug, never output).
     #[error("{file}: regressor: check failed: {fault}")]
     CheckFailed { file: String, fault: Fault },
+    /// Writing τ in the joint angles would take more work than the budget allows.
+    #[error(
+        "{file}: regressor: writing M q̈ + c + g in the joint angles takes up to {work} term products, more than the budget of {limit} (raise it with --max-work; the work grows exponentially with the length of a planar chain)"
+    )]
+    TooLarge {
+        file: String,
+        work: u128,
+        limit: u128,
+    },
     /// `--numeric` needs a value for every parameter of the coefficients.
     #[error(
         "{file}: [values]: no number for '{symbol}', which a coefficient contains (--numeric needs one)"
@@ -80,14 +89,47 @@ pub struct Regressor {
     pub proof: Proof,
 }
 
+/// Default of [`regressor_within`]'s work budget (`regressor --max-work`): the term
+/// products of writing τ in the joint angles, bounded from above before any of it is done
+/// ([`Expr::joint_basis_work`]). The parametrization reads τ over `cos q_i`, `sin q_i`,
+/// where a planar block of k joints expands `cos φ_k` into 2^(k−1) terms, so the work of
+/// a planar chain grows about sixfold per joint: a fully symbolic planar 7R needs
+/// 1.4·10⁶, an 8R 8.0·10⁶ (both fit), a 9R about 5·10⁷ and a 10R 2.3·10⁸ (refused at
+/// once, instead of running for minutes). Every shipped robot needs at most 3.3·10⁴ (the
+/// symbolic Panda). A count of operations, not a time: the outcome does not depend on
+/// the machine.
+pub const MAX_WORK: u128 = 10_000_000;
+
 /// The minimal parametrization τ = Y a of the derived model `derived` (of the robot file
-/// `file`, named in errors), verified by [`check()`].
+/// `file`, named in errors), verified by [`check()`], within the default work budget
+/// [`MAX_WORK`].
 pub fn regressor(
     derived: &Derived,
     file: &str,
     budget: Budget,
 ) -> Result<Regressor, RegressorError> {
+    regressor_within(derived, file, budget, MAX_WORK)
+}
+
+/// [`regressor`] with the work budget `max_work` (see [`MAX_WORK`]): past it, a
+/// [`RegressorError::TooLarge`] before any of the work is done.
+pub fn regressor_within(
+    derived: &Derived,
+    file: &str,
+    budget: Budget,
+    max_work: u128,
+) -> Result<Regressor, RegressorError> {
     let tau = torque(&derived.data);
+    let work = tau
+        .iter()
+        .fold(0u128, |w, t| w.saturating_add(t.joint_basis_work()));
+    if work > max_work {
+        return Err(RegressorError::TooLarge {
+            file: file.to_owned(),
+            work,
+            limit: max_work,
+        });
+    }
     let parametrization = parametrize(&tau, budget)?;
     let proof = check(
         &parametrization.tau,

@@ -268,6 +268,39 @@ impl Expr {
         }
     }
 
+    /// An upper bound on the term products of rewriting the value in the joint angles
+    /// (`rebase(0)`, as [`Expr::monomials`] does), computed from its terms without doing
+    /// it: `cos φ_j` or `sin φ_j` of a block starting at joint `a` is an angle sum of
+    /// `j − a + 1` joints, 2^(j−a) terms over `cos q_i`, `sin q_i`, so a term with the
+    /// factors `f^e` costs at most Π (2^(j−a))^e products (saturating at `u128::MAX`).
+    /// A budget can refuse the rewrite before it runs: its output grows exponentially with
+    /// the length of a planar block.
+    pub fn joint_basis_work(&self) -> u128 {
+        if self.basis == 0 {
+            return self.n_terms() as u128;
+        }
+        let from = blocks(self.basis);
+        let mut total: u128 = 0;
+        for t in &self.terms {
+            let mut bits: u128 = 0;
+            for &f in self.factors(t) {
+                let a = f_atom(f);
+                if is_trig(a) {
+                    let j = index(a);
+                    let length = (j - start_in(&from, j)) as u128;
+                    bits = bits.saturating_add(length.saturating_mul(f_exp(f) as u128));
+                }
+            }
+            let products = if bits >= 127 {
+                u128::MAX
+            } else {
+                1u128 << bits
+            };
+            total = total.saturating_add(products);
+        }
+        total
+    }
+
     /// The value in basis `target`: every trigonometric atom whose angle differs between
     /// the two bases is replaced by the cosine or sine of its angle written in `target`.
     pub(crate) fn rebase(&self, target: BasisId) -> Expr {

@@ -8,4 +8,5 @@ pub mod relayout;
 pub mod rigid_strategies;
 pub mod robot_strategies;
 pub mod symbolic_strategies;
+pub mod terminal;
 pub mod workbook;

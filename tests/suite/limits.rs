@@ -248,10 +248,12 @@ fn derive_stops_at_its_term_budget() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }
 
-/// Progress on stderr: with the threshold at 0 s every stage is reported, in order, and
-/// standard output is the same page as without the report.
+/// Progress on a terminal: with the threshold at 0 s every stage is reported, in order,
+/// on one status line that is erased at the end (the terminal is left empty); on a pipe
+/// nothing is reported, and standard output is the same page either way.
 #[test]
-fn derive_reports_its_stages_on_stderr() {
+fn derive_reports_its_stages_on_a_terminal() {
+    use crate::common::terminal::{run_on_terminal, screen};
     let quiet = dynbook(&["derive", "robots/rr_planar.toml"]);
     assert!(quiet.status.success());
     assert!(
@@ -266,10 +268,22 @@ fn derive_reports_its_stages_on_stderr() {
         .unwrap();
     assert!(o.status.success());
     assert_eq!(o.stdout, quiet.stdout);
-    let err = String::from_utf8_lossy(&o.stderr);
-    let stages: Vec<&str> = err
-        .lines()
-        .map(|l| l.split_once(" s: ").map_or("", |x| x.1))
+    assert!(
+        o.stderr.is_empty(),
+        "no progress when stderr is not a terminal"
+    );
+    let (code, raw) = run_on_terminal(
+        &["derive", "robots/rr_planar.toml"],
+        &[("DYNBOOK_PROGRESS_AFTER", "0")],
+    );
+    assert_eq!(code, Some(0), "{raw}");
+    let stages: Vec<&str> = raw
+        .split("\r\u{1b}[K")
+        .filter(|l| !l.is_empty())
+        .map(|l| {
+            assert!(l.starts_with("dynbook derive: "), "{l:?}");
+            l.split_once(" s: ").map_or("", |x| x.1)
+        })
         .collect();
     assert_eq!(
         stages,
@@ -284,5 +298,8 @@ fn derive_reports_its_stages_on_stderr() {
             "page",
         ]
     );
-    assert!(err.lines().all(|l| l.starts_with("dynbook derive: ")));
+    assert!(
+        screen(&raw).is_empty(),
+        "the status line is erased: {raw:?}"
+    );
 }

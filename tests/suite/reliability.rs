@@ -629,3 +629,113 @@ fn choice_answers_get_feedback_and_tolerances_do_not_leak_the_key() {
         }
     }
 }
+
+/// `regressor` has a work budget counted before the work starts (`--max-work`, the term
+/// products of writing the torques in the joint angles): past it one line naming the file
+/// and the flag, exit 2, no output file; the same robot fits the default.
+#[test]
+fn regressor_work_is_bounded() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("y.md");
+    let out_s = out.to_str().unwrap();
+    let o = dynbook(&[
+        "regressor",
+        "robots/rrr_planar.toml",
+        "--max-work",
+        "100",
+        "--out",
+        out_s,
+    ]);
+    assert_one_line_error(
+        &o,
+        "regressor --max-work 100",
+        "robots/rrr_planar.toml: regressor:",
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("budget of 100") && err.contains("--max-work"),
+        "{err}"
+    );
+    assert!(!out.exists(), "no partial output");
+    let o = dynbook(&["regressor", "robots/rrr_planar.toml", "--max-work", "0"]);
+    assert_one_line_error(&o, "regressor --max-work 0", "--max-work");
+    let o = dynbook(&["regressor", "robots/rrr_planar.toml", "--out", out_s]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.exists());
+}
+
+/// The bound of the budget: writing a planar chain's torques in the joint angles takes
+/// at most `joint_basis_work` term products, so at least as many as the terms it gives
+/// (counted independently, from the rewritten value); and the bound grows at least
+/// fourfold per joint of a symbolic planar chain, which puts a planar 10R (whose
+/// derivation alone takes seconds) far past the default budget without running it.
+#[test]
+fn regressor_work_bound_holds_and_grows_with_planar_chains() {
+    use dynbook::lagrange::{DeriveOptions, derive};
+    use dynbook::regressor::{MAX_WORK, torque};
+    let chain = |n: usize| {
+        let mut s =
+            String::from("name = \"planar\"\ndh = \"modified\"\ngravity = [0, \"-g0\", 0]\n");
+        for i in 1..=n {
+            s.push_str("\n[[joints]]\nkind = \"revolute\"\n");
+            if i > 1 {
+                s.push_str(&format!("a = \"l{}\"\n", i - 1));
+            }
+        }
+        for i in 1..=n {
+            s.push_str(&format!(
+                "\n[[links]]\nmass = \"m{i}\"\ncom = [\"d_c{i}\", 0, 0]\ninertia = {{ xx = \"I_c{i}xx\", yy = \"I_c{i}yy\", zz = \"I_c{i}zz\" }}\n"
+            ));
+        }
+        s
+    };
+    let d = tempfile::tempdir().unwrap();
+    let mut works = Vec::new();
+    for n in 2..=5 {
+        let path = d.path().join(format!("r{n}.toml"));
+        std::fs::write(&path, chain(n)).unwrap();
+        let model = dynbook::robot::Model::load(&path).unwrap();
+        let derived = derive(&model, DeriveOptions::default()).unwrap();
+        let mut work = 0u128;
+        for t in torque(&derived.data) {
+            let w = t.joint_basis_work();
+            assert!(
+                w >= t.monomials().len() as u128,
+                "n = {n}: bound below the terms"
+            );
+            work += w;
+        }
+        works.push(work);
+    }
+    for w in works.windows(2) {
+        assert!(
+            w[1] >= 4 * w[0],
+            "the work grows at least fourfold per joint: {works:?}"
+        );
+    }
+    // Five more joints multiply the 5R's work by at least 4^5.
+    assert!(works[3] * 4u128.pow(5) > MAX_WORK, "{works:?}");
+}
+
+/// Progress and an error: on a terminal the status line of `derive` is erased before the
+/// error, so exactly the one error line is left; on a pipe (a log, a script) there is
+/// no progress, so stderr is exactly the error line.
+#[test]
+fn progress_and_an_error_leave_one_line() {
+    use crate::common::terminal::{run_on_terminal, screen};
+    let args = ["derive", "robots/rrr_planar.toml", "--max-terms", "40"];
+    let o = dynbook_env(&args, "DYNBOOK_PROGRESS_AFTER", "0");
+    assert_one_line_error(&o, "derive on a pipe", "too large");
+    let (code, raw) = run_on_terminal(&args, &[("DYNBOOK_PROGRESS_AFTER", "0")]);
+    assert_eq!(code, Some(2), "{raw}");
+    assert!(
+        raw.contains("dynbook derive: "),
+        "progress was shown: {raw:?}"
+    );
+    let shown = screen(&raw);
+    assert_eq!(shown.len(), 1, "{shown:?}");
+    assert!(
+        shown[0].starts_with("dynbook: error: ") && shown[0].contains("too large"),
+        "{shown:?}"
+    );
+}

@@ -1278,6 +1278,22 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(proptest_config::config("symbolic-basis-work", 96))]
+
+    /// The work bound of rewriting a value in the joint angles (the regressor's budget,
+    /// `Expr::joint_basis_work`) is at least the number of terms the rewrite gives,
+    /// counted independently; in the joint angles themselves it is the term count.
+    #[test]
+    fn basis_work_bounds_the_rewrite(a in expr(), b in block_basis()) {
+        let x = a.to_basis(&b);
+        let back = x.to_basis(&AngleBasis::joint_angles());
+        prop_assert!(x.joint_basis_work() >= back.n_terms() as u128);
+        prop_assert!(x.joint_basis_work() >= x.monomials().len() as u128);
+        prop_assert_eq!(a.joint_basis_work(), a.n_terms() as u128);
+    }
+}
+
 /// A derivative without the chain rule through the absolute angles is caught by the
 /// comparison with the default basis (the test must be able to fail).
 #[test]
