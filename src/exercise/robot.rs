@@ -101,9 +101,13 @@ pub fn random_robot(rng: &mut ChaCha8Rng, n: usize, spatial: bool, name: &str) -
             Param::zero(),
             Param::zero(),
         ];
-        for (k, ax) in ["xx", "yy", "zz"].iter().enumerate() {
+        for (k, (ax, moment)) in ["xx", "yy", "zz"]
+            .iter()
+            .zip(principal_moments(rng))
+            .enumerate()
+        {
             let name = format!("I_c{i}{ax}");
-            values.insert(name.clone(), nice(rng, 1, 10));
+            values.insert(name.clone(), hundredths(moment));
             inertia[k] = Param::symbol(&name);
         }
         links.push(Link {
@@ -135,6 +139,20 @@ pub fn random_robot(rng: &mut ChaCha8Rng, n: usize, spatial: bool, name: &str) -
         base_rotation: None,
         values,
     }
+}
+
+/// Three principal moments of inertia (hundredths of kg·m², multiples of 0.05 from 0.05
+/// to 0.5) that a body can have: the triangle inequality I_3 ≤ I_1 + I_2 holds for every
+/// ordering (see [`crate::rigid_body::validate_inertia`]; equality is a flat body). Two
+/// moments are drawn freely, the third between their difference and their sum, and a
+/// random rotation decides which axis gets the third.
+pub fn principal_moments(rng: &mut ChaCha8Rng) -> [i64; 3] {
+    let x = rng.random_range(1..=10i64);
+    let y = rng.random_range(1..=10i64);
+    let z = rng.random_range((x - y).abs().max(1)..=(x + y).min(10));
+    let mut m = [5 * x, 5 * y, 5 * z];
+    m.rotate_left(rng.random_range(0..3usize));
+    m
 }
 
 /// The description of a robot: DH table (standard convention), links, gravity; with

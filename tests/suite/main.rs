@@ -19,6 +19,7 @@ mod documented_examples;
 mod dynamics_identities;
 mod eval_batch;
 mod exact_overflow;
+mod exercise_physics;
 mod exercises;
 mod export;
 mod fuzz;

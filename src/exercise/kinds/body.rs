@@ -5,10 +5,12 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
+use super::Ctx;
+use crate::exercise::ExerciseError;
 use crate::exercise::robot::{decimal_text, hundredths_expr};
 use crate::rigid_body::{
     Axis, Body, Primitive, cuboid_inertia, hollow_cylinder_inertia, solid_cylinder_inertia,
-    sphere_inertia,
+    sphere_inertia, validate_inertia,
 };
 use crate::symbolic::Expr;
 
@@ -39,8 +41,11 @@ pub struct BodyDraw {
     pub text: String,
 }
 
-/// Draws a body ([`random_body`]) and its exact inertia matrix and mass.
-pub fn draw_body(rng: &mut ChaCha8Rng) -> BodyDraw {
+/// Draws a body ([`random_body`]) and its exact inertia matrix and mass. The inertia
+/// passes the validator of robot files ([`validate_inertia`]: positive definite, the
+/// triangle inequality of the principal moments); a body that fails it is a bug of the
+/// generator and an error, never a sheet.
+pub fn draw_body(ctx: &Ctx, rng: &mut ChaCha8Rng) -> Result<BodyDraw, ExerciseError> {
     let (body, diag, text) = random_body(rng);
     let i_c = Matrix3::from_fn(|r, c| {
         if r == c {
@@ -49,13 +54,14 @@ pub fn draw_body(rng: &mut ChaCha8Rng) -> BodyDraw {
             Expr::zero()
         }
     });
+    validate_inertia(&to_f64(&i_c)).map_err(|e| ctx.verification("I_c", e.to_string()))?;
     let mass = hundredths_expr((body.mass * 100.0).round() as i64);
-    BodyDraw {
+    Ok(BodyDraw {
         body,
         i_c,
         mass,
         text,
-    }
+    })
 }
 
 /// A 3×3 matrix as a dynamic one (the slot helpers take `DMatrix`).

@@ -27,7 +27,7 @@ impl ExerciseKind for Koenig {
     }
 
     fn draw(&self, ctx: &Ctx, rng: &mut ChaCha8Rng) -> Result<Draw, ExerciseError> {
-        let b = draw_body(rng);
+        let b = draw_body(ctx, rng)?;
         let (kv, v_c) = nice_vector(rng, -20, 20);
         let (kw, omega) = nice_vector(rng, -40, 40);
         if kw.iter().all(|x| *x == 0) || kv.iter().all(|x| *x == 0) {

@@ -25,7 +25,7 @@ impl ExerciseKind for PrimitiveInertia {
     }
 
     fn draw(&self, ctx: &Ctx, rng: &mut ChaCha8Rng) -> Result<Draw, ExerciseError> {
-        let b = draw_body(rng);
+        let b = draw_body(ctx, rng)?;
         let i_c = dyn_m(&b.i_c);
         let slot = ctx.matrix_slot(
             "I_c",

@@ -26,7 +26,7 @@ impl ExerciseKind for Steiner {
     }
 
     fn draw(&self, ctx: &Ctx, rng: &mut ChaCha8Rng) -> Result<Draw, ExerciseError> {
-        let b = draw_body(rng);
+        let b = draw_body(ctx, rng)?;
         let (k, r) = nice_vector(rng, -10, 10);
         if k.iter().filter(|x| **x != 0).count() < 2 {
             return Ok(Draw::Degenerate(
