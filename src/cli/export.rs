@@ -36,7 +36,7 @@ impl From<LangArg> for Lang {
 
 /// Export the dynamic model of a robot as code you can run: C, Python, Rust or MATLAB.
 ///
-/// The functions (choose with --what; all but cg by default):
+/// The functions (choose with --what; M, c, g, u, fd by default):
 ///   M(q)             the inertia matrix, N x N (row-major in C)
 ///   c(q, qd)         the velocity terms (Coriolis and centrifugal), N
 ///   g(q)             the gravity terms, N
@@ -44,6 +44,18 @@ impl From<LangArg> for Lang {
 ///   u(q, qd, qdd)    inverse dynamics u = M(q) qdd + c(q, qd) + g(q), N
 ///   fd(q, qd, tau)   forward dynamics qdd = M(q)^-1 (tau - c - g), solved by a
 ///                    Cholesky factorization written out in the code, N
+/// and, only when asked for:
+///   Ck(q)            the Christoffel matrices C_k (--what C or Ck), c_kij =
+///                    (dm_kj/dq_i + dm_ki/dq_j - dm_ij/dq_k) / 2, c_k = qd^T C_k qd;
+///                    N x N x N: in C, Python, Rust c_kij at [k][i][j], row-major
+///                    (flat index (k N + i) N + j); in MATLAB Ck(i, j, k)
+///   S(q, qd)         the factorization matrix, s_kj = sum_i c_kij qd_i (c = S qd,
+///                    Mdot - 2 S skew-symmetric), N x N
+///   Y(q, qd, qdd)    the regressor of the minimal parametrization u = Y a (as
+///                    `dynbook regressor` finds it), N x P, row-major
+///   a(p)             its P coefficients (exported with Y; numbers without --params)
+/// Function names: NAME_M, NAME_c, ... in C and MATLAB; M, c, ... in Python;
+/// m, c, ..., ck, s, y, a in Rust. Matrices are row-major everywhere but MATLAB.
 ///
 /// How the code is made: the exact model (the same one `dynbook derive` prints) is turned
 /// into one expression graph. Each polynomial is factored (greedy Horner steps, velocities
@@ -54,7 +66,9 @@ impl From<LangArg> for Lang {
 ///
 /// Every export is verified before it is written: the graph is evaluated at --points
 /// random states and compared with dynbook's numeric algorithms (CRBA for M,
-/// Newton-Euler for c, g and u, CRBA + Cholesky for fd) to a relative tolerance of 1e-9
+/// Newton-Euler for c, g and u, CRBA + Cholesky for fd, the Christoffel symbols of the
+/// CRBA partials for C_k and S, RNEA for Y a, the exact coefficients for a; C_k and Y
+/// are only computed when asked for) to a relative tolerance of 1e-9
 /// of the quantity's scale. A mismatch is an error (exit 2) and no file is written. The
 /// header states the robot, the dynbook version and the check that was made.
 ///
@@ -73,6 +87,7 @@ impl From<LangArg> for Lang {
 ///   dynbook export robots/puma560.toml --lang c --what M,c,g --out gen/
 ///     gcc -std=c99 -Wall -Wextra -Werror -O2 -c gen/puma560.c
 ///   dynbook export robots/panda.toml --lang rust --what fd --out panda.rs
+///   dynbook export robots/rrr_planar.toml --lang python --what C,S,Y --out rrr.py
 ///   dynbook export robots/rr_planar.toml --lang matlab --params --out matlab/
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
@@ -82,7 +97,8 @@ pub struct Args {
     /// Target language.
     #[arg(long, value_enum)]
     lang: LangArg,
-    /// The functions to export, comma separated: M, c, g, cg, u, fd (default M,c,g,u,fd).
+    /// The functions to export, comma separated: M, c, g, cg, u, fd, C (or Ck), S, Y
+    /// (with a) (default M,c,g,u,fd).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     what: Vec<String>,
     /// Keep the parameters symbolic: they become the last argument p.
@@ -122,7 +138,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     for w in &args.what {
         let w = w.trim();
         let Some(q) = Quantity::parse(w) else {
-            bail!("--what: `{w}` is not one of M, c, g, cg, u, fd");
+            bail!("--what: `{w}` is not one of M, c, g, cg, u, fd, C, S, Y, a");
         };
         if !what.contains(&q) {
             what.push(q);

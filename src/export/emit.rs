@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use super::dag::{Input, Node, NodeId};
-use super::{Arg, Export, Function, Quantity};
+use super::{Arg, Export, Function, Quantity, dims};
 use crate::robot::JointKind;
 
 /// A target language of `dynbook export`.
@@ -239,7 +239,17 @@ fn comment_block(lines: &[String], lead: &str) -> String {
 }
 
 fn out_len(ex: &Export, q: Quantity) -> usize {
-    if q.is_matrix() { ex.n * ex.n } else { ex.n }
+    dims(ex, q).iter().product()
+}
+
+/// The index of the row-major flat entry `k` in an array of dimensions `d`.
+fn unravel(d: &[usize], mut k: usize) -> Vec<usize> {
+    let mut idx = vec![0; d.len()];
+    for (slot, &len) in idx.iter_mut().zip(d).rev() {
+        *slot = k % len;
+        k /= len;
+    }
+    idx
 }
 
 // ---------------------------------------------------------------------------- C
@@ -284,6 +294,14 @@ fn c(ex: &Export) -> Vec<File> {
             "#define {}_NPARAMS {}",
             ex.ident.to_uppercase(),
             ex.params.len()
+        );
+    }
+    if ex.coefficients > 0 {
+        let _ = writeln!(
+            h,
+            "/* Number P of regressor coefficients (Y is N x P). */\n#define {}_P {}",
+            ex.ident.to_uppercase(),
+            ex.coefficients
         );
     }
     for f in &ex.functions {
@@ -360,6 +378,13 @@ fn python(ex: &Export) -> File {
         "\nEvery function takes arrays whose last axis has the joint (or parameter) values and\nreturns arrays with the same leading (batch) axes: q of shape (N,) gives M of shape\n(N, N), q of shape (B, N) gives M of shape (B, N, N).\n\"\"\"\n"
     );
     let _ = writeln!(s, "import numpy as np\n\nN = {}", ex.n);
+    if ex.coefficients > 0 {
+        let _ = writeln!(
+            s,
+            "P = {}  # regressor coefficients (Y is N x P)",
+            ex.coefficients
+        );
+    }
     let plist: Vec<String> = ex.params.iter().map(|p| format!("{p:?}")).collect();
     let _ = writeln!(s, "PARAMS = [{}]", plist.join(", "));
     for f in &ex.functions {
@@ -386,19 +411,16 @@ fn python(ex: &Export) -> File {
         for (t, e) in stmts {
             let _ = writeln!(s, "    {t} = {e}");
         }
-        let dims = if f.quantity.is_matrix() {
-            format!("({}, {})", ex.n, ex.n)
-        } else {
-            format!("({},)", ex.n)
-        };
-        let _ = writeln!(s, "    out = np.empty(shape + {dims})");
+        let d = dims(ex, f.quantity);
+        let shape: Vec<String> = d.iter().map(|x| format!("{x}, ")).collect();
+        let _ = writeln!(
+            s,
+            "    out = np.empty(shape + ({}))",
+            shape.concat().trim_end()
+        );
         for (k, o) in outs.iter().enumerate() {
-            let idx = if f.quantity.is_matrix() {
-                format!("{}, {}", k / ex.n, k % ex.n)
-            } else {
-                k.to_string()
-            };
-            let _ = writeln!(s, "    out[..., {idx}] = {o}");
+            let idx: Vec<String> = unravel(&d, k).iter().map(|i| i.to_string()).collect();
+            let _ = writeln!(s, "    out[..., {}] = {o}", idx.join(", "));
         }
         let _ = writeln!(s, "    return out");
     }
@@ -436,6 +458,13 @@ fn rust(ex: &Export) -> File {
         ex.params.len(),
         plist.join(", ")
     );
+    if ex.coefficients > 0 {
+        let _ = writeln!(
+            s,
+            "/// Number of regressor coefficients (Y is N x P).\npub const P: usize = {};",
+            ex.coefficients
+        );
+    }
     for f in &ex.functions {
         let (stmts, outs) = body(ex, f, &RUST_STYLE);
         let used = used_args(ex, f);
@@ -451,36 +480,41 @@ fn rust(ex: &Export) -> File {
                 format!("{name}: &[f64; {len}]")
             })
             .collect();
-        let ret = if f.quantity.is_matrix() {
-            format!("[[f64; {n}]; {n}]")
-        } else {
-            format!("[f64; {n}]")
-        };
+        let d = dims(ex, f.quantity);
+        let ret = d
+            .iter()
+            .rev()
+            .fold("f64".to_owned(), |t, len| format!("[{t}; {len}]"));
         let _ = writeln!(
             s,
             "\n/// {}.\n#[allow(clippy::all)]\npub fn {}({}) -> {ret} {{",
             f.quantity.describe(),
-            f.quantity.name().to_lowercase(),
+            f.quantity.rust_name(),
             a.join(", ")
         );
         for (t, e) in stmts {
             let _ = writeln!(s, "    let {t} = {e};");
         }
-        if f.quantity.is_matrix() {
-            let rows: Vec<String> = outs
-                .chunks(n)
-                .map(|r| format!("[{}]", r.join(", ")))
-                .collect();
-            let _ = writeln!(s, "    [{}]", rows.join(", "));
-        } else {
-            let _ = writeln!(s, "    [{}]", outs.join(", "));
-        }
+        let _ = writeln!(s, "    {}", nested(&d, &outs));
         let _ = writeln!(s, "}}");
     }
     File {
         name: format!("{}.rs", ex.ident),
         text: s,
     }
+}
+
+/// The row-major `items` as nested array literals of dimensions `d`.
+fn nested(d: &[usize], items: &[String]) -> String {
+    if d.len() <= 1 {
+        return format!("[{}]", items.join(", "));
+    }
+    let inner: usize = d[1..].iter().product();
+    let parts: Vec<String> = items
+        .chunks(inner.max(1))
+        .map(|c| nested(&d[1..], c))
+        .collect();
+    format!("[{}]", parts.join(", "))
 }
 
 // ----------------------------------------------------------------------- MATLAB
@@ -500,7 +534,6 @@ const MATLAB_STYLE: Style = Style {
 
 fn matlab(ex: &Export) -> Vec<File> {
     let head = header(ex, Lang::Matlab);
-    let n = ex.n;
     ex.functions
         .iter()
         .map(|f| {
@@ -515,19 +548,22 @@ fn matlab(ex: &Export) -> Vec<File> {
             for (t, e) in stmts {
                 let _ = writeln!(s, "  {t} = {e};");
             }
-            let dims = if f.quantity.is_matrix() {
-                format!("{n}, {n}")
-            } else {
-                format!("{n}, 1")
+            // C_k is N x N x N with C_k = Ck(:, :, k); the others as their row-major
+            // dimensions, vectors as columns.
+            let d = dims(ex, f.quantity);
+            let shape: Vec<String> = match d.as_slice() {
+                [len] => vec![len.to_string(), "1".to_owned()],
+                [k, i, j] => vec![i.to_string(), j.to_string(), k.to_string()],
+                d => d.iter().map(|x| x.to_string()).collect(),
             };
-            let _ = writeln!(s, "  {out} = zeros({dims});");
+            let _ = writeln!(s, "  {out} = zeros({});", shape.join(", "));
             for (k, o) in outs.iter().enumerate() {
-                let idx = if f.quantity.is_matrix() {
-                    format!("{}, {}", k / n + 1, k % n + 1)
-                } else {
-                    format!("{}", k + 1)
-                };
-                let _ = writeln!(s, "  {out}({idx}) = {o};");
+                let mut idx: Vec<usize> = unravel(&d, k).iter().map(|i| i + 1).collect();
+                if idx.len() == 3 {
+                    idx.rotate_left(1);
+                }
+                let idx: Vec<String> = idx.iter().map(|i| i.to_string()).collect();
+                let _ = writeln!(s, "  {out}({}) = {o};", idx.join(", "));
             }
             let _ = writeln!(s, "end");
             File {

@@ -26,8 +26,9 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::dynamics::{self, Data, NumericModel};
 use crate::lagrange::{DeriveError, DeriveOptions, SymbolicData, derive};
+use crate::regressor::{Parametrization, RegressorError};
 use crate::robot::{JointKind, Model, ModelError};
-use crate::symbolic::{AngleBasis, AtomName, Expr};
+use crate::symbolic::{AngleBasis, AtomName, Budget, Expr};
 use dag::{Dag, Horner, Input, NodeId, OpCount, Poly};
 
 /// A quantity that can be exported (the `--what` names).
@@ -45,17 +46,29 @@ pub enum Quantity {
     U,
     /// Forward dynamics q̈ = M(q)⁻¹ (u − c − g), by Cholesky.
     Fd,
+    /// The Christoffel matrices C_k(q), entry (i, j) = c_kij, N × N × N.
+    Christoffel,
+    /// The factorization matrix S(q, q̇), s_kj = Σ_i c_kij q̇_i (Ṁ − 2S skew), N × N.
+    S,
+    /// The regressor Y(q, q̇, q̈) of the minimal parametrization u = Y a, N × P.
+    Y,
+    /// The P coefficients a of the regressor (exported with Y).
+    A,
 }
 
 impl Quantity {
     /// Every quantity, in the order of the generated files.
-    pub const ALL: [Quantity; 6] = [
+    pub const ALL: [Quantity; 10] = [
         Quantity::M,
         Quantity::C,
         Quantity::G,
         Quantity::Cg,
         Quantity::U,
         Quantity::Fd,
+        Quantity::Christoffel,
+        Quantity::S,
+        Quantity::Y,
+        Quantity::A,
     ];
 
     /// The quantities exported by default (`cg` only on request).
@@ -76,15 +89,25 @@ impl Quantity {
             Quantity::Cg => "cg",
             Quantity::U => "u",
             Quantity::Fd => "fd",
+            Quantity::Christoffel => "Ck",
+            Quantity::S => "S",
+            Quantity::Y => "Y",
+            Quantity::A => "a",
         }
+    }
+
+    /// The name of the generated Rust function (snake case: `m`, `ck`, `s`, `y`, `a`).
+    pub fn rust_name(self) -> String {
+        self.name().to_lowercase()
     }
 
     /// The arguments of the generated function, in order (`p` last with `--params`).
     pub fn args(self) -> &'static [Arg] {
         match self {
-            Quantity::M | Quantity::G => &[Arg::Q],
-            Quantity::C | Quantity::Cg => &[Arg::Q, Arg::Qd],
-            Quantity::U => &[Arg::Q, Arg::Qd, Arg::Qdd],
+            Quantity::M | Quantity::G | Quantity::Christoffel => &[Arg::Q],
+            Quantity::C | Quantity::Cg | Quantity::S => &[Arg::Q, Arg::Qd],
+            Quantity::U | Quantity::Y => &[Arg::Q, Arg::Qd, Arg::Qdd],
+            Quantity::A => &[],
             Quantity::Fd => &[Arg::Q, Arg::Qd, Arg::Tau],
         }
     }
@@ -100,16 +123,26 @@ impl Quantity {
             Quantity::Fd => {
                 "forward dynamics qdd = M(q)^-1 (tau - c(q, qd) - g(q)), by Cholesky (NaN if M is not positive definite)"
             }
+            Quantity::Christoffel => {
+                "the Christoffel matrices C_k(q), c_kij = (dm_kj/dq_i + dm_ki/dq_j - dm_ij/dq_k) / 2, so c_k = qd^T C_k qd; N x N x N, row-major: c_kij at index (k N + i) N + j (k, i, j from 0)"
+            }
+            Quantity::S => {
+                "the factorization matrix S(q, qd), s_kj = sum_i c_kij qd_i, so c = S qd and Mdot - 2 S is skew-symmetric; N x N, row-major"
+            }
+            Quantity::Y => {
+                "the regressor Y(q, qd, qdd) of the minimal parametrization u = Y a; N x P, row-major (P coefficients, see a)"
+            }
+            Quantity::A => {
+                "the P coefficients a of the regressor, u = Y(q, qd, qdd) a (products of the robot's parameters)"
+            }
         }
     }
 
-    /// True for a matrix output.
-    pub fn is_matrix(self) -> bool {
-        self == Quantity::M
-    }
-
-    /// Parses a `--what` name.
+    /// Parses a `--what` name (`C` is the Christoffel matrices, as `Ck`).
     pub fn parse(s: &str) -> Option<Quantity> {
+        if s == "C" {
+            return Some(Quantity::Christoffel);
+        }
         Quantity::ALL.into_iter().find(|q| q.name() == s)
     }
 }
@@ -176,6 +209,10 @@ impl ExportCheck {
                 Quantity::Cg => "c + g against Newton-Euler",
                 Quantity::U => "u against RNEA",
                 Quantity::Fd => "fd against CRBA + Cholesky forward dynamics",
+                Quantity::Christoffel => "C_k against the Christoffel symbols of the CRBA partials",
+                Quantity::S => "S against the factorization matrix from them",
+                Quantity::Y => "Y a against RNEA",
+                Quantity::A => "a against the exact coefficients",
             })
             .collect();
         format!(
@@ -202,6 +239,10 @@ pub struct Export {
     pub params: Vec<String>,
     /// The numbers the parameters had in the file (the check used them).
     pub param_values: Vec<f64>,
+    /// With Y: the number P of regressor coefficients, and their values for the file's
+    /// numbers (exact, rounded once); 0 and empty otherwise.
+    pub coefficients: usize,
+    pub coefficient_values: Vec<f64>,
     pub dag: Dag,
     pub functions: Vec<Function>,
     /// The operations of all functions together (each shared node once).
@@ -216,6 +257,8 @@ pub enum ExportError {
     Derive(#[from] DeriveError),
     #[error(transparent)]
     Model(#[from] ModelError),
+    #[error(transparent)]
+    Regressor(#[from] RegressorError),
     #[error("{file}: parameter {name}: {rule}")]
     Param {
         file: String,
@@ -297,8 +340,15 @@ pub fn identifier(text: &str) -> String {
     s
 }
 
-/// Derives, builds, and verifies the export of `model`.
+/// Derives, builds, and verifies the export of `model`. With Y among the quantities the
+/// minimal parametrization of [`crate::regressor::regressor`] (exact, checked) is found
+/// from the symbolic derivation; a is then the coefficients at the file's numbers
+/// (without `--params`) or polynomials in `p`.
 pub fn export(model: &Model, opts: &ExportOptions) -> Result<Export, ExportError> {
+    let mut opts = opts.clone();
+    if opts.what.contains(&Quantity::Y) && !opts.what.contains(&Quantity::A) {
+        opts.what.push(Quantity::A);
+    }
     let derived = derive(
         model,
         DeriveOptions {
@@ -307,16 +357,54 @@ pub fn export(model: &Model, opts: &ExportOptions) -> Result<Export, ExportError
             ..DeriveOptions::default()
         },
     )?;
+    let par = if opts.what.contains(&Quantity::Y) || opts.what.contains(&Quantity::A) {
+        let symbolic = if opts.params {
+            None
+        } else {
+            Some(derive(
+                model,
+                DeriveOptions {
+                    numeric: false,
+                    points: 2,
+                    ..DeriveOptions::default()
+                },
+            )?)
+        };
+        let d = symbolic.as_ref().unwrap_or(&derived);
+        Some(crate::regressor::regressor(d, &model.source, Budget::current())?.parametrization)
+    } else {
+        None
+    };
     let numeric = model.numeric(&BTreeMap::new())?;
-    let mut ex = build(model, &derived.data, opts)?;
+    let mut ex = build_with(model, &derived.data, par.as_ref(), &opts)?;
     ex.check = verify(&ex, &numeric, opts.points, opts.seed)?;
     Ok(ex)
 }
 
+/// The dimensions of the output of `q` (row-major): M N × N, C_k N × N × N, S N × N,
+/// Y N × P, a P, the others N.
+pub fn dims(ex: &Export, q: Quantity) -> Vec<usize> {
+    let n = ex.n;
+    match q {
+        Quantity::M | Quantity::S => vec![n, n],
+        Quantity::Christoffel => vec![n, n, n],
+        Quantity::Y => vec![n, ex.coefficients],
+        Quantity::A => vec![ex.coefficients],
+        Quantity::C | Quantity::G | Quantity::Cg | Quantity::U | Quantity::Fd => vec![n],
+    }
+}
+
 /// The parameter names of the exact model's outputs, sorted.
-fn param_names(data: &SymbolicData) -> BTreeSet<String> {
+fn param_names(data: &SymbolicData, par: Option<&Parametrization>) -> BTreeSet<String> {
     let mut out = BTreeSet::new();
-    for e in data.m.iter().chain(data.c.iter()).chain(data.g.iter()) {
+    let a = par.map(|p| p.a.as_slice()).unwrap_or(&[]);
+    for e in data
+        .m
+        .iter()
+        .chain(data.c.iter())
+        .chain(data.g.iter())
+        .chain(a)
+    {
         for (m, _) in e.monomials_in_basis() {
             for (a, _) in m.0 {
                 if let AtomName::Param(p) = a {
@@ -341,8 +429,18 @@ pub fn build(
     data: &SymbolicData,
     opts: &ExportOptions,
 ) -> Result<Export, ExportError> {
-    let own = build_in(model, data, opts, false)?;
-    let joint = build_in(model, data, opts, true)?;
+    build_with(model, data, None, opts)
+}
+
+/// [`build`] with the parametrization `par` of the regressor (needed for Y and a).
+pub fn build_with(
+    model: &Model,
+    data: &SymbolicData,
+    par: Option<&Parametrization>,
+    opts: &ExportOptions,
+) -> Result<Export, ExportError> {
+    let own = build_in(model, data, par, opts, false)?;
+    let joint = build_in(model, data, par, opts, true)?;
     Ok(if joint.total_ops.total() <= own.total_ops.total() {
         joint
     } else {
@@ -353,11 +451,31 @@ pub fn build(
 fn build_in(
     model: &Model,
     data: &SymbolicData,
+    par: Option<&Parametrization>,
     opts: &ExportOptions,
     joint_angles: bool,
 ) -> Result<Export, ExportError> {
     let n = data.n;
-    let params: Vec<String> = param_names(data).into_iter().collect();
+    let params: Vec<String> = param_names(data, par.filter(|_| opts.params))
+        .into_iter()
+        .collect();
+    let wants_regressor = opts.what.contains(&Quantity::Y) || opts.what.contains(&Quantity::A);
+    let par = match par {
+        Some(p) => Some(p),
+        None if wants_regressor => {
+            return Err(ExportError::Param {
+                file: model.source.clone(),
+                name: "Y".to_owned(),
+                rule: "the regressor needs the parametrization (crate::export::export finds it)"
+                    .to_owned(),
+            });
+        }
+        None => None,
+    };
+    let coefficient_values = match par {
+        Some(p) => crate::regressor::values(&p.a, model)?,
+        None => Vec::new(),
+    };
     let mut param_values = Vec::with_capacity(params.len());
     if !params.is_empty() {
         let values = model.symbol_values(&BTreeMap::new())?;
@@ -386,10 +504,17 @@ fn build_in(
         .flat_map(|i| [Input::Qd(i), Input::Qdd(i)])
         .map(|i| dag.input(i))
         .collect();
+    // Every value in one basis (the regressor comes from another derivation, whose
+    // basis may differ), so that each angle has one cosine and one sine.
+    let target = if joint_angles {
+        AngleBasis::joint_angles()
+    } else {
+        data.m[(0, 0)].basis()
+    };
     let polys = |e: &Expr, dag: &mut Dag| -> Poly {
         let converted;
-        let e = if joint_angles {
-            converted = e.to_basis(&AngleBasis::joint_angles());
+        let e = if e.basis() != target {
+            converted = e.to_basis(&target);
             &converted
         } else {
             e
@@ -439,13 +564,58 @@ fn build_in(
     let m_polys: Vec<Poly> = data.m.iter().map(|e| polys(e, &mut dag)).collect();
     let c_polys: Vec<Poly> = data.c.iter().map(|e| polys(e, &mut dag)).collect();
     let g_polys: Vec<Poly> = data.g.iter().map(|e| polys(e, &mut dag)).collect();
+    let wants = |q: Quantity| opts.what.contains(&q);
+    // C_k row-major [k][i][j] and S row-major, only when asked for (N³ polynomials).
+    let ck_polys: Vec<Poly> = if wants(Quantity::Christoffel) {
+        let mut v = Vec::with_capacity(n * n * n);
+        for ck in &data.christoffel {
+            for i in 0..n {
+                for j in 0..n {
+                    v.push(polys(&ck[(i, j)], &mut dag));
+                }
+            }
+        }
+        v
+    } else {
+        Vec::new()
+    };
+    let s_polys: Vec<Poly> = if wants(Quantity::S) {
+        (0..n * n)
+            .map(|k| polys(&data.s[(k / n, k % n)], &mut dag))
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let (y_polys, a_polys): (Vec<Poly>, Vec<Poly>) = match par {
+        Some(p) => {
+            let cols = p.a.len();
+            let y = (0..n * cols)
+                .map(|k| polys(&p.y[(k / cols, k % cols)], &mut dag))
+                .collect();
+            let a = if params.is_empty() {
+                Vec::new()
+            } else {
+                p.a.iter().map(|e| polys(e, &mut dag)).collect()
+            };
+            (y, a)
+        }
+        None => (Vec::new(), Vec::new()),
+    };
     let mut h = Horner::new(&mut dag, &first);
     // nalgebra stores column-major; M is symmetric, and equal polynomials are one node.
     let m_nodes: Vec<NodeId> = m_polys.iter().map(|p| h.build(p)).collect();
     let m = DMatrix::from_column_slice(n, n, &m_nodes);
     let c: Vec<NodeId> = c_polys.iter().map(|p| h.build(p)).collect();
     let g: Vec<NodeId> = g_polys.iter().map(|p| h.build(p)).collect();
+    let ck: Vec<NodeId> = ck_polys.iter().map(|p| h.build(p)).collect();
+    let s_nodes: Vec<NodeId> = s_polys.iter().map(|p| h.build(p)).collect();
+    let y: Vec<NodeId> = y_polys.iter().map(|p| h.build(p)).collect();
+    let mut a: Vec<NodeId> = a_polys.iter().map(|p| h.build(p)).collect();
     drop(h);
+    if params.is_empty() {
+        // Without --params the coefficients are numbers: exact, rounded once.
+        a = coefficient_values.iter().map(|&x| dag.konst(x)).collect();
+    }
     let m_rows: Vec<NodeId> = (0..n)
         .flat_map(|i| (0..n).map(move |j| (i, j)))
         .map(|(i, j)| m[(i, j)])
@@ -475,6 +645,10 @@ fn build_in(
                 })
                 .collect(),
             Quantity::Fd => forward_dynamics(&mut dag, &m, &c, &g),
+            Quantity::Christoffel => ck.clone(),
+            Quantity::S => s_nodes.clone(),
+            Quantity::Y => y.clone(),
+            Quantity::A => a.clone(),
         };
         let ops = dag.count(&outputs);
         functions.push(Function {
@@ -500,6 +674,8 @@ fn build_in(
         kinds: data.kinds.clone(),
         params,
         param_values,
+        coefficients: par.map_or(0, |p| p.a.len()),
+        coefficient_values,
         dag,
         functions,
         total_ops,
@@ -643,20 +819,84 @@ pub fn verify(
             };
         let amax = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         let force_scale = amax(&c).max(amax(&g)).max(amax(&u));
+        let wants = |q: Quantity| ex.functions.iter().any(|f| f.quantity == q);
+        let n = ex.n;
+        let ck: Vec<f64> = if wants(Quantity::Christoffel) {
+            let cs = dynamics::christoffel(model, &mut data, &st.q);
+            (0..n * n * n)
+                .map(|k| cs[k / (n * n)][((k / n) % n, k % n)])
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let sm: Vec<f64> = if wants(Quantity::S) {
+            let sm = dynamics::factorization_matrix(model, &mut data, &st.q, &st.qd);
+            (0..n * n).map(|k| sm[(k / n, k % n)]).collect()
+        } else {
+            Vec::new()
+        };
         for f in &ex.functions {
-            let (expected, scale) = match f.quantity {
-                Quantity::M => (&m, amax(&m)),
-                Quantity::C => (&c, force_scale),
-                Quantity::G => (&g, force_scale),
-                Quantity::Cg => (&cg, force_scale),
-                Quantity::U => (&u, force_scale),
-                Quantity::Fd => (&fd, amax(&fd)),
+            // Y is checked through Y a (its coefficients from the DAG's a, or the exact
+            // values when a is not exported), each a_j against its exact value.
+            let (expected, got, scale): (Vec<f64>, Vec<f64>, Vec<f64>) = match f.quantity {
+                Quantity::Y => {
+                    let p = ex.coefficients;
+                    let a: Vec<f64> = match ex.functions.iter().find(|f| f.quantity == Quantity::A)
+                    {
+                        Some(fa) => fa.outputs.iter().map(|&id| values[id]).collect(),
+                        None => ex.coefficient_values.clone(),
+                    };
+                    let ya: Vec<f64> = (0..n)
+                        .map(|k| (0..p).map(|j| values[f.outputs[k * p + j]] * a[j]).sum())
+                        .collect();
+                    (u.clone(), ya, vec![force_scale; n])
+                }
+                Quantity::A => {
+                    let want = &ex.coefficient_values;
+                    let top = amax(want);
+                    // Each coefficient on its own scale (masses and inertias differ by
+                    // decades); an exact zero on the largest one's.
+                    let sc = want
+                        .iter()
+                        .map(|w| if *w == 0.0 { top } else { w.abs() })
+                        .collect();
+                    (
+                        want.clone(),
+                        f.outputs.iter().map(|&id| values[id]).collect(),
+                        sc,
+                    )
+                }
+                q => {
+                    let (e, sc) = match q {
+                        Quantity::M => (&m, amax(&m)),
+                        Quantity::C => (&c, force_scale),
+                        Quantity::G => (&g, force_scale),
+                        Quantity::Cg => (&cg, force_scale),
+                        Quantity::U => (&u, force_scale),
+                        Quantity::Fd => (&fd, amax(&fd)),
+                        Quantity::Christoffel => (&ck, amax(&ck)),
+                        Quantity::S => (&sm, amax(&sm)),
+                        Quantity::Y | Quantity::A => unreachable!("handled above"),
+                    };
+                    (
+                        e.clone(),
+                        f.outputs.iter().map(|&id| values[id]).collect(),
+                        vec![sc; e.len()],
+                    )
+                }
             };
             let worst = max_rel.entry(f.quantity).or_insert(0.0);
-            for (entry, (&id, &want)) in f.outputs.iter().zip(expected.iter()).enumerate() {
-                let got = values[id];
-                let rel = (got - want).abs() / scale;
-                // NaN (a failed factorization, a zero scale) is a mismatch too.
+            for (entry, ((&got, &want), &scale)) in
+                got.iter().zip(expected.iter()).zip(&scale).enumerate()
+            {
+                // A quantity that is zero at the state (C_k of one joint, S at rest) is
+                // compared exactly: the DAG of a zero polynomial is the constant 0.
+                let rel = if scale == 0.0 {
+                    if got == want { 0.0 } else { f64::INFINITY }
+                } else {
+                    (got - want).abs() / scale
+                };
+                // NaN (a failed factorization) is a mismatch too.
                 if rel.is_nan() || rel > TOLERANCE {
                     return Err(ExportError::Mismatch {
                         file: ex.source.clone(),

@@ -11,9 +11,13 @@ use std::sync::OnceLock;
 
 use dynbook::dynamics::{self, Data};
 use dynbook::export::emit::{Lang, emit};
-use dynbook::export::{Export, ExportError, ExportOptions, Quantity, build, export};
+use dynbook::export::{
+    Arg, Export, ExportError, ExportOptions, Quantity, build, build_with, export,
+};
 use dynbook::lagrange::{DeriveOptions, derive};
+use dynbook::regressor::regressor;
 use dynbook::robot::{JointKind, Model};
+use dynbook::symbolic::Budget;
 use dynbook::symbolic::Expr;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -57,8 +61,11 @@ fn exports() -> &'static BTreeMap<&'static str, Export> {
             .iter()
             .map(|&r| {
                 let model = Model::load(robot_path(r)).unwrap();
-                let ex = export(&model, &ExportOptions::default())
-                    .unwrap_or_else(|e| panic!("{r}: {e}"));
+                let opts = ExportOptions {
+                    what: Quantity::ALL.to_vec(),
+                    ..ExportOptions::default()
+                };
+                let ex = export(&model, &opts).unwrap_or_else(|e| panic!("{r}: {e}"));
                 (r, ex)
             })
             .collect()
@@ -85,16 +92,16 @@ struct Case {
     qd: Vec<Vec<f64>>,
     qdd: Vec<Vec<f64>>,
     tau: Vec<Vec<f64>>,
-    /// Per state, the expected values in the order the drivers print them:
-    /// M (row-major), c, g, u, fd; and the scale of each of the five blocks.
-    expected: Vec<Vec<f64>>,
-    scales: Vec<[f64; 5]>,
+    /// Per state, the library's values of every quantity (row-major; C_k as
+    /// [k][i][j]; for Y the torques u that Y a must give; for a its exact values).
+    expected: Vec<BTreeMap<Quantity, Vec<f64>>>,
 }
 
 fn case(name: &str) -> Case {
     let model = Model::load(robot_path(name)).unwrap();
     let num = model.numeric(&BTreeMap::new()).unwrap();
     let n = num.dof();
+    let ex = &exports()[name];
     let mut rng = ChaCha8Rng::seed_from_u64(0x28);
     let mut data = Data::new(&num);
     let mut c = Case {
@@ -104,8 +111,13 @@ fn case(name: &str) -> Case {
         qdd: vec![],
         tau: vec![],
         expected: vec![],
-        scales: vec![],
     };
+    let flat = |m: &nalgebra::DMatrix<f64>| -> Vec<f64> {
+        (0..m.nrows() * m.ncols())
+            .map(|k| m[(k / m.ncols(), k % m.ncols())])
+            .collect()
+    };
+    let vec = |v: &nalgebra::DVector<f64>| -> Vec<f64> { v.iter().copied().collect() };
     for _ in 0..STATES {
         let q: Vec<f64> = num
             .joints
@@ -117,32 +129,35 @@ fn case(name: &str) -> Case {
             .collect();
         let mut r = |k: f64| -> Vec<f64> { (0..n).map(|_| rng.random_range(-k..k)).collect() };
         let (qd, qdd, tau) = (r(2.0), r(3.0), r(20.0));
-        let m = dynamics::crba(&num, &mut data, &q).clone();
-        let cv: Vec<f64> = dynamics::coriolis_vector(&num, &mut data, &q, &qd)
+        let mut e = BTreeMap::new();
+        e.insert(Quantity::M, flat(dynamics::crba(&num, &mut data, &q)));
+        let cv = vec(dynamics::coriolis_vector(&num, &mut data, &q, &qd));
+        let g = vec(dynamics::gravity(&num, &mut data, &q));
+        e.insert(
+            Quantity::Cg,
+            cv.iter().zip(&g).map(|(a, b)| a + b).collect(),
+        );
+        e.insert(Quantity::C, cv);
+        e.insert(Quantity::G, g);
+        let u = vec(dynamics::rnea(&num, &mut data, &q, &qd, &qdd));
+        e.insert(Quantity::U, u.clone());
+        e.insert(Quantity::Y, u);
+        e.insert(
+            Quantity::Fd,
+            vec(&dynamics::forward_dynamics(&num, &mut data, &q, &qd, &tau)
+                .unwrap()
+                .clone()),
+        );
+        let ck: Vec<f64> = dynamics::christoffel(&num, &mut data, &q)
             .iter()
-            .copied()
+            .flat_map(flat)
             .collect();
-        let g: Vec<f64> = dynamics::gravity(&num, &mut data, &q)
-            .iter()
-            .copied()
-            .collect();
-        let u: Vec<f64> = dynamics::rnea(&num, &mut data, &q, &qd, &qdd)
-            .iter()
-            .copied()
-            .collect();
-        let fd: Vec<f64> = dynamics::forward_dynamics(&num, &mut data, &q, &qd, &tau)
-            .unwrap()
-            .iter()
-            .copied()
-            .collect();
-        let mrow: Vec<f64> = (0..n * n).map(|k| m[(k / n, k % n)]).collect();
-        let amax = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        let force = amax(&cv).max(amax(&g)).max(amax(&u));
-        c.scales.push([amax(&mrow), force, force, force, amax(&fd)]);
-        let mut e = mrow;
-        for v in [&cv, &g, &u, &fd] {
-            e.extend_from_slice(v);
-        }
+        e.insert(Quantity::Christoffel, ck);
+        e.insert(
+            Quantity::S,
+            flat(dynamics::factorization_matrix(&num, &mut data, &q, &qd)),
+        );
+        e.insert(Quantity::A, ex.coefficient_values.clone());
         c.expected.push(e);
         c.q.push(q);
         c.qd.push(qd);
@@ -152,9 +167,18 @@ fn case(name: &str) -> Case {
     c
 }
 
-/// Compares the numbers a driver printed (per state: M, c, g, u, fd) with the library:
-/// the largest scaled difference, or an error naming the first entry beyond [`TOL`].
-fn compare(name: &str, lang: &str, c: &Case, printed: &str) -> Result<f64, String> {
+/// The printed length of each function of `ex`.
+fn out_len(ex: &Export, q: Quantity) -> usize {
+    dynbook::export::dims(ex, q).iter().product()
+}
+
+/// Compares the numbers a driver printed (per state, every function of `ex` in order)
+/// with the library, each quantity on its scale at the state (see [`TOL`]): M, c, g,
+/// cg, u, fd, C_k and S entry by entry; Y through Y a = u with the printed a; a
+/// against the exact coefficients. Also, from the printed values alone, the identities
+/// c_k = q̇ᵀ C_k q̇ and c = S q̇ (a second computation of c from the generated code).
+/// Returns the largest scaled difference, or an error naming the first entry beyond.
+fn compare(name: &str, lang: &str, ex: &Export, c: &Case, printed: &str) -> Result<f64, String> {
     let got: Vec<f64> = printed
         .split_whitespace()
         .map(|t| {
@@ -162,7 +186,7 @@ fn compare(name: &str, lang: &str, c: &Case, printed: &str) -> Result<f64, Strin
                 .unwrap_or_else(|_| panic!("{name} {lang}: `{t}` is not a number"))
         })
         .collect();
-    let per = c.n * c.n + 4 * c.n;
+    let per: usize = ex.functions.iter().map(|f| out_len(ex, f.quantity)).sum();
     if got.len() != per * STATES {
         return Err(format!(
             "{name} {lang}: {} numbers printed, expected {}",
@@ -170,24 +194,81 @@ fn compare(name: &str, lang: &str, c: &Case, printed: &str) -> Result<f64, Strin
             per * STATES
         ));
     }
+    let amax = |v: &[f64]| v.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     let mut worst = 0.0f64;
+    let n = c.n;
     for s in 0..STATES {
-        for k in 0..per {
-            let block = if k < c.n * c.n {
-                0
-            } else {
-                1 + (k - c.n * c.n) / c.n
-            };
-            let want = c.expected[s][k];
-            let rel = (got[s * per + k] - want).abs() / c.scales[s][block];
-            if rel.is_nan() || rel > TOL {
-                return Err(format!(
-                    "{name} {lang}: state {s}, {} entry {k}: {} against {want} (relative {rel:.2e})",
-                    ["M", "c", "g", "u", "fd"][block],
-                    got[s * per + k]
-                ));
+        let mut blocks: BTreeMap<Quantity, &[f64]> = BTreeMap::new();
+        let mut at = s * per;
+        for f in &ex.functions {
+            let len = out_len(ex, f.quantity);
+            blocks.insert(f.quantity, &got[at..at + len]);
+            at += len;
+        }
+        let e = &c.expected[s];
+        let force = amax(&e[&Quantity::C])
+            .max(amax(&e[&Quantity::G]))
+            .max(amax(&e[&Quantity::U]));
+        let mut check = |what: &str, got: &[f64], want: &[f64], scale: f64| -> Result<(), String> {
+            for (k, (g, w)) in got.iter().zip(want).enumerate() {
+                // A quantity that is zero at every entry (C_k of one joint) is exact.
+                let rel = if scale == 0.0 {
+                    if g == w { 0.0 } else { f64::INFINITY }
+                } else {
+                    (g - w).abs() / scale
+                };
+                if rel.is_nan() || rel > TOL {
+                    return Err(format!(
+                        "{name} {lang}: state {s}, {what} entry {k}: {g} against {w} (relative {rel:.2e})"
+                    ));
+                }
+                worst = worst.max(rel);
             }
-            worst = worst.max(rel);
+            Ok(())
+        };
+        for f in &ex.functions {
+            let q = f.quantity;
+            let mine = blocks[&q];
+            let want = &e[&q];
+            match q {
+                Quantity::Y => {
+                    let a = blocks[&Quantity::A];
+                    let p = a.len();
+                    let ya: Vec<f64> = (0..n)
+                        .map(|k| (0..p).map(|j| mine[k * p + j] * a[j]).sum())
+                        .collect();
+                    check("Y a", &ya, want, force)?;
+                }
+                Quantity::A => {
+                    for (k, (g, w)) in mine.iter().zip(want).enumerate() {
+                        check(&format!("a{}", k + 1), &[*g], &[*w], w.abs().max(1e-300))?;
+                    }
+                }
+                Quantity::M | Quantity::Fd | Quantity::Christoffel | Quantity::S => {
+                    check(q.name(), mine, want, amax(want))?
+                }
+                Quantity::C | Quantity::G | Quantity::Cg | Quantity::U => {
+                    check(q.name(), mine, want, force)?
+                }
+            }
+        }
+        // The identities among the printed values: c = S q̇ and c_k = q̇ᵀ C_k q̇.
+        let qd = &c.qd[s];
+        if let Some(sm) = blocks.get(&Quantity::S) {
+            let sq: Vec<f64> = (0..n)
+                .map(|k| (0..n).map(|j| sm[k * n + j] * qd[j]).sum())
+                .collect();
+            check("S qd", &sq, &e[&Quantity::C], force)?;
+        }
+        if let Some(ck) = blocks.get(&Quantity::Christoffel) {
+            let quad: Vec<f64> = (0..n)
+                .map(|k| {
+                    (0..n * n)
+                        .map(|ij| ck[k * n * n + ij] * qd[ij / n] * qd[ij % n])
+                        .sum()
+                })
+                .collect();
+            check("qd^T C_k qd", &quad, &e[&Quantity::C], force)?;
         }
     }
     Ok(worst)
@@ -221,9 +302,28 @@ fn run_ok(cmd: &mut Command, what: &str) -> String {
     String::from_utf8(o.stdout).unwrap()
 }
 
+/// The argument list of a call of `f` at state `s` in a driver: `q`, `qd`, ... become
+/// `pick(name)` (`Q[s]`, `&q[s]`, `Q(s,:)`).
+fn call_args(f: &dynbook::export::Function, pick: impl Fn(&str) -> String) -> String {
+    let names: Vec<String> = f
+        .quantity
+        .args()
+        .iter()
+        .map(|a| {
+            pick(match a {
+                Arg::Q => "q",
+                Arg::Qd => "qd",
+                Arg::Qdd => "qdd",
+                Arg::Tau => "tau",
+                Arg::P => "p",
+            })
+        })
+        .collect();
+    names.join(", ")
+}
+
 /// Robots whose generated C is compiled at -O0 instead of -O2 (same warnings, same
-/// -Werror): gcc -O2 takes about two minutes on the Panda's 1.2 MB of straight-line code
-/// (-O0 seven seconds). The benchmark (benches/export.rs) compiles it at -O2.
+/// -Werror): see `c_opt_level`.
 const SLOW_C: &[&str] = &["panda"];
 
 /// Writes, compiles and runs the C driver of `ex` in `dir`: its output.
@@ -233,23 +333,34 @@ fn run_c(dir: &Path, ex: &Export, c: &Case, source: Option<&str>) -> String {
         std::fs::write(dir.join(format!("{}.c", ex.ident)), text).unwrap();
     }
     let id = &ex.ident;
-    let n = c.n;
     let mut m = format!("#include <stdio.h>\n#include \"{id}.h\"\n");
     m += &c_array("Q", &c.q);
     m += &c_array("QD", &c.qd);
     m += &c_array("QDD", &c.qdd);
     m += &c_array("TAU", &c.tau);
+    let biggest = ex
+        .functions
+        .iter()
+        .map(|f| out_len(ex, f.quantity))
+        .max()
+        .unwrap();
+    let mut calls = String::new();
+    for f in &ex.functions {
+        let mut a = call_args(f, |x| format!("{}[s]", x.to_uppercase()));
+        if !a.is_empty() {
+            a.push_str(", ");
+        }
+        let _ = writeln!(
+            calls,
+            "    {id}_{}({a}out); put(out, {});",
+            f.quantity.name(),
+            out_len(ex, f.quantity)
+        );
+    }
     let _ = write!(
         m,
         "static void put(const double *v, int k) {{ for (int i = 0; i < k; i++) printf(\"%.17g\\n\", v[i]); }}\n\
-         int main(void) {{\n  double M[{nn}], c[{n}], g[{n}], u[{n}], fd[{n}];\n\
-         for (int s = 0; s < {STATES}; s++) {{\n\
-         {id}_M(Q[s], M); put(M, {nn});\n\
-         {id}_c(Q[s], QD[s], c); put(c, {n});\n\
-         {id}_g(Q[s], g); put(g, {n});\n\
-         {id}_u(Q[s], QD[s], QDD[s], u); put(u, {n});\n\
-         {id}_fd(Q[s], QD[s], TAU[s], fd); put(fd, {n});\n  }}\n  return 0;\n}}\n",
-        nn = n * n
+         int main(void) {{\n  static double out[{biggest}];\n  for (int s = 0; s < {STATES}; s++) {{\n{calls}  }}\n  return 0;\n}}\n",
     );
     std::fs::write(dir.join("main.c"), m).unwrap();
     let exe = dir.join("main");
@@ -280,7 +391,7 @@ fn generated_c_compiles_warning_free_and_matches_the_library_for_every_robot() {
         let dir = tempfile::tempdir().unwrap();
         let c = case(name);
         let out = run_c(dir.path(), ex, &c, None);
-        compare(name, "C", &c, &out).unwrap();
+        compare(name, "C", ex, &c, &out).unwrap();
     }
 }
 
@@ -315,12 +426,29 @@ fn generated_python_matches_the_library_for_every_robot_on_a_batch() {
         let dir = tempfile::tempdir().unwrap();
         write_files(dir.path(), ex, Lang::Python);
         let c = case(name);
-        // The whole batch in one call per function (arrays of shape (STATES, N)), then
-        // one state alone (shape (N,)) to check the unbatched path gives the same.
+        // The whole batch in one call per function (arrays of shape (STATES, N); a()
+        // has no argument and is broadcast), then one state alone (shape (N,)) to check
+        // the unbatched path gives the same.
+        let calls: Vec<String> = ex
+            .functions
+            .iter()
+            .map(|f| {
+                let shape: Vec<String> = dynbook::export::dims(ex, f.quantity)
+                    .iter()
+                    .map(|d| format!("{d}, "))
+                    .collect();
+                format!(
+                    "np.broadcast_to(r.{}({}), ({STATES}, {})).reshape({STATES}, -1)",
+                    f.quantity.name(),
+                    call_args(f, |x| x.to_uppercase()),
+                    shape.concat()
+                )
+            })
+            .collect();
         let script = format!(
             "import sys\nimport numpy as np\nsys.path.insert(0, {dir:?})\nimport {id} as r\n\
              Q = {q}\nQD = {qd}\nQDD = {qdd}\nTAU = {tau}\n\
-             out = [r.M(Q).reshape({STATES}, -1), r.c(Q, QD), r.g(Q), r.u(Q, QD, QDD), r.fd(Q, QD, TAU)]\n\
+             out = [{calls}]\n\
              assert r.M(Q[0]).shape == ({n}, {n}) and np.array_equal(r.M(Q[0]), r.M(Q)[0])\n\
              for s in range({STATES}):\n    for block in out:\n        for x in block[s]:\n            print(repr(float(x)))\n",
             dir = dir.path().display().to_string(),
@@ -329,13 +457,14 @@ fn generated_python_matches_the_library_for_every_robot_on_a_batch() {
             qd = py_array(&c.qd),
             qdd = py_array(&c.qdd),
             tau = py_array(&c.tau),
-            n = c.n
+            n = c.n,
+            calls = calls.join(", ")
         );
         let out = run_ok(
             Command::new("python3").args(["-c", &script]),
             &format!("{name}: python"),
         );
-        compare(name, "Python", &c, &out).unwrap();
+        compare(name, "Python", ex, &c, &out).unwrap();
     }
 }
 
@@ -350,19 +479,8 @@ fn rust_array(rows: &[Vec<f64>]) -> String {
     format!("[{}]", body.join(", "))
 }
 
-/// Robots whose generated Rust is compiled by the test. The Panda's and the PUMA's
-/// straight-line functions take rustc tens of seconds at -O on two cores, so they are
-/// left to the C, Python and Octave comparisons (the emitters share the DAG printer).
-const RUST_ROBOTS: &[&str] = &[
-    "pendulum",
-    "pr",
-    "rr_planar",
-    "rrr_planar",
-    "rp_planar",
-    "anthropomorphic",
-    "scara",
-    "cylindrical",
-];
+/// Robots whose generated Rust is compiled by the test (see `RUST_OPT`).
+const RUST_ROBOTS: &[&str] = ROBOTS;
 
 #[test]
 fn generated_rust_compiles_and_matches_the_library() {
@@ -382,18 +500,31 @@ fn generated_rust_compiles_and_matches_the_library() {
         let _ = writeln!(main, "mod {id};");
         let _ = writeln!(
             body,
-            "  assert_eq!({id}::N, {n});\n  assert!({id}::PARAMS.is_empty());",
-            n = c.n
+            "  assert_eq!({id}::N, {n});\n  assert!({id}::PARAMS.is_empty());\n  assert_eq!({id}::P, {p});",
+            n = c.n,
+            p = ex.coefficients
         );
+        let mut calls = String::new();
+        for f in &ex.functions {
+            let depth = dynbook::export::dims(ex, f.quantity).len();
+            let _ = writeln!(
+                calls,
+                "      for x in {id}::{}({}){} {{ println!(\"{{x:e}}\"); }}",
+                f.quantity.rust_name(),
+                call_args(f, |x| format!("&{x}[s]")),
+                match depth {
+                    1 => "",
+                    2 => ".iter().flatten()",
+                    _ => ".iter().flatten().flatten()",
+                }
+            );
+        }
         let _ = write!(
             body,
             "  {{\n    let q: [[f64; {n}]; {STATES}] = {q};\n    let qd: [[f64; {n}]; {STATES}] = {qd};\n    \
              let qdd: [[f64; {n}]; {STATES}] = {qdd};\n    let tau: [[f64; {n}]; {STATES}] = {tau};\n    \
-             for s in 0..{STATES} {{\n      for r in {id}::m(&q[s]) {{ for x in r {{ println!(\"{{x:e}}\"); }} }}\n      \
-             for x in {id}::c(&q[s], &qd[s]) {{ println!(\"{{x:e}}\"); }}\n      \
-             for x in {id}::g(&q[s]) {{ println!(\"{{x:e}}\"); }}\n      \
-             for x in {id}::u(&q[s], &qd[s], &qdd[s]) {{ println!(\"{{x:e}}\"); }}\n      \
-             for x in {id}::fd(&q[s], &qd[s], &tau[s]) {{ println!(\"{{x:e}}\"); }}\n    }}\n    println!(\"END\");\n  }}\n",
+             let _ = (&qd, &qdd, &tau);\n    \
+             for s in 0..{STATES} {{\n{calls}    }}\n    println!(\"END\");\n  }}\n",
             n = c.n,
             q = rust_array(&c.q),
             qd = rust_array(&c.qd),
@@ -407,7 +538,7 @@ fn generated_rust_compiles_and_matches_the_library() {
     let exe = dir.path().join("main");
     run_ok(
         Command::new("rustc")
-            .args(["--edition", "2021", "-C", "opt-level=1", "-o"])
+            .args(["--edition", "2021", "-C", RUST_OPT, "-o"])
             .arg(&exe)
             .arg(dir.path().join("main.rs")),
         "rustc",
@@ -416,9 +547,13 @@ fn generated_rust_compiles_and_matches_the_library() {
     let parts: Vec<&str> = out.split("END").collect();
     assert_eq!(parts.len(), cases.len() + 1);
     for ((name, c), part) in cases.iter().zip(parts) {
-        compare(name, "Rust", c, part).unwrap();
+        compare(name, "Rust", &exports()[*name], c, part).unwrap();
     }
 }
+
+/// The optimization of the Rust test: rustc on the Panda's and the PUMA's straight-line
+/// functions takes long at -O on two cores; opt-level 0 checks the same arithmetic.
+const RUST_OPT: &str = "opt-level=0";
 
 fn m_array(rows: &[Vec<f64>]) -> String {
     let body: Vec<String> = rows
@@ -445,13 +580,20 @@ fn generated_octave_matches_the_library_for_every_robot() {
         write_files(dir.path(), ex, Lang::Matlab);
         let c = case(name);
         let id = &ex.ident;
+        // permute(X, [2 1 3]) lists a matrix row by row and Ck(i, j, k) as [k][i][j].
+        let mut calls = String::new();
+        for f in &ex.functions {
+            let _ = writeln!(
+                calls,
+                "  X = permute({id}_{}({}), [2 1 3]); printf('%.17g\\n', X(:));",
+                f.quantity.name(),
+                call_args(f, |x| format!("{}(s,:)", x.to_uppercase()))
+            );
+        }
         let _ = write!(
             script,
             "Q = {q}; QD = {qd}; QDD = {qdd}; TAU = {tau};\n\
-             for s = 1:{STATES}\n  M = {id}_M(Q(s,:)); Mt = M.'; printf('%.17g\\n', Mt(:));\n  \
-             printf('%.17g\\n', {id}_c(Q(s,:), QD(s,:)));\n  printf('%.17g\\n', {id}_g(Q(s,:)));\n  \
-             printf('%.17g\\n', {id}_u(Q(s,:), QD(s,:), QDD(s,:)));\n  \
-             printf('%.17g\\n', {id}_fd(Q(s,:), QD(s,:), TAU(s,:)));\nend\nprintf('END\\n');\n",
+             for s = 1:{STATES}\n{calls}end\nprintf('END\\n');\n",
             q = m_array(&c.q),
             qd = m_array(&c.qd),
             qdd = m_array(&c.qdd),
@@ -470,7 +612,7 @@ fn generated_octave_matches_the_library_for_every_robot() {
     let parts: Vec<&str> = out.split("END").collect();
     assert_eq!(parts.len(), cases.len() + 1);
     for ((name, c), part) in cases.iter().zip(parts) {
-        compare(name, "Octave", c, part).unwrap();
+        compare(name, "Octave", &exports()[*name], c, part).unwrap();
     }
 }
 
@@ -501,7 +643,7 @@ fn the_export_check_catches_one_wrong_term_in_each_quantity() {
     // tolerance, far below what a reader would notice in the numbers.
     let small = Expr::ratio(1, 1_000_000);
     type Tamper<'a> = Box<dyn Fn(&mut dynbook::lagrange::SymbolicData) + 'a>;
-    let wrong: [(Quantity, Tamper); 3] = [
+    let wrong: [(Quantity, Tamper); 5] = [
         (
             Quantity::M,
             Box::new(|s| s.m[(1, 0)] += &small * Expr::cos_q(2)),
@@ -511,11 +653,32 @@ fn the_export_check_catches_one_wrong_term_in_each_quantity() {
             Box::new(|s| s.c[0] += &small * Expr::qd(1) * Expr::qd(2)),
         ),
         (Quantity::G, Box::new(|s| s.g[1] += &small * Expr::sin_q(1))),
+        (
+            Quantity::Christoffel,
+            Box::new(|s| s.christoffel[1][(0, 1)] += &small * Expr::sin_q(2)),
+        ),
+        (
+            Quantity::S,
+            Box::new(|s| s.s[(0, 1)] += &small * Expr::qd(1) * Expr::cos_q(2)),
+        ),
     ];
+    let opts = ExportOptions {
+        what: Quantity::ALL.to_vec(),
+        ..opts
+    };
+    let par = regressor(
+        &derive(&model, DeriveOptions::default()).unwrap(),
+        &model.source,
+        Budget::current(),
+    )
+    .unwrap()
+    .parametrization;
+    let ex = build_with(&model, &d.data, Some(&par), &opts).unwrap();
+    dynbook::export::verify(&ex, &num, 10, 1).unwrap();
     for (q, tamper) in wrong {
         let mut data = d.data.clone();
         tamper(&mut data);
-        let ex = build(&model, &data, &opts).unwrap();
+        let ex = build_with(&model, &data, Some(&par), &opts).unwrap();
         match dynbook::export::verify(&ex, &num, 10, 1) {
             Err(ExportError::Mismatch { quantity, .. }) => {
                 // M enters u and fd too; the first function checked that fails is M's.
@@ -523,6 +686,14 @@ fn the_export_check_catches_one_wrong_term_in_each_quantity() {
             }
             other => panic!("{q}: the wrong term was not caught: {other:?}"),
         }
+    }
+    // One wrong term in one entry of the regressor Y: Y a no longer gives u.
+    let mut bad = par.clone();
+    bad.y[(1, 0)] += &small * Expr::sin_q(2) * Expr::qd(1);
+    let ex = build_with(&model, &d.data, Some(&bad), &opts).unwrap();
+    match dynbook::export::verify(&ex, &num, 10, 1) {
+        Err(ExportError::Mismatch { quantity, .. }) => assert_eq!(quantity, Quantity::Y),
+        other => panic!("Y: the wrong term was not caught: {other:?}"),
     }
 }
 
@@ -539,19 +710,29 @@ fn the_comparison_catches_generated_c_with_one_wrong_term() {
         .find(|f| f.name.ends_with(".c"))
         .unwrap()
         .text;
-    // One operation changed: the first product of the code becomes a sum.
-    let line = source
-        .lines()
-        .find(|l| l.starts_with("  const double") && l.contains(" * "))
-        .expect("a product");
-    let wrong = source.replacen(line, &line.replacen(" * ", " + ", 1), 1);
-    assert_ne!(wrong, source);
-    let out = run_c(dir.path(), ex, &c, Some(&wrong));
-    let err = compare("rr_planar", "C", &c, &out).expect_err("the wrong term is caught");
-    assert!(err.contains("relative"), "{err}");
+    // One operation changed: the first product of a function becomes a sum; in M
+    // (the first function), C_k, S and Y, each caught and named.
+    for (q, label) in [
+        (Quantity::M, "M entry"),
+        (Quantity::Christoffel, "Ck entry"),
+        (Quantity::S, "S entry"),
+        (Quantity::Y, "Y a entry"),
+    ] {
+        let start = source
+            .find(&format!("void {}_{}(", ex.ident, q.name()))
+            .unwrap_or_else(|| panic!("{q}: no function"));
+        let at = start
+            + source[start..]
+                .find(" * ")
+                .unwrap_or_else(|| panic!("{q}: no product"));
+        let wrong = format!("{} + {}", &source[..at], &source[at + 3..]);
+        let out = run_c(dir.path(), ex, &c, Some(&wrong));
+        let err = compare("rr_planar", "C", ex, &c, &out).expect_err("the wrong term is caught");
+        assert!(err.contains(label), "{q}: {err}");
+    }
     // And the right source passes in the same harness.
     let out = run_c(dir.path(), ex, &c, Some(&source));
-    compare("rr_planar", "C", &c, &out).unwrap();
+    compare("rr_planar", "C", ex, &c, &out).unwrap();
 }
 
 #[test]
@@ -616,11 +797,14 @@ fn export_with_params_takes_them_as_an_argument_and_still_matches() {
         &model,
         &ExportOptions {
             params: true,
+            what: vec![Quantity::M, Quantity::Y],
             ..ExportOptions::default()
         },
     )
     .unwrap();
     assert!(!ex.params.is_empty());
+    let pcount = ex.coefficients;
+    assert!(pcount > 1, "the RR arm has several coefficients");
     let files = emit(&ex, Lang::C);
     let header = &files[0].text;
     for (k, p) in ex.params.iter().enumerate() {
@@ -639,8 +823,9 @@ fn export_with_params_takes_them_as_an_argument_and_still_matches() {
     m += &format!("static const double P[] = {{{}}};\n", p.join(", "));
     let _ = writeln!(
         m,
-        "int main(void) {{ double M[4]; for (int s = 0; s < {STATES}; s++) {{ {id}_M(Q[s], P, M); \
-         for (int i = 0; i < 4; i++) printf(\"%.17g\\n\", M[i]); }} return 0; }}"
+        "int main(void) {{ double M[4], a[{pcount}]; for (int s = 0; s < {STATES}; s++) {{ {id}_M(Q[s], P, M); \
+         for (int i = 0; i < 4; i++) printf(\"%.17g\\n\", M[i]); }} {id}_a(P, a); \
+         for (int i = 0; i < {pcount}; i++) printf(\"%.17g\\n\", a[i]); return 0; }}"
     );
     std::fs::write(dir.path().join("main.c"), m).unwrap();
     let exe = dir.path().join("main");
@@ -655,15 +840,27 @@ fn export_with_params_takes_them_as_an_argument_and_still_matches() {
     );
     let out = run_ok(&mut Command::new(&exe), "run");
     let got: Vec<f64> = out.split_whitespace().map(|t| t.parse().unwrap()).collect();
+    assert_eq!(got.len(), 4 * STATES + pcount);
     for s in 0..STATES {
+        let m = &c.expected[s][&Quantity::M];
+        let scale = m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         for k in 0..4 {
-            let want = c.expected[s][k];
+            let want = m[k];
             assert!(
-                (got[4 * s + k] - want).abs() <= TOL * c.scales[s][0],
+                (got[4 * s + k] - want).abs() <= TOL * scale,
                 "state {s} entry {k}: {} against {want}",
                 got[4 * s + k]
             );
         }
+    }
+    // a(p) at the file's numbers: the exact coefficients (each on its own scale).
+    for (k, want) in ex.coefficient_values.iter().enumerate() {
+        let g = got[4 * STATES + k];
+        assert!(
+            (g - want).abs() <= TOL * want.abs(),
+            "a{}: {g} against {want}",
+            k + 1
+        );
     }
 }
 
