@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use dynbook::export::emit::{File, Lang, emit};
-use dynbook::export::{ExportOptions, Quantity, export};
+use dynbook::export::{Angles, ExportOptions, Quantity, export};
 use dynbook::robot::Model;
 
 use super::Outcome;
@@ -21,6 +21,14 @@ pub enum LangArg {
     Rust,
     /// MATLAB/Octave: one function file NAME_M.m, NAME_c.m, ... per quantity.
     Matlab,
+}
+
+/// `--angles`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AnglesArg {
+    Auto,
+    Joint,
+    Absolute,
 }
 
 impl From<LangArg> for Lang {
@@ -116,6 +124,11 @@ pub struct Args {
     /// Seed of the random states of the check.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// The angles of the cosines and sines: joint (cos q_i only, angle sums of planar
+    /// sub-chains by the addition formulas), absolute (cos(q_a + ... + q_j) computed
+    /// directly), auto (the one with fewer operations).
+    #[arg(long, value_enum, default_value = "auto")]
+    angles: AnglesArg,
     /// Refuse robots with more joints than N (the exact derivation grows steeply).
     #[arg(long, value_name = "N", default_value_t = 7)]
     max_joints: usize,
@@ -168,6 +181,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         points: args.points as usize,
         seed: args.seed,
         ident: args.name.clone(),
+        angles: match args.angles {
+            AnglesArg::Auto => Angles::Auto,
+            AnglesArg::Joint => Angles::Joint,
+            AnglesArg::Absolute => Angles::Absolute,
+        },
     };
     let ex = export(&model, &opts)?;
     let files = emit(&ex, lang);

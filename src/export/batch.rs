@@ -132,101 +132,119 @@ impl<R: BufRead> StateReader<R> {
             if !self.read_line()? {
                 return Ok(None);
             }
-            let text = std::str::from_utf8(&self.buf)
-                .map_err(|_| self.err("not UTF-8 text".to_owned()))?
-                .trim()
-                .to_owned();
-            if text.is_empty() || text.starts_with('#') {
-                continue;
+            let buf = std::mem::take(&mut self.buf);
+            let state = self.parse_line(&buf);
+            self.buf = buf;
+            match state? {
+                Some(s) => return Ok(Some(s)),
+                None => continue,
             }
-            let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-            let (n2, n3) = (2 * self.n, 3 * self.n);
-            if self.width.is_none()
-                && self.rows == 0
-                && fields
-                    .first()
-                    .is_some_and(|f| f.starts_with(|c: char| c.is_ascii_alphabetic()))
-                && !fields[0].eq_ignore_ascii_case("nan")
-                && !fields[0].eq_ignore_ascii_case("inf")
-            {
-                // A header: exactly the column names.
-                for with_qdd in [false, true] {
-                    let names = column_names(self.n, with_qdd);
-                    if fields.len() == names.len() && fields.iter().zip(&names).all(|(a, b)| a == b)
-                    {
-                        self.width = Some(names.len());
-                    }
-                }
-                if self.width.is_none() {
-                    return Err(self.err(format!(
-                        "a header must name the columns {} (the last {} optional)",
-                        column_names(self.n, true).join(","),
-                        self.n
-                    )));
-                }
-                continue;
-            }
-            let width = match self.width {
-                Some(w) => w,
-                None if fields.len() == n2 || fields.len() == n3 => fields.len(),
-                None => {
-                    return Err(self.err(format!(
-                        "{} values, expected {n2} (q, qd) or {n3} (q, qd, qdd) for {} joints",
-                        fields.len(),
-                        self.n
-                    )));
-                }
-            };
-            if fields.len() != width {
-                return Err(self.err(format!(
-                    "{} values, expected {width} like the rows before ({})",
-                    fields.len(),
-                    column_names(self.n, width == n3).join(",")
-                )));
-            }
-            self.width = Some(width);
-            self.rows += 1;
-            if self.rows > MAX_ROWS {
-                return Err(BatchError::TooManyRows {
-                    file: self.file.clone(),
-                    limit: MAX_ROWS,
-                });
-            }
-            self.values.clear();
-            let names = column_names(self.n, width == n3);
-            for (k, f) in fields.iter().enumerate() {
-                match f.parse::<f64>() {
-                    Ok(x) if x.is_finite() => self.values.push(x),
-                    Ok(_) => {
-                        return Err(self.err(format!(
-                            "column {} ({}): `{f}` is not a finite number",
-                            k + 1,
-                            names[k]
-                        )));
-                    }
-                    Err(_) => {
-                        return Err(self.err(format!(
-                            "column {} ({}): `{f}` is not a number",
-                            k + 1,
-                            names[k]
-                        )));
-                    }
-                }
-            }
-            let n = self.n;
-            let v = &self.values;
-            return Ok(Some(State {
-                line: self.line,
-                q: v[..n].to_vec(),
-                qd: v[n..2 * n].to_vec(),
-                qdd: if width == n3 {
-                    v[2 * n..].to_vec()
-                } else {
-                    vec![0.0; n]
-                },
-            }));
         }
     }
+
+    /// The state of one line of text, `None` for a blank, comment or header line.
+    fn parse_line(&mut self, buf: &[u8]) -> Result<Option<State>, BatchError> {
+        let text = std::str::from_utf8(buf)
+            .map_err(|_| self.err("not UTF-8 text".to_owned()))?
+            .trim();
+        if text.is_empty() || text.starts_with('#') {
+            return Ok(None);
+        }
+        let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+        let (n2, n3) = (2 * self.n, 3 * self.n);
+        if self.width.is_none()
+            && self.rows == 0
+            && fields
+                .first()
+                .is_some_and(|f| f.starts_with(|c: char| c.is_ascii_alphabetic()))
+            && !fields[0].eq_ignore_ascii_case("nan")
+            && !fields[0].eq_ignore_ascii_case("inf")
+        {
+            // A header: exactly the column names.
+            for with_qdd in [false, true] {
+                let names = column_names(self.n, with_qdd);
+                if fields.len() == names.len() && fields.iter().zip(&names).all(|(a, b)| a == b) {
+                    self.width = Some(names.len());
+                }
+            }
+            if self.width.is_none() {
+                return Err(self.err(format!(
+                    "a header must name the columns {} (the last {} optional)",
+                    column_names(self.n, true).join(","),
+                    self.n
+                )));
+            }
+            return Ok(None);
+        }
+        let width = match self.width {
+            Some(w) => w,
+            None if fields.len() == n2 || fields.len() == n3 => fields.len(),
+            None => {
+                return Err(self.err(format!(
+                    "{} values, expected {n2} (q, qd) or {n3} (q, qd, qdd) for {} joints",
+                    fields.len(),
+                    self.n
+                )));
+            }
+        };
+        if fields.len() != width {
+            return Err(self.err(format!(
+                "{} values, expected {width} like the rows before ({})",
+                fields.len(),
+                column_names(self.n, width == n3).join(",")
+            )));
+        }
+        self.width = Some(width);
+        self.rows += 1;
+        if self.rows > MAX_ROWS {
+            return Err(BatchError::TooManyRows {
+                file: self.file.clone(),
+                limit: MAX_ROWS,
+            });
+        }
+        self.values.clear();
+        // The column names are only made for an error message.
+        let name = |k: usize| column_names(self.n, width == n3)[k].clone();
+        for (k, f) in fields.iter().enumerate() {
+            match f.parse::<f64>() {
+                Ok(x) if x.is_finite() => self.values.push(x),
+                Ok(_) => {
+                    return Err(self.err(format!(
+                        "column {} ({}): `{f}` is not a finite number",
+                        k + 1,
+                        name(k)
+                    )));
+                }
+                Err(_) => {
+                    return Err(self.err(format!(
+                        "column {} ({}): `{f}` is not a number",
+                        k + 1,
+                        name(k)
+                    )));
+                }
+            }
+        }
+        let n = self.n;
+        let v = &self.values;
+        Ok(Some(State {
+            line: self.line,
+            q: v[..n].to_vec(),
+            qd: v[n..2 * n].to_vec(),
+            qdd: if width == n3 {
+                v[2 * n..].to_vec()
+            } else {
+                vec![0.0; n]
+            },
+        }))
+    }
+}
+
+/// `x` in decimal, in `buf`.
+fn itoa(buf: &mut String, x: u64) -> &str {
+    use std::fmt::Write as _;
+    buf.clear();
+    let _ = write!(buf, "{x}");
+    buf
 }
 
 /// Output formats of a batch.
@@ -271,6 +289,12 @@ pub fn run<R: BufRead, W: Write>(
         writeln!(out, "{}", output_header(n)).map_err(werr)?;
     }
     let mut count = 0;
+    // Numbers are written by Ryū (the shortest decimal that reads back to the same f64,
+    // as `{:e}` but several times faster; finite values only, checked below).
+    let mut num = ryu::Buffer::new();
+    let mut row = String::new();
+    let mut spans = vec![(0usize, 0usize); n * n];
+    let mut num_m = ryu::Buffer::new();
     while let Some(s) = reader.next_state()? {
         let m = dynamics::crba(model, &mut data, &s.q).clone();
         let c = dynamics::coriolis_vector(model, &mut data, &s.q, &s.qd).clone();
@@ -285,41 +309,59 @@ pub fn run<R: BufRead, W: Write>(
             });
         }
         line.clear();
-        use std::fmt::Write as _;
+        let mut put = |line: &mut String, x: f64| line.push_str(num.format_finite(x));
+        // M is symmetric (CRBA writes m_ij and m_ji from one value): the entries below
+        // the diagonal are copies of the text written for those above it.
+        let mut put_m = |line: &mut String, i: usize, j: usize| {
+            if j < i {
+                let (a, b) = spans[j * n + i];
+                line.extend_from_within(a..b);
+            } else {
+                let a = line.len();
+                line.push_str(num_m.format_finite(m[(i, j)]));
+                spans[i * n + j] = (a, line.len());
+            }
+        };
         match format {
             BatchFormat::Csv => {
-                let _ = write!(line, "{}", s.line);
+                line.push_str(itoa(&mut row, s.line));
                 for i in 0..n {
                     for j in 0..n {
-                        let _ = write!(line, ",{:e}", m[(i, j)]);
+                        line.push(',');
+                        put_m(&mut line, i, j);
                     }
                 }
                 for v in [&c, &g, &u] {
                     for x in v.iter() {
-                        let _ = write!(line, ",{x:e}");
+                        line.push(',');
+                        put(&mut line, *x);
                     }
                 }
             }
             BatchFormat::JsonLines => {
-                let _ = write!(line, "{{\"row\":{},\"M\":[", s.line);
+                line.push_str("{\"row\":");
+                line.push_str(itoa(&mut row, s.line));
+                line.push_str(",\"M\":[");
                 for i in 0..n {
                     line.push_str(if i == 0 { "[" } else { ",[" });
                     for j in 0..n {
                         if j > 0 {
                             line.push(',');
                         }
-                        let _ = write!(line, "{:e}", m[(i, j)]);
+                        put_m(&mut line, i, j);
                     }
                     line.push(']');
                 }
                 line.push(']');
                 for (name, v) in [("c", &c), ("g", &g), ("u", &u)] {
-                    let _ = write!(line, ",\"{name}\":[");
+                    line.push_str(",\"");
+                    line.push_str(name);
+                    line.push_str("\":[");
                     for (k, x) in v.iter().enumerate() {
                         if k > 0 {
                             line.push(',');
                         }
-                        let _ = write!(line, "{x:e}");
+                        put(&mut line, *x);
                     }
                     line.push(']');
                 }

@@ -292,6 +292,22 @@ pub struct ExportOptions {
     pub seed: u64,
     /// Identifier prefix of the generated names (default: from the file name).
     pub ident: Option<String>,
+    /// The angles the trigonometric values are computed of.
+    pub angles: Angles,
+}
+
+/// Which angles the cosines and sines of the generated code are of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Angles {
+    /// The cheaper of the two below by operation count after CSE (the default).
+    #[default]
+    Auto,
+    /// `cos q_i`, `sin q_i` only: the angle sums of planar sub-chains expanded by the
+    /// addition formulas.
+    Joint,
+    /// The derivation's basis: `cos(q_a + ⋯ + q_j)` of a planar sub-chain computed
+    /// directly from the sum of the angles.
+    Absolute,
 }
 
 impl Default for ExportOptions {
@@ -302,6 +318,7 @@ impl Default for ExportOptions {
             points: 20,
             seed: 1,
             ident: None,
+            angles: Angles::Auto,
         }
     }
 }
@@ -439,13 +456,19 @@ pub fn build_with(
     par: Option<&Parametrization>,
     opts: &ExportOptions,
 ) -> Result<Export, ExportError> {
-    let own = build_in(model, data, par, opts, false)?;
-    let joint = build_in(model, data, par, opts, true)?;
-    Ok(if joint.total_ops.total() <= own.total_ops.total() {
-        joint
-    } else {
-        own
-    })
+    match opts.angles {
+        Angles::Joint => build_in(model, data, par, opts, true),
+        Angles::Absolute => build_in(model, data, par, opts, false),
+        Angles::Auto => {
+            let own = build_in(model, data, par, opts, false)?;
+            let joint = build_in(model, data, par, opts, true)?;
+            Ok(if joint.total_ops.total() <= own.total_ops.total() {
+                joint
+            } else {
+                own
+            })
+        }
+    }
 }
 
 fn build_in(
