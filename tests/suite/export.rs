@@ -1020,3 +1020,46 @@ fn the_books_python_simulation_loop_runs_and_agrees_with_the_library() {
         );
     }
 }
+
+/// `--angles`: both bases are verified before they are written, the joint angles take
+/// cosines of joint variables only, the absolute ones of angle sums, and `auto` keeps
+/// the one with fewer operations.
+#[test]
+fn both_angle_bases_are_verified_and_auto_keeps_the_cheaper() {
+    use dynbook::export::Angles;
+    use dynbook::export::dag::{Input, Node};
+    let model = Model::load(robot_path("rrr_planar")).unwrap();
+    let make = |angles| {
+        export(
+            &model,
+            &ExportOptions {
+                what: vec![Quantity::M, Quantity::Cg],
+                angles,
+                ..ExportOptions::default()
+            },
+        )
+        .unwrap()
+    };
+    let (joint, absolute, auto) = (
+        make(Angles::Joint),
+        make(Angles::Absolute),
+        make(Angles::Auto),
+    );
+    // Whether some cosine or sine is of a sum of joint variables.
+    let of_sums = |ex: &Export| {
+        ex.dag.nodes().iter().any(|n| match n {
+            Node::Cos(a) | Node::Sin(a) => !matches!(ex.dag.node(*a), Node::Input(Input::Q(_))),
+            _ => false,
+        })
+    };
+    assert!(!of_sums(&joint));
+    assert!(of_sums(&absolute));
+    for ex in [&joint, &absolute] {
+        assert!(ex.check.points > 0 && ex.check.max_rel.values().all(|r| *r <= 1e-9));
+    }
+    assert_eq!(
+        auto.total_ops.total(),
+        joint.total_ops.total().min(absolute.total_ops.total())
+    );
+    assert_ne!(joint.total_ops.total(), absolute.total_ops.total());
+}
