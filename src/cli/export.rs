@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use dynbook::export::emit::{File, Lang, emit};
-use dynbook::export::{ExportOptions, Quantity, export};
+use dynbook::export::{Angles, ExportOptions, Quantity, export};
 use dynbook::robot::Model;
 
 use super::Outcome;
@@ -23,6 +23,14 @@ pub enum LangArg {
     Matlab,
 }
 
+/// `--angles`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AnglesArg {
+    Auto,
+    Joint,
+    Absolute,
+}
+
 impl From<LangArg> for Lang {
     fn from(l: LangArg) -> Lang {
         match l {
@@ -36,7 +44,7 @@ impl From<LangArg> for Lang {
 
 /// Export the dynamic model of a robot as code you can run: C, Python, Rust or MATLAB.
 ///
-/// The functions (choose with --what; all but cg by default):
+/// The functions (choose with --what; M, c, g, u, fd by default):
 ///   M(q)             the inertia matrix, N x N (row-major in C)
 ///   c(q, qd)         the velocity terms (Coriolis and centrifugal), N
 ///   g(q)             the gravity terms, N
@@ -44,6 +52,18 @@ impl From<LangArg> for Lang {
 ///   u(q, qd, qdd)    inverse dynamics u = M(q) qdd + c(q, qd) + g(q), N
 ///   fd(q, qd, tau)   forward dynamics qdd = M(q)^-1 (tau - c - g), solved by a
 ///                    Cholesky factorization written out in the code, N
+/// and, only when asked for:
+///   Ck(q)            the Christoffel matrices C_k (--what C or Ck), c_kij =
+///                    (dm_kj/dq_i + dm_ki/dq_j - dm_ij/dq_k) / 2, c_k = qd^T C_k qd;
+///                    N x N x N: in C, Python, Rust c_kij at [k][i][j], row-major
+///                    (flat index (k N + i) N + j); in MATLAB Ck(i, j, k)
+///   S(q, qd)         the factorization matrix, s_kj = sum_i c_kij qd_i (c = S qd,
+///                    Mdot - 2 S skew-symmetric), N x N
+///   Y(q, qd, qdd)    the regressor of the minimal parametrization u = Y a (as
+///                    `dynbook regressor` finds it), N x P, row-major
+///   a(p)             its P coefficients (exported with Y; numbers without --params)
+/// Function names: NAME_M, NAME_c, ... in C and MATLAB; M, c, ... in Python;
+/// m, c, ..., ck, s, y, a in Rust. Matrices are row-major everywhere but MATLAB.
 ///
 /// How the code is made: the exact model (the same one `dynbook derive` prints) is turned
 /// into one expression graph. Each polynomial is factored (greedy Horner steps, velocities
@@ -54,7 +74,9 @@ impl From<LangArg> for Lang {
 ///
 /// Every export is verified before it is written: the graph is evaluated at --points
 /// random states and compared with dynbook's numeric algorithms (CRBA for M,
-/// Newton-Euler for c, g and u, CRBA + Cholesky for fd) to a relative tolerance of 1e-9
+/// Newton-Euler for c, g and u, CRBA + Cholesky for fd, the Christoffel symbols of the
+/// CRBA partials for C_k and S, RNEA for Y a, the exact coefficients for a; C_k and Y
+/// are only computed when asked for) to a relative tolerance of 1e-9
 /// of the quantity's scale. A mismatch is an error (exit 2) and no file is written. The
 /// header states the robot, the dynbook version and the check that was made.
 ///
@@ -73,6 +95,7 @@ impl From<LangArg> for Lang {
 ///   dynbook export robots/puma560.toml --lang c --what M,c,g --out gen/
 ///     gcc -std=c99 -Wall -Wextra -Werror -O2 -c gen/puma560.c
 ///   dynbook export robots/panda.toml --lang rust --what fd --out panda.rs
+///   dynbook export robots/rrr_planar.toml --lang python --what C,S,Y --out rrr.py
 ///   dynbook export robots/rr_planar.toml --lang matlab --params --out matlab/
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
@@ -82,7 +105,8 @@ pub struct Args {
     /// Target language.
     #[arg(long, value_enum)]
     lang: LangArg,
-    /// The functions to export, comma separated: M, c, g, cg, u, fd (default M,c,g,u,fd).
+    /// The functions to export, comma separated: M, c, g, cg, u, fd, C (or Ck), S, Y
+    /// (with a) (default M,c,g,u,fd).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     what: Vec<String>,
     /// Keep the parameters symbolic: they become the last argument p.
@@ -100,6 +124,11 @@ pub struct Args {
     /// Seed of the random states of the check.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// The angles of the cosines and sines: joint (cos q_i only, angle sums of planar
+    /// sub-chains by the addition formulas), absolute (cos(q_a + ... + q_j) computed
+    /// directly), auto (the one with fewer operations).
+    #[arg(long, value_enum, default_value = "auto")]
+    angles: AnglesArg,
     /// Refuse robots with more joints than N (the exact derivation grows steeply).
     #[arg(long, value_name = "N", default_value_t = 7)]
     max_joints: usize,
@@ -122,7 +151,7 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
     for w in &args.what {
         let w = w.trim();
         let Some(q) = Quantity::parse(w) else {
-            bail!("--what: `{w}` is not one of M, c, g, cg, u, fd");
+            bail!("--what: `{w}` is not one of M, c, g, cg, u, fd, C, S, Y, a");
         };
         if !what.contains(&q) {
             what.push(q);
@@ -152,6 +181,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         points: args.points as usize,
         seed: args.seed,
         ident: args.name.clone(),
+        angles: match args.angles {
+            AnglesArg::Auto => Angles::Auto,
+            AnglesArg::Joint => Angles::Joint,
+            AnglesArg::Absolute => Angles::Absolute,
+        },
     };
     let ex = export(&model, &opts)?;
     let files = emit(&ex, lang);
