@@ -31,6 +31,7 @@ pub mod regressor;
 pub mod page;
 
 pub mod book;
+pub mod draw;
 pub mod exercise;
 pub mod homework;
 pub mod robot_page;

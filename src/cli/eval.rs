@@ -112,7 +112,7 @@ fn parse_vector(flag: &str, text: &str, n: usize) -> anyhow::Result<Vec<f64>> {
 }
 
 /// Parses `--set a=1,b=2`.
-fn parse_set(text: &str) -> anyhow::Result<BTreeMap<String, f64>> {
+pub(super) fn parse_set(text: &str) -> anyhow::Result<BTreeMap<String, f64>> {
     let mut out = BTreeMap::new();
     for item in text.split(',') {
         let Some((k, v)) = item.split_once('=') else {

@@ -14,6 +14,7 @@ use clap::{Parser, Subcommand};
 mod book;
 mod check;
 mod derive;
+mod draw;
 mod eval;
 mod exercise;
 mod export;
@@ -122,6 +123,7 @@ enum Command {
     Eval(eval::Args),
     Check(check::Args),
     Derive(derive::Args),
+    Draw(draw::Args),
     Simulate(simulate::Args),
     Inverse(inverse::Args),
     Learn(learn::Args),
@@ -164,6 +166,7 @@ pub fn main() -> ExitCode {
         Command::Eval(args) => eval::run(args),
         Command::Check(args) => check::run(args),
         Command::Derive(args) => derive::run(args),
+        Command::Draw(args) => draw::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Inverse(args) => inverse::run(args),
         Command::Learn(args) => learn::run(args),
