@@ -141,3 +141,22 @@ pub fn robot_and_state() -> impl Strategy<Value = (NumericModel, Vec<f64>, Vec<f
         )
     })
 }
+
+/// A random valid robot file model (every parameter a number) with N in `dofs`, with a
+/// configuration q of matching length (angles in ±π, slider lengths in ±0.8).
+pub fn model_and_configuration(
+    dofs: std::ops::RangeInclusive<usize>,
+) -> impl Strategy<Value = (Model, Vec<f64>)> {
+    (
+        prop::collection::vec(joint_strategy(), dofs),
+        any::<bool>(),
+        [-10.0..10.0f64, -10.0..10.0f64, -10.0..10.0f64],
+    )
+        .prop_flat_map(|(joints, modified, g)| {
+            let n = joints.len();
+            (
+                Just(build_model(&joints, modified, g)),
+                prop::collection::vec(-0.8..0.8f64, n),
+            )
+        })
+}

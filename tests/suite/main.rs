@@ -16,6 +16,7 @@ mod cli_sim;
 mod course;
 mod display_memo;
 mod documented_examples;
+mod draw;
 mod dynamics_identities;
 mod eval_batch;
 mod exact_overflow;
