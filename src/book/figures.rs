@@ -5,8 +5,8 @@
 
 use crate::sim::figures::{energy_charts, figure, learning_charts, torque_chart};
 use crate::sim::{
-    Desired, Integrator, LearningOptions, Plant, SimError, SimOptions, Torque, defaults,
-    format_number, inverse_dynamics, learn, parse_numbers, simulate, tracking_error,
+    Desired, Integrator, LearningOptions, Plant, SimError, SimOptions, Torque, Trajectory,
+    defaults, format_number, inverse_dynamics, learn, parse_numbers, simulate, tracking_error,
 };
 
 fn vector(key: &str, text: &str, n: usize) -> Result<Vec<f64>, SimError> {
@@ -41,6 +41,17 @@ pub fn book_directive(
     plant: &mut dyn Plant,
     args: &[&str],
 ) -> Result<String, SimError> {
+    book_directive_with_trajectory(kind, robot, plant, args).map(|(text, _)| text)
+}
+
+/// [`book_directive`], and for `simulate` the simulated trajectory (for an animation of
+/// the arm beside the energy plot).
+pub fn book_directive_with_trajectory(
+    kind: &str,
+    robot: &str,
+    plant: &mut dyn Plant,
+    args: &[&str],
+) -> Result<(String, Option<Trajectory>), SimError> {
     // Library errors name fields (`dt`); the book shows them as directive keys (`dt=`).
     directive(kind, robot, plant, args).map_err(|e| e.with_field_form(|f| format!("{f}=")))
 }
@@ -50,7 +61,7 @@ fn directive(
     robot: &str,
     plant: &mut dyn Plant,
     args: &[&str],
-) -> Result<String, SimError> {
+) -> Result<(String, Option<Trajectory>), SimError> {
     let n = plant.dof();
     // The name comes from a chapter (a directive path): escaped for the HTML
     // caption, and reduced to harmless characters for the chart titles.
@@ -175,7 +186,7 @@ fn directive(
                 e[last] - e[0],
                 traj.work()[last]
             );
-            figure(&energy_charts(&traj, name), &caption)
+            Ok((figure(&energy_charts(&traj, name), &caption)?, Some(traj)))
         }
         "inverse" => {
             let desired = desired()?;
@@ -197,7 +208,7 @@ fn directive(
                 format_number(dt),
                 err.position
             );
-            figure(&[torque_chart(&series, n, name)], &caption)
+            Ok((figure(&[torque_chart(&series, n, name)], &caption)?, None))
         }
         "learn" => {
             let desired = desired()?;
@@ -232,7 +243,7 @@ fn directive(
                 first.torque_distance_rms,
                 last.torque_distance_rms
             );
-            figure(&learning_charts(&report, name), &caption)
+            Ok((figure(&learning_charts(&report, name), &caption)?, None))
         }
         other => Err(SimError::option(
             other,

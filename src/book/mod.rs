@@ -14,7 +14,10 @@
 //!   NOISE × RMS(u), seeded by SEED ([`crate::regressor::example`]);
 //! * `{{#dynbook simulate|inverse|learn ROBOT key=value ...}}`: a simulation, an
 //!   inverse-dynamics or an iterative-learning figure (inline SVG), see
-//!   [`figures::book_directive`];
+//!   [`figures::book_directive`]; `simulate ROBOT ... animate` adds the arm moving along
+//!   the trajectory ([`crate::draw::animate`]);
+//! * `{{#dynbook draw PATH [q=Q1,Q2,..]}}`: the figure of the robot file `PATH` (inline
+//!   SVG, [`crate::draw`]) at its default configuration or at `q`;
 //! * `{{#dynbook exercise sheet|solutions SEED [kinds...]}}`: an exercise sheet or its
 //!   solutions, generated with a fixed seed;
 //! * `{{#dynbook export PATH LANG [LIST]}}`: the verified code of `dynbook export PATH
@@ -71,6 +74,8 @@ pub struct DynbookPreprocessor {
     /// Practice directives expanded so far in the current chapter (their element ids
     /// are numbered by it); reset by [`DynbookPreprocessor::expand`].
     practice_blocks: std::sync::atomic::AtomicUsize,
+    /// Figures expanded so far in the current chapter (their ids are prefixed by it).
+    figure_blocks: std::sync::atomic::AtomicUsize,
 }
 
 /// What the expanded chapters need besides themselves: MathML styles and fonts when a
@@ -88,6 +93,7 @@ impl DynbookPreprocessor {
             catalog,
             needs: Default::default(),
             practice_blocks: std::sync::atomic::AtomicUsize::new(0),
+            figure_blocks: std::sync::atomic::AtomicUsize::new(0),
         }
     }
 
@@ -104,6 +110,8 @@ impl DynbookPreprocessor {
     pub fn expand(&self, chapter: &str, content: &str, root: &Path) -> Result<String, BookError> {
         const OPEN: &str = "{{#dynbook";
         self.practice_blocks
+            .store(0, std::sync::atomic::Ordering::Relaxed);
+        self.figure_blocks
             .store(0, std::sync::atomic::Ordering::Relaxed);
         let mut out = String::with_capacity(content.len());
         let mut rest = content;
@@ -186,11 +194,24 @@ impl DynbookPreprocessor {
                 Err(err(format!("expected `{}`", usage(kind))))
             }
             [kind @ ("simulate" | "inverse" | "learn"), robot, rest @ ..] => {
-                simulation_figure(kind, robot, rest, root).map_err(|e| err(format!("{e:#}")))
+                let block = self
+                    .figure_blocks
+                    .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                simulation_figure(kind, robot, rest, root, block).map_err(|e| err(format!("{e:#}")))
             }
             [kind @ ("simulate" | "inverse" | "learn")] => Err(err(format!(
                 "expected a robot: `{kind} ROBOT key=value ...`"
             ))),
+            ["draw", path, rest @ ..] => {
+                let path = resolve(root, path).map_err(err)?;
+                let block = self
+                    .figure_blocks
+                    .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                draw_figure(&path, rest, block).map_err(err)
+            }
+            ["draw"] => Err(err(
+                "expected a robot file: `draw PATH [q=Q1,Q2,..]`".to_owned()
+            )),
             ["exercise", part @ ("sheet" | "solutions"), seed, kinds @ ..] => {
                 exercise_page(part, seed, kinds).map_err(err)
             }
@@ -296,8 +317,8 @@ fn shorten(text: &str) -> String {
 }
 
 /// The directive kinds, for error messages.
-const KINDS: &str =
-    "homework, derive, regressor, identify, simulate, inverse, learn, exercise, practice, export";
+const KINDS: &str = "homework, derive, regressor, identify, simulate, inverse, learn, draw, \
+                     exercise, practice, export";
 
 /// `export PATH LANG [LIST]`: the verified code `dynbook export PATH --lang LANG --what
 /// LIST` writes, as fenced listings (one per file, each after its file name).
@@ -340,17 +361,67 @@ fn simulation_figure(
     robot: &str,
     args: &[&str],
     root: &Path,
+    block: usize,
 ) -> anyhow::Result<String> {
+    // `animate` (simulate only): the arm moving along the trajectory, after the plot.
+    let animate = args.contains(&"animate");
+    let args: Vec<&str> = args.iter().copied().filter(|a| *a != "animate").collect();
+    if animate && kind != "simulate" {
+        anyhow::bail!("`animate` goes with `simulate` only");
+    }
+    let mut model = None;
     let mut plant = match crate::sim::figures::builtin_plant(robot) {
         Some(p) => p,
         None => {
             let path = resolve(root, robot).map_err(anyhow::Error::msg)?;
-            let model = crate::robot::Model::load(path)?;
-            let numeric = model.numeric(&std::collections::BTreeMap::new())?;
+            let m = crate::robot::Model::load(path)?;
+            let numeric = m.numeric(&std::collections::BTreeMap::new())?;
+            model = Some(m);
             Box::new(crate::sim::RobotPlant::new(numeric)) as Box<dyn crate::sim::Plant>
         }
     };
-    Ok(figures::book_directive(kind, robot, plant.as_mut(), args)?)
+    let (text, traj) = figures::book_directive_with_trajectory(kind, robot, plant.as_mut(), &args)?;
+    match (animate, model, traj) {
+        (false, _, _) => Ok(text),
+        (true, Some(model), Some(traj)) => {
+            let qs: Vec<Vec<f64>> = traj.q.chunks(traj.dof).map(<[f64]>::to_vec).collect();
+            let svg = crate::draw::animate::animated_svg(
+                &model,
+                &Default::default(),
+                &traj.t,
+                &qs,
+                &format!("motion-{block}"),
+            )?;
+            Ok(format!(
+                "{text}\n<figure class=\"dynbook-figure\">\n{svg}<figcaption>{} moving along \
+                 the simulated trajectory (play/pause; click the bar to jump in time).</figcaption>\n\
+                 </figure>\n\n",
+                crate::draw::svg::escape(&model.name)
+            ))
+        }
+        (true, _, _) => {
+            anyhow::bail!("`animate` needs a robot file to draw ({robot} is a closed-form model)")
+        }
+    }
+}
+
+/// `draw PATH [q=Q1,Q2,..]`: the figure of a robot file as an inline SVG in a
+/// `<figure>`, its ids prefixed `figN-` (the N-th figure of the chapter).
+fn draw_figure(path: &Path, args: &[&str], block: usize) -> Result<String, String> {
+    let q = match args {
+        [] => None,
+        [arg] => match arg.strip_prefix("q=") {
+            Some(list) => {
+                Some(crate::sim::parse_numbers(list).map_err(|e| format!("q={list}: {e}"))?)
+            }
+            None => return Err(format!("unknown argument {arg:?} (expected q=Q1,Q2,..)")),
+        },
+        _ => return Err("expected `draw PATH [q=Q1,Q2,..]`".to_owned()),
+    };
+    let model = crate::robot::Model::load(path).map_err(|e| e.to_string())?;
+    let fig = crate::draw::figure(&model, &Default::default(), q.as_deref())
+        .map_err(|e| e.to_string())?;
+    Ok(crate::draw::markdown(&fig, &format!("fig{block}-")))
 }
 
 /// A path of a directive: relative to the book folder, or else to its parent (the
@@ -581,8 +652,43 @@ fn exercise_page(part: &str, seed: &str, kinds: &[&str]) -> Result<String, Strin
         kinds.len()
     };
     let sheet = crate::exercise::generate(seed, count, &kinds).map_err(|e| e.to_string())?;
-    crate::exercise::render::markdown_fragment(&sheet, part == "solutions")
-        .map_err(|e| e.to_string())
+    let md = crate::exercise::render::markdown_fragment(&sheet, part == "solutions")
+        .map_err(|e| e.to_string())?;
+    with_exercise_figures(&md, &sheet, part)
+}
+
+/// The Markdown of a sheet with the figure of each robot exercise after its heading
+/// (`## Exercise n: ...`): the robot at the configuration of the statement for a
+/// numeric instance, at the default one otherwise. Ids are prefixed `{prefix}-eN-`.
+fn with_exercise_figures(
+    md: &str,
+    sheet: &crate::exercise::Sheet,
+    prefix: &str,
+) -> Result<String, String> {
+    use crate::exercise::Subject;
+    let mut out = String::with_capacity(md.len());
+    for line in md.split_inclusive('\n') {
+        out.push_str(line);
+        let Some(rest) = line.strip_prefix("## Exercise ") else {
+            continue;
+        };
+        let Some(n) = rest.split(':').next().and_then(|t| t.parse::<usize>().ok()) else {
+            continue;
+        };
+        let Some(e) = n.checked_sub(1).and_then(|k| sheet.exercises.get(k)) else {
+            continue;
+        };
+        let (robot, q) = match &e.subject {
+            Subject::Body(_) => continue,
+            Subject::Robot(robot) => (robot, None),
+            Subject::NumericInstance { robot, q, .. } => (robot, Some(q.as_slice())),
+        };
+        let fig = crate::draw::figure(robot, &Default::default(), q)
+            .map_err(|err| format!("exercise {n}: its figure: {err}"))?;
+        out.push('\n');
+        out.push_str(&crate::draw::markdown(&fig, &format!("{prefix}-e{n}-")));
+    }
+    Ok(out)
 }
 
 /// The practice page of `{{#dynbook practice SEED [kinds...]}}`: the sheet's exercises
@@ -604,6 +710,7 @@ fn practice_page(
     };
     let sheet = crate::exercise::generate(seed, count, &kinds).map_err(|e| e.to_string())?;
     let depth = Path::new(chapter).components().count().saturating_sub(1);
-    crate::exercise::practice::markdown_numbered(&sheet, &"../".repeat(depth), block)
-        .map_err(|e| e.to_string())
+    let md = crate::exercise::practice::markdown_numbered(&sheet, &"../".repeat(depth), block)
+        .map_err(|e| e.to_string())?;
+    with_exercise_figures(&md, &sheet, &format!("practice{block}"))
 }

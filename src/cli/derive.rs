@@ -217,8 +217,29 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
             // returned only with a model that passed them.
             let page = robot_page::derive_page(&model, opts)?;
             report_progress("page");
-            render(&page, format, true)?
+            let text = render(&page, format, true)?;
+            if format == Format::Tex {
+                with_figure(&model, text)
+            } else {
+                text
+            }
         }
     };
     super::emit(args.out.as_deref(), &text)
+}
+
+/// The LaTeX document with the robot's figure ([`dynbook::draw`], the one the book's
+/// chapter shows with `{{#dynbook draw PATH}}`) after its title; a robot whose lengths
+/// have no numbers gets a sentence saying why it has no figure.
+fn with_figure(model: &Model, text: String) -> String {
+    let figure = match dynbook::draw::figure(model, &Default::default(), None) {
+        Ok(fig) => fig.tex(),
+        Err(_) => concat!(
+            r"(No figure: the file does not give every parameter a number; ",
+            r"\texttt{dynbook draw} needs them.)\par",
+            "\n"
+        )
+        .to_owned(),
+    };
+    text.replacen("\\maketitle\n", &format!("\\maketitle\n{figure}"), 1)
 }

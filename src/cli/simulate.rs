@@ -30,6 +30,7 @@ use super::eval::{RobotOptions, load_robot};
 ///   dynbook simulate builtin:rr-planar --q0 0.3,1 --torque gravity --integrator semi-implicit-euler
 ///   dynbook inverse builtin:rr-planar --trajectory quintic --q0 -1.5708,0 --q1 -0.5708,0.8 --out u.csv
 ///   dynbook simulate builtin:rr-planar --q0 -1.5708,0 --torque u.csv --out traj.csv
+///   dynbook simulate robots/rr_planar.toml --q0 1,0 --t 3 --animate rr-motion.svg
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct Args {
@@ -69,6 +70,10 @@ pub struct Args {
     /// Write an SVG plot of the energies and of the energy balance here.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// Write an animated SVG of the arm moving along the simulated trajectory here (a
+    /// robot file only; SMIL, with play/pause and a time slider; offline).
+    #[arg(long, value_name = "FILE.svg")]
+    animate: Option<PathBuf>,
 }
 
 /// The output of `simulate` on standard output.
@@ -245,6 +250,11 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         )?),
         None => None,
     };
+    if let Some(path) = &args.animate {
+        let svg = animation(&args.robot, &args.robot_options, &traj)?;
+        dynbook::fsutil::write_atomic(path, svg.as_bytes())
+            .with_context(|| format!("{}: cannot write", path.display()))?;
+    }
     let e = traj.total_energy();
     let last = traj.len() - 1;
     let work = traj.work()[last];
@@ -284,4 +294,25 @@ pub fn run(args: Args) -> anyhow::Result<Outcome> {
         eprintln!("{summary}");
     }
     Ok(Outcome::Success)
+}
+
+/// The animated SVG of `--animate` ([`dynbook::draw::animate`]): the robot file's arm
+/// along the trajectory.
+fn animation(
+    robot: &str,
+    options: &RobotOptions,
+    traj: &dynbook::sim::Trajectory,
+) -> anyhow::Result<String> {
+    if robot.starts_with("builtin:") {
+        anyhow::bail!("--animate: {robot} has no robot file to draw (give robots/... instead)");
+    }
+    let model = dynbook::robot::Model::load(Path::new(robot))?;
+    let overrides = match &options.set {
+        Some(s) => super::eval::parse_set(s)?,
+        None => Default::default(),
+    };
+    let qs: Vec<Vec<f64>> = traj.q.chunks(traj.dof).map(<[f64]>::to_vec).collect();
+    Ok(dynbook::draw::animate::animated_svg(
+        &model, &overrides, &traj.t, &qs, "motion",
+    )?)
 }

@@ -101,17 +101,19 @@ impl Label {
         self.runs.iter().map(|(t, _)| t.as_str()).collect()
     }
 
-    /// Width and height in em of the label's box (a width model of a sans-serif font:
-    /// 0.6 em per character, 0.7 of it in subscripts, which also add 0.25 em below).
+    /// Width and height in em of the label's box, from the metrics of DejaVu Sans (the
+    /// SVG's first font): 0.64 em per character (the advance of d, q, 0–9), 0.46 em in
+    /// subscripts (set at 10/14 of the size); the glyph box is 0.93 em above the
+    /// baseline and 0.24 em below it, a subscript (4 px lower) reaches 0.46 em below.
     pub fn size_em(&self) -> (f64, f64) {
         let mut w = 0.0;
         let mut sub = false;
         for (t, s) in &self.runs {
             let k = t.chars().count() as f64;
-            w += if *s { 0.42 * k } else { 0.6 * k };
+            w += if *s { 0.46 * k } else { 0.64 * k };
             sub |= *s;
         }
-        (w.max(0.6), if sub { 1.25 } else { 1.0 })
+        (w.max(0.64), if sub { 1.4 } else { 1.17 })
     }
 }
 

@@ -17,6 +17,7 @@
 //! Work is bounded by the model's size (N ≤ [`crate::robot::MAX_DOF`]): a figure has
 //! O(N) shapes and the label placement tries 112 places per label against O(N) boxes.
 
+pub mod animate;
 pub mod geometry;
 pub mod label;
 pub mod scene;
@@ -48,6 +49,8 @@ pub enum DrawError {
         index: usize,
         value: f64,
     },
+    #[error("{file}: joint {joint}: its DH values or its link's CoM are not finite numbers")]
+    Geometry { file: String, joint: usize },
     #[error(transparent)]
     Model(#[from] ModelError),
 }
@@ -148,6 +151,40 @@ impl Figure {
     }
 }
 
+/// The model resolved for drawing: every parameter a number, the geometry (DH values,
+/// placements, CoMs) finite. The physics (positive masses, physical inertias) is not
+/// the figure's business: an exercise may draw a robot whose inertia is made up.
+pub fn resolve(
+    model: &Model,
+    overrides: &BTreeMap<String, f64>,
+) -> Result<NumericModel, DrawError> {
+    let values = model.symbol_values(overrides)?;
+    let numeric = NumericModel::from_model(model, &values)?;
+    for (i, (j, l)) in numeric.joints.iter().zip(&numeric.links).enumerate() {
+        let finite = match &j.geometry {
+            JointGeometry::Dh {
+                a, alpha, d, theta, ..
+            } => [*a, *alpha, *d, *theta].iter().all(|v| v.is_finite()),
+            JointGeometry::Placement {
+                rotation,
+                translation,
+                axis,
+            } => rotation
+                .iter()
+                .chain(translation.iter())
+                .chain(axis.iter())
+                .all(|v| v.is_finite()),
+        };
+        if !finite || !l.com.iter().all(|v| v.is_finite()) {
+            return Err(DrawError::Geometry {
+                file: model.source.clone(),
+                joint: i + 1,
+            });
+        }
+    }
+    Ok(numeric)
+}
+
 /// The figure of `model` (symbols resolved with `overrides`) at `q`, or at
 /// [`default_configuration`] when `q` is `None`.
 pub fn figure(
@@ -155,7 +192,7 @@ pub fn figure(
     overrides: &BTreeMap<String, f64>,
     q: Option<&[f64]>,
 ) -> Result<Figure, DrawError> {
-    let numeric = model.numeric(overrides)?;
+    let numeric = resolve(model, overrides)?;
     let q = match q {
         Some(q) => {
             if q.len() != numeric.dof() {
@@ -193,7 +230,19 @@ pub fn markdown(fig: &Figure, id_prefix: &str) -> String {
                 JointKind::Revolute => format!("{}°", format_trim(j.q.to_degrees(), 1)),
                 JointKind::Prismatic => format!("{} m", format_trim(j.q, 3)),
             };
-            format!("{} = {value}", svg::escape(&j.label.text()))
+            let name: String = j
+                .label
+                .runs
+                .iter()
+                .map(|(t, sub)| {
+                    if *sub {
+                        format!("<sub>{}</sub>", svg::escape(t))
+                    } else {
+                        svg::escape(t)
+                    }
+                })
+                .collect();
+            format!("{name} = {value}")
         })
         .collect();
     format!(

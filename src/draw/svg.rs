@@ -147,10 +147,12 @@ pub fn svg(scene: &Scene, id_prefix: &str) -> String {
                 );
             }
             Shape::Text { bbox, label, color } => {
-                let base = bbox.1 + 0.8 * FONT_PX;
+                let base = bbox.1 + 0.93 * FONT_PX;
                 let _ = write!(
                     out,
                     "<text{attrs} x=\"{}\" y=\"{}\" text-anchor=\"middle\" fill=\"{color}\" \
+                     stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\" \
+                     paint-order=\"stroke\" \
                      data-bbox=\"{} {} {} {}\" data-latex=\"{}\">",
                     n(bbox.0 + bbox.2 / 2.0),
                     n(base),

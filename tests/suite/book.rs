@@ -139,6 +139,20 @@ struct Layout {
     wide: Vec<serde_json::Value>,
     bad_scripts: Vec<serde_json::Value>,
     operator_powers: Vec<OperatorPower>,
+    figures: Vec<FigureBox>,
+}
+
+/// A robot figure as Chromium lays it out (tests/common/measure_layout.js).
+#[derive(serde::Deserialize, Debug)]
+struct FigureBox {
+    page: String,
+    width: f64,
+    height: f64,
+    left: f64,
+    right: f64,
+    labels: usize,
+    overlaps: Vec<Vec<String>>,
+    outside: Vec<String>,
 }
 
 #[derive(serde::Deserialize, Debug)]
@@ -278,6 +292,33 @@ fn every_display_formula_fits_its_column_in_chromium() {
     // "cos" in a 16 px font is about 20 px wide; an empty base would be 0.
     assert!(cos.width > 10.0, "{cos:?}");
     assert!(layout.operator_powers.iter().all(|p| p.width > 5.0));
+    // Every robot chapter shows its figure, inside the column, its labels (in the real
+    // font) apart and on the figure.
+    for chapter in [
+        "pendulum",
+        "pr",
+        "rr_planar",
+        "rrr_planar",
+        "rp_planar",
+        "anthropomorphic",
+        "scara",
+        "cylindrical",
+    ] {
+        let page = format!("models/{chapter}.html");
+        assert!(
+            layout.figures.iter().any(|f| f.page == page),
+            "{page}: no figure"
+        );
+    }
+    for f in &layout.figures {
+        assert!(f.width > 100.0 && f.height > 100.0 && f.labels > 3, "{f:?}");
+        assert!(
+            f.left >= -0.5 && f.right >= -0.5,
+            "outside the column: {f:?}"
+        );
+        assert!(f.overlaps.is_empty(), "labels over each other: {f:?}");
+        assert!(f.outside.is_empty(), "labels off the figure: {f:?}");
+    }
 }
 
 /// The browser check catches a formula wider than the column and a script on an empty

@@ -409,3 +409,76 @@ fn user_strings_are_escaped() {
     let tex = String::from_utf8(o.stdout).unwrap();
     assert!(!tex.contains("script") && tex.contains("\\begin{picture}"));
 }
+
+#[test]
+fn a_simulation_is_animated_from_the_kinematics_of_its_first_state() {
+    let dir = tempfile::tempdir().unwrap();
+    let rr = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/rr_planar.toml");
+    let out = dir.path().join("motion.svg");
+    let o = dynbook(&[
+        "simulate",
+        rr.to_str().unwrap(),
+        "--q0",
+        "0.4,1.1",
+        "--t",
+        "1",
+        "--animate",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(&out).unwrap();
+    let doc = roxmltree::Document::parse(&svg).expect("well-formed");
+    let root = doc.root_element();
+    let frames: usize = root.attribute("data-frames").unwrap().parse().unwrap();
+    // 1 s at 1 ms: 1001 states, sampled down to the budget.
+    assert_eq!(frames, draw::animate::MAX_FRAMES);
+    let p = nums(root.attribute("data-projection").unwrap());
+    let (e1, e2) = (
+        Vector3::new(p[0], p[1], p[2]),
+        Vector3::new(p[3], p[4], p[5]),
+    );
+    let model = Model::load(&rr).unwrap();
+    let numeric = model.numeric(&BTreeMap::new()).unwrap();
+    let want = expected_points(&model, &numeric, &[0.4, 1.1]);
+    let mut seen = 0;
+    for node in root.descendants().filter(|n| n.has_tag_name("circle")) {
+        let Some(id) = node.attribute("id").and_then(|i| i.strip_prefix("motion-")) else {
+            continue;
+        };
+        let anims: Vec<_> = node
+            .children()
+            .filter(|c| c.has_tag_name("animate"))
+            .collect();
+        assert_eq!(anims.len(), 2, "{id}");
+        for a in &anims {
+            let values = a.attribute("values").unwrap().split(';').count();
+            let keys = a.attribute("keyTimes").unwrap().split(';').count();
+            assert_eq!((values, keys), (frames, frames), "{id}");
+        }
+        // The first frame is the initial state, where the kinematics put it.
+        let w = want[id];
+        let at = (p[7] + p[6] * w.dot(&e1), p[8] - p[6] * w.dot(&e2));
+        let cx: f64 = node.attribute("cx").unwrap().parse().unwrap();
+        let cy: f64 = node.attribute("cy").unwrap().parse().unwrap();
+        assert!((cx - at.0).abs() < 0.02 && (cy - at.1).abs() < 0.02, "{id}");
+        seen += 1;
+    }
+    assert_eq!(seen, 4, "two joints and two CoMs");
+    assert!(svg.contains("pauseAnimations") && svg.contains("setCurrentTime"));
+    // Offline: the only URL is the SVG namespace.
+    assert!(
+        !svg.replace("http://www.w3.org/2000/svg", "")
+            .contains("http")
+    );
+    // A closed-form model has no file to draw: one line, exit 2, no file.
+    let out2 = dir.path().join("none.svg");
+    let o = dynbook(&[
+        "simulate",
+        "builtin:pendulum",
+        "--animate",
+        out2.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert_eq!(String::from_utf8_lossy(&o.stderr).lines().count(), 1);
+    assert!(!out2.exists());
+}
