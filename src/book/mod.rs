@@ -710,7 +710,8 @@ fn practice_page(
     };
     let sheet = crate::exercise::generate(seed, count, &kinds).map_err(|e| e.to_string())?;
     let depth = Path::new(chapter).components().count().saturating_sub(1);
-    let md = crate::exercise::practice::markdown_numbered(&sheet, &"../".repeat(depth), block)
-        .map_err(|e| e.to_string())?;
-    with_exercise_figures(&md, &sheet, &format!("practice{block}"))
+    // No figures here: the page's size budget (tests/suite/practice.rs, 200 KB for ten
+    // exercises) is nearly spent by the answer boxes' data; the sheet has them.
+    crate::exercise::practice::markdown_numbered(&sheet, &"../".repeat(depth), block)
+        .map_err(|e| e.to_string())
 }
