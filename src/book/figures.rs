@@ -71,31 +71,26 @@ fn directive(
         .filter(|c| !matches!(c, '<' | '>' | '&' | '"' | '\'' | '$' | '\\') && !c.is_control())
         .collect();
     let name = safe.as_str();
+    // The keys of each directive: `learn` takes those of `inverse` and its own.
+    const INVERSE: &[&str] = &[
+        "q0",
+        "t",
+        "dt",
+        "integrator",
+        "trajectory",
+        "q1",
+        "amplitude",
+        "frequency",
+    ];
+    let learn_keys: Vec<&str> = INVERSE
+        .iter()
+        .copied()
+        .chain(["gains", "tc", "trials"])
+        .collect();
     let known: &[&str] = match kind {
         "simulate" => &["q0", "qd0", "t", "dt", "integrator", "torque"],
-        "inverse" => &[
-            "q0",
-            "t",
-            "dt",
-            "integrator",
-            "trajectory",
-            "q1",
-            "amplitude",
-            "frequency",
-        ],
-        _ => &[
-            "q0",
-            "t",
-            "dt",
-            "integrator",
-            "trajectory",
-            "q1",
-            "amplitude",
-            "frequency",
-            "gains",
-            "tc",
-            "trials",
-        ],
+        "inverse" => INVERSE,
+        _ => &learn_keys,
     };
     let mut kv = std::collections::BTreeMap::new();
     for a in args {

@@ -45,20 +45,7 @@ pub fn animated_svg(
 ) -> Result<String, DrawError> {
     let numeric = super::resolve(model, overrides)?;
     for q in qs {
-        if q.len() != numeric.dof() {
-            return Err(DrawError::Length {
-                file: model.source.clone(),
-                expected: numeric.dof(),
-                got: q.len(),
-            });
-        }
-        if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            return Err(DrawError::NotFinite {
-                file: model.source.clone(),
-                index: i + 1,
-                value: *v,
-            });
-        }
+        super::check_configuration(model, &numeric, q)?;
     }
     let count = qs.len().min(times.len());
     let picks: Vec<usize> = if count <= MAX_FRAMES {

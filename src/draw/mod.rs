@@ -161,20 +161,7 @@ pub fn resolve(
     let values = model.symbol_values(overrides)?;
     let numeric = NumericModel::from_model(model, &values)?;
     for (i, (j, l)) in numeric.joints.iter().zip(&numeric.links).enumerate() {
-        let finite = match &j.geometry {
-            JointGeometry::Dh {
-                a, alpha, d, theta, ..
-            } => [*a, *alpha, *d, *theta].iter().all(|v| v.is_finite()),
-            JointGeometry::Placement {
-                rotation,
-                translation,
-                axis,
-            } => rotation
-                .iter()
-                .chain(translation.iter())
-                .chain(axis.iter())
-                .all(|v| v.is_finite()),
-        };
+        let finite = j.geometry_is_finite();
         if !finite || !l.com.iter().all(|v| v.is_finite()) {
             return Err(DrawError::Geometry {
                 file: model.source.clone(),
@@ -195,20 +182,7 @@ pub fn figure(
     let numeric = resolve(model, overrides)?;
     let q = match q {
         Some(q) => {
-            if q.len() != numeric.dof() {
-                return Err(DrawError::Length {
-                    file: model.source.clone(),
-                    expected: numeric.dof(),
-                    got: q.len(),
-                });
-            }
-            if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                return Err(DrawError::NotFinite {
-                    file: model.source.clone(),
-                    index: i + 1,
-                    value: *v,
-                });
-            }
+            check_configuration(model, &numeric, q)?;
             q.to_vec()
         }
         None => default_configuration(model, &numeric),
@@ -251,6 +225,29 @@ pub fn markdown(fig: &Figure, id_prefix: &str) -> String {
         svg::escape(&fig.geometry.name),
         q.join(", ")
     )
+}
+
+/// A configuration to draw: one finite value per joint.
+pub(crate) fn check_configuration(
+    model: &Model,
+    numeric: &NumericModel,
+    q: &[f64],
+) -> Result<(), DrawError> {
+    if q.len() != numeric.dof() {
+        return Err(DrawError::Length {
+            file: model.source.clone(),
+            expected: numeric.dof(),
+            got: q.len(),
+        });
+    }
+    if let Some((i, v)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(DrawError::NotFinite {
+            file: model.source.clone(),
+            index: i + 1,
+            value: *v,
+        });
+    }
+    Ok(())
 }
 
 fn format_trim(x: f64, digits: usize) -> String {

@@ -6,21 +6,10 @@ use std::fmt::Write as _;
 
 use super::scene::{FONT_PX, Scene, Shape};
 
-/// Escapes text for XML content and attribute values.
+/// Escapes text for XML content and attribute values (the page's HTML escaping, which
+/// covers XML's five special characters).
 pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c if c.is_control() => out.push(' '),
-            c => out.push(c),
-        }
-    }
-    out
+    crate::page::prose::escape_html(s)
 }
 
 fn n(x: f64) -> String {

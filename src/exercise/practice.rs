@@ -147,10 +147,15 @@ fn slot_html(slot: &KeySlot, d: &PracticeSlot, block: usize) -> String {
         AnswerKind::Free => out.push_str(
             " <small>(its shape is yours to choose and any valid answer is correct, so this page cannot check it: write it in an answer file for <code>dynbook grade</code>, or compare with the solution)</small>",
         ),
-        AnswerKind::Number => out.push_str(&format!(
-            " <small>(a number, within {} of the key: 4 significant digits)</small>",
-            tolerance_label(slot.tolerance, d.value.unwrap_or(0.0))
-        )),
+        // `practice_fill` sets the value of every number slot.
+        AnswerKind::Number => {
+            if let Some(value) = d.value {
+                out.push_str(&format!(
+                    " <small>(a number, within {} of the key: 4 significant digits)</small>",
+                    tolerance_label(slot.tolerance, value)
+                ));
+            }
+        }
         AnswerKind::Expr
         | AnswerKind::Matrix
         | AnswerKind::Choice

@@ -54,7 +54,12 @@ pub struct NumericJoint {
 
 impl NumericJoint {
     pub(crate) fn is_finite(&self) -> bool {
-        let g = match &self.geometry {
+        self.geometry_is_finite() && self.rotor_inertia.is_finite() && self.damping.is_finite()
+    }
+
+    /// Whether the joint's placement (DH row or transform and axis) is finite.
+    pub(crate) fn geometry_is_finite(&self) -> bool {
+        match &self.geometry {
             JointGeometry::Dh {
                 a, alpha, d, theta, ..
             } => [*a, *alpha, *d, *theta].iter().all(|v| v.is_finite()),
@@ -67,8 +72,7 @@ impl NumericJoint {
                 .chain(translation.iter())
                 .chain(axis.iter())
                 .all(|v| v.is_finite()),
-        };
-        g && self.rotor_inertia.is_finite() && self.damping.is_finite()
+        }
     }
 }
 
